@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(hairvk LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_program(SPIRV_VAL spirv-val REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Compute kernels: compiled to SPIR-V, validated with spirv-val and embedded
+# in the binary, so it runs from any directory.
+include(cmake/Shaders.cmake)
+set(HAIRVK_KERNELS
+  shaders/bsdf_probe.comp
+)
+include(host/vk/sources.cmake)        # HAIRVK_VULKAN_SOURCES, HAIRVK_TEST_KERNELS
+include(host/geometry/sources.cmake)  # HAIRVK_GEOMETRY_SOURCES, HAIRVK_GEOMETRY_KERNELS
+hairvk_add_shaders(hairvk_shaders ${HAIRVK_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_TEST_KERNELS})
+
+add_library(hairvk_core STATIC
+  ${HAIRVK_VULKAN_SOURCES}
+  ${HAIRVK_GEOMETRY_SOURCES}
+  host/cli.cpp
+  host/csv.cpp
+  host/output_file.cpp
+  host/hair_params.cpp
+  host/bsdf_probe.cpp
+  host/cmd_bsdf.cpp
+  host/bench_bsdf.cpp
+)
+target_include_directories(hairvk_core PUBLIC host shaders)
+target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Vulkan glm::glm Threads::Threads)
+
+add_executable(hairvk host/main.cpp)
+target_link_libraries(hairvk PRIVATE hairvk_core)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,41 @@
+// Option parsing shared by the subcommands: `--name value` pairs and bare
+// flags; anything unknown or missing is an InputError naming it.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "commands.h"
+
+namespace hairvk {
+
+namespace vk {
+class Context;
+}
+
+class Options {
+ public:
+  // `valued` take a value, `flags` do not; anything else is an error.
+  Options(const std::string& command, const Args& args, const std::set<std::string>& valued,
+          const std::set<std::string>& flags = {});
+
+  bool has(const std::string& name) const;
+  std::string required(const std::string& name) const;
+  std::string get(const std::string& name, const std::string& fallback) const;
+  // Whole-string unsigned integer within [lo, hi].
+  uint64_t unsignedValue(const std::string& name, uint64_t fallback, uint64_t lo, uint64_t hi) const;
+  // One of `choices`.
+  std::string choice(const std::string& name, const std::string& fallback, const std::set<std::string>& choices) const;
+
+ private:
+  std::string command_;
+  std::map<std::string, std::string> values_;
+};
+
+// The exit status of a command that used a Vulkan context: `status`, or 5
+// when the validation layer reported anything (tests run with it on).
+int exitStatusAfterValidation(const vk::Context& context, int status);
+
+}  // namespace hairvk

@@ -1,0 +1,15 @@
+// Subcommands of the `hairvk` binary; each returns the process exit status.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hairvk {
+
+using Args = std::vector<std::string>;
+
+int runDevicesCommand(const Args& args);    // host/cmd_devices.cpp
+int runBsdfCommand(const Args& args);       // host/cmd_bsdf.cpp
+int runBenchBsdfCommand(const Args& args);  // host/bench_bsdf.cpp
+
+}  // namespace hairvk

@@ -1,0 +1,243 @@
+#include "geometry/lbvh.h"
+
+#include <algorithm>
+
+#include "shader_math.h"
+
+namespace hairvk {
+namespace {
+
+using f32::Aabb;
+
+constexpr uint32_t kNoNode = 0xFFFFFFFFu;
+// Elements per radix-sort block: one workgroup's tile in the GPU passes.
+constexpr std::size_t kRadixBlockSize = 4096;
+
+f32::CurveSegment segmentAt(const SegmentBuffers& segments, std::size_t i) {
+  const BvhView segmentsOnly{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
+                             segments.segmentFirstPoint.data()};
+  return f32::bvhSegmentAt(segmentsOnly, uint32_t(i));
+}
+
+// Whether a box holds a segment's solid: both end balls.
+bool boxHoldsSegment(const Aabb& box, const f32::CurveSegment& s) {
+  auto holdsBall = [&](glm::vec3 centre, float r) {
+    return glm::all(glm::lessThanEqual(box.lo, centre - r)) && glm::all(glm::lessThanEqual(centre + r, box.hi));
+  };
+  return holdsBall(s.p0, s.r0) && holdsBall(s.p1, s.r1);
+}
+
+// Pass 1: segment boxes.
+std::vector<Aabb> segmentBoundsPass(const SegmentBuffers& segments) {
+  std::vector<Aabb> boxes(segments.segmentFirstPoint.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) boxes[i] = f32::curveSegmentBounds(segmentAt(segments, i));
+  return boxes;
+}
+
+// Pass 1b (a reduction on the GPU): the box of the boxes' centres.
+Aabb centroidBoundsPass(const std::vector<Aabb>& boxes) {
+  Aabb bounds = f32::aabbEmpty();
+  for (const Aabb& box : boxes) {
+    const glm::vec3 centre = 0.5f * (box.lo + box.hi);
+    bounds.lo = glm::min(bounds.lo, centre);
+    bounds.hi = glm::max(bounds.hi, centre);
+  }
+  return bounds;
+}
+
+// Sort pass a: per block, how many keys have each digit. Digit-major layout
+// (counts[digit * blocks + block]) so one exclusive scan yields stable
+// destinations.
+std::vector<uint32_t> radixHistogramPass(const std::vector<uint32_t>& keys, uint32_t pass) {
+  const std::size_t blocks = (keys.size() + kRadixBlockSize - 1) / kRadixBlockSize;
+  std::vector<uint32_t> counts(f32::RADIX_BUCKETS * blocks, 0);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    ++counts[f32::radixDigit(keys[i], pass) * blocks + i / kRadixBlockSize];
+  }
+  return counts;
+}
+
+// Sort pass b: exclusive prefix sum, in place.
+void radixScanPass(std::vector<uint32_t>& counts) {
+  uint32_t sum = 0;
+  for (uint32_t& count : counts) {
+    const uint32_t c = count;
+    count = sum;
+    sum += c;
+  }
+}
+
+// Sort pass c: each block writes its elements, in order, from its offset
+// for their digit (on the GPU: ranks within the block from shared memory).
+void radixScatterPass(const std::vector<uint32_t>& keys, const std::vector<uint32_t>& values, uint32_t pass,
+                      std::vector<uint32_t> offsets, std::vector<uint32_t>& keysOut, std::vector<uint32_t>& valuesOut) {
+  const std::size_t blocks = (keys.size() + kRadixBlockSize - 1) / kRadixBlockSize;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const uint32_t destination = offsets[f32::radixDigit(keys[i], pass) * blocks + i / kRadixBlockSize]++;
+    keysOut[destination] = keys[i];
+    valuesOut[destination] = values[i];
+  }
+}
+
+// The box of a child as its parent stores it.
+Aabb childBox(const std::vector<BvhNodeRecord>& nodes, const std::vector<Aabb>& segmentBoxes, uint32_t child) {
+  if (child & f32::BVH_LEAF_BIT) return segmentBoxes[child & ~f32::BVH_LEAF_BIT];
+  const BvhNodeRecord& n = nodes[child];
+  Aabb a{n.lo0, n.hi0};
+  Aabb b{n.lo1, n.hi1};
+  return f32::aabbUnion(a, b);
+}
+
+void setChild(BvhNodeRecord& node, int side, uint32_t child, const Aabb& box) {
+  (side == 0 ? node.child0 : node.child1) = child;
+  (side == 0 ? node.lo0 : node.lo1) = box.lo;
+  (side == 0 ? node.hi0 : node.hi1) = box.hi;
+}
+
+}  // namespace
+
+void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values) {
+  std::vector<uint32_t> keysOut(keys.size());
+  std::vector<uint32_t> valuesOut(values.size());
+  for (uint32_t pass = 0; pass < f32::RADIX_PASSES; ++pass) {
+    std::vector<uint32_t> offsets = radixHistogramPass(keys, pass);
+    radixScanPass(offsets);
+    radixScatterPass(keys, values, pass, std::move(offsets), keysOut, valuesOut);
+    keys.swap(keysOut);
+    values.swap(valuesOut);
+  }
+}
+
+Bvh buildLbvh(const SegmentBuffers& segments) {
+  const std::size_t count = segments.segmentFirstPoint.size();
+  Bvh bvh;
+  if (count == 0) return bvh;
+  const std::vector<Aabb> boxes = segmentBoundsPass(segments);
+  bvh.segmentParent.assign(count, 0);
+  if (count == 1) {
+    bvh.nodes.resize(1);
+    setChild(bvh.nodes[0], 0, f32::BVH_LEAF_BIT, boxes[0]);
+    setChild(bvh.nodes[0], 1, f32::BVH_NO_CHILD, f32::aabbEmpty());
+    bvh.nodes[0].parent = kNoNode;
+    return bvh;
+  }
+
+  // Pass 2: keys.
+  const Aabb centroids = centroidBoundsPass(boxes);
+  std::vector<uint32_t> keys(count);
+  std::vector<uint32_t> order(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    keys[i] = f32::mortonCodeOfBox(boxes[i], centroids);
+    order[i] = uint32_t(i);
+  }
+  // Pass 3: sort.
+  radixSortPairs(keys, order);
+
+  // Pass 4: hierarchy; leaves name segments, not sorted positions.
+  bvh.nodes.assign(count - 1, BvhNodeRecord{});
+  bvh.nodes[0].parent = kNoNode;
+  const SortedKeysView keysView{uint32_t(count), keys.data()};
+  for (uint32_t i = 0; i + 1 < count; ++i) {
+    const f32::KarrasNode karras = f32::karrasInternalNode(keysView, i);
+    for (int side = 0; side < 2; ++side) {
+      uint32_t child = karras.child[side];
+      if (child & f32::BVH_LEAF_BIT) {
+        child = f32::BVH_LEAF_BIT | order[child & ~f32::BVH_LEAF_BIT];
+        bvh.segmentParent[child & ~f32::BVH_LEAF_BIT] = i;
+      } else {
+        bvh.nodes[child].parent = i;
+      }
+      (side == 0 ? bvh.nodes[i].child0 : bvh.nodes[i].child1) = child;
+    }
+  }
+
+  // Pass 5: boxes bottom-up. Each segment climbs; the first arrival at a
+  // node stops, the second (its sibling is then complete) writes the node.
+  std::vector<uint32_t> arrivals(bvh.nodes.size(), 0);
+  for (std::size_t segment = 0; segment < count; ++segment) {
+    for (uint32_t node = bvh.segmentParent[segment]; node != kNoNode; node = bvh.nodes[node].parent) {
+      if (arrivals[node]++ == 0) break;
+      BvhNodeRecord& record = bvh.nodes[node];
+      setChild(record, 0, record.child0, childBox(bvh.nodes, boxes, record.child0));
+      setChild(record, 1, record.child1, childBox(bvh.nodes, boxes, record.child1));
+    }
+  }
+  return bvh;
+}
+
+BvhCheck checkBvh(const Bvh& bvh, const SegmentBuffers& segments) {
+  BvhCheck check;
+  const std::size_t count = segments.segmentFirstPoint.size();
+  const std::size_t expectedNodes = count == 0 ? 0 : std::max<std::size_t>(count - 1, 1);
+  if (bvh.nodes.size() != expectedNodes) {
+    check.error = "node count " + std::to_string(bvh.nodes.size()) + ", expected " + std::to_string(expectedNodes);
+    return check;
+  }
+  if (count == 0) return check;
+  if (bvh.nodes[0].parent != kNoNode) {
+    check.error = "root has a parent";
+    return check;
+  }
+  std::vector<uint32_t> leafSeen(count, 0);
+  std::vector<uint32_t> nodeDepth(bvh.nodes.size(), 0);
+  std::vector<uint32_t> stack{0};
+  std::size_t visited = 0;
+  std::vector<bool> reached(bvh.nodes.size(), false);
+  reached[0] = true;
+  auto fail = [&](uint32_t node, const std::string& what) {
+    check.error = "node " + std::to_string(node) + ": " + what;
+  };
+  while (!stack.empty() && check.error.empty()) {
+    const uint32_t node = stack.back();
+    stack.pop_back();
+    ++visited;
+    check.maxDepth = std::max(check.maxDepth, nodeDepth[node] + 1);
+    const BvhNodeRecord& record = bvh.nodes[node];
+    for (int side = 0; side < 2 && check.error.empty(); ++side) {
+      const uint32_t child = side == 0 ? record.child0 : record.child1;
+      const Aabb box{side == 0 ? record.lo0 : record.lo1, side == 0 ? record.hi0 : record.hi1};
+      if (child == f32::BVH_NO_CHILD) {
+        if (!(count == 1 && side == 1)) fail(node, "missing child");
+      } else if (child & f32::BVH_LEAF_BIT) {
+        const uint32_t segment = child & ~f32::BVH_LEAF_BIT;
+        if (segment >= count) {
+          fail(node, "leaf names segment " + std::to_string(segment) + " of " + std::to_string(count));
+        } else if (++leafSeen[segment] > 1) {
+          fail(node, "segment " + std::to_string(segment) + " in two leaves");
+        } else if (bvh.segmentParent[segment] != node) {
+          fail(node, "segment " + std::to_string(segment) + " has the wrong parent");
+        } else if (!boxHoldsSegment(box, segmentAt(segments, segment))) {
+          fail(node, "box does not contain segment " + std::to_string(segment));
+        }
+      } else if (child >= bvh.nodes.size() || reached[child]) {
+        fail(node, "child " + std::to_string(child) + " out of range or reached twice");
+      } else if (bvh.nodes[child].parent != node) {
+        fail(node, "child " + std::to_string(child) + " has the wrong parent");
+      } else if (!f32::aabbContains(box, childBox(bvh.nodes, {}, child))) {
+        fail(node, "box does not contain child node " + std::to_string(child));
+      } else {
+        reached[child] = true;
+        nodeDepth[child] = nodeDepth[node] + 1;
+        stack.push_back(child);
+      }
+    }
+  }
+  if (check.error.empty() && visited != bvh.nodes.size()) {
+    check.error = std::to_string(bvh.nodes.size() - visited) + " nodes unreachable from the root";
+  }
+  if (check.error.empty()) {
+    const auto missing = std::find(leafSeen.begin(), leafSeen.end(), 0u);
+    if (missing != leafSeen.end()) check.error = "segment " + std::to_string(missing - leafSeen.begin()) + " in no leaf";
+  }
+  if (check.error.empty() && check.maxDepth >= f32::BVH_STACK_SIZE) {
+    check.error = "depth " + std::to_string(check.maxDepth) + " exceeds the traversal stack";
+  }
+  return check;
+}
+
+BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments) {
+  return BvhView{uint32_t(bvh.nodes.size()), uint32_t(segments.segmentFirstPoint.size()), bvh.nodes.data(),
+                 segments.pointRadius.data(), segments.segmentFirstPoint.data()};
+}
+
+}  // namespace hairvk

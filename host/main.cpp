@@ -1,0 +1,54 @@
+// hairvk: a physically based hair renderer on Vulkan compute.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "commands.h"
+#include "errors.h"
+#include "vk/context.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: hairvk <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  devices                 list Vulkan devices and the automatic choice\n"
+    "  bsdf --in Q.csv --out R.csv [--device cpu|gpu|NAME] [--precision float|double]\n"
+    "                          evaluate the hair BSDF for each row of Q.csv\n"
+    "  bench bsdf [--count N] [--device NAME]\n"
+    "                          BSDF evaluations and samples per second, CPU and GPU\n"
+    "\n"
+    "Run 'hairvk <command> --help' for a command's options.\n";
+
+int dispatch(const std::string& command, const hairvk::Args& args) {
+  if (command == "devices") return hairvk::runDevicesCommand(args);
+  if (command == "bsdf") return hairvk::runBsdfCommand(args);
+  if (command == "bench") {
+    if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
+    throw hairvk::InputError("bench: expected a benchmark name: bsdf");
+  }
+  throw hairvk::InputError("unknown command '" + command + "'\n" + kUsage);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  try {
+    return dispatch(argv[1], hairvk::Args(argv + 2, argv + argc));
+  } catch (const hairvk::InputError& e) {
+    std::fprintf(stderr, "hairvk: error: %s\n", e.what());
+    return 2;
+  } catch (const hairvk::vk::VulkanError& e) {
+    std::fprintf(stderr, "hairvk: Vulkan error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hairvk: internal error: %s\n", e.what());
+    return 4;
+  }
+}

@@ -1,0 +1,118 @@
+#include "vk/buffer.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "vk/commands.h"
+
+namespace hairvk::vk {
+
+namespace {
+
+constexpr VkMemoryPropertyFlags kMappable =
+    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+
+// The first allowed memory type with all `required` flags, preferring one
+// that also has the `preferred` flags.
+uint32_t findMemoryType(const VkPhysicalDeviceMemoryProperties& memory, uint32_t allowedTypes,
+                        VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
+                        const std::string& bufferName) {
+  for (VkMemoryPropertyFlags flags : {required | preferred, required}) {
+    for (uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+      if ((allowedTypes & (1u << i)) && (memory.memoryTypes[i].propertyFlags & flags) == flags) {
+        return i;
+      }
+    }
+  }
+  throw VulkanError("no suitable Vulkan memory type for buffer '" + bufferName + "'");
+}
+
+}  // namespace
+
+Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind memory,
+               BufferUsage usage)
+    : ctx_(&ctx), name_(std::move(name)), size_(bytes), usage_(usage) {
+  const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
+  if (bytes > limit) {
+    throw VulkanError("buffer '" + name_ + "' needs " + formatBytes(bytes) + " (" +
+                      std::to_string(bytes) + " bytes) but the device's maxStorageBufferRange is " +
+                      formatBytes(limit) + " (" + std::to_string(limit) + " bytes)");
+  }
+
+  VkBufferCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+  info.size = std::max<VkDeviceSize>(bytes, 16);  // Vulkan has no empty buffers
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  if (indirectArgs()) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+  info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  check(vkCreateBuffer(ctx.device(), &info, nullptr, &buffer), "vkCreateBuffer", name_);
+  buffer_ = {ctx, buffer};
+  ctx.setObjectName(VK_OBJECT_TYPE_BUFFER, uint64_t(buffer), name_);
+
+  VkMemoryRequirements requirements;
+  vkGetBufferMemoryRequirements(ctx.device(), buffer, &requirements);
+  // The first device-local type is the one drivers mean for device data; on
+  // unified memory it is also mappable, which saves the staging copies.
+  const uint32_t type =
+      memory == MemoryKind::HostVisible
+          ? findMemoryType(ctx.memoryProperties(), requirements.memoryTypeBits, kMappable,
+                           VK_MEMORY_PROPERTY_HOST_CACHED_BIT, name_)
+          : findMemoryType(ctx.memoryProperties(), requirements.memoryTypeBits,
+                           VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0, name_);
+  VkMemoryAllocateInfo allocation{};
+  allocation.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+  allocation.allocationSize = requirements.size;
+  allocation.memoryTypeIndex = type;
+  VkDeviceMemory deviceMemory = VK_NULL_HANDLE;
+  check(vkAllocateMemory(ctx.device(), &allocation, nullptr, &deviceMemory), "vkAllocateMemory",
+        "allocating " + formatBytes(requirements.size) + " for '" + name_ + "'");
+  memory_ = {ctx, deviceMemory};
+  check(vkBindBufferMemory(ctx.device(), buffer, deviceMemory, 0), "vkBindBufferMemory", name_);
+
+  if ((ctx.memoryProperties().memoryTypes[type].propertyFlags & kMappable) == kMappable) {
+    void* mapped = nullptr;
+    check(vkMapMemory(ctx.device(), deviceMemory, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory",
+          name_);
+    mapped_ = static_cast<std::byte*>(mapped);
+  }
+}
+
+void Buffer::checkRange(const char* operation, VkDeviceSize bytes, VkDeviceSize offset) const {
+  if (offset > size_ || bytes > size_ - offset) {
+    throw std::out_of_range(std::string(operation) + " of " + std::to_string(bytes) +
+                            " bytes at offset " + std::to_string(offset) + " overruns buffer '" +
+                            name_ + "' of " + std::to_string(size_) + " bytes");
+  }
+}
+
+void Buffer::upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset) {
+  checkRange("upload", bytes, offset);
+  if (bytes == 0) return;
+  if (mapped_) {
+    std::memcpy(mapped_ + offset, data, bytes);
+    return;
+  }
+  Buffer staging(*ctx_, name_ + " (upload staging)", bytes);
+  staging.upload(data, bytes);
+  ctx_->run([&](CommandList& cmd) { cmd.copy(staging, *this, bytes, 0, offset); });
+}
+
+void Buffer::download(void* data, VkDeviceSize bytes, VkDeviceSize offset) const {
+  checkRange("download", bytes, offset);
+  if (bytes == 0) return;
+  if (mapped_) {
+    std::memcpy(data, mapped_ + offset, bytes);
+    return;
+  }
+  Buffer staging(*ctx_, name_ + " (download staging)", bytes);
+  ctx_->run([&](CommandList& cmd) { cmd.copy(*this, staging, bytes, offset, 0); });
+  staging.download(data, bytes);
+}
+
+void Buffer::fill(uint32_t value) {
+  ctx_->run([&](CommandList& cmd) { cmd.fill(*this, value); });
+}
+
+}  // namespace hairvk::vk

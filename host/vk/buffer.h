@@ -1,0 +1,73 @@
+// Storage buffers.
+#pragma once
+
+#include <cstddef>
+#include <ranges>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "vk/handle.h"
+
+namespace hairvk::vk {
+
+enum class MemoryKind {
+  HostVisible,  // mapped host memory the device reads directly
+  DeviceLocal,  // device memory; mapped on unified memory, else copied via staging
+};
+
+enum class BufferUsage {
+  Storage,                 // storage buffer, transfer source and destination
+  StorageAndIndirectArgs,  // ... and vkCmdDispatchIndirect arguments
+};
+
+// A storage buffer bound whole. A zero-size buffer is still bindable (it
+// binds a 16-byte dummy range), so kernels should take element counts from
+// push constants rather than from .length().
+class Buffer {
+ public:
+  // Throws VulkanError naming the buffer when `bytes` exceeds the device's
+  // maxStorageBufferRange or the allocation fails.
+  Buffer(Context& ctx, std::string name, VkDeviceSize bytes,
+         MemoryKind memory = MemoryKind::HostVisible, BufferUsage usage = BufferUsage::Storage);
+
+  void upload(const void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
+  void download(void* data, VkDeviceSize bytes, VkDeviceSize offset = 0) const;
+
+  // Any contiguous range of trivially copyable values: vector, array, span.
+  template <std::ranges::contiguous_range Range>
+  void upload(const Range& values, VkDeviceSize offset = 0) {
+    using T = std::ranges::range_value_t<Range>;
+    static_assert(std::is_trivially_copyable_v<T>);
+    upload(std::ranges::data(values), std::ranges::size(values) * sizeof(T), offset);
+  }
+
+  template <class T>
+  std::vector<T> download(size_t count, VkDeviceSize offset = 0) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<T> values(count);
+    download(values.data(), count * sizeof(T), offset);
+    return values;
+  }
+
+  // Sets every 32-bit word to `value` (runs its own submission).
+  void fill(uint32_t value);
+
+  VkDeviceSize size() const { return size_; }
+  VkBuffer handle() const { return buffer_.get(); }
+  const std::string& name() const { return name_; }
+  bool indirectArgs() const { return usage_ == BufferUsage::StorageAndIndirectArgs; }
+
+ private:
+  void checkRange(const char* operation, VkDeviceSize bytes, VkDeviceSize offset) const;
+
+  Context* ctx_;
+  std::string name_;
+  VkDeviceSize size_;
+  BufferUsage usage_;
+  DeviceHandle<VkDeviceMemory, vkFreeMemory> memory_;  // outlives buffer_
+  DeviceHandle<VkBuffer, vkDestroyBuffer> buffer_;
+  std::byte* mapped_ = nullptr;  // null when transfers go through staging
+};
+
+}  // namespace hairvk::vk

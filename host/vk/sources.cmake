@@ -1,0 +1,14 @@
+# The Vulkan host core (paths relative to the project root) and the kernels
+# only its tests use.
+set(HAIRVK_VULKAN_SOURCES
+  host/vk/context.cpp
+  host/vk/buffer.cpp
+  host/vk/kernel.cpp
+  host/vk/commands.cpp
+  host/cmd_devices.cpp
+)
+set(HAIRVK_TEST_KERNELS
+  shaders/selftest_saxpy.comp
+  shaders/selftest_dispatch_args.comp
+  shaders/selftest_spin.comp
+)

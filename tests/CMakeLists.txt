@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every test runs with the Khronos validation layer on (HAIRVK_VALIDATION=1):
+# host/vk/context.cpp turns any validation message into a failure.
+set(HAIRVK_TEST_ENV "HAIRVK_VALIDATION=1")
+
+# hairvk_add_gtest(NAME SOURCES...): one gtest executable, each TEST a ctest test.
+function(hairvk_add_gtest name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hairvk_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    HAIRVK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    HAIRVK_BINARY="$<TARGET_FILE:hairvk>")
+  add_dependencies(${name} hairvk)
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${HAIRVK_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+include(bsdf.cmake)
+include(vulkan_core.cmake)
+include(geometry.cmake)

@@ -1,0 +1,7 @@
+# Hair geometry: loader, generators, ray-segment intersection, LBVH.
+hairvk_add_gtest(test_geometry
+  test_geometry_hair_file.cpp
+  test_geometry_generators.cpp
+  test_geometry_intersect.cpp
+  test_geometry_bvh.cpp
+)

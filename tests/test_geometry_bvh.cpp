@@ -1,0 +1,327 @@
+// LBVH build (host/geometry/lbvh.cpp) and shared traversal
+// (shaders/bvh_traverse.glsl), float build, against brute force.
+// Random rays use std::mt19937 with the seed in each test.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "geometry/generators.h"
+#include "shader_math.h"
+#include "geometry/hair_file.h"
+
+namespace hairvk {
+namespace {
+
+const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
+
+struct Scene {
+  SegmentBuffers buffers;
+  Bvh bvh;
+  BvhView view() const { return makeBvhView(bvh, buffers); }
+  std::size_t segmentCount() const { return buffers.segmentFirstPoint.size(); }
+};
+
+std::unique_ptr<Scene> makeScene(const HairModel& model) {
+  auto scene = std::make_unique<Scene>();
+  scene->buffers = makeSegmentBuffers(model);
+  scene->bvh = buildLbvh(scene->buffers);
+  return scene;
+}
+
+// Every segment, with a bounding-sphere cull written independently of the
+// BVH's boxes and slab test.
+f32::CurveHit bruteForceClosest(const Scene& scene, const f32::CurveRay& ray) {
+  const BvhView view = scene.view();
+  f32::CurveHit best = f32::curveMiss();
+  for (uint32_t i = 0; i < scene.segmentCount(); ++i) {
+    const f32::CurveSegment s = f32::bvhSegmentAt(view, i);
+    const glm::vec3 centre = 0.5f * (s.p0 + s.p1);
+    const float reach = 0.5f * glm::length(s.p1 - s.p0) + std::max(s.r0, s.r1);
+    const glm::vec3 toCentre = centre - ray.origin;
+    const float along = glm::dot(toCentre, ray.dir);
+    const float miss2 = glm::dot(toCentre, toCentre) - along * along;
+    if (along < -reach || miss2 > 1.0001f * reach * reach + 1e-12f) continue;
+    const f32::CurveHit hit = f32::intersectCurveSegment(s, i, ray, 0.0f, best.t);
+    if (hit.hit) best = hit;
+  }
+  return best;
+}
+
+struct Bounds {
+  glm::vec3 lo{std::numeric_limits<float>::max()}, hi{-std::numeric_limits<float>::max()};
+};
+
+Bounds modelBounds(const Scene& scene) {
+  Bounds b;
+  for (const glm::vec4& p : scene.buffers.pointRadius) {
+    b.lo = glm::min(b.lo, glm::vec3(p) - p.w);
+    b.hi = glm::max(b.hi, glm::vec3(p) + p.w);
+  }
+  return b;
+}
+
+glm::vec3 randomDirection(std::mt19937& rng) {
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const float z = unit(rng), phi = 3.14159265f * unit(rng);
+  const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  return glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+}
+
+// Half camera-like rays (from a sphere twice the model's size, aimed at a
+// random point of its box), half from random points of the box in random
+// directions.
+std::vector<f32::CurveRay> testRays(const Scene& scene, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
+  const Bounds b = modelBounds(scene);
+  const glm::vec3 centre = 0.5f * (b.lo + b.hi);
+  const float size = glm::length(b.hi - b.lo);
+  auto pointInBox = [&] { return b.lo + glm::vec3(unit01(rng), unit01(rng), unit01(rng)) * (b.hi - b.lo); };
+  std::vector<f32::CurveRay> rays(count);
+  for (int i = 0; i < count; ++i) {
+    if (i % 2 == 0) {
+      rays[i].origin = centre + size * randomDirection(rng);
+      rays[i].dir = glm::normalize(pointInBox() - rays[i].origin);
+    } else {
+      rays[i].origin = pointInBox();
+      rays[i].dir = randomDirection(rng);
+    }
+  }
+  return rays;
+}
+
+// BVH closest hit == brute force: the same segment, or, where two segments
+// tie (the joint ball shared by neighbours, touching strands), t equal
+// within 1e-5 relative: both then solve the same ball from different local
+// origins. Any hit agrees with closest-hit existence.
+void expectTraversalMatchesBruteForce(const Scene& scene, int rayCount, unsigned seed) {
+  const BvhView view = scene.view();
+  int hits = 0, ties = 0;
+  for (const f32::CurveRay& ray : testRays(scene, rayCount, seed)) {
+    const f32::CurveHit bvh = f32::bvhClosestHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+    const f32::CurveHit brute = bruteForceClosest(scene, ray);
+    ASSERT_EQ(bvh.hit, brute.hit) << "ray from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
+    ASSERT_EQ(f32::bvhAnyHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT), bvh.hit);
+    if (!bvh.hit) continue;
+    ++hits;
+    if (bvh.segment != brute.segment) {
+      ++ties;
+      ASSERT_NEAR(bvh.t, brute.t, 1e-5f * std::max(1.0f, brute.t)) << bvh.segment << " vs " << brute.segment;
+    } else {
+      ASSERT_EQ(bvh.t, brute.t);
+    }
+  }
+  EXPECT_GT(hits, rayCount / 20) << "too few hits to mean anything";
+  ::testing::Test::RecordProperty("hits", hits);
+  ::testing::Test::RecordProperty("ties", ties);
+}
+
+void expectValid(const Scene& scene) {
+  const BvhCheck check = checkBvh(scene.bvh, scene.buffers);
+  EXPECT_EQ(check.error, "");
+  ::testing::Test::RecordProperty("maxDepth", int(check.maxDepth));
+}
+
+HairGeneratorParams smallParams(uint32_t strands, uint32_t points) {
+  HairGeneratorParams p;
+  p.strandCount = strands;
+  p.pointsPerStrand = points;
+  p.length = 0.6f;
+  p.rootRadius = 0.01f;
+  p.tipRadius = 0.003f;
+  p.randomness = 0.5f;
+  p.seed = 42;
+  return p;
+}
+
+TEST(RadixSort, MatchesStableSort) {
+  // 10,001 keys (partial last block), many duplicates, seed 1.
+  std::mt19937 rng(1);
+  std::vector<uint32_t> keys(10001), values(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    keys[i] = rng() & ((1u << 30) - 1) & (i % 3 ? 0x3FFFFFFFu : 0x3F00000Fu);
+    values[i] = uint32_t(i);
+  }
+  std::vector<std::pair<uint32_t, uint32_t>> expected;
+  for (std::size_t i = 0; i < keys.size(); ++i) expected.emplace_back(keys[i], values[i]);
+  std::stable_sort(expected.begin(), expected.end(), [](auto a, auto b) { return a.first < b.first; });
+  radixSortPairs(keys, values);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    ASSERT_EQ(keys[i], expected[i].first) << i;
+    ASSERT_EQ(values[i], expected[i].second) << i;
+  }
+}
+
+// Generators: 1,600 segments each; 100,000 rays each against brute force.
+TEST(Bvh, FurBallValidAndMatchesBruteForce) {
+  const auto scene = makeScene(generateFurBall(smallParams(200, 9)));
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 100000, 21);
+}
+
+TEST(Bvh, StraightHairValidAndMatchesBruteForce) {
+  const auto scene = makeScene(generateStraightHair(smallParams(100, 17)));
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 100000, 22);
+}
+
+TEST(Bvh, CurlyHairValidAndMatchesBruteForce) {
+  const auto scene = makeScene(generateCurlyHair(smallParams(100, 17)));
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 100000, 23);
+}
+
+// 1,000,000 segments (62,500 strands x 17 points): valid, built in well
+// under a few seconds (the time is recorded, not asserted: shared CI cores).
+TEST(Bvh, MillionSegmentsValid) {
+  HairGeneratorParams p = smallParams(62500, 17);
+  const HairModel model = generateFurBall(p);
+  ASSERT_EQ(model.segmentCount(), 1000000u);
+  const auto start = std::chrono::steady_clock::now();
+  const auto scene = makeScene(model);
+  ::testing::Test::RecordProperty("buildMs", int(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()));
+  expectValid(*scene);
+}
+
+// Every segment at one place: all Morton keys equal, the tree comes from
+// the index tie-break alone. 900 segments, 5,000 rays.
+TEST(Bvh, IdenticalSegmentsValidAndMatchBruteForce) {
+  HairModel model;
+  for (uint32_t s = 0; s < 300; ++s) {
+    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+    for (int k = 0; k < 4; ++k) {
+      model.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
+      model.radii.push_back(0.02f);
+    }
+  }
+  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+  const auto scene = makeScene(model);
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 5000, 24);
+}
+
+TEST(Bvh, TinyTrees) {
+  for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
+    HairModel model;
+    for (uint32_t k = 0; k < points; ++k) {
+      model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
+      model.radii.push_back(0.1f);
+    }
+    model.strandFirstPoint = {0u, points};
+    const auto scene = makeScene(model);
+    expectValid(*scene);
+    f32::CurveRay ray;
+    ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
+    ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);
+    const f32::CurveHit hit = f32::bvhClosestHit(scene->view(), ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+    EXPECT_EQ(hit.hit, points >= 2) << points;
+    EXPECT_EQ(hit.hit, bruteForceClosest(*scene, ray).hit);
+  }
+}
+
+// The real model: 10,000 strands, 150,000 segments. Brute force over all
+// segments is slow, so 2,000 rays.
+TEST(Bvh, RealModelValidAndMatchesBruteForce) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  const auto scene = makeScene(loadHairFile(kRealModel));
+  ASSERT_EQ(scene->segmentCount(), 150000u);
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 2000, 25);
+}
+
+// Signed distance from p to a segment's solid by sampling u (error ~1e-5
+// for these sizes), the reference for the joint tests.
+float sweptBallDistance(const f32::CurveSegment& s, glm::vec3 p) {
+  float best = 3e38f;
+  for (int i = 0; i <= 400; ++i) {
+    const float u = float(i) / 400.0f;
+    best = std::min(best, glm::length(p - glm::mix(s.p0, s.p1, u)) - glm::mix(s.r0, s.r1, u));
+  }
+  return best;
+}
+
+// Two segments in the xy plane meeting at the origin at a bend angle,
+// radius 0.12 at the ends and 0.08 at the joint. Rays along +z and -z on a
+// 200 x 200 grid across the joint: each ray hits exactly when its (x, y)
+// lies inside the strand's cross-section (z = 0 is the widest section, all
+// balls being centred there), except within 1e-3 r of the surface; a ray
+// that hits, continued past its hit, hits nothing more (one entry: the
+// joint's overlap has no inner surfaces). 160,000 rays per angle.
+TEST(CurveJoint, NoCrackAndOneEntryAcrossBends) {
+  for (float bendDeg : {0.0f, 30.0f, 90.0f, 150.0f}) {
+    const float bend = glm::radians(bendDeg);
+    HairModel model;
+    model.points = {glm::vec3(-1, 0, 0), glm::vec3(0, 0, 0), glm::vec3(std::cos(bend), std::sin(bend), 0)};
+    model.radii = {0.12f, 0.08f, 0.12f};
+    model.strandFirstPoint = {0, 3};
+    const auto scene = makeScene(model);
+    const BvhView view = scene->view();
+    int hits = 0;
+    for (int iy = 0; iy < 200; ++iy) {
+      for (int ix = 0; ix < 200; ++ix) {
+        const glm::vec3 p(-0.3f + 0.6f * float(ix) / 199.0f, -0.3f + 0.6f * float(iy) / 199.0f, 0.0f);
+        const float distance = std::min(sweptBallDistance(f32::bvhSegmentAt(view, 0), p),
+                                        sweptBallDistance(f32::bvhSegmentAt(view, 1), p));
+        if (std::abs(distance) < 1e-3f * 0.08f) continue;
+        for (float zDir : {1.0f, -1.0f}) {
+          f32::CurveRay ray;
+          ray.origin = p - glm::vec3(0, 0, 2.0f * zDir);
+          ray.dir = glm::vec3(0, 0, zDir);
+          const f32::CurveHit hit = f32::bvhClosestHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+          ASSERT_EQ(hit.hit, distance < 0.0f) << "bend " << bendDeg << " at " << p.x << "," << p.y;
+          if (!hit.hit) continue;
+          ++hits;
+          f32::CurveRay onward = ray;
+          onward.origin = ray.origin + hit.t * ray.dir;
+          EXPECT_FALSE(f32::bvhClosestHit(view, onward, 0.0f, 3e38f, hit.segment).hit)
+              << "second entry, bend " << bendDeg << " at " << p.x << "," << p.y;
+        }
+      }
+    }
+    EXPECT_GT(hits, 10000);
+  }
+}
+
+// No self-intersection acne: a straight strand of 8 collinear segments of
+// uneven lengths, tapered linearly (so the strand is convex and nothing
+// leaving its surface can legitimately hit it again). From 100,000 hits of
+// random rays, rays continue from the float hit point in random directions
+// (into and out of the fibre), ignoring the hit segment: none may hit.
+// Seed 31.
+TEST(CurveJoint, NoSelfIntersectionAcne) {
+  const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 1.0f, -0.2f));
+  const float stops[] = {0.0f, 0.05f, 0.21f, 0.3f, 0.31f, 0.5f, 0.62f, 0.9f, 1.0f};
+  HairModel model;
+  for (float s : stops) {
+    model.points.push_back(glm::vec3(0.2f, -0.1f, 0.3f) + s * axis);
+    model.radii.push_back(0.02f - 0.01f * s);
+  }
+  model.strandFirstPoint = {0, 9};
+  const auto scene = makeScene(model);
+  const BvhView view = scene->view();
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
+  int continued = 0, acne = 0;
+  while (continued < 100000) {
+    f32::CurveRay ray;
+    const glm::vec3 target = glm::vec3(0.2f, -0.1f, 0.3f) + unit01(rng) * axis + 0.02f * randomDirection(rng);
+    ray.origin = target + 2.0f * randomDirection(rng);
+    ray.dir = glm::normalize(target - ray.origin);
+    const f32::CurveHit hit = f32::bvhClosestHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+    if (!hit.hit) continue;
+    f32::CurveRay onward;
+    onward.origin = ray.origin + hit.t * ray.dir;
+    onward.dir = randomDirection(rng);
+    ++continued;
+    if (f32::bvhClosestHit(view, onward, 0.0f, 3e38f, hit.segment).hit) ++acne;
+  }
+  EXPECT_EQ(acne, 0) << "of " << continued << " continued rays";
+}
+
+}  // namespace
+}  // namespace hairvk

@@ -1,0 +1,1 @@
+hairvk_add_gtest(test_vulkan_core test_vulkan_core.cpp)

@@ -1,0 +1,11 @@
+#!/bin/sh
+# Installs hairvk's build and test dependencies from Debian 12 packages.
+set -eu
+packages="cmake ninja-build g++ pkg-config libglm-dev libvulkan-dev vulkan-validationlayers
+  mesa-vulkan-drivers glslang-tools spirv-tools libglfw3-dev libopenexr-dev libgtest-dev
+  python3 python3-numpy python3-matplotlib"
+if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+# shellcheck disable=SC2086
+$sudo apt-get install -y -qq --no-install-recommends $packages
