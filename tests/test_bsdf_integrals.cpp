@@ -11,62 +11,18 @@
 #include <string>
 #include <vector>
 
+#include "bsdf_test_support.h"
 #include "quadrature.h"
-#include "shader_math.h"
 
 namespace hairvk {
 namespace {
 
 using namespace f64;
-using test::integrate;
-using test::Quadrature;
+using namespace test;
 
-const double kPi = 3.14159265358979323846;
 const std::vector<double> kBetas = {0.01, 0.05, 0.1, 0.3, 0.6, 1.0};
 const std::vector<double> kOffsets = {-1, -0.9, 0, 0.5, 1};
 const std::vector<double> kThetaO = {0, 0.5, -0.5, 1.2, -1.2, kPi / 2 - 1e-3, -(kPi / 2 - 1e-3)};
-const double kDegree = kPi / 180;
-
-SinCos sinCosOf(double theta) {
-  SinCos t;
-  t.s = std::sin(theta);
-  t.c = std::cos(theta);
-  return t;
-}
-
-Real3 directionFrom(double theta, double phi) {
-  return Real3(std::sin(theta), std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi));
-}
-
-// Breakpoints around a lobe of the given centre and width.
-void addLobeBreakpoints(std::vector<double>& points, double centre, double width) {
-  points.push_back(centre);
-  for (double k = 1; k < 1e4; k *= 2) {
-    points.push_back(centre - k * width);
-    points.push_back(centre + k * width);
-  }
-}
-
-// The lobe of Mp about theta_i = -theta_o', or its mirror image when the
-// axis has been tilted past the pole.
-std::vector<double> longitudinalBreakpoints(SinCos axis, double v) {
-  std::vector<double> points;
-  double centre = -std::atan2(axis.s, axis.c);
-  addLobeBreakpoints(points, centre, std::sqrt(v));
-  return points;
-}
-
-HairBsdf makeBsdf(double h, double betaM, double betaN, double alpha, double eta, Real3 sigmaA) {
-  HairParams p;
-  p.h = h;
-  p.eta = eta;
-  p.betaM = betaM;
-  p.betaN = betaN;
-  p.alpha = alpha;
-  p.sigmaA = sigmaA;
-  return hairBsdfCreate(p);
-}
-
 // Integral of Mp(theta_i) cos(theta_i) dtheta_i for an axis and variance.
 template <class Mp>
 Quadrature integrateLongitudinal(const Mp& mp, SinCos axis, double v, double tolerance = 1e-10) {
@@ -77,16 +33,6 @@ Quadrature integrateLongitudinal(const Mp& mp, SinCos axis, double v, double tol
 Quadrature integrateMp(const HairBsdf& b, int p, SinCos thetaO) {
   SinCos axis = tiltedThetaO(b, p, thetaO);
   return integrateLongitudinal([&](SinCos t) { return longitudinalScattering(t, axis, b.v[p]); }, axis, b.v[p]);
-}
-
-// Np wraps around the circle: a lobe centred near -pi has its tail near
-// +pi, and the wrapped logistic has a kink opposite its centre.
-std::vector<double> azimuthalBreakpoints(const HairBsdf& b, int p, double gammaT) {
-  std::vector<double> points;
-  double centre = wrapAngle(azimuthalShift(p, b.gammaO, gammaT));
-  for (double copy : {centre - 2 * kPi, centre, centre + 2 * kPi}) addLobeBreakpoints(points, copy, b.s);
-  points.push_back(wrapAngle(centre + kPi));
-  return points;
 }
 
 Quadrature integrateNp(const HairBsdf& b, int p, double gammaT) {
