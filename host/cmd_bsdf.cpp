@@ -138,8 +138,10 @@ int runBsdfCommand(const Args& args) {
     const BsdfResult& r = results[i];
     rows[i].insert(rows[i].end(), {r.f.x, r.f.y, r.f.z, r.pdf});
   }
-  writeCsv(outPath, columns, rows, precision == "double" ? 17 : 9);
-  return context ? exitStatusAfterValidation(*context, 0) : 0;
+  // Validation messages make the run a failure, which must not replace a good output.
+  int status = context ? exitStatusAfterValidation(*context, 0) : 0;
+  if (status == 0) writeCsv(outPath, columns, rows, precision == "double" ? 17 : 9);
+  return status;
 }
 
 }  // namespace hairvk

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -38,6 +39,9 @@ std::vector<std::string> splitFields(const std::string& line) {
 }  // namespace
 
 CsvTable readCsv(const std::string& path) {
+  // A directory opens as a stream on Linux and fails only at the first read.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open for reading");
   CsvTable table;

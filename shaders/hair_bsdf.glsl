@@ -182,12 +182,19 @@ SHARED_FN Real azimuthalScattering(Real phi, int p, Real s, Real gammaO, Real ga
 
 // Unpolarised Fresnel reflectance of a dielectric entered from outside
 // (eta = inside / outside > 1, so there is no total internal reflection).
+// Written for eta near 1, where the textbook form cancels: the amplitudes'
+// numerators eta c - cos_t and c - eta cos_t, multiplied by their
+// conjugates, become (eta^2 - 1)(c^2 - sin^2 / eta^2) and 1 - eta^2, and
+// cos_t = sqrt(1 - sin^2 / eta^2) = sqrt(eta^2 - 1 + c^2) / eta.
 SHARED_FN Real fresnelDielectric(Real cosThetaI, Real eta) {
-    Real sin2ThetaT = (Real(1) - sqr(cosThetaI)) / sqr(eta);
-    Real cosThetaT = safeSqrt(Real(1) - sin2ThetaT);
-    Real parallel = (eta * cosThetaI - cosThetaT) / (eta * cosThetaI + cosThetaT);
-    Real perpendicular = (cosThetaI - eta * cosThetaT) / (cosThetaI + eta * cosThetaT);
-    return Real(0.5) * (sqr(parallel) + sqr(perpendicular));
+    Real c = cosThetaI;
+    Real sin2ThetaI = (Real(1) - c) * (Real(1) + c);
+    Real eta2MinusOne = (eta - Real(1)) * (eta + Real(1));
+    Real cosThetaT = sqrt(eta2MinusOne + sqr(c)) / eta;
+    Real parallel = eta2MinusOne * (sqr(c) - sin2ThetaI / sqr(eta)) / sqr(eta * c + cosThetaT);
+    Real perpendicular = -eta2MinusOne / sqr(c + eta * cosThetaT);
+    // Both amplitudes reach -1 at grazing; rounding must not carry F above 1.
+    return min(Real(0.5) * (sqr(parallel) + sqr(perpendicular)), Real(1));
 }
 
 // sin(gamma_t) = h / eta' with eta' = sqrt(eta^2 - sin^2 theta_o) / cos theta_o,
@@ -220,7 +227,7 @@ SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos
     a.ap[1] = sqr(oneMinusF) * t;
     a.ap[2] = a.ap[1] * t * f;
     Real3 escape = oneMinusT + t * oneMinusF;
-    Real3 ratio = oneMinusF / max(escape, Real3(Real(1e-30)));
+    Real3 ratio = oneMinusF / max(escape, Real3(Real(1e-30)));  // <= 1 / T; 0 when F = T = 1
     a.ap[3] = oneMinusF * sqr(f) * t * t * t * ratio;
     return a;
 }

@@ -1,6 +1,8 @@
 // Constants and guarded elementary functions. GLSL leaves atan(0, 0), sqrt
-// of a negative and asin outside [-1, 1] undefined, and has no expm1/log1p;
-// these wrappers make both languages agree at the edges.
+// of a negative and asin outside [-1, 1] undefined, has no expm1, and lets
+// drivers approximate asin and atan loosely (lavapipe's asin is off by up
+// to 4e-4, its atan by 3e-6, while sin and cos are good to 2 ulp); these
+// wrappers make both languages agree, to float precision, everywhere.
 
 const Real PI = Real(3.14159265358979323846);
 const Real TWO_PI = Real(6.28318530717958647692);
@@ -10,10 +12,28 @@ SHARED_FN Real sqr(Real x) { return x * x; }
 
 SHARED_FN Real safeSqrt(Real x) { return sqrt(max(x, Real(0))); }
 
-SHARED_FN Real safeAsin(Real x) { return asin(clamp(x, Real(-1), Real(1))); }
+// asin refined by a Newton step on sin, which the drivers get right. Above
+// 1/2 it goes through asin(a) = pi/2 - 2 asin(sqrt((1 - a) / 2)), so the
+// step never divides by a cosine near 0.
+SHARED_FN Real asinNewtonStep(Real z) {
+    Real y = asin(z);
+    return y + (z - sin(y)) / cos(y);
+}
 
+SHARED_FN Real safeAsin(Real x) {
+    Real a = min(abs(x), Real(1));
+    Real y = a <= Real(0.5) ? asinNewtonStep(a)
+                            : Real(0.5) * PI - Real(2) * asinNewtonStep(sqrt(Real(0.5) * (Real(1) - a)));
+    return x < Real(0) ? -y : y;
+}
+
+// atan refined by a Newton step on the angle between (x, y) and (cos t, sin t).
 SHARED_FN Real safeAtan2(Real y, Real x) {
-    return (x == Real(0) && y == Real(0)) ? Real(0) : atan(y, x);
+    if (x == Real(0) && y == Real(0)) return Real(0);
+    Real t = atan(y, x);
+    Real c = cos(t);
+    Real s = sin(t);
+    return t + (y * c - x * s) / (x * c + y * s);
 }
 
 // exp(x) - 1 accurate near 0 in either precision (Kahan's trick: the
