@@ -201,6 +201,11 @@ struct MixtureCase {
   double beta, h, thetaO, sigmaA, alphaDeg;
 };
 
+void PrintTo(const MixtureCase& c, std::ostream* out) {
+  *out << "beta " << c.beta << " h " << c.h << " theta_o " << c.thetaO << " sigma_a " << c.sigmaA << " alpha "
+       << c.alphaDeg;
+}
+
 class BsdfPdfMixture : public ::testing::TestWithParam<MixtureCase> {};
 
 TEST_P(BsdfPdfMixture, IntegratesToOne) {

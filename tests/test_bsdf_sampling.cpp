@@ -29,6 +29,9 @@ struct SamplingCase {
   double h, betaM, betaN, alphaDeg, eta, sigmaA, thetaO;
 };
 
+// Names the case in test listings instead of dumping its bytes.
+void PrintTo(const SamplingCase& c, std::ostream* out) { *out << c.name; }
+
 const double kGrazing = kPi / 2 - 1e-3;
 
 const std::vector<SamplingCase> kCases = {
