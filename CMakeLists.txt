@@ -38,7 +38,11 @@ add_library(hairvk_core STATIC
   host/bench_bsdf.cpp
 )
 target_include_directories(hairvk_core PUBLIC host shaders)
-target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Vulkan glm::glm Threads::Threads)
+# The Vulkan loader is opened at run time (host/vk/loader.h), so hairvk starts
+# without it; only the headers are needed to build.
+target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
+target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
+                      ${CMAKE_DL_LIBS})
 
 add_executable(hairvk host/main.cpp)
 target_link_libraries(hairvk PRIVATE hairvk_core)

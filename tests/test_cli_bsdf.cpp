@@ -3,42 +3,28 @@
 // directory: good input against the C++ reference, bad input rejected with
 // exit 2, a message naming the problem and no output written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bsdf_probe.h"
+#include "run_command.h"
 #include "shader_math.h"
 
 namespace hairvk {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readFile;
+using test::RunResult;
+using test::writeFile;
 
 const double kPi = 3.14159265358979323846;
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void writeFile(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::string shellQuoted(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 std::string formatted(double value, int significantDigits) {
   char buffer[64];
@@ -170,39 +156,13 @@ std::vector<BsdfResult> referenceResults(Precision precision) {
 const char* const kResultColumns[] = {"f_r", "f_g", "f_b", "pdf"};
 double resultValue(const BsdfResult& r, int k) { return k < 3 ? r.f[k] : r.pdf; }
 
-struct RunResult {
-  int status = -1;  // exit status, -1 if killed by a signal
-  std::string out;
-  std::string err;
-};
-
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/hairvk-cli-XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  fs::path path(const std::string& name) const { return dir_.path() / name; }
 
-  fs::path path(const std::string& name) const { return dir_ / name; }
-
-  // Runs `program args...` with HAIRVK_VALIDATION=1, stdout and stderr to
-  // files beside (not in) the test directory, so listings of it see only
-  // what the program wrote.
+  // Runs `program args...` with HAIRVK_VALIDATION=1 (see test::runCommand).
   RunResult run(const std::string& program, const std::vector<std::string>& args) const {
-    fs::path out = dir_.string() + ".stdout", err = dir_.string() + ".stderr";
-    std::string command = "HAIRVK_VALIDATION=1 " + shellQuoted(program);
-    for (const std::string& arg : args) command += " " + shellQuoted(arg);
-    command += " >" + shellQuoted(out.string()) + " 2>" + shellQuoted(err.string()) + " </dev/null";
-    int wait = std::system(command.c_str());
-    RunResult result;
-    result.status = WIFEXITED(wait) ? WEXITSTATUS(wait) : -1;
-    result.out = readFile(out);
-    result.err = readFile(err);
-    fs::remove(out);
-    fs::remove(err);
-    return result;
+    return test::runCommand(program, args, {{"HAIRVK_VALIDATION", "1"}}, dir_);
   }
   RunResult hairvk(const std::vector<std::string>& args) const { return run(HAIRVK_BINARY, args); }
 
@@ -235,7 +195,7 @@ class CliTest : public ::testing::Test {
 
   std::set<std::string> listing() const {
     std::set<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir_)) names.insert(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(dir_.path())) names.insert(entry.path().filename().string());
     return names;
   }
 
@@ -269,7 +229,7 @@ class CliTest : public ::testing::Test {
     expectRejected(args, expected);
   }
 
-  fs::path dir_;
+  test::TemporaryDirectory dir_;
 };
 
 using BsdfCommandTest = CliTest;

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -271,6 +272,32 @@ TEST(VulkanCore, SubmissionTimeoutThrowsAndBreaksTheContext) {
   EXPECT_NE(message.find("did not finish within 1 ms"), std::string::npos) << message;
   EXPECT_TRUE(ctx.isBroken());
   EXPECT_THROW(ctx.run([](CommandList&) {}), VulkanError);
+}
+
+// The loader is opened once per process, so this runs where it was not yet:
+// a "threadsafe" death test re-runs the test binary for its statement.
+// Without the loader, listDevices() and Context throw VulkanError naming it;
+// a failed load is retried in full, so Vulkan works once the loader is back.
+TEST(VulkanLoaderDeathTest, MissingLoaderThrowsAndIsRetried) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const auto printVulkanError = [](const char* label, const std::function<void()>& useVulkan) {
+    try {
+      useVulkan();
+    } catch (const VulkanError& error) {
+      std::fprintf(stderr, "%s: %s\n", label, error.what());
+    }
+  };
+  EXPECT_EXIT(
+      {
+        setenv("HAIRVK_VULKAN_LOADER", "/nonexistent/libvulkan.so.1", 1);
+        printVulkanError("listDevices", [] { listDevices(); });
+        printVulkanError("Context", [] { Context{}; });
+        unsetenv("HAIRVK_VULKAN_LOADER");
+        std::exit(listDevices().empty() ? 1 : 0);
+      },
+      testing::ExitedWithCode(0),
+      "listDevices: cannot load the Vulkan loader \\(/nonexistent/libvulkan.so.1: .*\\); "
+      "install the Debian package libvulkan1.*Context: cannot load the Vulkan loader");
 }
 
 TEST(VulkanCore, MissingDriverIsReported) {

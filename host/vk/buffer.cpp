@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "vk/commands.h"
+#include "vk/loader.h"
 
 namespace hairvk::vk {
 

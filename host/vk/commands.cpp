@@ -4,6 +4,7 @@
 
 #include "vk/buffer.h"
 #include "vk/kernel.h"
+#include "vk/loader.h"
 
 namespace hairvk::vk {
 

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <optional>
 
+#include "vk/loader.h"
+
 namespace hairvk::vk {
 
 std::string resultName(VkResult result) {
@@ -121,9 +123,14 @@ struct InstanceOwner {
   }
 };
 
+// Loads the Vulkan functions first (vk/loader.h): everything that uses Vulkan
+// starts here.
 VkInstance createInstance(bool validation) {
-  uint32_t loaderVersion = VK_API_VERSION_1_0;
-  check(vkEnumerateInstanceVersion(&loaderVersion), "vkEnumerateInstanceVersion");
+  loadGlobalFunctions();
+  uint32_t loaderVersion = VK_API_VERSION_1_0;  // what a loader without the function supports
+  if (vkEnumerateInstanceVersion) {
+    check(vkEnumerateInstanceVersion(&loaderVersion), "vkEnumerateInstanceVersion");
+  }
   if (loaderVersion < VK_API_VERSION_1_1) {
     throw VulkanError("the Vulkan loader supports only Vulkan " + versionString(loaderVersion) +
                       "; hairvk needs 1.1");
@@ -174,6 +181,13 @@ VkInstance createInstance(bool validation) {
         "Debian: mesa-vulkan-drivers provides the lavapipe CPU device)");
   }
   check(result, "vkCreateInstance");
+  try {
+    loadInstanceFunctions(instance);
+  } catch (const VulkanError&) {
+    // It heads the instance list, so it is loaded unless the loader lacks it too.
+    if (vkDestroyInstance) vkDestroyInstance(instance, nullptr);
+    throw;
+  }
   return instance;
 }
 

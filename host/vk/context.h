@@ -1,7 +1,7 @@
 // The Vulkan instance, the chosen device and its compute queue.
 #pragma once
 
-#include <vulkan/vulkan.h>
+#include "vk/loader.h"
 
 #include <atomic>
 #include <chrono>

@@ -4,12 +4,15 @@
 #include <utility>
 
 #include "vk/context.h"
+#include "vk/loader.h"
 
 namespace hairvk::vk {
 
-// Every vkDestroy*/vkFreeMemory has the signature Destroy takes. Nothing is
-// destroyed once the context is broken: the device may still use the object.
-template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
+// Every vkDestroy*/vkFreeMemory has the signature Destroy takes. Destroy
+// refers to the function pointer (vk/loader.h), which is loaded at run time
+// and so read only when the object is destroyed. Nothing is destroyed once
+// the context is broken: the device may still use the object.
+template <class T, void (VKAPI_PTR* const& Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
 class DeviceHandle {
  public:
   DeviceHandle() = default;

@@ -1,5 +1,7 @@
 #include "vk/kernel.h"
 
+#include "vk/loader.h"
+
 namespace hairvk::vk {
 
 uint32_t groupCountFor(uint32_t items, uint32_t localSize) {

@@ -1,6 +1,7 @@
 # The Vulkan host core (paths relative to the project root) and the kernels
 # only its tests use.
 set(HAIRVK_VULKAN_SOURCES
+  host/vk/loader.cpp
   host/vk/context.cpp
   host/vk/buffer.cpp
   host/vk/kernel.cpp
