@@ -8,8 +8,9 @@ namespace hairvk {
 
 using Args = std::vector<std::string>;
 
-int runDevicesCommand(const Args& args);    // host/cmd_devices.cpp
-int runBsdfCommand(const Args& args);       // host/cmd_bsdf.cpp
-int runBenchBsdfCommand(const Args& args);  // host/bench_bsdf.cpp
+int runDevicesCommand(const Args& args);     // host/cmd_devices.cpp
+int runBsdfCommand(const Args& args);        // host/cmd_bsdf.cpp
+int runBenchBsdfCommand(const Args& args);   // host/bench_bsdf.cpp
+int runBenchTraceCommand(const Args& args);  // host/geometry/bench_trace.cpp
 
 }  // namespace hairvk

@@ -27,7 +27,8 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "bsdf") return hairvk::runBsdfCommand(args);
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
-    throw hairvk::InputError("bench: expected a benchmark name: bsdf");
+    if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));
+    throw hairvk::InputError("bench: expected a benchmark name: bsdf, trace");
   }
   throw hairvk::InputError("unknown command '" + command + "'\n" + kUsage);
 }

@@ -5,3 +5,9 @@ hairvk_add_gtest(test_geometry
   test_geometry_intersect.cpp
   test_geometry_bvh.cpp
 )
+
+# The GPU LBVH build and traversal against the CPU (needs the Vulkan device).
+hairvk_add_gtest(test_geometry_gpu
+  test_geometry_gpu.cpp
+)
+

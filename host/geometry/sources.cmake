@@ -5,5 +5,17 @@ set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/hair_file.cpp
   host/geometry/generators.cpp
   host/geometry/lbvh.cpp
+  host/geometry/gpu_lbvh.cpp
+  host/geometry/trace.cpp
+  host/geometry/bench_trace.cpp
 )
-set(HAIRVK_GEOMETRY_KERNELS)
+set(HAIRVK_GEOMETRY_KERNELS
+  shaders/lbvh_segment_bounds.comp
+  shaders/lbvh_morton_codes.comp
+  shaders/lbvh_radix_histogram.comp
+  shaders/lbvh_radix_scan.comp
+  shaders/lbvh_radix_scatter.comp
+  shaders/lbvh_hierarchy.comp
+  shaders/lbvh_node_boxes.comp
+  shaders/trace_rays.comp
+)

@@ -1,0 +1,176 @@
+// hairvk bench trace: LBVH build time, BVH memory and ray throughput on a
+// Vulkan device and on the CPU reference, per hair model.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "errors.h"
+#include "geometry/generators.h"
+#include "geometry/gpu_lbvh.h"
+#include "geometry/hair_file.h"
+#include "geometry/trace.h"
+#include "vk/context.h"
+
+namespace hairvk {
+namespace {
+
+constexpr uint32_t kImageSize = 512;
+constexpr float kFovDegrees = 30.0f;
+
+struct BenchModel {
+  std::string name;
+  HairModel hair;
+};
+
+const std::set<std::string> kGenerators{"furball", "straight", "curly"};
+
+BenchModel generatedModel(const std::string& generator, uint32_t strands, uint32_t segmentsPerStrand) {
+  HairGeneratorParams params;
+  params.strandCount = strands;
+  params.pointsPerStrand = segmentsPerStrand + 1;
+  const std::string name = generator + " " + std::to_string(strands) + "x" + std::to_string(segmentsPerStrand);
+  if (generator == "furball") return {name, generateFurBall(params)};
+  if (generator == "straight") return {name, generateStraightHair(params)};
+  return {name, generateCurlyHair(params)};
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double sumMs(const vk::StageTimings& stages) {
+  double total = 0;
+  for (const auto& stage : stages) total += stage.second;
+  return total;
+}
+
+bool sameTree(const Bvh& a, const Bvh& b) {
+  return a.nodes.size() == b.nodes.size() && a.segmentParent == b.segmentParent &&
+         std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNodeRecord)) == 0;
+}
+
+struct ThroughputRow {
+  double deviceRaysPerSecond;
+  double cpuRaysPerSecond;
+};
+
+// Device rays/s from the kernel's timestamps (wall clock without them).
+ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhView& cpu,
+                                const std::vector<TraceRay>& rays, std::vector<TraceHit>* cpuHits) {
+  double kernelMs = 0;
+  const auto deviceStart = std::chrono::steady_clock::now();
+  traceOnGpu(ctx, gpu, rays, TraceMode::ClosestHit, &kernelMs);
+  const double deviceSeconds = ctx.hasTimestamps() ? kernelMs * 1e-3 : secondsSince(deviceStart);
+  const auto cpuStart = std::chrono::steady_clock::now();
+  std::vector<TraceHit> hits = traceOnCpu(cpu, rays, TraceMode::ClosestHit);
+  const double cpuSeconds = secondsSince(cpuStart);
+  if (cpuHits) *cpuHits = std::move(hits);
+  return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuSeconds};
+}
+
+struct ModelResult {
+  std::string name;
+  size_t segments;
+  double deviceBuildMs, cpuBuildMs;
+  vk::StageTimings stages;
+  uint64_t bvhBytes, geometryBytes;
+  bool identical;
+  size_t cameraRays, secondaryRays;
+  ThroughputRow camera, secondary;
+};
+
+ModelResult benchModel(vk::Context& ctx, const BenchModel& model, uint32_t seed) {
+  ModelResult result;
+  result.name = model.name;
+  const SegmentBuffers segments = makeSegmentBuffers(model.hair);
+  result.segments = segments.segmentFirstPoint.size();
+
+  const auto cpuStart = std::chrono::steady_clock::now();
+  const Bvh cpuBvh = buildLbvh(segments);
+  result.cpuBuildMs = secondsSince(cpuStart) * 1e3;
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, segments, &result.stages);
+  result.deviceBuildMs = sumMs(result.stages);
+  result.identical = sameTree(gpuBvh.download(), cpuBvh);
+  result.bvhBytes = gpuBvh.nodeBytes();
+  result.geometryBytes = gpuBvh.geometryBytes();
+
+  const BvhView view = makeBvhView(cpuBvh, segments);
+  const BoundingSphere sphere = boundingSphere(segments);
+  const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
+  std::vector<TraceHit> cameraHits;
+  result.cameraRays = camera.size();
+  result.camera = measureThroughput(ctx, gpuBvh, view, camera, &cameraHits);
+  const std::vector<TraceRay> bounces = randomBounceRays(camera, cameraHits, seed);
+  result.secondaryRays = bounces.size();
+  result.secondary = measureThroughput(ctx, gpuBvh, view, bounces, nullptr);
+  return result;
+}
+
+void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, bool stats) {
+  std::printf("| %-24s | %9s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", "model", "segments",
+              "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree", "camera dev", "camera CPU",
+              "bounce dev", "bounce CPU");
+  std::printf("|--------------------------|-----------|--------------|-----------|---------|---------|-----------|"
+              "-----------------|-----------------|-----------------|-----------------|\n");
+  for (const ModelResult& r : results) {
+    std::printf("| %-24s | %9zu | %9.1f ms | %6.1f ms | %7.2f | %7.2f | %9s | %8.3f Mray/s | %8.3f Mray/s | %8.3f Mray/s | %8.3f Mray/s |\n",
+                r.name.c_str(), r.segments, r.deviceBuildMs, r.cpuBuildMs, double(r.bvhBytes) / (1 << 20),
+                double(r.bvhBytes) / double(r.geometryBytes), r.identical ? "yes" : "NO",
+                r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
+                r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6);
+  }
+  std::printf("\ndevice: %s (build and rays/s from timestamps); CPU: float traversal on all threads, single-threaded "
+              "build, wall clock.\nsame tree: the device's BVH is byte for byte the CPU's. BVH/geo: node bytes over "
+              "point and segment-index bytes.\ncamera: %ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, "
+              "z up; bounce: one uniform random direction from each camera hit.\n",
+              deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees));
+  for (const ModelResult& r : results) {
+    std::printf("%s: %zu camera rays, %zu bounce rays\n", r.name.c_str(), r.cameraRays, r.secondaryRays);
+  }
+  if (!stats) return;
+  std::printf("\ndevice build stages (ms):\n");
+  for (const ModelResult& r : results) {
+    std::printf("  %s:", r.name.c_str());
+    for (const auto& [label, ms] : r.stages) std::printf("  %s %.2f", label.c_str(), ms);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int runBenchTraceCommand(const Args& args) {
+  const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
+  const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
+                        {"--device", "--strands", "--segments", "--seed"}, {"--stats"});
+  const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
+  const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 8, 1, 10000));
+  const uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xFFFFFFFFu));
+
+  std::vector<BenchModel> models;
+  if (!hasModel) {
+    models.push_back(generatedModel("furball", 20000, 8));
+    models.push_back(generatedModel("furball", 62500, 16));  // 1,000,000 segments
+  } else if (kGenerators.count(args[0])) {
+    models.push_back(generatedModel(args[0], strands, segmentsPerStrand));
+  } else if (args[0].size() > 5 && args[0].substr(args[0].size() - 5) == ".hair") {
+    models.push_back({args[0], loadHairFile(args[0])});
+  } else {
+    throw InputError("bench trace: MODEL '" + args[0] + "' is neither a .hair file nor one of furball, straight, curly");
+  }
+
+  vk::ContextOptions contextOptions;
+  contextOptions.deviceSelector = options.get("--device", "");
+  vk::Context context(contextOptions);
+  std::vector<ModelResult> results;
+  for (const BenchModel& model : models) results.push_back(benchModel(context, model, seed));
+  printTable(results, context.deviceInfo().name, options.has("--stats"));
+  return exitStatusAfterValidation(context, 0);
+}
+
+}  // namespace hairvk

@@ -1,0 +1,225 @@
+#include "geometry/gpu_lbvh.h"
+
+#include <array>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "embedded_shaders.h"
+#include "shader_math.h"
+#include "vk/commands.h"
+#include "vk/kernel.h"
+
+namespace hairvk {
+namespace {
+
+// Invocations per workgroup of the one-invocation-per-element passes.
+constexpr uint32_t kElementLocalSize = 256;
+// A radix-sort block is one workgroup of RADIX_BUCKETS invocations, each
+// owning this many consecutive keys: 4,096 keys, lbvh.cpp's block size.
+constexpr uint32_t kRadixItemsPerInvocation = 16;
+constexpr uint32_t kRadixBlockSize = f32::RADIX_BUCKETS * kRadixItemsPerInvocation;
+static_assert(f32::RADIX_PASSES % 2 == 0, "the sort's ping-pong must end in the input buffers");
+// Keys in a block are numbered in 16 bits inside lbvh_radix_scatter.comp.
+static_assert(kRadixBlockSize <= 65536);
+
+struct SegmentBoxRecord {
+  glm::vec4 lo, hi;
+};
+
+struct RadixPassPush {
+  uint32_t keyCount;
+  uint32_t radixPass;
+};
+
+// The scan kernel scans with subgroup arithmetic; Vulkan 1.1 requires only
+// basic subgroup operations, so say clearly when a device lacks it.
+void requireSubgroupArithmetic(const vk::Context& ctx) {
+  VkPhysicalDeviceSubgroupProperties subgroup{};
+  subgroup.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES;
+  VkPhysicalDeviceProperties2 properties{};
+  properties.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+  properties.pNext = &subgroup;
+  vkGetPhysicalDeviceProperties2(ctx.physicalDevice(), &properties);
+  const VkSubgroupFeatureFlags needed = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  if ((subgroup.supportedOperations & needed) != needed || !(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT)) {
+    throw vk::VulkanError("the GPU BVH build needs subgroup arithmetic in compute shaders, which '" +
+                          ctx.deviceInfo().name + "' does not support");
+  }
+}
+
+// Whether the bottom-up pass fences its climb (lbvh_node_boxes.comp). Not
+// on lavapipe: there a memoryBarrierBuffer() inside the climb loop, where
+// invocations have diverged, loses later stores of some invocations
+// (measured with Mesa 22.3.6: a quarter to a third of the nodes kept no
+// boxes; without the fences every tree matched the CPU build), and lavapipe
+// needs no fence: its atomics are sequentially consistent and its memory is
+// the host's, coherent.
+bool climbNeedsFences(const vk::Context& ctx) {
+  return !(ctx.properties().vendorID == VK_VENDOR_ID_MESA &&
+           ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU);
+}
+
+uint32_t groupsFor(const vk::Context& ctx, uint64_t items, uint32_t localSize, const char* pass) {
+  const uint64_t groups = (items + localSize - 1) / localSize;
+  if (groups > ctx.limits().maxComputeWorkGroupCount[0]) {
+    throw vk::VulkanError(std::string(pass) + ": " + std::to_string(items) + " items need " + std::to_string(groups) +
+                          " workgroups, more than the device's maxComputeWorkGroupCount of " +
+                          std::to_string(ctx.limits().maxComputeWorkGroupCount[0]));
+  }
+  return uint32_t(groups);
+}
+
+vk::Buffer deviceBuffer(vk::Context& ctx, std::string name, uint64_t bytes) {
+  return vk::Buffer(ctx, std::move(name), bytes, vk::MemoryKind::DeviceLocal);
+}
+
+vk::Kernel elementKernel(vk::Context& ctx, const char* stem, uint32_t bufferCount,
+                         const vk::Specialization& more = {}) {
+  vk::Specialization specialization{{0, kElementLocalSize}};
+  specialization.insert(specialization.end(), more.begin(), more.end());
+  return vk::Kernel(ctx, stem, embeddedShader(stem), bufferCount, sizeof(uint32_t), specialization);
+}
+
+// The sort's kernels and its scratch: keys and values ping-pong between the
+// caller's buffers and the scratch ones; digitOffsets holds the (digit,
+// block) counts, scanned in place.
+class RadixSorter {
+ public:
+  RadixSorter(vk::Context& ctx, uint32_t count)
+      : count_(count),
+        blocks_(groupsFor(ctx, count, kRadixBlockSize, "radix sort")),
+        histogram_(ctx, "lbvh_radix_histogram", embeddedShader("lbvh_radix_histogram"), 2, sizeof(RadixPassPush),
+                   {{0, kRadixItemsPerInvocation}}),
+        scan_(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t)),
+        scatter_(ctx, "lbvh_radix_scatter", embeddedShader("lbvh_radix_scatter"), 5, sizeof(RadixPassPush),
+                 {{0, kRadixItemsPerInvocation}}),
+        keysScratch_(deviceBuffer(ctx, "radix sort keys (scratch)", uint64_t(count) * 4)),
+        valuesScratch_(deviceBuffer(ctx, "radix sort values (scratch)", uint64_t(count) * 4)),
+        digitOffsets_(deviceBuffer(ctx, "radix sort digit offsets", uint64_t(blocks_) * f32::RADIX_BUCKETS * 4)) {}
+
+  // Records the sort of keys/values (count_ each); the result is in them.
+  void record(vk::CommandList& cmd, const vk::Buffer& keys, const vk::Buffer& values) const {
+    std::array<const vk::Buffer*, 2> keysIn{&keys, &keysScratch_}, valuesIn{&values, &valuesScratch_};
+    const uint32_t entries = blocks_ * f32::RADIX_BUCKETS;
+    for (uint32_t pass = 0; pass < f32::RADIX_PASSES; ++pass) {
+      const vk::Buffer* keysFrom = keysIn[pass % 2];
+      const vk::Buffer* valuesFrom = valuesIn[pass % 2];
+      const RadixPassPush push{count_, pass};
+      cmd.dispatch(histogram_, {keysFrom, &digitOffsets_}, vk::pushConstants(push), blocks_);
+      cmd.barrier();
+      cmd.dispatch(scan_, {&digitOffsets_}, vk::pushConstants(entries), 1);
+      cmd.barrier();
+      cmd.dispatch(scatter_, {keysFrom, valuesFrom, &digitOffsets_, keysIn[1 - pass % 2], valuesIn[1 - pass % 2]},
+                   vk::pushConstants(push), blocks_);
+      cmd.barrier();
+    }
+  }
+
+ private:
+  uint32_t count_;
+  uint32_t blocks_;
+  vk::Kernel histogram_, scan_, scatter_;
+  vk::Buffer keysScratch_, valuesScratch_, digitOffsets_;
+};
+
+// Trees of fewer than two segments have no internal node for the Karras
+// pass to compute; buildLbvh's special case is uploaded as it is.
+void uploadTinyTree(GpuBvh& gpu, const SegmentBuffers& segments) {
+  const Bvh bvh = buildLbvh(segments);
+  gpu.nodes.upload(bvh.nodes);
+  gpu.segmentParent.upload(bvh.segmentParent);
+}
+
+}  // namespace
+
+Bvh GpuBvh::download() const {
+  Bvh bvh;
+  bvh.nodes = nodes.download<BvhNodeRecord>(nodeCount);
+  bvh.segmentParent = segmentParent.download<uint32_t>(segmentCount);
+  return bvh;
+}
+
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const SegmentBuffers& segments, vk::StageTimings* stages) {
+  if (segments.segmentFirstPoint.size() > std::numeric_limits<uint32_t>::max() / 2) {
+    throw vk::VulkanError("GPU BVH build: " + std::to_string(segments.segmentFirstPoint.size()) +
+                          " segments do not fit 31-bit leaf indices");
+  }
+  const uint32_t count = uint32_t(segments.segmentFirstPoint.size());
+  const uint32_t nodeCount = count == 0 ? 0 : std::max(count - 1, 1u);
+  GpuBvh gpu{count,
+             nodeCount,
+             deviceBuffer(ctx, "bvh nodes", uint64_t(nodeCount) * sizeof(BvhNodeRecord)),
+             deviceBuffer(ctx, "segment points", uint64_t(segments.pointRadius.size()) * sizeof(glm::vec4)),
+             deviceBuffer(ctx, "segment first points", uint64_t(count) * 4),
+             deviceBuffer(ctx, "segment parents", uint64_t(count) * 4)};
+  gpu.pointRadius.upload(segments.pointRadius);
+  gpu.segmentFirstPoint.upload(segments.segmentFirstPoint);
+  if (stages) stages->clear();
+  if (count < 2) {
+    uploadTinyTree(gpu, segments);
+    return gpu;
+  }
+  requireSubgroupArithmetic(ctx);
+
+  const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
+  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4);
+  const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", 4);
+  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 4);
+  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4, {{1, climbNeedsFences(ctx) ? 1u : 0u}});
+  const RadixSorter sorter(ctx, count);
+
+  vk::Buffer segmentBoxes = deviceBuffer(ctx, "segment boxes", uint64_t(count) * sizeof(SegmentBoxRecord));
+  vk::Buffer centroidBounds = deviceBuffer(ctx, "centroid bounds", 6 * sizeof(uint32_t));
+  vk::Buffer keys = deviceBuffer(ctx, "morton keys", uint64_t(count) * 4);
+  vk::Buffer sortedSegments = deviceBuffer(ctx, "sorted segments", uint64_t(count) * 4);
+  vk::Buffer arrivals = deviceBuffer(ctx, "node arrivals", uint64_t(nodeCount) * 4);
+  // The identities of min (lo) and max (hi) as order-preserving uints.
+  const std::array<uint32_t, 6> emptyBounds{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0u, 0u};
+  centroidBounds.upload(emptyBounds);
+
+  const vk::Buffer& points = gpu.pointRadius;
+  const vk::Buffer& firstPoints = gpu.segmentFirstPoint;
+  const vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
+    cmd.fill(gpu.nodes, 0);  // reserved words stay 0, as in buildLbvh
+    cmd.fill(arrivals, 0);
+    cmd.barrier();
+    const auto push = vk::pushConstants(count);
+    cmd.dispatch(bounds, {&points, &firstPoints, &segmentBoxes, &centroidBounds}, push, segmentGroups);
+    cmd.barrier();
+    cmd.timestamp("segment bounds");
+    cmd.dispatch(morton, {&segmentBoxes, &centroidBounds, &keys, &sortedSegments}, push, segmentGroups);
+    cmd.barrier();
+    cmd.timestamp("morton codes");
+    sorter.record(cmd, keys, sortedSegments);
+    cmd.timestamp("radix sort");
+    cmd.dispatch(hierarchy, {&keys, &sortedSegments, &gpu.nodes, &gpu.segmentParent}, push, segmentGroups);
+    cmd.barrier();
+    cmd.timestamp("karras hierarchy");
+    cmd.dispatch(nodeBoxes, {&segmentBoxes, &gpu.segmentParent, &gpu.nodes, &arrivals}, push, segmentGroups);
+    cmd.barrier();
+    cmd.timestamp("bottom-up boxes");
+  });
+  if (stages) *stages = timings;
+  return gpu;
+}
+
+void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vector<uint32_t>& values) {
+  if (keys.size() != values.size()) {
+    throw std::invalid_argument("radixSortPairsOnGpu: " + std::to_string(keys.size()) + " keys but " +
+                                std::to_string(values.size()) + " values");
+  }
+  if (keys.empty()) return;
+  const uint32_t count = uint32_t(keys.size());
+  vk::Buffer keyBuffer = deviceBuffer(ctx, "radix sort keys", uint64_t(count) * 4);
+  vk::Buffer valueBuffer = deviceBuffer(ctx, "radix sort values", uint64_t(count) * 4);
+  keyBuffer.upload(keys);
+  valueBuffer.upload(values);
+  requireSubgroupArithmetic(ctx);
+  const RadixSorter sorter(ctx, count);
+  ctx.run([&](vk::CommandList& cmd) { sorter.record(cmd, keyBuffer, valueBuffer); });
+  keyBuffer.download(keys.data(), uint64_t(count) * 4);
+  valueBuffer.download(values.data(), uint64_t(count) * 4);
+}
+
+}  // namespace hairvk

@@ -1,0 +1,47 @@
+// The LBVH of host/geometry/lbvh.h built on a Vulkan device by the same
+// passes (shaders/lbvh_*.comp), left in device buffers for the traversal
+// kernel (host/geometry/trace.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry/hair_model.h"
+#include "geometry/lbvh.h"
+#include "vk/buffer.h"
+#include "vk/context.h"
+
+namespace hairvk {
+
+// A BVH as the kernels bind it: nodes (BvhNodeRecord), the segments'
+// points and first-point indices (SegmentBuffers) and each segment's
+// parent node.
+struct GpuBvh {
+  uint32_t segmentCount;
+  uint32_t nodeCount;
+  vk::Buffer nodes;
+  vk::Buffer pointRadius;
+  vk::Buffer segmentFirstPoint;
+  vk::Buffer segmentParent;
+
+  // Bytes of nodes the traversal reads, and of the geometry it indexes.
+  uint64_t nodeBytes() const { return nodes.size(); }
+  uint64_t geometryBytes() const { return pointRadius.size() + segmentFirstPoint.size(); }
+
+  // The tree as buildLbvh returns it, for checkBvh and comparisons.
+  Bvh download() const;
+};
+
+// Runs the five passes of shaders/bvh_build.glsl in one submission; the
+// result is node-for-node what buildLbvh(segments) builds. `stages` gets
+// each pass's device time (timestamps; empty without them). Throws
+// vk::VulkanError naming the buffer when one would exceed the device's
+// maxStorageBufferRange (nodes take 64 bytes per segment), and when the
+// device lacks the subgroup operations the sort uses.
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const SegmentBuffers& segments, vk::StageTimings* stages = nullptr);
+
+// The build's sort pass on its own: a stable LSD radix sort of (key, value)
+// pairs, the same passes as radixSortPairs on the CPU.
+void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vector<uint32_t>& values);
+
+}  // namespace hairvk

@@ -1,0 +1,129 @@
+#include "geometry/trace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "embedded_shaders.h"
+#include "shader_math.h"
+#include "vk/buffer.h"
+#include "vk/commands.h"
+#include "vk/kernel.h"
+
+namespace hairvk {
+namespace {
+
+constexpr uint32_t kTraceLocalSize = 64;
+
+struct TracePush {
+  uint32_t rayCount;
+  uint32_t nodeCount;
+  uint32_t segmentCount;
+};
+
+TraceHit toTraceHit(const f32::CurveHit& hit) {
+  return TraceHit{hit.t, hit.segment, hit.u, hit.h};
+}
+
+}  // namespace
+
+std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<const TraceRay> rays, TraceMode mode,
+                                 double* kernelMs) {
+  const vk::Kernel kernel(ctx, "trace_rays", embeddedShader("trace_rays"), 5, sizeof(TracePush),
+                          {{0, kTraceLocalSize}, {1, mode == TraceMode::AnyHit ? 1u : 0u}});
+  // Batches fit one storage-buffer range and one dispatch's workgroup count.
+  const uint64_t byRange = ctx.limits().maxStorageBufferRange / sizeof(TraceRay);
+  const uint64_t byGroups = uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kTraceLocalSize;
+  const size_t batch = size_t(std::max<uint64_t>(1, std::min<uint64_t>({byRange, byGroups, rays.size()})));
+  vk::Buffer rayBuffer(ctx, "trace rays", batch * sizeof(TraceRay), vk::MemoryKind::DeviceLocal);
+  vk::Buffer hitBuffer(ctx, "trace hits", batch * sizeof(TraceHit), vk::MemoryKind::DeviceLocal);
+
+  std::vector<TraceHit> hits(rays.size());
+  if (kernelMs) *kernelMs = 0;
+  for (size_t begin = 0; begin < rays.size(); begin += batch) {
+    const uint32_t count = uint32_t(std::min(batch, rays.size() - begin));
+    rayBuffer.upload(rays.data() + begin, count * sizeof(TraceRay));
+    const TracePush push{count, bvh.nodeCount, bvh.segmentCount};
+    const vk::StageTimings stages = ctx.run([&](vk::CommandList& cmd) {
+      cmd.dispatch(kernel, {&bvh.nodes, &bvh.pointRadius, &bvh.segmentFirstPoint, &rayBuffer, &hitBuffer},
+                   vk::pushConstants(push), vk::groupCountFor(count, kTraceLocalSize));
+      cmd.timestamp("trace_rays");
+    });
+    if (kernelMs)
+      for (const auto& stage : stages) *kernelMs += stage.second;
+    hitBuffer.download(hits.data() + begin, count * sizeof(TraceHit));
+  }
+  return hits;
+}
+
+std::vector<TraceHit> traceOnCpu(const BvhView& view, std::span<const TraceRay> rays, TraceMode mode) {
+  std::vector<TraceHit> hits(rays.size());
+  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
+  // Interleaved chunks, so that costly regions of the image are shared out.
+  constexpr size_t kChunk = 256;
+  std::vector<std::thread> workers;
+  for (size_t worker = 0; worker < threads; ++worker) {
+    workers.emplace_back([&, worker] {
+      for (size_t begin = worker * kChunk; begin < rays.size(); begin += threads * kChunk) {
+        for (size_t i = begin; i < std::min(begin + kChunk, rays.size()); ++i) {
+          const TraceRay& r = rays[i];
+          f32::CurveRay ray;
+          ray.origin = r.origin;
+          ray.dir = r.dir;
+          hits[i] = toTraceHit(f32::bvhTraverse(view, ray, r.tMin, r.tMax, r.ignoreSegment, mode == TraceMode::AnyHit));
+        }
+      }
+    });
+  }
+  for (std::thread& w : workers) w.join();
+  return hits;
+}
+
+std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uint32_t width, uint32_t height,
+                                 float verticalFovDegrees) {
+  const float tanHalfFov = std::tan(glm::radians(verticalFovDegrees) * 0.5f);
+  // Distance at which the sphere touches the top and bottom of the view.
+  const float distance = sphereRadius / std::sin(glm::radians(verticalFovDegrees) * 0.5f);
+  const glm::vec3 eye = sphereCentre - glm::vec3(0.0f, distance, 0.0f);
+  const glm::vec3 forward(0.0f, 1.0f, 0.0f), right(1.0f, 0.0f, 0.0f), up(0.0f, 0.0f, 1.0f);
+  const float aspect = float(width) / float(height);
+  std::vector<TraceRay> rays(size_t(width) * height);
+  for (uint32_t y = 0; y < height; ++y) {
+    for (uint32_t x = 0; x < width; ++x) {
+      const float sx = (2.0f * (float(x) + 0.5f) / float(width) - 1.0f) * tanHalfFov * aspect;
+      const float sy = (1.0f - 2.0f * (float(y) + 0.5f) / float(height)) * tanHalfFov;
+      TraceRay& ray = rays[size_t(y) * width + x];
+      ray.origin = eye;
+      ray.dir = glm::normalize(forward + sx * right + sy * up);
+    }
+  }
+  return rays;
+}
+
+std::vector<TraceRay> randomBounceRays(std::span<const TraceRay> rays, std::span<const TraceHit> hits, uint32_t seed) {
+  std::vector<TraceRay> bounces;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    if (!hits[i].hit()) continue;
+    const glm::vec4 u(f32::uniform4(glm::uvec4(uint32_t(i), seed, 0x626f756eu, 0u)));
+    const float z = 2.0f * u.x - 1.0f;
+    const float phi = 6.28318531f * u.y;
+    const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    TraceRay bounce;
+    bounce.origin = rays[i].origin + hits[i].t * rays[i].dir;
+    bounce.dir = glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+    bounce.ignoreSegment = hits[i].segment;
+    bounces.push_back(bounce);
+  }
+  return bounces;
+}
+
+BoundingSphere boundingSphere(const SegmentBuffers& segments) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (const glm::vec4& p : segments.pointRadius) {
+    lo = glm::min(lo, glm::vec3(p) - p.w);
+    hi = glm::max(hi, glm::vec3(p) + p.w);
+  }
+  return BoundingSphere{0.5f * (lo + hi), 0.5f * glm::length(hi - lo)};
+}
+
+}  // namespace hairvk

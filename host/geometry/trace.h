@@ -1,0 +1,74 @@
+// Ray traversal of a hair BVH on a Vulkan device (shaders/trace_rays.comp)
+// and, for reference, on the CPU over all threads; both run the shared
+// bvhTraverse (shaders/bvh_traverse.glsl) in float.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/gpu_lbvh.h"
+#include "geometry/lbvh.h"
+#include "vk/context.h"
+
+namespace hairvk {
+
+inline constexpr uint32_t kNoSegment = 0xFFFFFFFFu;  // CURVE_NO_SEGMENT
+
+// std430 record of shaders/trace_rays.comp, 48 bytes. Hits have
+// tMin < t < tMax; a ray continuing from a hit passes the hit segment as
+// ignoreSegment (see bvh_traverse.glsl, "Continuing rays").
+struct TraceRay {
+  glm::vec3 origin;
+  float tMin = 0.0f;
+  glm::vec3 dir;  // unit length
+  float tMax = std::numeric_limits<float>::max();
+  uint32_t ignoreSegment = kNoSegment;
+  uint32_t reserved[3] = {0, 0, 0};
+};
+static_assert(sizeof(TraceRay) == 48, "TraceRay must match shaders/trace_rays.comp");
+
+// std430 record, 16 bytes; segment = kNoSegment (and t = FLT_MAX) for a miss.
+struct TraceHit {
+  float t;
+  uint32_t segment;
+  float u;  // along the segment
+  float h;  // across the fibre, [-1, 1]
+  bool hit() const { return segment != kNoSegment; }
+};
+static_assert(sizeof(TraceHit) == 16, "TraceHit must match shaders/trace_rays.comp");
+
+enum class TraceMode {
+  ClosestHit,
+  AnyHit,  // the first hit found, not necessarily the closest (shadow rays)
+};
+
+// Traces in batches that fit maxStorageBufferRange and one dispatch;
+// `kernelMs` (when given) gets the summed device time of the dispatches.
+std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<const TraceRay> rays,
+                                 TraceMode mode, double* kernelMs = nullptr);
+
+std::vector<TraceHit> traceOnCpu(const BvhView& view, std::span<const TraceRay> rays, TraceMode mode);
+
+// A pinhole camera's primary rays, row-major from the top left: looking
+// along +y from the -y side at the centre of a sphere, which it frames
+// (the sphere fills the vertical field of view), z up.
+std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uint32_t width, uint32_t height,
+                                 float verticalFovDegrees);
+
+// Rays leaving each hit of `rays` in a direction uniform on the sphere
+// (counter-based, from `seed` and the ray's index), from the hit point,
+// ignoring the hit segment: one random bounce. Misses give no ray.
+std::vector<TraceRay> randomBounceRays(std::span<const TraceRay> rays, std::span<const TraceHit> hits, uint32_t seed);
+
+// The bounding sphere of the segments' solids (centre of their box).
+struct BoundingSphere {
+  glm::vec3 centre;
+  float radius;
+};
+BoundingSphere boundingSphere(const SegmentBuffers& segments);
+
+}  // namespace hairvk

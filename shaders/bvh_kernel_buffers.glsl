@@ -1,0 +1,73 @@
+// Buffer records and accessors of the BVH kernels (kernel side only; the
+// C++ twins are host/geometry/lbvh.h BvhNodeRecord and
+// host/geometry/geometry_access.h). Include after shared_geometry.glsl.
+// A kernel that reads segments defines SEGMENT_POINTS_BINDING and
+// SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt and
+// bvhStrandNeighbour over those buffers.
+#ifndef BVH_KERNEL_BUFFERS_GLSL
+#define BVH_KERNEL_BUFFERS_GLSL
+
+// std430 node, 64 bytes (layout in bvh_node.glsl).
+struct BvhNodeRecord {
+  vec3 lo0;
+  uint child0;
+  vec3 hi0;
+  uint child1;
+  vec3 lo1;
+  uint parent;
+  vec3 hi1;
+  uint reserved;
+};
+
+const uint BVH_NO_PARENT = 0xFFFFFFFFu;
+
+// A segment's box between passes; w unused.
+struct SegmentBoxRecord {
+  vec4 lo;
+  vec4 hi;
+};
+
+// Floats as uints whose unsigned order is the floats' order (sign bit
+// flipped for positives, all bits for negatives), so atomicMin/atomicMax on
+// uints reduce floats. 0xFFFFFFFF and 0 are the identities of min and max.
+uint orderedUintFromFloat(float value) {
+  uint bits = floatBitsToUint(value);
+  return (bits & 0x80000000u) != 0u ? ~bits : bits | 0x80000000u;
+}
+
+float floatFromOrderedUint(uint ordered) {
+  return uintBitsToFloat((ordered & 0x80000000u) != 0u ? ordered & 0x7FFFFFFFu : ~ordered);
+}
+
+#ifdef SEGMENT_POINTS_BINDING
+layout(std430, binding = SEGMENT_POINTS_BINDING) readonly buffer SegmentPoints {
+  vec4 pointRadius[];  // xyz = point, w = radius
+};
+layout(std430, binding = SEGMENT_FIRST_POINT_BINDING) readonly buffer SegmentFirstPoints {
+  uint segmentFirstPoint[];
+};
+
+CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
+  uint first = segmentFirstPoint[segmentIndex];
+  vec4 a = pointRadius[first];
+  vec4 b = pointRadius[first + 1u];
+  CurveSegment segment;
+  segment.p0 = a.xyz;
+  segment.r0 = a.w;
+  segment.p1 = b.xyz;
+  segment.r1 = b.w;
+  return segment;
+}
+
+uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {
+  int neighbour = int(segmentIndex) + step;
+  if (neighbour < 0 || neighbour >= int(view.segmentCount)) {
+    return CURVE_NO_SEGMENT;
+  }
+  // Segments of a strand are consecutive and share their middle points.
+  bool sameStrand = segmentFirstPoint[neighbour] == segmentFirstPoint[segmentIndex] + uint(step);
+  return sameStrand ? uint(neighbour) : CURVE_NO_SEGMENT;
+}
+#endif
+
+#endif

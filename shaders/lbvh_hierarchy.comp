@@ -1,0 +1,53 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// LBVH pass 4 (shaders/bvh_build.glsl): the children of each internal node
+// (karrasInternalNode over the sorted keys), with leaves renamed from sorted
+// positions to segment indices, and every child's parent link.
+layout(local_size_x_id = 0) in;
+
+#include "glsl_prelude.glsl"
+struct BvhView {
+  uint nodeCount;
+  uint segmentCount;
+};
+struct SortedKeysView {
+  uint count;
+};
+#include "shared_geometry.glsl"
+#include "bvh_kernel_buffers.glsl"
+
+layout(std430, binding = 0) readonly buffer SortedKeys { uint sortedKeys[]; };
+layout(std430, binding = 1) readonly buffer SortedSegments { uint sortedSegments[]; };
+layout(std430, binding = 2) buffer Nodes { BvhNodeRecord nodes[]; };
+layout(std430, binding = 3) writeonly buffer SegmentParents { uint segmentParent[]; };
+layout(push_constant) uniform Push { uint segmentCount; };
+
+uint sortedKeyAt(SortedKeysView keys, uint index) {
+  return sortedKeys[index];
+}
+
+// The child as the tree stores it; records `node` as its parent.
+uint linkChild(uint child, uint node) {
+  if ((child & BVH_LEAF_BIT) == 0u) {
+    nodes[child].parent = node;
+    return child;
+  }
+  uint segment = sortedSegments[child & ~BVH_LEAF_BIT];
+  segmentParent[segment] = node;
+  return BVH_LEAF_BIT | segment;
+}
+
+void main() {
+  uint node = gl_GlobalInvocationID.x;
+  if (node + 1u >= segmentCount) {
+    return;
+  }
+  SortedKeysView keys;
+  keys.count = segmentCount;
+  KarrasNode karras = karrasInternalNode(keys, node);
+  nodes[node].child0 = linkChild(karras.child[0], node);
+  nodes[node].child1 = linkChild(karras.child[1], node);
+  if (node == 0u) {
+    nodes[0].parent = BVH_NO_PARENT;
+  }
+}

@@ -1,0 +1,39 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// LBVH pass 2 (shaders/bvh_build.glsl): the Morton key of each segment's
+// box in the centroid bounds, paired with the segment index for the sort.
+layout(local_size_x_id = 0) in;
+
+#include "glsl_prelude.glsl"
+struct BvhView {
+  uint nodeCount;
+  uint segmentCount;
+};
+struct SortedKeysView {
+  uint count;
+};
+#include "shared_geometry.glsl"
+#include "bvh_kernel_buffers.glsl"
+
+layout(std430, binding = 0) readonly buffer SegmentBoxes { SegmentBoxRecord segmentBoxes[]; };
+layout(std430, binding = 1) readonly buffer CentroidBounds { uint centroidBounds[6]; };
+layout(std430, binding = 2) writeonly buffer Keys { uint keys[]; };
+layout(std430, binding = 3) writeonly buffer Values { uint values[]; };
+layout(push_constant) uniform Push { uint segmentCount; };
+
+void main() {
+  uint segment = gl_GlobalInvocationID.x;
+  if (segment >= segmentCount) {
+    return;
+  }
+  Aabb centroids;
+  centroids.lo = vec3(floatFromOrderedUint(centroidBounds[0]), floatFromOrderedUint(centroidBounds[1]),
+                      floatFromOrderedUint(centroidBounds[2]));
+  centroids.hi = vec3(floatFromOrderedUint(centroidBounds[3]), floatFromOrderedUint(centroidBounds[4]),
+                      floatFromOrderedUint(centroidBounds[5]));
+  Aabb box;
+  box.lo = segmentBoxes[segment].lo.xyz;
+  box.hi = segmentBoxes[segment].hi.xyz;
+  keys[segment] = mortonCodeOfBox(box, centroids);
+  values[segment] = segment;
+}

@@ -1,0 +1,77 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// One traversal per ray through the shared BVH traversal
+// (bvh_traverse.glsl): the closest hit, or with TRACE_ANY_HIT any hit (the
+// first found, not necessarily the closest: shadow rays). Records as in
+// host/geometry/trace.h.
+layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const bool TRACE_ANY_HIT = false;
+
+#include "glsl_prelude.glsl"
+struct BvhView {
+  uint nodeCount;
+  uint segmentCount;
+};
+struct SortedKeysView {
+  uint count;
+};
+#include "shared_geometry.glsl"
+#define SEGMENT_POINTS_BINDING 1
+#define SEGMENT_FIRST_POINT_BINDING 2
+#include "bvh_kernel_buffers.glsl"
+
+struct TraceRayRecord {
+  vec3 origin;
+  float tMin;
+  vec3 dir;  // unit length
+  float tMax;
+  uint ignoreSegment;  // CURVE_NO_SEGMENT, or the segment the ray leaves
+  uint reserved[3];
+};
+
+struct TraceHitRecord {
+  float t;
+  uint segment;  // CURVE_NO_SEGMENT for a miss
+  float u;
+  float h;
+};
+
+layout(std430, binding = 0) readonly buffer Nodes { BvhNodeRecord nodes[]; };
+layout(std430, binding = 3) readonly buffer Rays { TraceRayRecord rays[]; };
+layout(std430, binding = 4) writeonly buffer Hits { TraceHitRecord hits[]; };
+layout(push_constant) uniform Push {
+  uint rayCount;
+  uint nodeCount;
+  uint segmentCount;
+};
+
+BvhNode bvhNodeAt(BvhView view, uint nodeIndex) {
+  BvhNodeRecord record = nodes[nodeIndex];
+  BvhNode node;
+  node.box[0].lo = record.lo0;
+  node.box[0].hi = record.hi0;
+  node.box[1].lo = record.lo1;
+  node.box[1].hi = record.hi1;
+  node.child[0] = record.child0;
+  node.child[1] = record.child1;
+  return node;
+}
+
+void main() {
+  uint index = gl_GlobalInvocationID.x;
+  if (index >= rayCount) {
+    return;
+  }
+  BvhView view;
+  view.nodeCount = nodeCount;
+  view.segmentCount = segmentCount;
+  TraceRayRecord record = rays[index];
+  CurveRay ray;
+  ray.origin = record.origin;
+  ray.dir = record.dir;
+  CurveHit hit = bvhTraverse(view, ray, record.tMin, record.tMax, record.ignoreSegment, TRACE_ANY_HIT);
+  hits[index].t = hit.t;
+  hits[index].segment = hit.segment;
+  hits[index].u = hit.u;
+  hits[index].h = hit.h;
+}

@@ -1,0 +1,303 @@
+// The LBVH built on the device (host/geometry/gpu_lbvh.h) against the CPU
+// build, and device traversal (host/geometry/trace.h) against the CPU
+// traversal and brute force. Random data uses std::mt19937 with the seed in
+// each test.
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "geometry/generators.h"
+#include "geometry/gpu_lbvh.h"
+#include "geometry/hair_file.h"
+#include "geometry/trace.h"
+#include "shader_math.h"
+#include "vk_test_fixture.h"
+
+namespace hairvk {
+namespace {
+
+const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
+
+HairGeneratorParams modelParams(uint32_t strands, uint32_t points) {
+  HairGeneratorParams p;
+  p.strandCount = strands;
+  p.pointsPerStrand = points;
+  p.length = 0.6f;
+  p.rootRadius = 0.01f;
+  p.tipRadius = 0.003f;
+  p.randomness = 0.5f;
+  p.seed = 42;
+  return p;
+}
+
+// 0, 1, 2 and 3 segments on one strand.
+HairModel lineModel(uint32_t points) {
+  HairModel model;
+  for (uint32_t k = 0; k < points; ++k) {
+    model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
+    model.radii.push_back(0.1f);
+  }
+  model.strandFirstPoint = {0u, points};
+  return model;
+}
+
+// 900 segments at one place: every Morton key equal.
+HairModel identicalSegmentsModel() {
+  HairModel model;
+  for (uint32_t s = 0; s < 300; ++s) {
+    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+    for (int k = 0; k < 4; ++k) {
+      model.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
+      model.radii.push_back(0.02f);
+    }
+  }
+  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+  return model;
+}
+
+class GpuGeometryTest : public test::VulkanTest {
+ protected:
+  // The device tree is valid and the same bytes as the CPU tree: both run
+  // the same float operations, none of which rounds differently (no FMA
+  // contraction: the CPU build is ISO C++, lavapipe does not fuse).
+  void expectSameAsCpuBuild(const SegmentBuffers& segments) {
+    const Bvh cpu = buildLbvh(segments);
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
+    const Bvh gpu = gpuBvh.download();
+    EXPECT_EQ(checkBvh(gpu, segments).error, "");
+    ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
+    EXPECT_EQ(gpu.segmentParent, cpu.segmentParent);
+    for (size_t i = 0; i < cpu.nodes.size(); ++i) {
+      ASSERT_EQ(std::memcmp(&gpu.nodes[i], &cpu.nodes[i], sizeof(BvhNodeRecord)), 0)
+          << "node " << i << " of " << cpu.nodes.size() << ": children " << gpu.nodes[i].child0 << ","
+          << gpu.nodes[i].child1 << " vs " << cpu.nodes[i].child0 << "," << cpu.nodes[i].child1;
+    }
+  }
+};
+
+TEST_F(GpuGeometryTest, RadixSortMatchesCpu) {
+  // Sizes around the 4,096-key block and the 256-key workgroup, empty and
+  // single; random 32-bit keys, 30-bit keys with few distinct values, all
+  // keys equal. Seed 3.
+  std::mt19937 rng(3);
+  for (uint32_t size : {0u, 1u, 2u, 255u, 257u, 4095u, 4096u, 4097u, 12289u, 70001u}) {
+    for (int kind = 0; kind < 3; ++kind) {
+      std::vector<uint32_t> keys(size), values(size);
+      for (uint32_t i = 0; i < size; ++i) {
+        keys[i] = kind == 0 ? uint32_t(rng()) : kind == 1 ? uint32_t(rng()) & 0x3F00000Fu : 0x2AAAAAAAu;
+        values[i] = i;
+      }
+      std::vector<uint32_t> cpuKeys = keys, cpuValues = values;
+      radixSortPairs(cpuKeys, cpuValues);
+      radixSortPairsOnGpu(ctx(), keys, values);
+      ASSERT_EQ(keys, cpuKeys) << "size " << size << ", kind " << kind;
+      ASSERT_EQ(values, cpuValues) << "size " << size << ", kind " << kind;
+    }
+  }
+}
+
+// 16,000 segments each (2,000 strands x 8 segments).
+TEST_F(GpuGeometryTest, BuildMatchesCpuForGeneratedModels) {
+  const HairGeneratorParams p = modelParams(2000, 9);
+  for (const HairModel& model : {generateFurBall(p), generateStraightHair(p), generateCurlyHair(p)}) {
+    expectSameAsCpuBuild(makeSegmentBuffers(model));
+  }
+}
+
+TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
+  expectSameAsCpuBuild(makeSegmentBuffers(identicalSegmentsModel()));
+  for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeSegmentBuffers(lineModel(points)));
+}
+
+// 150,000 segments.
+TEST_F(GpuGeometryTest, BuildMatchesCpuForRealModel) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  expectSameAsCpuBuild(makeSegmentBuffers(loadHairFile(kRealModel)));
+}
+
+// Brute force over every segment, culled by a bounding sphere per segment
+// (independent of the BVH's boxes and slab test).
+class BruteForce {
+ public:
+  explicit BruteForce(const SegmentBuffers& segments) {
+    const BvhView view{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
+                       segments.segmentFirstPoint.data()};
+    for (uint32_t i = 0; i < view.segmentCount; ++i) {
+      const f32::CurveSegment s = f32::bvhSegmentAt(view, i);
+      segmentList_.push_back(s);
+      centre_.push_back(0.5f * (s.p0 + s.p1));
+      reach_.push_back(0.5f * glm::length(s.p1 - s.p0) + std::max(s.r0, s.r1));
+    }
+  }
+
+  TraceHit closest(const TraceRay& r) const {
+    f32::CurveRay ray;
+    ray.origin = r.origin;
+    ray.dir = r.dir;
+    f32::CurveHit best = f32::curveMiss();
+    for (uint32_t i = 0; i < segmentList_.size(); ++i) {
+      const glm::vec3 toCentre = centre_[i] - ray.origin;
+      const float along = glm::dot(toCentre, ray.dir);
+      const float miss2 = glm::dot(toCentre, toCentre) - along * along;
+      if (along < -reach_[i] || miss2 > 1.0001f * reach_[i] * reach_[i] + 1e-12f) continue;
+      const f32::CurveHit hit = f32::intersectCurveSegment(segmentList_[i], i, ray, r.tMin, std::min(best.t, r.tMax));
+      if (hit.hit) best = hit;
+    }
+    return TraceHit{best.t, best.segment, best.u, best.h};
+  }
+
+  bool hits(const TraceRay& r, uint32_t segment) const {
+    f32::CurveRay ray;
+    ray.origin = r.origin;
+    ray.dir = r.dir;
+    return f32::intersectCurveSegment(segmentList_[segment], segment, ray, r.tMin, r.tMax).hit;
+  }
+
+ private:
+  std::vector<f32::CurveSegment> segmentList_;
+  std::vector<glm::vec3> centre_;
+  std::vector<float> reach_;
+};
+
+// `cameraSide` x `cameraSide` camera rays, then random rays from points of
+// the model's bounding box in uniform random directions, `total` in all.
+std::vector<TraceRay> testRays(const SegmentBuffers& segments, uint32_t cameraSide, size_t total, unsigned seed) {
+  const BoundingSphere sphere = boundingSphere(segments);
+  std::vector<TraceRay> rays = cameraRays(sphere.centre, sphere.radius, cameraSide, cameraSide, 30.0f);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const float halfBox = sphere.radius / std::sqrt(3.0f);
+  while (rays.size() < total) {
+    TraceRay ray;
+    ray.origin = sphere.centre + halfBox * glm::vec3(unit(rng), unit(rng), unit(rng));
+    const float z = unit(rng), phi = 3.14159265f * unit(rng);
+    const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    ray.dir = glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+    rays.push_back(ray);
+  }
+  return rays;
+}
+
+// Device hits are the CPU's, bit for bit (same float math, same tree).
+void expectSameHits(const std::vector<TraceHit>& gpu, const std::vector<TraceHit>& cpu, const char* what) {
+  ASSERT_EQ(gpu.size(), cpu.size());
+  for (size_t i = 0; i < cpu.size(); ++i) {
+    ASSERT_EQ(gpu[i].segment, cpu[i].segment) << what << " ray " << i;
+    if (!cpu[i].hit()) continue;
+    ASSERT_EQ(gpu[i].t, cpu[i].t) << what << " ray " << i;
+    ASSERT_EQ(gpu[i].u, cpu[i].u) << what << " ray " << i;
+    ASSERT_EQ(gpu[i].h, cpu[i].h) << what << " ray " << i;
+  }
+}
+
+// Closest hits against brute force: the same segment, or where segments
+// tie (the joint ball neighbours share, touching strands) t equal within
+// 1e-5 relative: both then solve the same ball from different local
+// origins. Rays [0, bruteForceRays) are checked.
+void expectMatchesBruteForce(const SegmentBuffers& segments, const std::vector<TraceRay>& rays,
+                             const std::vector<TraceHit>& hits, size_t bruteForceRays) {
+  const BruteForce brute(segments);
+  int hitCount = 0, ties = 0;
+  for (size_t i = 0; i < bruteForceRays; ++i) {
+    const TraceHit expected = brute.closest(rays[i]);
+    ASSERT_EQ(hits[i].hit(), expected.hit()) << "ray " << i;
+    if (!expected.hit()) continue;
+    ++hitCount;
+    if (hits[i].segment != expected.segment) {
+      ++ties;
+      ASSERT_NEAR(hits[i].t, expected.t, 1e-5f * std::max(1.0f, expected.t)) << "ray " << i;
+    } else {
+      ASSERT_EQ(hits[i].t, expected.t) << "ray " << i;
+    }
+  }
+  EXPECT_GT(hitCount, int(bruteForceRays / 20)) << "too few hits to mean anything";
+  ::testing::Test::RecordProperty("hits", hitCount);
+  ::testing::Test::RecordProperty("ties", ties);
+}
+
+// Any hit reports a hit exactly when closest hit does, and a segment the ray
+// really enters within its range.
+void expectAnyHitsAgree(const SegmentBuffers& segments, const std::vector<TraceRay>& rays,
+                        const std::vector<TraceHit>& anyHits, const std::vector<TraceHit>& closest) {
+  const BruteForce brute(segments);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(anyHits[i].hit(), closest[i].hit()) << "ray " << i;
+    if (anyHits[i].hit() && rays[i].ignoreSegment == kNoSegment) {
+      ASSERT_TRUE(brute.hits(rays[i], anyHits[i].segment)) << "ray " << i;
+    }
+  }
+}
+
+// Per generated model (1,600 to 3,200 segments): 100,000
+// rays (50,176 camera, the rest random from inside the volume) on the
+// device == on the CPU == brute force; any hit agrees; the random bounces
+// of the camera hits (continuing rays, ignoreSegment set) device == CPU.
+void traceAndCompare(vk::Context& ctx, const HairModel& model, unsigned seed) {
+  const SegmentBuffers segments = makeSegmentBuffers(model);
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, segments);
+  const Bvh cpuBvh = buildLbvh(segments);
+  const BvhView view = makeBvhView(cpuBvh, segments);
+
+  const std::vector<TraceRay> rays = testRays(segments, 224, 100000, seed);
+  const std::vector<TraceHit> gpuHits = traceOnGpu(ctx, gpuBvh, rays, TraceMode::ClosestHit);
+  const std::vector<TraceHit> cpuHits = traceOnCpu(view, rays, TraceMode::ClosestHit);
+  expectSameHits(gpuHits, cpuHits, "closest");
+  expectMatchesBruteForce(segments, rays, cpuHits, rays.size());
+  expectAnyHitsAgree(segments, rays, traceOnGpu(ctx, gpuBvh, rays, TraceMode::AnyHit), cpuHits);
+
+  const std::vector<TraceRay> bounces = randomBounceRays(rays, cpuHits, seed);
+  const std::vector<TraceHit> gpuBounceHits = traceOnGpu(ctx, gpuBvh, bounces, TraceMode::ClosestHit);
+  expectSameHits(gpuBounceHits, traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
+  expectAnyHitsAgree(segments, bounces, traceOnGpu(ctx, gpuBvh, bounces, TraceMode::AnyHit), gpuBounceHits);
+}
+
+TEST_F(GpuGeometryTest, TraceFurBallMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), 41);
+}
+
+TEST_F(GpuGeometryTest, TraceStraightHairMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), 42);
+}
+
+TEST_F(GpuGeometryTest, TraceCurlyHairMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), 43);
+}
+
+// The real model (150,000 segments): 100,000 rays device == CPU, the first
+// 2,000 against brute force (slow over all segments).
+TEST_F(GpuGeometryTest, TraceRealModelMatchesCpuAndBruteForce) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  const SegmentBuffers segments = makeSegmentBuffers(loadHairFile(kRealModel));
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
+  const Bvh cpuBvh = buildLbvh(segments);
+  const std::vector<TraceRay> rays = testRays(segments, 224, 100000, 44);
+  const std::vector<TraceHit> gpuHits = traceOnGpu(ctx(), gpuBvh, rays, TraceMode::ClosestHit);
+  expectSameHits(gpuHits, traceOnCpu(makeBvhView(cpuBvh, segments), rays, TraceMode::ClosestHit), "closest");
+  // Every 50th ray: camera and interior rays alike.
+  std::vector<TraceRay> sampled;
+  std::vector<TraceHit> sampledHits;
+  for (size_t i = 0; i < rays.size(); i += 50) {
+    sampled.push_back(rays[i]);
+    sampledHits.push_back(gpuHits[i]);
+  }
+  expectMatchesBruteForce(segments, sampled, sampledHits, sampled.size());
+}
+
+TEST_F(GpuGeometryTest, TraceEmptyAndTinyTrees) {
+  for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
+    const SegmentBuffers segments = makeSegmentBuffers(lineModel(points));
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
+    TraceRay ray;
+    ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
+    ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);
+    const std::vector<TraceHit> hits = traceOnGpu(ctx(), gpuBvh, std::span(&ray, 1), TraceMode::ClosestHit);
+    EXPECT_EQ(hits[0].hit(), points >= 2) << points;
+    EXPECT_TRUE(traceOnGpu(ctx(), gpuBvh, std::span<const TraceRay>(), TraceMode::ClosestHit).empty());
+  }
+}
+
+}  // namespace
+}  // namespace hairvk
