@@ -11,3 +11,5 @@ hairvk_add_gtest(test_geometry_gpu
   test_geometry_gpu.cpp
 )
 
+# Round cubic curves: Catmull-Rom / B-spline conversion, ray intersection.
+hairvk_add_gtest(test_geometry_cubic test_geometry_cubic.cpp)
