@@ -19,12 +19,21 @@ const char* kUsage =
     "                          evaluate the hair BSDF for each row of Q.csv\n"
     "  bench bsdf [--count N] [--device NAME]\n"
     "                          BSDF evaluations and samples per second, CPU and GPU\n"
+    "  bench trace [MODEL] [--curve linear|catmull-rom|bspline|all] [--device NAME] [--stats]\n"
+    "                          BVH build time and memory, rays per second, CPU and GPU\n"
+    "  render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S] [--device cpu]\n"
+    "         [--precision float|double] [--stats]\n"
+    "                          render a scene on the CPU reference renderer\n"
+    "  merge A.exr B.exr -o C.exr\n"
+    "                          average renders of one scene by their spp\n"
     "\n"
     "Run 'hairvk <command> --help' for a command's options.\n";
 
 int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "devices") return hairvk::runDevicesCommand(args);
   if (command == "bsdf") return hairvk::runBsdfCommand(args);
+  if (command == "render") return hairvk::runRenderCommand(args);
+  if (command == "merge") return hairvk::runMergeCommand(args);
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
     if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));

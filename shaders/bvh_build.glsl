@@ -1,6 +1,7 @@
 // Per-element steps of the LBVH build (shared GLSL/C++ math, see
 // docs/conventions.md). The passes that call them, in order:
-//   1. bounds: curveSegmentBounds per segment; reduce the box of the
+//   1. bounds: bvhPrimitiveBounds per segment (bvh_traverse.glsl: the
+//      linear segment's or cubic curve's box); reduce the box of the
 //      centroids.
 //   2. keys: mortonCodeOfBox per segment; value = segment index.
 //   3. sort: LSD radix sort of (key, index), RADIX_PASSES passes of

@@ -2,8 +2,11 @@
 // C++ twins are host/geometry/lbvh.h BvhNodeRecord and
 // host/geometry/geometry_access.h). Include after shared_geometry.glsl.
 // A kernel that reads segments defines SEGMENT_POINTS_BINDING and
-// SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt and
-// bvhStrandNeighbour over those buffers.
+// SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt,
+// bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
+// buffer holds what the view's curve mode reads: for linear segments one
+// vec4 per strand point, for cubic curves four Bezier control points per
+// curve (host/geometry/cubic_curves.h HairCurves).
 #ifndef BVH_KERNEL_BUFFERS_GLSL
 #define BVH_KERNEL_BUFFERS_GLSL
 
@@ -41,7 +44,7 @@ float floatFromOrderedUint(uint ordered) {
 
 #ifdef SEGMENT_POINTS_BINDING
 layout(std430, binding = SEGMENT_POINTS_BINDING) readonly buffer SegmentPoints {
-  vec4 pointRadius[];  // xyz = point, w = radius
+  vec4 pointRadius[];  // xyz = point (or control point), w = radius
 };
 layout(std430, binding = SEGMENT_FIRST_POINT_BINDING) readonly buffer SegmentFirstPoints {
   uint segmentFirstPoint[];
@@ -57,6 +60,15 @@ CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
   segment.p1 = b.xyz;
   segment.r1 = b.w;
   return segment;
+}
+
+// Curve i's record: pointRadius[4 i .. 4 i + 3], 64 bytes.
+CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
+  CubicCurve curve;
+  for (uint i = 0u; i < 4u; ++i) {
+    curve.control[i] = pointRadius[4u * segmentIndex + i];
+  }
+  return curve;
 }
 
 uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {

@@ -70,7 +70,9 @@
 // the same curve (a bend that brings it back across the ray) is still
 // found. Near a curve's end the same walk continues into the strand's
 // neighbouring curve (u = 0 or 1, startsInPiece = false) while it extends
-// the exit.
+// the exit: bvhCubicStrandExit (bvh_traverse.glsl), which the traversal
+// runs for a ray that names the curve it leaves (ignoreSegment), starting
+// from cubicCurveNearestPiece.
 
 const uint CUBIC_MAX_DEPTH = 10u;
 
@@ -222,7 +224,10 @@ SHARED_FN CurveHit cubicCurveHit(CubicCurve local, CubicRayFrame frame, CurveHit
   Real polygonScale = dot(Real3(d0.x, d0.y, d0.z), Real3(d0.x, d0.y, d0.z)) +
                       dot(Real3(d1.x, d1.y, d1.z), Real3(d1.x, d1.y, d1.z)) +
                       dot(Real3(d2.x, d2.y, d2.z), Real3(d2.x, d2.y, d2.z));
-  tangent = dot(tangent, tangent) > REAL_EPSILON * REAL_EPSILON * polygonScale ? normalize(tangent)
+  // v / length(v), not normalize(v): kernels compile normalize to a
+  // reciprocal square root that rounds differently from the C++ build, and
+  // the device's hits are to be the CPU's bit for bit.
+  tangent = dot(tangent, tangent) > REAL_EPSILON * REAL_EPSILON * polygonScale ? tangent / length(tangent)
                                                                              : pieceHit.tangent;
   // h against the ray frame's dir = +z: cross(dir, tangent) = (-ty, tx, 0),
   // q = ray origin - c(u) = -c(u).
@@ -234,7 +239,8 @@ SHARED_FN CurveHit cubicCurveHit(CubicCurve local, CubicRayFrame frame, CurveHit
   }
   CurveHit hit = pieceHit;
   hit.u = u;
-  hit.tangent = normalize(tangent.x * frame.axisX + tangent.y * frame.axisY + tangent.z * frame.dir);
+  Real3 worldTangent = tangent.x * frame.axisX + tangent.y * frame.axisY + tangent.z * frame.dir;
+  hit.tangent = worldTangent / length(worldTangent);
   hit.h = h;
   return hit;
 }
@@ -329,4 +335,36 @@ SHARED_FN Real cubicCurveExit(CubicCurve curve, CurveRay ray, Real tExit, Real u
     }
   }
   return tExit;
+}
+
+// The middle parameter of the flattening piece nearest the ray's origin, by
+// the origin's distance from the piece's axis less the radius there. For a
+// ray leaving a hit on the curve that is the piece it was hit on (or one
+// sharing the hit point at a joint): where cubicCurveExit starts a
+// continuing ray that knows only which curve it leaves
+// (bvh_traverse.glsl). Visits the 2^d pieces' end points once each.
+SHARED_FN Real cubicCurveNearestPiece(CubicCurve curve, CurveRay ray, CubicFlattening flattening) {
+  uint depth = cubicCurveDepth(curve, flattening);
+  CubicCurve local = cubicCurveInRayFrame(curve, cubicRayFrame(ray));
+  uint pieces = 1u << depth;
+  Real pieceWidth = Real(1) / Real(pieces);
+  uint nearest = 0u;
+  Real nearestDistance = REAL_MAX;
+  Real4 pieceStart = local.control[0];
+  for (uint piece = 0u; piece < pieces; ++piece) {
+    Real end = Real(piece + 1u) * pieceWidth;
+    Real4 pieceEnd = cubicBlossom(local, end, end, end);
+    // In the ray frame the origin is 0.
+    Real3 p0 = Real3(pieceStart.x, pieceStart.y, pieceStart.z);
+    Real3 axis = Real3(pieceEnd.x, pieceEnd.y, pieceEnd.z) - p0;
+    Real axisLength2 = dot(axis, axis);
+    Real s = axisLength2 > Real(0) ? clamp(-dot(p0, axis) / axisLength2, Real(0), Real(1)) : Real(0);
+    Real distance = length(p0 + s * axis) - (pieceStart.w + (pieceEnd.w - pieceStart.w) * s);
+    if (distance < nearestDistance) {
+      nearestDistance = distance;
+      nearest = piece;
+    }
+    pieceStart = pieceEnd;
+  }
+  return (Real(nearest) + Real(0.5)) * pieceWidth;
 }

@@ -15,13 +15,7 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const bool CLIMB_FENCES = true;
 
 #include "glsl_prelude.glsl"
-struct BvhView {
-  uint nodeCount;
-  uint segmentCount;
-};
-struct SortedKeysView {
-  uint count;
-};
+#include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #include "bvh_kernel_buffers.glsl"
 

@@ -6,13 +6,7 @@
 // blockDigitCounts[digit * blockCount + block], so one exclusive scan gives
 // every (digit, block) its first destination.
 #include "glsl_prelude.glsl"
-struct BvhView {
-  uint nodeCount;
-  uint segmentCount;
-};
-struct SortedKeysView {
-  uint count;
-};
+#include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 
 layout(local_size_x = RADIX_BUCKETS) in;

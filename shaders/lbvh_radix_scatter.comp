@@ -9,13 +9,7 @@
 // counts. An element's destination is then its digit's offset for the
 // block plus its position among the block's keys of that digit.
 #include "glsl_prelude.glsl"
-struct BvhView {
-  uint nodeCount;
-  uint segmentCount;
-};
-struct SortedKeysView {
-  uint count;
-};
+#include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 
 layout(local_size_x = RADIX_BUCKETS) in;

@@ -1,20 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
-// LBVH pass 1 (shaders/bvh_build.glsl): each segment's box, and the box of
+// LBVH pass 1 (shaders/bvh_build.glsl): each segment's box (linear segment
+// or cubic curve, by CURVE_MODE: bvhPrimitiveBounds), and the box of
 // the boxes' centres reduced per subgroup, then per workgroup in shared
 // memory, then across workgroups with atomics on order-preserving uints
 // (min and max are exact, so the result does not depend on the order).
 layout(local_size_x_id = 0) in;
+layout(constant_id = 1) const uint CURVE_MODE = 0u;  // BVH_CURVE_LINEAR / BVH_CURVE_CUBIC
 
 #include "glsl_prelude.glsl"
-struct BvhView {
-  uint nodeCount;
-  uint segmentCount;
-};
-struct SortedKeysView {
-  uint count;
-};
+#include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #define SEGMENT_POINTS_BINDING 0
 #define SEGMENT_FIRST_POINT_BINDING 1
@@ -40,7 +36,10 @@ void main() {
     BvhView view;
     view.nodeCount = 0u;
     view.segmentCount = segmentCount;
-    Aabb box = curveSegmentBounds(bvhSegmentAt(view, segment));
+    view.curveMode = CURVE_MODE;
+    view.cubicMaxDepth = 0u;  // no flattening: a curve's box holds every flattening
+    view.cubicTolerance = 0.0;
+    Aabb box = bvhPrimitiveBounds(view, segment);
     segmentBoxes[segment].lo = vec4(box.lo, 0.0);
     segmentBoxes[segment].hi = vec4(box.hi, 0.0);
     centreLo = Real(0.5) * (box.lo + box.hi);

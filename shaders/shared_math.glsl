@@ -5,3 +5,7 @@
 #include "math_util.glsl"
 #include "rng.glsl"
 #include "hair_bsdf.glsl"
+#include "render_sampling.glsl"
+#include "camera.glsl"
+#include "lights.glsl"
+#include "diffuse_bsdf.glsl"

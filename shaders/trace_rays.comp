@@ -6,15 +6,15 @@
 // host/geometry/trace.h.
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const bool TRACE_ANY_HIT = false;
+// The BVH's leaves (bvh_traverse.glsl "Curve modes") and, for cubic
+// curves, their flattening (CubicFlattening); constants, so the mode branch
+// folds away.
+layout(constant_id = 2) const uint CURVE_MODE = 0u;
+layout(constant_id = 3) const uint FLATTENING_MAX_DEPTH = 5u;
+layout(constant_id = 4) const float FLATTENING_TOLERANCE = 0.0625;
 
 #include "glsl_prelude.glsl"
-struct BvhView {
-  uint nodeCount;
-  uint segmentCount;
-};
-struct SortedKeysView {
-  uint count;
-};
+#include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #define SEGMENT_POINTS_BINDING 1
 #define SEGMENT_FIRST_POINT_BINDING 2
@@ -65,6 +65,9 @@ void main() {
   BvhView view;
   view.nodeCount = nodeCount;
   view.segmentCount = segmentCount;
+  view.curveMode = CURVE_MODE;
+  view.cubicMaxDepth = FLATTENING_MAX_DEPTH;
+  view.cubicTolerance = FLATTENING_TOLERANCE;
   TraceRayRecord record = rays[index];
   CurveRay ray;
   ray.origin = record.origin;

@@ -1,5 +1,6 @@
 // LBVH build (host/geometry/lbvh.cpp) and shared traversal
-// (shaders/bvh_traverse.glsl), float build, against brute force.
+// (shaders/bvh_traverse.glsl), float build, against brute force, over
+// linear segments and cubic curves.
 // Random rays use std::mt19937 with the seed in each test.
 #include <algorithm>
 #include <chrono>
@@ -10,46 +11,31 @@
 
 #include <gtest/gtest.h>
 
+#include "curve_brute_force.h"
+#include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
-#include "shader_math.h"
 #include "geometry/hair_file.h"
+#include "shader_math.h"
 
 namespace hairvk {
 namespace {
 
 const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
 
+// A model's curves in one mode and their CPU-built tree.
 struct Scene {
-  SegmentBuffers buffers;
+  HairCurves curves;
   Bvh bvh;
-  BvhView view() const { return makeBvhView(bvh, buffers); }
-  std::size_t segmentCount() const { return buffers.segmentFirstPoint.size(); }
+  BvhView curvesOnly() const { return curveView(curves); }
+  BvhView view() const { return makeBvhView(bvh, curvesOnly()); }
+  std::size_t segmentCount() const { return curves.segmentCount(); }
 };
 
-std::unique_ptr<Scene> makeScene(const HairModel& model) {
+std::unique_ptr<Scene> makeScene(const HairModel& model, CurveMode mode = CurveMode::Linear) {
   auto scene = std::make_unique<Scene>();
-  scene->buffers = makeSegmentBuffers(model);
-  scene->bvh = buildLbvh(scene->buffers);
+  scene->curves = makeHairCurves(model, mode);
+  scene->bvh = buildLbvh(scene->curvesOnly());
   return scene;
-}
-
-// Every segment, with a bounding-sphere cull written independently of the
-// BVH's boxes and slab test.
-f32::CurveHit bruteForceClosest(const Scene& scene, const f32::CurveRay& ray) {
-  const BvhView view = scene.view();
-  f32::CurveHit best = f32::curveMiss();
-  for (uint32_t i = 0; i < scene.segmentCount(); ++i) {
-    const f32::CurveSegment s = f32::bvhSegmentAt(view, i);
-    const glm::vec3 centre = 0.5f * (s.p0 + s.p1);
-    const float reach = 0.5f * glm::length(s.p1 - s.p0) + std::max(s.r0, s.r1);
-    const glm::vec3 toCentre = centre - ray.origin;
-    const float along = glm::dot(toCentre, ray.dir);
-    const float miss2 = glm::dot(toCentre, toCentre) - along * along;
-    if (along < -reach || miss2 > 1.0001f * reach * reach + 1e-12f) continue;
-    const f32::CurveHit hit = f32::intersectCurveSegment(s, i, ray, 0.0f, best.t);
-    if (hit.hit) best = hit;
-  }
-  return best;
 }
 
 struct Bounds {
@@ -58,7 +44,7 @@ struct Bounds {
 
 Bounds modelBounds(const Scene& scene) {
   Bounds b;
-  for (const glm::vec4& p : scene.buffers.pointRadius) {
+  for (const glm::vec4& p : scene.curves.pointRadius) {
     b.lo = glm::min(b.lo, glm::vec3(p) - p.w);
     b.hi = glm::max(b.hi, glm::vec3(p) + p.w);
   }
@@ -98,13 +84,15 @@ std::vector<f32::CurveRay> testRays(const Scene& scene, int count, unsigned seed
 // BVH closest hit == brute force: the same segment, or, where two segments
 // tie (the joint ball shared by neighbours, touching strands), t equal
 // within 1e-5 relative: both then solve the same ball from different local
-// origins. Any hit agrees with closest-hit existence.
+// origins (for cubic curves, the end ball two curves share is the end of a
+// piece of each). Any hit agrees with closest-hit existence.
 void expectTraversalMatchesBruteForce(const Scene& scene, int rayCount, unsigned seed) {
   const BvhView view = scene.view();
+  const test::CurveBruteForce bruteForce(scene.curvesOnly());
   int hits = 0, ties = 0;
   for (const f32::CurveRay& ray : testRays(scene, rayCount, seed)) {
     const f32::CurveHit bvh = f32::bvhClosestHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
-    const f32::CurveHit brute = bruteForceClosest(scene, ray);
+    const f32::CurveHit brute = bruteForce.closest(ray, 0.0f, 3e38f);
     ASSERT_EQ(bvh.hit, brute.hit) << "ray from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
     ASSERT_EQ(f32::bvhAnyHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT), bvh.hit);
     if (!bvh.hit) continue;
@@ -122,7 +110,7 @@ void expectTraversalMatchesBruteForce(const Scene& scene, int rayCount, unsigned
 }
 
 void expectValid(const Scene& scene) {
-  const BvhCheck check = checkBvh(scene.bvh, scene.buffers);
+  const BvhCheck check = checkBvh(scene.bvh, scene.curvesOnly());
   EXPECT_EQ(check.error, "");
   ::testing::Test::RecordProperty("maxDepth", int(check.maxDepth));
 }
@@ -220,7 +208,7 @@ TEST(Bvh, TinyTrees) {
     ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);
     const f32::CurveHit hit = f32::bvhClosestHit(scene->view(), ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
     EXPECT_EQ(hit.hit, points >= 2) << points;
-    EXPECT_EQ(hit.hit, bruteForceClosest(*scene, ray).hit);
+    EXPECT_EQ(hit.hit, test::CurveBruteForce(scene->curvesOnly()).closest(ray, 0.0f, 3e38f).hit);
   }
 }
 
@@ -321,6 +309,98 @@ TEST(CurveJoint, NoSelfIntersectionAcne) {
     if (f32::bvhClosestHit(view, onward, 0.0f, 3e38f, hit.segment).hit) ++acne;
   }
   EXPECT_EQ(acne, 0) << "of " << continued << " continued rays";
+}
+
+// -------------------------------------------------------------- cubic curves
+
+// The generated models as round cubic curves: Catmull-Rom (and B-spline on
+// the curly hair, the most bent), 1,600 curves each. Valid trees (leaf
+// boxes hold every control ball) and closest / any hit against brute force
+// over every curve, 100,000 rays each. Seeds 51-54.
+TEST(CubicBvh, GeneratedModelsValidAndMatchBruteForce) {
+  struct Case {
+    HairModel model;
+    CurveMode mode;
+  };
+  const Case cases[] = {{generateFurBall(smallParams(200, 9)), CurveMode::CatmullRom},
+                        {generateStraightHair(smallParams(100, 17)), CurveMode::CatmullRom},
+                        {generateCurlyHair(smallParams(100, 17)), CurveMode::CatmullRom},
+                        {generateCurlyHair(smallParams(100, 17)), CurveMode::BSpline}};
+  unsigned seed = 51;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << "case seed " << seed << ", " << curveModeName(c.mode));
+    const auto scene = makeScene(c.model, c.mode);
+    expectValid(*scene);
+    expectTraversalMatchesBruteForce(*scene, 100000, seed++);
+  }
+}
+
+// The real model (150,000 Catmull-Rom curves): valid; 2,000 rays against
+// brute force over every curve (slow).
+TEST(CubicBvh, RealModelValidAndMatchesBruteForce) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  const auto scene = makeScene(loadHairFile(kRealModel), CurveMode::CatmullRom);
+  expectValid(*scene);
+  expectTraversalMatchesBruteForce(*scene, 2000, 55);
+}
+
+// Continuing rays through the BVH, which know only the curve they leave
+// (ignoreSegment; the traversal starts from the piece nearest the origin):
+// (a) a straight strand of 8 evenly spaced collinear points, tapered
+// linearly, in both cubic modes: exactly straight and uniformly
+// parameterised, so its solid is convex and no ray leaving its surface, in
+// any direction, may hit it again; (b) transmission through a bent strand
+// (7 points on a 120 degree arc), rays within 45 degrees of its plane's
+// normal: straight on from the hit, the ray leaves the fibre and hits
+// nothing more. 20,000 continued rays per case; without the exit, inner
+// surfaces of the flattening are hit. Seed 56.
+TEST(CubicBvh, ContinuingRaysHaveNoAcne) {
+  const glm::vec3 base(0.2f, -0.1f, 0.3f);
+  const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 1.0f, -0.2f));
+  HairModel straight;
+  for (int k = 0; k <= 8; ++k) {
+    straight.points.push_back(base + (float(k) / 8.0f) * axis);
+    straight.radii.push_back(0.02f - 0.01f * float(k) / 8.0f);
+  }
+  straight.strandFirstPoint = {0, 9};
+  HairModel arc;
+  for (int k = 0; k < 7; ++k) {
+    const float a = glm::radians(120.0f) * float(k) / 6.0f;
+    arc.points.push_back(glm::vec3(std::cos(a), std::sin(a), 0.0f));
+    arc.radii.push_back(0.02f);
+  }
+  arc.strandFirstPoint = {0, 7};
+  std::mt19937 rng(56);
+  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
+  for (CurveMode mode : {CurveMode::CatmullRom, CurveMode::BSpline}) {
+    for (bool bent : {false, true}) {
+      const auto scene = makeScene(bent ? arc : straight, mode);
+      const BvhView view = scene->view();
+      int continued = 0, acne = 0, naiveAcne = 0;
+      while (continued < 20000) {
+        const float s = unit01(rng);
+        const float a = glm::radians(120.0f) * s;
+        const glm::vec3 onAxis = bent ? glm::vec3(std::cos(a), std::sin(a), 0.0f) : base + s * axis;
+        f32::CurveRay ray;
+        glm::vec3 dir = randomDirection(rng);
+        if (bent && std::abs(dir.z) < std::sqrt(0.5f)) continue;
+        const glm::vec3 target = onAxis + 0.02f * randomDirection(rng);
+        ray.origin = target - 2.0f * dir;
+        ray.dir = dir;
+        const f32::CurveHit hit = f32::bvhClosestHit(view, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+        if (!hit.hit) continue;
+        f32::CurveRay onward;
+        onward.origin = ray.origin + hit.t * ray.dir;
+        onward.dir = bent ? ray.dir : randomDirection(rng);
+        ++continued;
+        if (f32::bvhClosestHit(view, onward, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT).hit) ++naiveAcne;
+        if (f32::bvhClosestHit(view, onward, 0.0f, 3e38f, hit.segment).hit) ++acne;
+        ASSERT_EQ(f32::bvhAnyHit(view, onward, 0.0f, 3e38f, hit.segment), false) << "any hit, ray " << continued;
+      }
+      EXPECT_EQ(acne, 0) << curveModeName(mode) << (bent ? " bent" : " straight") << ", of " << continued;
+      EXPECT_GT(naiveAcne, 1000) << curveModeName(mode) << (bent ? " bent" : " straight");
+    }
+  }
 }
 
 }  // namespace

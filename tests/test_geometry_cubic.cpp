@@ -720,18 +720,20 @@ f64::CurveHit strandHit(const std::vector<f64::CubicCurve>& strand, const f64::C
 }
 
 // Where a ray continuing from `hit` leaves the strand: the curve's own run
-// of pieces, then on into the neighbouring curves while they extend it (the
-// walk curve_cubic.glsl's "Continuing rays" describes).
+// of pieces, then on into the neighbouring curves while they extend it
+// (bvhCubicStrandExit, the walk curve_cubic.glsl's "Continuing rays"
+// describes), over the strand's curves as float records (they are
+// float-exact) with the tests' flattening.
 double strandExit(const std::vector<f64::CubicCurve>& strand, const f64::CurveRay& ray, const f64::CurveHit& hit) {
-  double tExit = f64::cubicCurveExit(strand[hit.segment], ray, 0.0, hit.u, true, flattening64());
-  for (int step : {-1, 1}) {
-    for (int i = int(hit.segment) + step; i >= 0 && i < int(strand.size()); i += step) {
-      const double next = f64::cubicCurveExit(strand[i], ray, tExit, step > 0 ? 0.0 : 1.0, false, flattening64());
-      if (next == tExit) break;
-      tExit = next;
-    }
+  std::vector<glm::vec4> records;
+  std::vector<uint32_t> firstPoints;
+  for (std::size_t i = 0; i < strand.size(); ++i) {
+    for (const glm::dvec4& c : strand[i].control) records.emplace_back(c);
+    firstPoints.push_back(uint32_t(i));
   }
-  return tExit;
+  const BvhView view{0,       uint32_t(strand.size()),   nullptr, records.data(), firstPoints.data(), f64::BVH_CURVE_CUBIC,
+                     flattening64().maxDepth, float(flattening64().tolerance)};
+  return f64::bvhCubicStrandExit(view, ray, 0.0, hit.segment, hit.u);
 }
 
 // Rays from all sides (within 45 degrees of the strand's plane normal)

@@ -1,7 +1,7 @@
 // The LBVH built on the device (host/geometry/gpu_lbvh.h) against the CPU
 // build, and device traversal (host/geometry/trace.h) against the CPU
-// traversal and brute force. Random data uses std::mt19937 with the seed in
-// each test.
+// traversal and brute force, over linear segments and cubic curves. Random
+// data uses std::mt19937 with the seed in each test.
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "curve_brute_force.h"
+#include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
 #include "geometry/hair_file.h"
@@ -63,11 +65,11 @@ class GpuGeometryTest : public test::VulkanTest {
   // The device tree is valid and the same bytes as the CPU tree: both run
   // the same float operations, none of which rounds differently (no FMA
   // contraction: the CPU build is ISO C++, lavapipe does not fuse).
-  void expectSameAsCpuBuild(const SegmentBuffers& segments) {
-    const Bvh cpu = buildLbvh(segments);
-    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
+  void expectSameAsCpuBuild(const HairCurves& curves) {
+    const Bvh cpu = buildLbvh(curveView(curves));
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves);
     const Bvh gpu = gpuBvh.download();
-    EXPECT_EQ(checkBvh(gpu, segments).error, "");
+    EXPECT_EQ(checkBvh(gpu, curveView(curves)).error, "");
     ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
     EXPECT_EQ(gpu.segmentParent, cpu.segmentParent);
     for (size_t i = 0; i < cpu.nodes.size(); ++i) {
@@ -99,73 +101,36 @@ TEST_F(GpuGeometryTest, RadixSortMatchesCpu) {
   }
 }
 
-// 16,000 segments each (2,000 strands x 8 segments).
+// 16,000 segments each (2,000 strands x 8 segments), as linear segments
+// and as Catmull-Rom curves; B-spline curves for the curly hair.
 TEST_F(GpuGeometryTest, BuildMatchesCpuForGeneratedModels) {
   const HairGeneratorParams p = modelParams(2000, 9);
   for (const HairModel& model : {generateFurBall(p), generateStraightHair(p), generateCurlyHair(p)}) {
-    expectSameAsCpuBuild(makeSegmentBuffers(model));
+    expectSameAsCpuBuild(makeHairCurves(model, CurveMode::Linear));
+    expectSameAsCpuBuild(makeHairCurves(model, CurveMode::CatmullRom));
   }
+  expectSameAsCpuBuild(makeHairCurves(generateCurlyHair(p), CurveMode::BSpline));
 }
 
 TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
-  expectSameAsCpuBuild(makeSegmentBuffers(identicalSegmentsModel()));
-  for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeSegmentBuffers(lineModel(points)));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    expectSameAsCpuBuild(makeHairCurves(identicalSegmentsModel(), mode));
+    for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeHairCurves(lineModel(points), mode));
+  }
 }
 
-// 150,000 segments.
+// 150,000 segments, linear and Catmull-Rom.
 TEST_F(GpuGeometryTest, BuildMatchesCpuForRealModel) {
   if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
-  expectSameAsCpuBuild(makeSegmentBuffers(loadHairFile(kRealModel)));
+  const HairModel model = loadHairFile(kRealModel);
+  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::Linear));
+  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::CatmullRom));
 }
-
-// Brute force over every segment, culled by a bounding sphere per segment
-// (independent of the BVH's boxes and slab test).
-class BruteForce {
- public:
-  explicit BruteForce(const SegmentBuffers& segments) {
-    const BvhView view{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
-                       segments.segmentFirstPoint.data()};
-    for (uint32_t i = 0; i < view.segmentCount; ++i) {
-      const f32::CurveSegment s = f32::bvhSegmentAt(view, i);
-      segmentList_.push_back(s);
-      centre_.push_back(0.5f * (s.p0 + s.p1));
-      reach_.push_back(0.5f * glm::length(s.p1 - s.p0) + std::max(s.r0, s.r1));
-    }
-  }
-
-  TraceHit closest(const TraceRay& r) const {
-    f32::CurveRay ray;
-    ray.origin = r.origin;
-    ray.dir = r.dir;
-    f32::CurveHit best = f32::curveMiss();
-    for (uint32_t i = 0; i < segmentList_.size(); ++i) {
-      const glm::vec3 toCentre = centre_[i] - ray.origin;
-      const float along = glm::dot(toCentre, ray.dir);
-      const float miss2 = glm::dot(toCentre, toCentre) - along * along;
-      if (along < -reach_[i] || miss2 > 1.0001f * reach_[i] * reach_[i] + 1e-12f) continue;
-      const f32::CurveHit hit = f32::intersectCurveSegment(segmentList_[i], i, ray, r.tMin, std::min(best.t, r.tMax));
-      if (hit.hit) best = hit;
-    }
-    return TraceHit{best.t, best.segment, best.u, best.h};
-  }
-
-  bool hits(const TraceRay& r, uint32_t segment) const {
-    f32::CurveRay ray;
-    ray.origin = r.origin;
-    ray.dir = r.dir;
-    return f32::intersectCurveSegment(segmentList_[segment], segment, ray, r.tMin, r.tMax).hit;
-  }
-
- private:
-  std::vector<f32::CurveSegment> segmentList_;
-  std::vector<glm::vec3> centre_;
-  std::vector<float> reach_;
-};
 
 // `cameraSide` x `cameraSide` camera rays, then random rays from points of
 // the model's bounding box in uniform random directions, `total` in all.
-std::vector<TraceRay> testRays(const SegmentBuffers& segments, uint32_t cameraSide, size_t total, unsigned seed) {
-  const BoundingSphere sphere = boundingSphere(segments);
+std::vector<TraceRay> testRays(const HairCurves& curves, uint32_t cameraSide, size_t total, unsigned seed) {
+  const BoundingSphere sphere = boundingSphere(curves);
   std::vector<TraceRay> rays = cameraRays(sphere.centre, sphere.radius, cameraSide, cameraSide, 30.0f);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
@@ -193,18 +158,28 @@ void expectSameHits(const std::vector<TraceHit>& gpu, const std::vector<TraceHit
   }
 }
 
-// Closest hits against brute force: the same segment, or where segments
-// tie (the joint ball neighbours share, touching strands) t equal within
-// 1e-5 relative: both then solve the same ball from different local
-// origins. Rays [0, bruteForceRays) are checked.
-void expectMatchesBruteForce(const SegmentBuffers& segments, const std::vector<TraceRay>& rays,
+f32::CurveRay curveRay(const TraceRay& r) {
+  f32::CurveRay ray;
+  ray.origin = r.origin;
+  ray.dir = r.dir;
+  return ray;
+}
+
+// Closest hits against brute force (tests/curve_brute_force.h): the same
+// segment, or where segments tie (the joint ball neighbours share, touching
+// strands) t equal within 1e-5 relative: both then solve the same ball
+// from different local origins (for cubic curves, the shared end ball is
+// the end of a flattening piece of each curve). Rays
+// [0, bruteForceRays) are checked; they start nowhere in particular
+// (ignoreSegment unset).
+void expectMatchesBruteForce(const HairCurves& curves, const std::vector<TraceRay>& rays,
                              const std::vector<TraceHit>& hits, size_t bruteForceRays) {
-  const BruteForce brute(segments);
+  const test::CurveBruteForce brute(curveView(curves));
   int hitCount = 0, ties = 0;
   for (size_t i = 0; i < bruteForceRays; ++i) {
-    const TraceHit expected = brute.closest(rays[i]);
-    ASSERT_EQ(hits[i].hit(), expected.hit()) << "ray " << i;
-    if (!expected.hit()) continue;
+    const f32::CurveHit expected = brute.closest(curveRay(rays[i]), rays[i].tMin, rays[i].tMax);
+    ASSERT_EQ(hits[i].hit(), expected.hit) << "ray " << i;
+    if (!expected.hit) continue;
     ++hitCount;
     if (hits[i].segment != expected.segment) {
       ++ties;
@@ -220,76 +195,107 @@ void expectMatchesBruteForce(const SegmentBuffers& segments, const std::vector<T
 
 // Any hit reports a hit exactly when closest hit does, and a segment the ray
 // really enters within its range.
-void expectAnyHitsAgree(const SegmentBuffers& segments, const std::vector<TraceRay>& rays,
+void expectAnyHitsAgree(const HairCurves& curves, const std::vector<TraceRay>& rays,
                         const std::vector<TraceHit>& anyHits, const std::vector<TraceHit>& closest) {
-  const BruteForce brute(segments);
+  const test::CurveBruteForce brute(curveView(curves));
   for (size_t i = 0; i < rays.size(); ++i) {
     ASSERT_EQ(anyHits[i].hit(), closest[i].hit()) << "ray " << i;
     if (anyHits[i].hit() && rays[i].ignoreSegment == kNoSegment) {
-      ASSERT_TRUE(brute.hits(rays[i], anyHits[i].segment)) << "ray " << i;
+      ASSERT_TRUE(brute.hits(curveRay(rays[i]), anyHits[i].segment, rays[i].tMin, rays[i].tMax)) << "ray " << i;
     }
   }
 }
 
-// Per generated model (1,600 to 3,200 segments): 100,000
-// rays (50,176 camera, the rest random from inside the volume) on the
-// device == on the CPU == brute force; any hit agrees; the random bounces
-// of the camera hits (continuing rays, ignoreSegment set) device == CPU.
-void traceAndCompare(vk::Context& ctx, const HairModel& model, unsigned seed) {
-  const SegmentBuffers segments = makeSegmentBuffers(model);
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, segments);
-  const Bvh cpuBvh = buildLbvh(segments);
-  const BvhView view = makeBvhView(cpuBvh, segments);
+// Per generated model (1,600 to 3,200 segments or curves): 100,000 rays
+// (50,176 camera, the rest random from inside the volume) on the device ==
+// on the CPU == brute force; any hit agrees; the random bounces of the
+// camera hits (continuing rays, ignoreSegment set) device == CPU.
+void traceAndCompare(vk::Context& ctx, const HairModel& model, CurveMode mode, unsigned seed) {
+  const HairCurves curves = makeHairCurves(model, mode);
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves);
+  const Bvh cpuBvh = buildLbvh(curveView(curves));
+  const BvhView view = makeBvhView(cpuBvh, curveView(curves));
 
-  const std::vector<TraceRay> rays = testRays(segments, 224, 100000, seed);
+  const std::vector<TraceRay> rays = testRays(curves, 224, 100000, seed);
   const std::vector<TraceHit> gpuHits = traceOnGpu(ctx, gpuBvh, rays, TraceMode::ClosestHit);
   const std::vector<TraceHit> cpuHits = traceOnCpu(view, rays, TraceMode::ClosestHit);
   expectSameHits(gpuHits, cpuHits, "closest");
-  expectMatchesBruteForce(segments, rays, cpuHits, rays.size());
-  expectAnyHitsAgree(segments, rays, traceOnGpu(ctx, gpuBvh, rays, TraceMode::AnyHit), cpuHits);
+  expectMatchesBruteForce(curves, rays, cpuHits, rays.size());
+  expectAnyHitsAgree(curves, rays, traceOnGpu(ctx, gpuBvh, rays, TraceMode::AnyHit), cpuHits);
 
   const std::vector<TraceRay> bounces = randomBounceRays(rays, cpuHits, seed);
   const std::vector<TraceHit> gpuBounceHits = traceOnGpu(ctx, gpuBvh, bounces, TraceMode::ClosestHit);
   expectSameHits(gpuBounceHits, traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
-  expectAnyHitsAgree(segments, bounces, traceOnGpu(ctx, gpuBvh, bounces, TraceMode::AnyHit), gpuBounceHits);
+  expectAnyHitsAgree(curves, bounces, traceOnGpu(ctx, gpuBvh, bounces, TraceMode::AnyHit), gpuBounceHits);
 }
 
 TEST_F(GpuGeometryTest, TraceFurBallMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), 41);
+  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), CurveMode::Linear, 41);
 }
 
 TEST_F(GpuGeometryTest, TraceStraightHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), 42);
+  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), CurveMode::Linear, 42);
 }
 
 TEST_F(GpuGeometryTest, TraceCurlyHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), 43);
+  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::Linear, 43);
 }
 
-// The real model (150,000 segments): 100,000 rays device == CPU, the first
-// 2,000 against brute force (slow over all segments).
-TEST_F(GpuGeometryTest, TraceRealModelMatchesCpuAndBruteForce) {
-  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
-  const SegmentBuffers segments = makeSegmentBuffers(loadHairFile(kRealModel));
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
-  const Bvh cpuBvh = buildLbvh(segments);
-  const std::vector<TraceRay> rays = testRays(segments, 224, 100000, 44);
-  const std::vector<TraceHit> gpuHits = traceOnGpu(ctx(), gpuBvh, rays, TraceMode::ClosestHit);
-  expectSameHits(gpuHits, traceOnCpu(makeBvhView(cpuBvh, segments), rays, TraceMode::ClosestHit), "closest");
-  // Every 50th ray: camera and interior rays alike.
+TEST_F(GpuGeometryTest, TraceCatmullRomFurBallMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), CurveMode::CatmullRom, 45);
+}
+
+TEST_F(GpuGeometryTest, TraceCatmullRomStraightHairMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), CurveMode::CatmullRom, 46);
+}
+
+TEST_F(GpuGeometryTest, TraceCatmullRomCurlyHairMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::CatmullRom, 47);
+}
+
+TEST_F(GpuGeometryTest, TraceBSplineCurlyHairMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::BSpline, 48);
+}
+
+// The real model (150,000 segments or curves): 100,000 rays device == CPU,
+// every 50th (2,000, camera and interior rays alike) against brute force
+// (slow over all primitives); any hit agrees and the random bounces
+// device == CPU.
+void traceRealModel(vk::Context& ctx, CurveMode mode, unsigned seed) {
+  const HairCurves curves = makeHairCurves(loadHairFile(kRealModel), mode);
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves);
+  const Bvh cpuBvh = buildLbvh(curveView(curves));
+  const BvhView view = makeBvhView(cpuBvh, curveView(curves));
+  const std::vector<TraceRay> rays = testRays(curves, 224, 100000, seed);
+  const std::vector<TraceHit> gpuHits = traceOnGpu(ctx, gpuBvh, rays, TraceMode::ClosestHit);
+  expectSameHits(gpuHits, traceOnCpu(view, rays, TraceMode::ClosestHit), "closest");
   std::vector<TraceRay> sampled;
   std::vector<TraceHit> sampledHits;
   for (size_t i = 0; i < rays.size(); i += 50) {
     sampled.push_back(rays[i]);
     sampledHits.push_back(gpuHits[i]);
   }
-  expectMatchesBruteForce(segments, sampled, sampledHits, sampled.size());
+  expectMatchesBruteForce(curves, sampled, sampledHits, sampled.size());
+  const std::vector<TraceHit> anyHits = traceOnGpu(ctx, gpuBvh, rays, TraceMode::AnyHit);
+  for (size_t i = 0; i < rays.size(); ++i) ASSERT_EQ(anyHits[i].hit(), gpuHits[i].hit()) << "ray " << i;
+  const std::vector<TraceRay> bounces = randomBounceRays(rays, gpuHits, seed);
+  expectSameHits(traceOnGpu(ctx, gpuBvh, bounces, TraceMode::ClosestHit),
+                 traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
+}
+
+TEST_F(GpuGeometryTest, TraceRealModelMatchesCpuAndBruteForce) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  traceRealModel(ctx(), CurveMode::Linear, 44);
+}
+
+TEST_F(GpuGeometryTest, TraceCatmullRomRealModelMatchesCpuAndBruteForce) {
+  if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
+  traceRealModel(ctx(), CurveMode::CatmullRom, 49);
 }
 
 TEST_F(GpuGeometryTest, TraceEmptyAndTinyTrees) {
   for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
-    const SegmentBuffers segments = makeSegmentBuffers(lineModel(points));
-    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), segments);
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), makeHairCurves(lineModel(points), CurveMode::Linear));
     TraceRay ray;
     ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
     ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);

@@ -131,7 +131,7 @@ TEST(HairFile, DegenerateButLegalLoadsAndTracesWithoutNaN) {
   std::filesystem::remove(path);
   const SegmentBuffers buffers = makeSegmentBuffers(model);
   const Bvh bvh = buildLbvh(buffers);
-  EXPECT_EQ(checkBvh(bvh, buffers).error, "");
+  EXPECT_EQ(checkBvh(bvh, curveView(buffers)).error, "");
   for (float x : {-0.05f, 0.0f, 0.05f, 3.0f}) {
     f32::CurveRay ray;
     ray.origin = glm::vec3(x, 0.01f, -2.0f);

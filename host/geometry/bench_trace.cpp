@@ -1,5 +1,6 @@
 // hairvk bench trace: LBVH build time, BVH memory and ray throughput on a
-// Vulkan device and on the CPU reference, per hair model.
+// Vulkan device and on the CPU reference, per hair model and curve mode.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "errors.h"
+#include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
 #include "geometry/hair_file.h"
@@ -76,6 +78,7 @@ ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhVi
 
 struct ModelResult {
   std::string name;
+  CurveMode mode;
   size_t segments;
   double deviceBuildMs, cpuBuildMs;
   vk::StageTimings stages;
@@ -85,23 +88,25 @@ struct ModelResult {
   ThroughputRow camera, secondary;
 };
 
-ModelResult benchModel(vk::Context& ctx, const BenchModel& model, uint32_t seed) {
+ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, uint32_t seed) {
   ModelResult result;
   result.name = model.name;
-  const SegmentBuffers segments = makeSegmentBuffers(model.hair);
-  result.segments = segments.segmentFirstPoint.size();
+  result.mode = mode;
+  const HairCurves curves = makeHairCurves(model.hair, mode);
+  const BvhView curvesOnly = curveView(curves);
+  result.segments = curves.segmentCount();
 
   const auto cpuStart = std::chrono::steady_clock::now();
-  const Bvh cpuBvh = buildLbvh(segments);
+  const Bvh cpuBvh = buildLbvh(curvesOnly);
   result.cpuBuildMs = secondsSince(cpuStart) * 1e3;
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, segments, &result.stages);
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, &result.stages);
   result.deviceBuildMs = sumMs(result.stages);
   result.identical = sameTree(gpuBvh.download(), cpuBvh);
   result.bvhBytes = gpuBvh.nodeBytes();
   result.geometryBytes = gpuBvh.geometryBytes();
 
-  const BvhView view = makeBvhView(cpuBvh, segments);
-  const BoundingSphere sphere = boundingSphere(segments);
+  const BvhView view = makeBvhView(cpuBvh, curvesOnly);
+  const BoundingSphere sphere = boundingSphere(curves);
   const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
   std::vector<TraceHit> cameraHits;
   result.cameraRays = camera.size();
@@ -113,30 +118,39 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, uint32_t seed)
 }
 
 void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, bool stats) {
-  std::printf("| %-24s | %9s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", "model", "segments",
-              "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree", "camera dev", "camera CPU",
-              "bounce dev", "bounce CPU");
-  std::printf("|--------------------------|-----------|--------------|-----------|---------|---------|-----------|"
-              "-----------------|-----------------|-----------------|-----------------|\n");
+  int nameWidth = 24;  // wide enough for the generated models' names; .hair paths widen it
+  for (const ModelResult& r : results) nameWidth = std::max(nameWidth, int(r.name.size()));
+  std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", nameWidth,
+              "model", "curve", "primitives", "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree",
+              "camera dev", "camera CPU", "bounce dev", "bounce CPU");
+  std::printf("|%s|-------------|------------|--------------|-----------|---------|---------|"
+              "-----------|-----------------|-----------------|-----------------|-----------------|\n",
+              std::string(nameWidth + 2, '-').c_str());
   for (const ModelResult& r : results) {
-    std::printf("| %-24s | %9zu | %9.1f ms | %6.1f ms | %7.2f | %7.2f | %9s | %8.3f Mray/s | %8.3f Mray/s | %8.3f Mray/s | %8.3f Mray/s |\n",
-                r.name.c_str(), r.segments, r.deviceBuildMs, r.cpuBuildMs, double(r.bvhBytes) / (1 << 20),
-                double(r.bvhBytes) / double(r.geometryBytes), r.identical ? "yes" : "NO",
-                r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
+    std::printf("| %-*s | %-11s | %10zu | %9.1f ms | %6.1f ms | %7.2f | %7.2f | %9s | %8.3f Mray/s | %8.3f Mray/s | "
+                "%8.3f Mray/s | %8.3f Mray/s |\n",
+                nameWidth, r.name.c_str(), curveModeName(r.mode), r.segments, r.deviceBuildMs, r.cpuBuildMs,
+                double(r.bvhBytes) / (1 << 20), double(r.bvhBytes) / double(r.geometryBytes),
+                r.identical ? "yes" : "NO", r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
                 r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6);
   }
+  const CurveFlattening flattening;
   std::printf("\ndevice: %s (build and rays/s from timestamps); CPU: float traversal on all threads, single-threaded "
-              "build, wall clock.\nsame tree: the device's BVH is byte for byte the CPU's. BVH/geo: node bytes over "
-              "point and segment-index bytes.\ncamera: %ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, "
-              "z up; bounce: one uniform random direction from each camera hit.\n",
-              deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees));
+              "build, wall clock.\nprimitives: linear segments or cubic Bezier curves (one per strand segment), "
+              "cubic flattened to at most 2^%u pieces within %g radii.\nsame tree: the device's BVH is byte for "
+              "byte the CPU's. BVH/geo: node bytes over point (control point) and segment-index bytes.\ncamera: "
+              "%ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, z up; bounce: one uniform random "
+              "direction from each camera hit.\n",
+              deviceName.c_str(), flattening.maxDepth, double(flattening.tolerance), kImageSize, kImageSize,
+              double(kFovDegrees));
   for (const ModelResult& r : results) {
-    std::printf("%s: %zu camera rays, %zu bounce rays\n", r.name.c_str(), r.cameraRays, r.secondaryRays);
+    std::printf("%s, %s: %zu camera rays, %zu bounce rays\n", r.name.c_str(), curveModeName(r.mode), r.cameraRays,
+                r.secondaryRays);
   }
   if (!stats) return;
   std::printf("\ndevice build stages (ms):\n");
   for (const ModelResult& r : results) {
-    std::printf("  %s:", r.name.c_str());
+    std::printf("  %s, %s:", r.name.c_str(), curveModeName(r.mode));
     for (const auto& [label, ms] : r.stages) std::printf("  %s %.2f", label.c_str(), ms);
     std::printf("\n");
   }
@@ -147,10 +161,18 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
 int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
-                        {"--device", "--strands", "--segments", "--seed"}, {"--stats"});
+                        {"--device", "--strands", "--segments", "--seed", "--curve"}, {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 8, 1, 10000));
   const uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xFFFFFFFFu));
+  // Without --curve: linear and Catmull-Rom, the modes issue 3 compares.
+  const std::string curve =
+      options.has("--curve") ? options.choice("--curve", "all", {"linear", "catmull-rom", "bspline", "all"}) : "";
+  std::vector<CurveMode> modes;
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline}) {
+    const bool chosen = curve.empty() ? mode != CurveMode::BSpline : curve == "all" || curve == curveModeName(mode);
+    if (chosen) modes.push_back(mode);
+  }
 
   std::vector<BenchModel> models;
   if (!hasModel) {
@@ -168,7 +190,9 @@ int runBenchTraceCommand(const Args& args) {
   contextOptions.deviceSelector = options.get("--device", "");
   vk::Context context(contextOptions);
   std::vector<ModelResult> results;
-  for (const BenchModel& model : models) results.push_back(benchModel(context, model, seed));
+  for (const BenchModel& model : models) {
+    for (CurveMode mode : modes) results.push_back(benchModel(context, model, mode, seed));
+  }
   printTable(results, context.deviceInfo().name, options.has("--stats"));
   return exitStatusAfterValidation(context, 0);
 }

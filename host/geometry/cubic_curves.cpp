@@ -75,9 +75,38 @@ CubicSegmentBuffers makeCubicSegmentBuffers(const HairModel& model, CurveMode mo
 }
 
 f32::CubicCurve cubicCurveAt(const CubicSegmentBuffers& buffers, std::size_t segment) {
-  f32::CubicCurve curve;
-  for (int i = 0; i < 4; ++i) curve.control[i] = buffers.controlPointRadius[4 * segment + i];
-  return curve;
+  const BvhView curves{0, uint32_t(buffers.segmentFirstPoint.size()), nullptr, buffers.controlPointRadius.data(),
+                       buffers.segmentFirstPoint.data(), f32::BVH_CURVE_CUBIC};
+  return f32::bvhCubicCurveAt(curves, uint32_t(segment));
+}
+
+HairCurves makeHairCurves(const HairModel& model, CurveMode mode) {
+  if (mode == CurveMode::Linear) {
+    SegmentBuffers segments = makeSegmentBuffers(model);
+    return HairCurves{mode, std::move(segments.pointRadius), std::move(segments.segmentFirstPoint)};
+  }
+  CubicSegmentBuffers cubic = makeCubicSegmentBuffers(model, mode);
+  return HairCurves{mode, std::move(cubic.controlPointRadius), std::move(cubic.segmentFirstPoint)};
+}
+
+BvhView curveView(const HairCurves& curves, CurveFlattening flattening) {
+  return BvhView{0,
+                 uint32_t(curves.segmentCount()),
+                 nullptr,
+                 curves.pointRadius.data(),
+                 curves.segmentFirstPoint.data(),
+                 curves.bvhCurveMode(),
+                 flattening.maxDepth,
+                 flattening.tolerance};
+}
+
+const char* curveModeName(CurveMode mode) {
+  switch (mode) {
+    case CurveMode::Linear: return "linear";
+    case CurveMode::CatmullRom: return "catmull-rom";
+    case CurveMode::BSpline: return "bspline";
+  }
+  return "?";
 }
 
 }  // namespace hairvk

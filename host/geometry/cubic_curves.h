@@ -52,4 +52,29 @@ CubicSegmentBuffers makeCubicSegmentBuffers(const HairModel& model, CurveMode mo
 
 f32::CubicCurve cubicCurveAt(const CubicSegmentBuffers& buffers, std::size_t segment);
 
+// A model's curves in one mode as the BVH is built over and traverses them
+// (host/geometry/lbvh.h, gpu_lbvh.h, trace.h): Linear gives round linear
+// segments (BVH_CURVE_LINEAR, SegmentBuffers); CatmullRom and BSpline give
+// cubic curves (BVH_CURVE_CUBIC, CubicSegmentBuffers' records). Both index
+// segments alike, so strand neighbours are found the same way.
+struct HairCurves {
+  CurveMode mode;
+  // Linear: one per strand point; cubic: 4 Bezier control points per
+  // segment. xyz = (control) point, w = radius.
+  std::vector<glm::vec4> pointRadius;
+  std::vector<uint32_t> segmentFirstPoint;
+
+  std::size_t segmentCount() const { return segmentFirstPoint.size(); }
+  uint32_t bvhCurveMode() const { return mode == CurveMode::Linear ? f32::BVH_CURVE_LINEAR : f32::BVH_CURVE_CUBIC; }
+};
+
+HairCurves makeHairCurves(const HairModel& model, CurveMode mode);
+
+// The curves without a tree (for buildLbvh, checkBvh, brute force);
+// makeBvhView adds the tree.
+BvhView curveView(const HairCurves& curves, CurveFlattening flattening = {});
+
+// "linear", "catmull-rom", "bspline": the CLI's names.
+const char* curveModeName(CurveMode mode);
+
 }  // namespace hairvk

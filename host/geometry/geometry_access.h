@@ -1,7 +1,8 @@
 // Host definitions of the shared geometry's buffer accessors. No include
 // guard: host/host/shader_math.h includes this once per precision,
 // after shared_geometry.glsl, inside hairvk::f32 / hairvk::f64. A kernel
-// defines the same four functions over its bound buffers.
+// defines the same functions over its bound buffers
+// (shaders/bvh_kernel_buffers.glsl).
 
 SHARED_FN uint sortedKeyAt(SortedKeysView keys, uint index) {
   return keys.keys[index];
@@ -29,6 +30,13 @@ SHARED_FN CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
   segment.p1 = Real3(b.x, b.y, b.z);
   segment.r1 = Real(b.w);
   return segment;
+}
+
+// Curve i's record: pointRadius[4 i .. 4 i + 3].
+SHARED_FN CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
+  CubicCurve curve;
+  for (uint i = 0; i < 4; ++i) curve.control[i] = Real4(view.pointRadius[4 * std::size_t(segmentIndex) + i]);
+  return curve;
 }
 
 SHARED_FN uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {

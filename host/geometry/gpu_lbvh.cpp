@@ -125,8 +125,8 @@ class RadixSorter {
 
 // Trees of fewer than two segments have no internal node for the Karras
 // pass to compute; buildLbvh's special case is uploaded as it is.
-void uploadTinyTree(GpuBvh& gpu, const SegmentBuffers& segments) {
-  const Bvh bvh = buildLbvh(segments);
+void uploadTinyTree(GpuBvh& gpu, const HairCurves& curves) {
+  const Bvh bvh = buildLbvh(curveView(curves));
   gpu.nodes.upload(bvh.nodes);
   gpu.segmentParent.upload(bvh.segmentParent);
 }
@@ -140,30 +140,32 @@ Bvh GpuBvh::download() const {
   return bvh;
 }
 
-GpuBvh buildLbvhOnGpu(vk::Context& ctx, const SegmentBuffers& segments, vk::StageTimings* stages) {
-  if (segments.segmentFirstPoint.size() > std::numeric_limits<uint32_t>::max() / 2) {
-    throw vk::VulkanError("GPU BVH build: " + std::to_string(segments.segmentFirstPoint.size()) +
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages) {
+  if (curves.segmentCount() > std::numeric_limits<uint32_t>::max() / 2) {
+    throw vk::VulkanError("GPU BVH build: " + std::to_string(curves.segmentCount()) +
                           " segments do not fit 31-bit leaf indices");
   }
-  const uint32_t count = uint32_t(segments.segmentFirstPoint.size());
+  const uint32_t count = uint32_t(curves.segmentCount());
   const uint32_t nodeCount = count == 0 ? 0 : std::max(count - 1, 1u);
   GpuBvh gpu{count,
              nodeCount,
+             curves.bvhCurveMode(),
+             CurveFlattening{},
              deviceBuffer(ctx, "bvh nodes", uint64_t(nodeCount) * sizeof(BvhNodeRecord)),
-             deviceBuffer(ctx, "segment points", uint64_t(segments.pointRadius.size()) * sizeof(glm::vec4)),
+             deviceBuffer(ctx, "segment points", uint64_t(curves.pointRadius.size()) * sizeof(glm::vec4)),
              deviceBuffer(ctx, "segment first points", uint64_t(count) * 4),
              deviceBuffer(ctx, "segment parents", uint64_t(count) * 4)};
-  gpu.pointRadius.upload(segments.pointRadius);
-  gpu.segmentFirstPoint.upload(segments.segmentFirstPoint);
+  gpu.pointRadius.upload(curves.pointRadius);
+  gpu.segmentFirstPoint.upload(curves.segmentFirstPoint);
   if (stages) stages->clear();
   if (count < 2) {
-    uploadTinyTree(gpu, segments);
+    uploadTinyTree(gpu, curves);
     return gpu;
   }
   requireSubgroupArithmetic(ctx);
 
   const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
-  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4);
+  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4, {{1, gpu.curveMode}});
   const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", 4);
   const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 4);
   const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4, {{1, climbNeedsFences(ctx) ? 1u : 0u}});

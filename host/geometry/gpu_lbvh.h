@@ -6,19 +6,22 @@
 #include <cstdint>
 #include <vector>
 
-#include "geometry/hair_model.h"
+#include "geometry/cubic_curves.h"
 #include "geometry/lbvh.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
 
 namespace hairvk {
 
-// A BVH as the kernels bind it: nodes (BvhNodeRecord), the segments'
-// points and first-point indices (SegmentBuffers) and each segment's
-// parent node.
+// A BVH as the kernels bind it: nodes (BvhNodeRecord), the curves' points
+// and first-point indices (HairCurves) and each segment's parent node.
 struct GpuBvh {
   uint32_t segmentCount;
   uint32_t nodeCount;
+  uint32_t curveMode;  // BVH_CURVE_LINEAR or BVH_CURVE_CUBIC
+  // How traversals flatten cubic curves; a traversal setting, free to
+  // change after the build (boxes hold every flattening).
+  CurveFlattening flattening;
   vk::Buffer nodes;
   vk::Buffer pointRadius;
   vk::Buffer segmentFirstPoint;
@@ -33,12 +36,12 @@ struct GpuBvh {
 };
 
 // Runs the five passes of shaders/bvh_build.glsl in one submission; the
-// result is node-for-node what buildLbvh(segments) builds. `stages` gets
+// result is node-for-node what buildLbvh(curveView(curves)) builds. `stages` gets
 // each pass's device time (timestamps; empty without them). Throws
 // vk::VulkanError naming the buffer when one would exceed the device's
 // maxStorageBufferRange (nodes take 64 bytes per segment), and when the
 // device lacks the subgroup operations the sort uses.
-GpuBvh buildLbvhOnGpu(vk::Context& ctx, const SegmentBuffers& segments, vk::StageTimings* stages = nullptr);
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr);
 
 // The build's sort pass on its own: a stable LSD radix sort of (key, value)
 // pairs, the same passes as radixSortPairs on the CPU.

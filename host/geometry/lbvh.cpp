@@ -13,24 +13,28 @@ constexpr uint32_t kNoNode = 0xFFFFFFFFu;
 // Elements per radix-sort block: one workgroup's tile in the GPU passes.
 constexpr std::size_t kRadixBlockSize = 4096;
 
-f32::CurveSegment segmentAt(const SegmentBuffers& segments, std::size_t i) {
-  const BvhView segmentsOnly{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
-                             segments.segmentFirstPoint.data()};
-  return f32::bvhSegmentAt(segmentsOnly, uint32_t(i));
-}
-
-// Whether a box holds a segment's solid: both end balls.
-bool boxHoldsSegment(const Aabb& box, const f32::CurveSegment& s) {
+// Whether a box holds primitive i's solid: for a linear segment both end
+// balls; for a cubic curve every control point's ball of the largest
+// control radius (their hull holds the curve).
+bool boxHoldsPrimitive(const Aabb& box, const BvhView& curves, uint32_t i) {
   auto holdsBall = [&](glm::vec3 centre, float r) {
     return glm::all(glm::lessThanEqual(box.lo, centre - r)) && glm::all(glm::lessThanEqual(centre + r, box.hi));
   };
+  if (curves.curveMode == f32::BVH_CURVE_CUBIC) {
+    const f32::CubicCurve curve = f32::bvhCubicCurveAt(curves, i);
+    const float r = f32::cubicMaxRadius(curve);
+    bool holds = true;
+    for (const glm::vec4& c : curve.control) holds = holds && holdsBall(glm::vec3(c), r);
+    return holds;
+  }
+  const f32::CurveSegment s = f32::bvhSegmentAt(curves, i);
   return holdsBall(s.p0, s.r0) && holdsBall(s.p1, s.r1);
 }
 
-// Pass 1: segment boxes.
-std::vector<Aabb> segmentBoundsPass(const SegmentBuffers& segments) {
-  std::vector<Aabb> boxes(segments.segmentFirstPoint.size());
-  for (std::size_t i = 0; i < boxes.size(); ++i) boxes[i] = f32::curveSegmentBounds(segmentAt(segments, i));
+// Pass 1: primitive boxes.
+std::vector<Aabb> primitiveBoundsPass(const BvhView& curves) {
+  std::vector<Aabb> boxes(curves.segmentCount);
+  for (uint32_t i = 0; i < curves.segmentCount; ++i) boxes[i] = f32::bvhPrimitiveBounds(curves, i);
   return boxes;
 }
 
@@ -108,11 +112,13 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values) 
   }
 }
 
-Bvh buildLbvh(const SegmentBuffers& segments) {
-  const std::size_t count = segments.segmentFirstPoint.size();
+Bvh buildLbvh(const SegmentBuffers& segments) { return buildLbvh(curveView(segments)); }
+
+Bvh buildLbvh(const BvhView& curves) {
+  const std::size_t count = curves.segmentCount;
   Bvh bvh;
   if (count == 0) return bvh;
-  const std::vector<Aabb> boxes = segmentBoundsPass(segments);
+  const std::vector<Aabb> boxes = primitiveBoundsPass(curves);
   bvh.segmentParent.assign(count, 0);
   if (count == 1) {
     bvh.nodes.resize(1);
@@ -165,9 +171,9 @@ Bvh buildLbvh(const SegmentBuffers& segments) {
   return bvh;
 }
 
-BvhCheck checkBvh(const Bvh& bvh, const SegmentBuffers& segments) {
+BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
   BvhCheck check;
-  const std::size_t count = segments.segmentFirstPoint.size();
+  const std::size_t count = curves.segmentCount;
   const std::size_t expectedNodes = count == 0 ? 0 : std::max<std::size_t>(count - 1, 1);
   if (bvh.nodes.size() != expectedNodes) {
     check.error = "node count " + std::to_string(bvh.nodes.size()) + ", expected " + std::to_string(expectedNodes);
@@ -206,7 +212,7 @@ BvhCheck checkBvh(const Bvh& bvh, const SegmentBuffers& segments) {
           fail(node, "segment " + std::to_string(segment) + " in two leaves");
         } else if (bvh.segmentParent[segment] != node) {
           fail(node, "segment " + std::to_string(segment) + " has the wrong parent");
-        } else if (!boxHoldsSegment(box, segmentAt(segments, segment))) {
+        } else if (!boxHoldsPrimitive(box, curves, segment)) {
           fail(node, "box does not contain segment " + std::to_string(segment));
         }
       } else if (child >= bvh.nodes.size() || reached[child]) {
@@ -235,9 +241,20 @@ BvhCheck checkBvh(const Bvh& bvh, const SegmentBuffers& segments) {
   return check;
 }
 
+BvhView curveView(const SegmentBuffers& segments) {
+  return BvhView{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
+                 segments.segmentFirstPoint.data(), f32::BVH_CURVE_LINEAR};
+}
+
+BvhView makeBvhView(const Bvh& bvh, const BvhView& curves) {
+  BvhView view = curves;
+  view.nodeCount = uint32_t(bvh.nodes.size());
+  view.nodes = bvh.nodes.data();
+  return view;
+}
+
 BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments) {
-  return BvhView{uint32_t(bvh.nodes.size()), uint32_t(segments.segmentFirstPoint.size()), bvh.nodes.data(),
-                 segments.pointRadius.data(), segments.segmentFirstPoint.data()};
+  return makeBvhView(bvh, curveView(segments));
 }
 
 }  // namespace hairvk

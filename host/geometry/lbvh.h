@@ -1,6 +1,9 @@
 // Linear BVH over hair segments (Karras 2012), built on the CPU by the same
-// passes the GPU build will run (shaders/bvh_build.glsl), and the views the
-// shared traversal reads it through (host/host/shader_math.h).
+// passes the GPU build runs (shaders/bvh_build.glsl), and the views the
+// shared traversal reads it through (host/host/shader_math.h). The leaves
+// are round linear segments or round cubic curves (the view's curve mode,
+// shaders/bvh_traverse.glsl "Curve modes"); the build needs only their
+// boxes.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +35,46 @@ struct Bvh {
   std::vector<uint32_t> segmentParent;  // node whose child is segment i
 };
 
-Bvh buildLbvh(const SegmentBuffers& segments);
+// How finely the traversal flattens cubic curves (shaders/curve_cubic.glsl
+// CubicFlattening), the speed/accuracy knob: a curve is flattened to the
+// fewest pieces, at most 2^maxDepth, that keep its deviation (Wang's bound)
+// under tolerance x its largest radius. Each extra level doubles the pieces
+// (about two more piece visits per ray crossing a curve) and quarters the
+// bound; the depth cap binds only for curves whose bound exceeds
+// tolerance x 4^maxDepth radii (64 radii with the defaults). A call then
+// makes at most 2^(maxDepth+1) - 1 = 63 piece visits.
+struct CurveFlattening {
+  uint32_t maxDepth = 5;
+  float tolerance = 1.0f / 16;
+};
+
+// The GLSL views' C++ twins (kernel side: shaders/bvh_kernel_view.glsl).
+// curveMode is BVH_CURVE_LINEAR (0) or BVH_CURVE_CUBIC (1); pointRadius
+// then holds one point per strand point or four Bezier control points per
+// curve (xyz, w = radius). The cubic fields are unused for linear.
+struct BvhView {
+  uint32_t nodeCount;
+  uint32_t segmentCount;
+  const BvhNodeRecord* nodes;
+  const glm::vec4* pointRadius;
+  const uint32_t* segmentFirstPoint;
+  uint32_t curveMode = 0;
+  uint32_t cubicMaxDepth = 0;
+  float cubicTolerance = 0.0f;
+};
+
+// Linear segments without a tree (for buildLbvh, checkBvh, brute force);
+// cubic curves: curveView in host/geometry/cubic_curves.h.
+BvhView curveView(const SegmentBuffers& segments);
+
+// The tree over `curves` for traversal.
+BvhView makeBvhView(const Bvh& bvh, const BvhView& curves);
+BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
+
+// Over the curves of `curves` (a view without nodes: curveView), boxed by
+// bvhPrimitiveBounds of its curve mode.
+Bvh buildLbvh(const BvhView& curves);
+Bvh buildLbvh(const SegmentBuffers& segments);  // linear segments
 
 // Stable LSD radix sort of (key, value) pairs by keys of MORTON_KEY_BITS
 // bits, as per-block histogram, prefix-sum and scatter passes.
@@ -46,24 +88,16 @@ struct BvhCheck {
 // Checks the structure: every segment in exactly one leaf, every internal
 // node but the root the child of exactly one node, parents consistent,
 // every child box inside its parent's box, leaf boxes containing their
-// segment's solid, and a depth the traversal stack holds.
-BvhCheck checkBvh(const Bvh& bvh, const SegmentBuffers& segments);
+// segment's solid (linear: both end balls; cubic: every control point's
+// ball of the largest control radius, which hold the curve by the convex
+// hull property), and a depth the traversal stack holds.
+BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves);
 
-// What the shared code reads buffers through (see bvh_build.glsl and
-// bvh_traverse.glsl). Non-owning, like a bound descriptor.
+// What the shared build reads sorted keys through (bvh_build.glsl).
+// Non-owning, like a bound descriptor.
 struct SortedKeysView {
   uint32_t count;
   const uint32_t* keys;
 };
-
-struct BvhView {
-  uint32_t nodeCount;
-  uint32_t segmentCount;
-  const BvhNodeRecord* nodes;
-  const glm::vec4* pointRadius;
-  const uint32_t* segmentFirstPoint;
-};
-
-BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
 
 }  // namespace hairvk

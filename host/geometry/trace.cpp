@@ -1,6 +1,7 @@
 #include "geometry/trace.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <thread>
 
@@ -30,7 +31,11 @@ TraceHit toTraceHit(const f32::CurveHit& hit) {
 std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<const TraceRay> rays, TraceMode mode,
                                  double* kernelMs) {
   const vk::Kernel kernel(ctx, "trace_rays", embeddedShader("trace_rays"), 5, sizeof(TracePush),
-                          {{0, kTraceLocalSize}, {1, mode == TraceMode::AnyHit ? 1u : 0u}});
+                          {{0, kTraceLocalSize},
+                           {1, mode == TraceMode::AnyHit ? 1u : 0u},
+                           {2, bvh.curveMode},
+                           {3, bvh.flattening.maxDepth},
+                           {4, std::bit_cast<uint32_t>(bvh.flattening.tolerance)}});
   // Batches fit one storage-buffer range and one dispatch's workgroup count.
   const uint64_t byRange = ctx.limits().maxStorageBufferRange / sizeof(TraceRay);
   const uint64_t byGroups = uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kTraceLocalSize;
@@ -117,9 +122,9 @@ std::vector<TraceRay> randomBounceRays(std::span<const TraceRay> rays, std::span
   return bounces;
 }
 
-BoundingSphere boundingSphere(const SegmentBuffers& segments) {
+BoundingSphere boundingSphere(const HairCurves& curves) {
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  for (const glm::vec4& p : segments.pointRadius) {
+  for (const glm::vec4& p : curves.pointRadius) {
     lo = glm::min(lo, glm::vec3(p) - p.w);
     hi = glm::max(hi, glm::vec3(p) + p.w);
   }

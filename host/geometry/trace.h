@@ -1,6 +1,8 @@
 // Ray traversal of a hair BVH on a Vulkan device (shaders/trace_rays.comp)
 // and, for reference, on the CPU over all threads; both run the shared
-// bvhTraverse (shaders/bvh_traverse.glsl) in float.
+// bvhTraverse (shaders/bvh_traverse.glsl) in float, over linear segments or
+// cubic curves as the BVH's curve mode says (GpuBvh::curveMode and
+// ::flattening on the device, the BvhView's fields on the CPU).
 #pragma once
 
 #include <cstdint>
@@ -35,7 +37,7 @@ static_assert(sizeof(TraceRay) == 48, "TraceRay must match shaders/trace_rays.co
 struct TraceHit {
   float t;
   uint32_t segment;
-  float u;  // along the segment
+  float u;  // along the segment (curve)
   float h;  // across the fibre, [-1, 1]
   bool hit() const { return segment != kNoSegment; }
 };
@@ -64,11 +66,12 @@ std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uin
 // ignoring the hit segment: one random bounce. Misses give no ray.
 std::vector<TraceRay> randomBounceRays(std::span<const TraceRay> rays, std::span<const TraceHit> hits, uint32_t seed);
 
-// The bounding sphere of the segments' solids (centre of their box).
+// A bounding sphere of the curves' solids (centre of the box of their
+// points or control points, widened by each one's radius).
 struct BoundingSphere {
   glm::vec3 centre;
   float radius;
 };
-BoundingSphere boundingSphere(const SegmentBuffers& segments);
+BoundingSphere boundingSphere(const HairCurves& curves);
 
 }  // namespace hairvk

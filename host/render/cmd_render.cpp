@@ -1,0 +1,204 @@
+// hairvk render: a scene file to an image on the CPU reference renderer.
+// hairvk merge: renders of one scene with different seeds averaged by spp.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "commands.h"
+#include "errors.h"
+#include "render/cpu_renderer.h"
+#include "render/image_io.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+
+namespace hairvk {
+
+namespace {
+
+const char* kRenderHelp =
+    "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
+    "                     [--device cpu|gpu] [--precision float|double] [--threads N] [--stats]\n"
+    "\n"
+    "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
+    "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
+    "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
+    "reference renderer in --precision float (default) or double; the GPU renderer is not implemented\n"
+    "yet. Ctrl-C or SIGTERM finishes the current pass and writes the image with the samples done.\n";
+
+const char* kMergeHelp =
+    "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
+    "\n"
+    "Averages renders of the same size, each weighted by its spp attribute; OUT's spp is the sum.\n";
+
+std::atomic<bool> gStopRequested{false};
+
+extern "C" void requestStop(int) { gStopRequested.store(true); }
+
+// SIGINT and SIGTERM set gStopRequested while this lives.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    gStopRequested.store(false);
+    struct sigaction action {};
+    action.sa_handler = requestStop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previousInt_);
+    sigaction(SIGTERM, &action, &previousTerm_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &previousInt_, nullptr);
+    sigaction(SIGTERM, &previousTerm_, nullptr);
+  }
+
+ private:
+  struct sigaction previousInt_ {};
+  struct sigaction previousTerm_ {};
+};
+
+// "WxH" with both in [1, 16384].
+glm::uvec2 parseResolution(const std::string& text) {
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
+      h > 16384 || text[0] == '-' || text[0] == '+')
+    throw InputError("render: --res = '" + text + "' is not WxH with W and H in [1, 16384]");
+  return {w, h};
+}
+
+// The output's directory must exist before hours of rendering go into it.
+void checkOutputDirectory(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError(path + ": the output directory does not exist");
+}
+
+}  // namespace
+
+int runRenderCommand(const Args& allArgs) {
+  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
+    std::fputs(kRenderHelp, stdout);
+    return 0;
+  }
+  if (allArgs.empty() || allArgs[0].empty() || allArgs[0][0] == '-')
+    throw InputError(std::string("render: expected a scene file first\n") + kRenderHelp);
+  const std::string scenePath = allArgs[0];
+  Options options("render", Args(allArgs.begin() + 1, allArgs.end()),
+                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads"}, {"--stats"});
+  const std::string device = options.choice("--device", "cpu", {"cpu", "gpu"});
+  const Precision precision =
+      options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
+  const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
+  if (options.has("--res")) parseResolution(options.get("--res", ""));
+  options.unsignedValue("--spp", 1, 1, 1u << 24);
+  options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
+  if (options.has("-o")) imageFormatOf(options.get("-o", ""));
+  if (device == "gpu") throw InputError("render: the GPU renderer is not implemented yet; use --device cpu");
+
+  Scene scene = loadScene(scenePath);
+  if (options.has("--res")) {
+    glm::uvec2 res = parseResolution(options.get("--res", ""));
+    scene.camera.width = res.x;
+    scene.camera.height = res.y;
+  }
+  scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
+  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  const std::string output = options.get("-o", scene.film.output);
+  imageFormatOf(output);
+  checkOutputDirectory(output);
+
+  const RenderScene renderScene = buildRenderScene(scene);
+  CpuRenderOptions renderOptions;
+  renderOptions.spp = scene.film.spp;
+  renderOptions.seed = scene.film.seed;
+  renderOptions.precision = precision;
+  renderOptions.threads = threads;
+  renderOptions.stop = &gStopRequested;
+  const bool tty = ::isatty(STDERR_FILENO);
+  renderOptions.onPass = [&](uint32_t done, const RenderStats& stats) {
+    std::fprintf(stderr, tty ? "\rrender: pass %u/%u, %.2f s" : "render: pass %u/%u, %.2f s\n", done,
+                 scene.film.spp, stats.seconds);
+    std::fflush(stderr);
+  };
+  CpuRender render;
+  {
+    StopOnSignal stopOnSignal;
+    render = renderCpu(renderScene, scene.camera, scene.integrator, renderOptions);
+  }
+  if (tty) std::fputc('\n', stderr);
+  if (render.film.samplesPerPixel < scene.film.spp)
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n",
+                 render.film.samplesPerPixel, scene.film.spp);
+  if (render.film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
+
+  ImageMetadata metadata;
+  metadata.spp = render.film.samplesPerPixel;
+  metadata.seed = scene.film.seed;
+  metadata.renderSeconds = render.stats.seconds;
+  metadata.scene = scenePath;
+  writeImage(output, render.film.mean(), metadata);
+
+  if (options.has("--stats")) {
+    const RenderStats& s = render.stats;
+    std::printf("resolution      %ux%u\n", render.film.width, render.film.height);
+    std::printf("spp             %u\n", render.film.samplesPerPixel);
+    std::printf("segments        %zu\n", renderScene.hairSegments.segmentFirstPoint.size());
+    std::printf("render seconds  %.3f\n", s.seconds);
+    std::printf("paths           %llu\n", (unsigned long long)s.paths);
+    std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)s.rays, s.rays / s.seconds * 1e-6);
+    std::printf("shadow rays     %llu (%.3f M/s)\n", (unsigned long long)s.shadowRays, s.shadowRays / s.seconds * 1e-6);
+    std::printf("rays per path   %.2f\n", double(s.rays) / double(s.paths));
+  }
+  return 0;
+}
+
+int runMergeCommand(const Args& allArgs) {
+  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
+    std::fputs(kMergeHelp, stdout);
+    return 0;
+  }
+  std::vector<std::string> inputs;
+  Args flags;
+  for (size_t i = 0; i < allArgs.size(); ++i) {
+    if (!allArgs[i].empty() && allArgs[i][0] == '-') {
+      flags.push_back(allArgs[i]);
+      if (i + 1 < allArgs.size()) flags.push_back(allArgs[++i]);
+    } else {
+      inputs.push_back(allArgs[i]);
+    }
+  }
+  Options options("merge", flags, {"-o"});
+  const std::string output = options.required("-o");
+  if (imageFormatOf(output) != ImageFormat::Exr) throw InputError(output + ": merge writes .exr only");
+  if (inputs.size() < 2) throw InputError(std::string("merge: expected at least two input files\n") + kMergeHelp);
+  checkOutputDirectory(output);
+
+  std::vector<ExrFile> files;
+  for (const std::string& path : inputs) {
+    files.push_back(readExr(path));
+    const ExrFile& f = files.back();
+    if (f.metadata.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?)");
+    if (f.image.width != files[0].image.width || f.image.height != files[0].image.height)
+      throw InputError(path + ": " + std::to_string(f.image.width) + "x" + std::to_string(f.image.height) +
+                       " differs from " + inputs[0] + "'s " + std::to_string(files[0].image.width) + "x" +
+                       std::to_string(files[0].image.height));
+  }
+  ImageMetadata metadata = files[0].metadata;
+  metadata.spp = 0;
+  metadata.renderSeconds = 0;
+  std::vector<glm::dvec3> sum(files[0].image.pixels.size(), glm::dvec3(0));
+  for (const ExrFile& f : files) {
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(f.image.pixels[i]) * double(f.metadata.spp);
+    metadata.spp += f.metadata.spp;
+    metadata.renderSeconds += f.metadata.renderSeconds;
+  }
+  RgbImage merged = files[0].image;
+  for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(metadata.spp));
+  writeImage(output, merged, metadata);
+  return 0;
+}
+
+}  // namespace hairvk

@@ -1,0 +1,107 @@
+#include "render/cpu_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "render/render_math.h"
+
+namespace hairvk {
+
+namespace f32 {
+#include "render/path_loop.inl"
+}  // namespace f32
+namespace f64 {
+#include "render/path_loop.inl"
+}  // namespace f64
+
+namespace {
+
+constexpr uint32_t kTileSize = 8;
+
+struct PassCounters {
+  uint64_t rays = 0;
+  uint64_t shadowRays = 0;
+};
+
+// One sample for every pixel of the tiles this worker takes. Camera and
+// Settings are f32:: or f64:: types; the calls find their precision's
+// functions through them.
+template <class Camera, class Settings>
+PassCounters renderPassTiles(const RenderSceneView& view, const Camera& camera, const Settings& settings, Film& film,
+                             uint32_t sampleIndex, std::atomic<uint32_t>& nextTile) {
+  PassCounters counters;
+  const uint32_t tilesX = (film.width + kTileSize - 1) / kTileSize;
+  const uint32_t tilesY = (film.height + kTileSize - 1) / kTileSize;
+  const glm::uvec2 resolution(film.width, film.height);
+  for (uint32_t tile = nextTile++; tile < tilesX * tilesY; tile = nextTile++) {
+    const uint32_t x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+    for (uint32_t y = y0; y < std::min(y0 + kTileSize, film.height); ++y) {
+      for (uint32_t x = x0; x < std::min(x0 + kTileSize, film.width); ++x) {
+        auto sample = tracePathSample(view, camera, settings, glm::uvec2(x, y), resolution, sampleIndex);
+        const glm::dvec3 radiance(sample.radiance);
+        const size_t pixel = size_t(y) * film.width + x;
+        film.sum[pixel] += radiance;
+        film.sumSquares[pixel] += radiance * radiance;
+        counters.rays += sample.rays;
+        counters.shadowRays += sample.shadowRays;
+      }
+    }
+  }
+  return counters;
+}
+
+}  // namespace
+
+RgbImage Film::mean() const {
+  RgbImage image;
+  image.width = width;
+  image.height = height;
+  image.pixels.resize(sum.size());
+  for (size_t i = 0; i < sum.size(); ++i)
+    image.pixels[i] = samplesPerPixel > 0 ? glm::vec3(sum[i] / double(samplesPerPixel)) : glm::vec3(0);
+  return image;
+}
+
+CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const IntegratorDesc& integrator,
+                    const CpuRenderOptions& options) {
+  CpuRender render;
+  Film& film = render.film;
+  film.width = camera.width;
+  film.height = camera.height;
+  film.sum.assign(size_t(film.width) * film.height, glm::dvec3(0));
+  film.sumSquares = film.sum;
+  const RenderSceneView view = scene.view();
+  const f32::PinholeCamera camera32 = f32::cameraFor(camera);
+  const f64::PinholeCamera camera64 = f64::cameraFor(camera);
+  const f32::RenderSettings settings32 = f32::settingsFor(integrator, options.seed);
+  const f64::RenderSettings settings64 = f64::settingsFor(integrator, options.seed);
+  const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const auto start = std::chrono::steady_clock::now();
+
+  for (uint32_t pass = 0; pass < options.spp; ++pass) {
+    if (options.stop && options.stop->load()) break;
+    std::atomic<uint32_t> nextTile{0};
+    std::vector<PassCounters> counters(threads);
+    std::vector<std::thread> workers;
+    for (unsigned t = 0; t < threads; ++t) {
+      workers.emplace_back([&, t] {
+        counters[t] = options.precision == Precision::Float
+                          ? renderPassTiles(view, camera32, settings32, film, pass, nextTile)
+                          : renderPassTiles(view, camera64, settings64, film, pass, nextTile);
+      });
+    }
+    for (std::thread& w : workers) w.join();
+    for (const PassCounters& c : counters) {
+      render.stats.rays += c.rays;
+      render.stats.shadowRays += c.shadowRays;
+    }
+    ++film.samplesPerPixel;
+    render.stats.paths += uint64_t(film.width) * film.height;
+    render.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.onPass) options.onPass(film.samplesPerPixel, render.stats);
+  }
+  return render;
+}
+
+}  // namespace hairvk

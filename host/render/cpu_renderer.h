@@ -1,0 +1,57 @@
+// The CPU reference renderer: one path at a time per pixel sample, the
+// shared per-bounce math (shaders/path_shade.glsl) in float or double,
+// image tiles spread over std::thread workers, one sample per pixel per pass.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bsdf_probe.h"
+#include "render/image_io.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+
+namespace hairvk {
+
+// Per pixel, the sum and sum of squares of its samples' radiance.
+struct Film {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<glm::dvec3> sum;
+  std::vector<glm::dvec3> sumSquares;
+  uint32_t samplesPerPixel = 0;
+
+  RgbImage mean() const;
+};
+
+struct RenderStats {
+  uint64_t paths = 0;
+  uint64_t rays = 0;        // closest-hit rays: camera rays and bounces
+  uint64_t shadowRays = 0;
+  double seconds = 0;
+};
+
+struct CpuRenderOptions {
+  uint32_t spp = 1;
+  uint32_t seed = 1;
+  Precision precision = Precision::Float;
+  unsigned threads = 0;  // 0 = one per hardware thread
+  // Checked between passes: when set, the render stops with the passes done.
+  const std::atomic<bool>* stop = nullptr;
+  // After each pass, with the passes done so far.
+  std::function<void(uint32_t passesDone, const RenderStats&)> onPass;
+};
+
+struct CpuRender {
+  Film film;
+  RenderStats stats;
+};
+
+CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const IntegratorDesc& integrator,
+                    const CpuRenderOptions& options);
+
+}  // namespace hairvk

@@ -1,0 +1,48 @@
+// Rendered images on disk: OpenEXR (linear float RGB, with the render's
+// metadata as header attributes) or PNG (8-bit sRGB, clamped), chosen by the
+// file name's extension. Both are written to a temporary name and renamed,
+// so a failure never replaces a good file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace hairvk {
+
+struct RgbImage {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<glm::vec3> pixels;  // row-major, top row first, linear radiance
+};
+
+// Stored as EXR attributes "spp", "seed" (int), "renderTimeSeconds"
+// (double) and "scene" (string).
+struct ImageMetadata {
+  uint32_t spp = 0;
+  uint32_t seed = 0;
+  double renderSeconds = 0;
+  std::string scene;
+};
+
+enum class ImageFormat { Exr, Png };
+
+// Throws InputError unless the path ends in .exr or .png.
+ImageFormat imageFormatOf(const std::string& path);
+
+void writeImage(const std::string& path, const RgbImage& image, const ImageMetadata& metadata);
+
+struct ExrFile {
+  RgbImage image;
+  ImageMetadata metadata;  // fields missing from the file stay at their defaults
+};
+
+// Reads the R, G, B channels of a scanline or tiled EXR. Throws InputError.
+ExrFile readExr(const std::string& path);
+
+// Linear to the sRGB transfer curve, [0, 1] in and out.
+double linearToSrgb(double linear);
+
+}  // namespace hairvk

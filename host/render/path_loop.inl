@@ -1,0 +1,42 @@
+// One pixel sample traced to its end through the shared per-bounce steps.
+// No include guard: render/cpu_renderer.cpp includes it once per precision,
+// inside hairvk::f32 / hairvk::f64 after render/render_math.h.
+
+struct PathSampleResult {
+  Real3 radiance;
+  uint32_t rays;
+  uint32_t shadowRays;
+};
+
+inline PathSampleResult tracePathSample(RenderSceneView view, PinholeCamera camera, RenderSettings settings,
+                                        uvec2 pixel, uvec2 resolution, uint sampleIndex) {
+  PathSampleResult result{Real3(0), 0, 0};
+  PathState state = pathStart(camera, pixel, resolution, sampleIndex, settings);
+  while ((state.flags & PATH_ACTIVE) != 0u) {
+    SurfaceHit hit = sceneClosestHit(view, state.origin, state.dir, REAL_MAX, state.ignorePrimitive);
+    ++result.rays;
+    ShadeResult shaded = shadePath(view, settings, state, hit);
+    state = shaded.state;
+    if (shaded.shadow.requested) {
+      ++result.shadowRays;
+      const ShadowRequest& ray = shaded.shadow;
+      state = pathResolveShadow(state, ray, sceneOccluded(view, ray.origin, ray.dir, ray.tMax, ray.ignorePrimitive));
+    }
+  }
+  result.radiance = state.radiance;
+  return result;
+}
+
+inline PinholeCamera cameraFor(const ::hairvk::CameraDesc& c) {
+  return pinholeCameraLookAt(Real3(c.eye), Real3(c.target), Real3(c.up), Real(glm::radians(c.vfovDeg)),
+                             Real(c.width) / Real(c.height));
+}
+
+inline RenderSettings settingsFor(const ::hairvk::IntegratorDesc& integrator, uint32_t seed) {
+  RenderSettings s;
+  s.maxDepth = integrator.maxDepth;
+  s.rouletteStartDepth = integrator.rouletteStartDepth;
+  s.clampRadiance = Real(integrator.clamp);
+  s.seed = seed;
+  return s;
+}

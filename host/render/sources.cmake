@@ -1,0 +1,18 @@
+# The renderer: scene files, the shared path tracer's C++ build, the CPU
+# reference renderer, image files and the render/merge commands.
+# nlohmann-json parses scenes; OpenEXR writes and reads EXR; zlib deflates PNG.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(ZLIB REQUIRED)
+set(HAIRVK_RENDER_SOURCES
+  host/render/scene.cpp
+  host/render/obj_file.cpp
+  host/render/render_scene.cpp
+  host/render/image_io.cpp
+  host/render/cpu_renderer.cpp
+  host/render/cmd_render.cpp
+)
+# hairvk_core is created after this file is included (its source list names
+# HAIRVK_RENDER_SOURCES); link the libraries once it exists.
+cmake_language(DEFER CALL target_link_libraries hairvk_core PUBLIC
+  nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)

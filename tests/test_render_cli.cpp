@@ -1,0 +1,158 @@
+// `hairvk render` and `hairvk merge` run as subprocesses (HAIRVK_BINARY):
+// bad flags exit 2 naming the problem and write nothing (an existing output
+// stays as it was); a render writes its EXR with the true spp; SIGINT ends
+// a long render after the current pass with the image of the passes done;
+// merge averages by spp.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <regex>
+#include <thread>
+
+#include "render/image_io.h"
+#include "render_test_support.h"
+
+extern char** environ;
+
+namespace hairvk {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFurnace = HAIRVK_SCENES_DIR "/furnace.json";
+
+struct CommandRun {
+  int status;
+  std::string err;
+};
+
+CommandRun runHairvk(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = std::string("cd '") + dir.string() + "' && '" HAIRVK_BINARY "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " > stdout.txt 2> stderr.txt";
+  const int raw = std::system(command.c_str());
+  return CommandRun{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, test::readText(dir / "stderr.txt")};
+}
+
+struct BadFlags {
+  const char* name;
+  std::vector<std::string> args;  // after "render"
+  const char* expected;
+};
+
+const std::string kOld = "the previous render";
+
+class RenderBadFlags : public ::testing::TestWithParam<BadFlags> {};
+
+TEST_P(RenderBadFlags, ExitTwoAndLeaveTheOutputAlone) {
+  const fs::path dir = test::freshTestDirectory();
+  test::writeText(dir / "out.exr", kOld);
+  std::vector<std::string> args = {"render"};
+  args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
+  const CommandRun run = runHairvk(args, dir);
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find(GetParam().expected), std::string::npos) << run.err;
+  EXPECT_EQ(test::readText(dir / "out.exr"), kOld);
+  size_t files = std::distance(fs::directory_iterator(dir), fs::directory_iterator());
+  EXPECT_EQ(files, 3u) << "only out.exr, stdout.txt, stderr.txt";
+}
+
+const BadFlags kBadFlags[] = {
+    {"spp_zero", {kFurnace, "-o", "out.exr", "--spp", "0"}, "render: --spp = '0' is not an integer in [1, 16777216]"},
+    {"spp_text", {kFurnace, "-o", "out.exr", "--spp", "many"}, "render: --spp = 'many' is not an integer"},
+    {"res_one_number", {kFurnace, "-o", "out.exr", "--res", "64"}, "render: --res = '64' is not WxH"},
+    {"res_zero", {kFurnace, "-o", "out.exr", "--res", "0x8"}, "render: --res = '0x8' is not WxH"},
+    {"seed_negative", {kFurnace, "-o", "out.exr", "--seed", "-1"}, "render: --seed = '-1' is not an integer"},
+    {"device_gpu", {kFurnace, "-o", "out.exr", "--device", "gpu"}, "the GPU renderer is not implemented yet; use --device cpu"},
+    {"device_unknown", {kFurnace, "-o", "out.exr", "--device", "tpu"}, "render: --device = 'tpu' is not one of: cpu, gpu"},
+    {"precision", {kFurnace, "-o", "out.exr", "--precision", "half"}, "render: --precision = 'half' is not one of"},
+    {"unknown_flag", {kFurnace, "-o", "out.exr", "--fast"}, "render: unknown option '--fast'"},
+    {"missing_value", {kFurnace, "-o", "out.exr", "--spp"}, "render: --spp needs a value"},
+    {"output_extension", {kFurnace, "-o", "out.jpg"}, "out.jpg: expected an output file name ending in .exr or .png"},
+    {"output_directory", {kFurnace, "-o", "no/such/dir/out.exr"}, "no/such/dir/out.exr: the output directory does not exist"},
+    {"no_scene", {"-o", "out.exr"}, "render: expected a scene file first"},
+    {"missing_scene", {"missing.json", "-o", "out.exr"}, "missing.json: cannot open the scene file"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Flags, RenderBadFlags, ::testing::ValuesIn(kBadFlags),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(RenderCommand, WritesAnExrWithItsMetadataAndAPng) {
+  const fs::path dir = test::freshTestDirectory();
+  CommandRun run = runHairvk({"render", kFurnace, "-o", "out.exr", "--spp", "3", "--res", "8x6", "--seed", "77", "--stats"}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("render: pass 3/3"), std::string::npos) << run.err;
+  EXPECT_NE(test::readText(dir / "stdout.txt").find("shadow rays"), std::string::npos);
+  const ExrFile exr = readExr((dir / "out.exr").string());
+  EXPECT_EQ(exr.image.width, 8u);
+  EXPECT_EQ(exr.image.height, 6u);
+  EXPECT_EQ(exr.metadata.spp, 3u);
+  EXPECT_EQ(exr.metadata.seed, 77u);
+  EXPECT_EQ(exr.metadata.scene, kFurnace);
+  EXPECT_GT(exr.metadata.renderSeconds, 0);
+  run = runHairvk({"render", kFurnace, "-o", "out.png", "--spp", "1", "--res", "8x6", "--precision", "double"}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(test::readText(dir / "out.png").substr(1, 3), "PNG");
+}
+
+TEST(RenderCommand, MergeAveragesBySpp) {
+  const fs::path dir = test::freshTestDirectory();
+  ASSERT_EQ(runHairvk({"render", kFurnace, "-o", "a.exr", "--spp", "1", "--res", "8x8", "--seed", "1"}, dir).status, 0);
+  ASSERT_EQ(runHairvk({"render", kFurnace, "-o", "b.exr", "--spp", "3", "--res", "8x8", "--seed", "2"}, dir).status, 0);
+  CommandRun run = runHairvk({"merge", "a.exr", "b.exr", "-o", "c.exr"}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const ExrFile a = readExr((dir / "a.exr").string());
+  const ExrFile b = readExr((dir / "b.exr").string());
+  const ExrFile c = readExr((dir / "c.exr").string());
+  EXPECT_EQ(c.metadata.spp, 4u);
+  for (size_t i = 0; i < c.image.pixels.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(c.image.pixels[i][k], (a.image.pixels[i][k] + 3 * b.image.pixels[i][k]) / 4, 1e-6);
+  run = runHairvk({"merge", "a.exr", "-o", "d.exr"}, dir);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("merge: expected at least two input files"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "d.exr"));
+}
+
+// A render of 10^6 passes gets SIGINT after its third pass: it exits 0 and
+// writes an image whose spp is the number of passes it reported.
+TEST(RenderCommand, SigintWritesThePassesDone) {
+  const fs::path dir = test::freshTestDirectory();
+  const std::string out = (dir / "partial.exr").string(), err = (dir / "stderr.txt").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> args = {HAIRVK_BINARY, "render", kFurnace, "-o", out, "--spp", "1000000", "--res", "16x16"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, HAIRVK_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (test::readText(err).find("pass 3/") == std::string::npos && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const std::string log = test::readText(err);
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << log;
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(log, match, std::regex("stopped by a signal after (\\d+) of 1000000"))) << log;
+  const uint32_t done = uint32_t(std::stoul(match[1]));
+  EXPECT_GE(done, 3u);
+  EXPECT_LT(done, 1000000u);
+  EXPECT_NE(log.find("pass " + std::to_string(done) + "/1000000"), std::string::npos) << log;
+  EXPECT_EQ(readExr(out).metadata.spp, done);
+}
+
+}  // namespace
+}  // namespace hairvk

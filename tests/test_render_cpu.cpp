@@ -1,0 +1,307 @@
+// The CPU renderer: the white furnace converges to the environment in every
+// pixel; every scene in scenes/ renders without NaN or Inf; images survive
+// the trip through EXR and PNG files.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "render/cpu_renderer.h"
+#include "render/render_math.h"
+#include "render/image_io.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+#include "render_test_support.h"
+
+namespace hairvk {
+namespace {
+
+namespace fs = std::filesystem;
+
+// z such that a standard normal exceeds |z| with probability p (two-sided).
+double twoSidedNormalQuantile(double p) {
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    double mid = 0.5 * (lo + hi);
+    (std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+struct FurnaceCase {
+  const char* name;
+  Precision precision;
+  uint32_t spp;
+  bool environmentMap;  // the white environment as a constant 8x4 EXR map
+};
+
+// White furnace: sigma_a = 0 hair under a uniform environment of radiance 1
+// (scenes/furnace.json at 24x24). Each path's radiance is bounded (the MIS
+// weights keep every NEE term <= 1/2 of the throughput, and the throughput
+// stays 1), so per pixel the mean of N samples is close to normal with the
+// standard error sqrt(s^2 / N) from the pixel's own sample variance s^2.
+//  - per pixel: |mean - 1| / se <= z, z for a family-wise false-alarm rate of
+//    1e-4 over all pixels (Bonferroni: 1e-4 / pixels per pixel, two-sided);
+//    pixels with s^2 = 0 (rays that see only the environment) must be 1.
+//  - over all pixels: the mean of the pixel means against 1, same test with
+//    its pooled standard error, which resolves a bias of ~0.2%.
+// Seeds are fixed, so the result is deterministic; the rates say how
+// unlikely a failure of a correct renderer is over seeds.
+class WhiteFurnace : public ::testing::TestWithParam<FurnaceCase> {};
+
+TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/furnace.json");
+  scene.camera.width = scene.camera.height = 24;
+  if (GetParam().environmentMap) {
+    const fs::path map = test::freshTestDirectory() / "white.exr";
+    writeImage(map.string(), RgbImage{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))}, {});
+    ASSERT_EQ(scene.lights.size(), 1u);
+    scene.lights[0].mapFile = map.string();
+  }
+  const RenderScene renderScene = buildRenderScene(scene);
+  CpuRenderOptions options;
+  options.spp = GetParam().spp;
+  options.seed = 12345;
+  options.precision = GetParam().precision;
+  const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
+  ASSERT_EQ(film.samplesPerPixel, options.spp);
+
+  const double n = film.samplesPerPixel;
+  const size_t pixels = film.sum.size();
+  const double z = twoSidedNormalQuantile(1e-4 / double(pixels));
+  double meanSum = 0, varianceOfMeanSum = 0;
+  size_t hairPixels = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double mean = film.sum[i][c] / n;
+      const double variance = std::max(0.0, (film.sumSquares[i][c] - n * mean * mean) / (n - 1));
+      if (variance == 0) {
+        EXPECT_NEAR(mean, 1, 1e-6) << "pixel " << i << " channel " << c;
+        continue;
+      }
+      const double standardError = std::sqrt(variance / n);
+      EXPECT_LE(std::abs(mean - 1), z * standardError)
+          << "pixel " << i << " channel " << c << ": mean " << mean << ", standard error " << standardError;
+      if (c == 1) {
+        ++hairPixels;
+        meanSum += mean;
+        varianceOfMeanSum += variance / n;
+      }
+    }
+  }
+  ASSERT_GT(hairPixels, pixels / 4) << "the fur ball should cover much of the image";
+  const double pooledMean = meanSum / double(hairPixels);
+  const double pooledError = std::sqrt(varianceOfMeanSum) / double(hairPixels);
+  EXPECT_LE(std::abs(pooledMean - 1), twoSidedNormalQuantile(1e-4) * pooledError)
+      << "mean over hair pixels " << pooledMean << " +- " << pooledError;
+  std::printf("furnace: %zu hair pixels, pooled mean %.5f +- %.5f, per-pixel z limit %.2f\n", hairPixels, pooledMean,
+              pooledError, z);
+}
+
+INSTANTIATE_TEST_SUITE_P(Precisions, WhiteFurnace,
+                         ::testing::Values(FurnaceCase{"Float", Precision::Float, 256, false},
+                                           FurnaceCase{"Double", Precision::Double, 96, false},
+                                           FurnaceCase{"FloatEnvironmentMap", Precision::Float, 96, true}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
+TEST(SceneRenders, EveryShippedSceneIsFinite) {
+  size_t scenes = 0;
+  for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
+    if (entry.path().extension() != ".json") continue;
+    ++scenes;
+    Scene scene = loadScene(entry.path().string());
+    scene.camera.width = scene.camera.height = 16;
+    const RenderScene renderScene = buildRenderScene(scene);
+    CpuRenderOptions options;
+    options.spp = 2;
+    options.seed = 3;
+    const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
+    size_t bad = 0;
+    for (const glm::dvec3& s : film.sum)
+      for (int c = 0; c < 3; ++c) bad += !(std::isfinite(s[c]) && s[c] >= 0);
+    EXPECT_EQ(bad, 0u) << entry.path();
+  }
+  EXPECT_GE(scenes, 4u);
+}
+
+// The fibre frame against the geometry of a cylinder: a ray down -z passing
+// a fibre along x at y = +r/2 meets the surface where the normal is
+// (0, 1/2, sqrt(3)/2); the centre of the R lobe (alpha = 0, smooth) must be
+// the mirror direction about that normal, (0, sqrt(3)/2, 1/2).
+TEST(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
+  HairModel model;
+  model.points = {glm::vec3(-1, 0, 0), glm::vec3(1, 0, 0)};
+  model.radii = {0.1f, 0.1f};
+  model.strandFirstPoint = {0, 2};
+  RenderScene scene;
+  scene.hairSegments = makeSegmentBuffers(model);
+  scene.hairBvh = buildLbvh(scene.hairSegments);
+  scene.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
+  MaterialRecord material{};
+  material.type = f64::MATERIAL_HAIR;
+  material.eta = 1.55f;
+  material.betaM = material.betaN = 0.05f;
+  scene.materials = {material};
+  const RenderSceneView view = scene.view();
+
+  const glm::dvec3 dir(0, 0, -1);
+  const f64::SurfaceHit hit = f64::sceneClosestHit(view, glm::dvec3(0.3, 0.05, 5), dir, 1e30, f64::PRIMITIVE_NONE);
+  ASSERT_EQ(hit.kind, f64::SURFACE_HAIR);
+  EXPECT_NEAR(hit.h, 0.5, 1e-6);
+  EXPECT_NEAR(hit.position.z, 0.1 * std::sqrt(0.75), 1e-6);
+  const f64::SurfaceBsdf bsdf = f64::surfaceBsdfAt(f64::sceneMaterialAt(view, 0), hit, -dir);
+  const glm::dvec3 woLocal = f64::frameToLocal(bsdf.frame, -dir);
+  const f64::BsdfDraw draw = f64::surfaceBsdfSample(bsdf, woLocal, glm::dvec4(0, 0.5, 0.25, 0.5));
+  const glm::dvec3 wi = f64::frameToWorld(bsdf.frame, draw.wiLocal);
+  EXPECT_GT(glm::dot(wi, glm::dvec3(0, std::sqrt(0.75), 0.5)), 0.995) << wi.x << " " << wi.y << " " << wi.z;
+}
+
+// Light sampling: every sample's pdf is the one lightPdf gives its
+// direction, a sphere's sample lands on the sphere, and the estimate of the
+// irradiance of a directional light's cone at normal incidence is its E.
+TEST(LightSampling, PdfsAgreeAndTheSunDeliversItsIrradiance) {
+  LightDesc sun;
+  sun.type = LightType::Directional;
+  sun.direction = glm::normalize(glm::dvec3(0.3, 1, 0.2));
+  sun.irradiance = glm::dvec3(2);
+  sun.angularDiameterDeg = 0.53;
+  const LightRecord sunRecord = directionalLightRecord(sun);
+  f64::Light sphere;
+  sphere.type = f64::LIGHT_SPHERE;
+  sphere.radiance = glm::dvec3(1);
+  sphere.center = glm::dvec3(1, 2, 3);
+  sphere.radius = 0.5;
+  const RenderSceneView sunView{{}, nullptr, 0, nullptr, 0, nullptr, 1, &sunRecord, nullptr};
+  const f64::Light sunLight = f64::sceneLightAt(sunView, 0);
+  const glm::dvec3 p(0.1, -0.2, 0.3);
+  const int n = 4096;
+  glm::dvec3 irradiance(0);
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec2 u = glm::dvec2(f64::uniform4(glm::uvec4(i, 0, 0, 9)));
+    const f64::LightSample s = f64::sampleLight(sunLight, p, u);
+    ASSERT_NEAR(f64::lightPdf(sunLight, p, s.wi) / s.pdf, 1, 1e-9);
+    irradiance += s.radiance * glm::dot(s.wi, glm::dvec3(sunRecord.direction)) / s.pdf;
+    const f64::LightSample t = f64::sampleLight(sphere, p, u);
+    ASSERT_NEAR(f64::lightPdf(sphere, p, t.wi) / t.pdf, 1, 1e-9);
+    ASSERT_NEAR(glm::length(p + t.distance * t.wi - sphere.center), sphere.radius, 1e-9);
+  }
+  // float radiance and direction records: 1e-5 relative.
+  EXPECT_NEAR(irradiance.x / n, 2, 2e-4);
+  EXPECT_EQ(f64::lightPdf(sphere, sphere.center, glm::dvec3(0, 0, 1)), 0) << "no sampling from inside";
+}
+
+// The environment map's sampling: each sample's pdf is the one
+// environmentMapPdf gives its direction and its radiance the texel there;
+// the pdf integrates to 1 over the sphere; and sampled estimates of the
+// map's total power match the exact sum over texels.
+TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
+  RgbImage image{16, 8, {}};
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x)
+      image.pixels.push_back(y == 2 ? glm::vec3(0) : glm::vec3(0.1f + x * (y + 1) * 0.05f, 0.5f, x == 3 ? 20.0f : 0.2f));
+  const EnvironmentMap map = buildEnvironmentMap(image);
+  ASSERT_EQ(map.width, 16u);
+  RenderSceneView view{};
+  view.environmentWidth = map.width;
+  view.environmentHeight = map.height;
+  view.environmentTexels = map.texels.data();
+  view.environmentRowCdf = map.rowCdf.data();
+  view.environmentColumnCdf = map.columnCdf.data();
+  f64::Light light;
+  light.type = f64::LIGHT_ENVIRONMENT_MAP;
+  light.radiance = glm::dvec3(1);
+
+  double exactPower = 0;  // sum of green * the texel's solid angle
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x)
+      exactPower += image.pixels[y * image.width + x].y * (2 * M_PI / image.width) *
+                    (std::cos(y * M_PI / image.height) - std::cos((y + 1) * M_PI / image.height));
+  const int n = 200000;
+  double estimatedPower = 0, pdfIntegral = 0;
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec4 u(f64::uniform4(glm::uvec4(i, 1, 2, 3)));
+    const f64::LightSample s = f64::sampleEnvironmentMap(view, light, glm::dvec3(u));
+    ASSERT_GT(s.pdf, 0);
+    ASSERT_NEAR(f64::environmentMapPdf(view, s.wi) / s.pdf, 1, 1e-6) << i;
+    ASSERT_EQ(f64::sceneLightRadianceAtInfinity(view, light, s.wi), s.radiance) << i;
+    estimatedPower += s.radiance.y / s.pdf / n;
+    pdfIntegral += f64::environmentMapPdf(view, f64::sampleUniformSphere(glm::dvec2(u.w, u.x))) * 4 * M_PI / n;
+  }
+  EXPECT_NEAR(pdfIntegral, 1, 0.02);
+  EXPECT_NEAR(estimatedPower / exactPower, 1, 0.01);
+}
+
+RgbImage gradientImage() {
+  RgbImage image;
+  image.width = 7;
+  image.height = 5;
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x) image.pixels.push_back(glm::vec3(x * 0.25f, y * 1.5f, 1e-3f * (x + y)));
+  return image;
+}
+
+TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
+  const fs::path dir = test::freshTestDirectory();
+  const RgbImage image = gradientImage();
+  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json"};
+  writeImage((dir / "a.exr").string(), image, metadata);
+  const ExrFile back = readExr((dir / "a.exr").string());
+  EXPECT_EQ(back.image.width, image.width);
+  EXPECT_EQ(back.image.height, image.height);
+  EXPECT_EQ(back.image.pixels, image.pixels);
+  EXPECT_EQ(back.metadata.spp, 17u);
+  EXPECT_EQ(back.metadata.seed, 42u);
+  EXPECT_EQ(back.metadata.renderSeconds, 1.25);
+  EXPECT_EQ(back.metadata.scene, "scenes/x.json");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
+}
+
+uint32_t bigEndian(const std::string& s, size_t at) {
+  return uint32_t(uint8_t(s[at])) << 24 | uint32_t(uint8_t(s[at + 1])) << 16 | uint32_t(uint8_t(s[at + 2])) << 8 |
+         uint32_t(uint8_t(s[at + 3]));
+}
+
+// Decodes the PNG this renderer writes (chunks checked by CRC, one IDAT,
+// filter 0) and compares against the sRGB encoding of the clamped pixels.
+TEST(ImageFiles, PngRoundTripGivesClampedSrgb) {
+  const fs::path dir = test::freshTestDirectory();
+  const RgbImage image = gradientImage();
+  writeImage((dir / "a.png").string(), image, {});
+  const std::string png = test::readText(dir / "a.png");
+  ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  std::string idat;
+  uint32_t width = 0, height = 0;
+  for (size_t at = 8; at < png.size();) {
+    const uint32_t length = bigEndian(png, at);
+    const std::string type = png.substr(at + 4, 4);
+    const std::string typed = png.substr(at + 4, 4 + length);
+    EXPECT_EQ(bigEndian(png, at + 8 + length), uint32_t(crc32(0, (const Bytef*)typed.data(), uInt(typed.size()))))
+        << type;
+    if (type == "IHDR") {
+      width = bigEndian(png, at + 8);
+      height = bigEndian(png, at + 12);
+      EXPECT_EQ(png.substr(at + 16, 5), std::string("\x08\x02\x00\x00\x00", 5));
+    }
+    if (type == "IDAT") idat += png.substr(at + 8, length);
+    at += 12 + length;
+  }
+  ASSERT_EQ(width, image.width);
+  ASSERT_EQ(height, image.height);
+  std::string rows(size_t(height) * (1 + 3 * width), '\0');
+  uLongf size = uLongf(rows.size());
+  ASSERT_EQ(uncompress((Bytef*)rows.data(), &size, (const Bytef*)idat.data(), uLong(idat.size())), Z_OK);
+  ASSERT_EQ(size, rows.size());
+  for (uint32_t y = 0; y < height; ++y) {
+    EXPECT_EQ(rows[y * (1 + 3 * width)], 0);
+    for (uint32_t x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double linear = std::clamp(double(image.pixels[y * width + x][c]), 0.0, 1.0);
+        EXPECT_EQ(uint8_t(rows[y * (1 + 3 * width) + 1 + 3 * x + c]), std::lround(255 * linearToSrgb(linear)));
+      }
+  }
+}
+
+}  // namespace
+}  // namespace hairvk
