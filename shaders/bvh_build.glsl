@@ -9,9 +9,12 @@
 //      sum over (digit, block), and a stable scatter, so no pass waits for
 //      another workgroup.
 //   4. hierarchy: karrasInternalNode per internal node (Karras 2012).
-//   5. bounds bottom-up: each leaf climbs towards the root; at each node the
-//      first arrival stops and the second, whose sibling is then done,
-//      writes the node's child boxes (a per-node atomic counter on the GPU).
+//   5. bounds bottom-up: every node's child boxes once its children's are
+//      done. The CPU climbs from each leaf, the second arrival at a node
+//      writing it; the GPU lists the internal nodes by depth, one dispatch
+//      per level from the root (lbvh_node_levels.comp), then writes the
+//      boxes one dispatch per level from the deepest (lbvh_node_boxes.comp),
+//      so only the barriers between dispatches order the writes.
 //
 // Buffer access. Karras reads sorted keys at indices it computes, so the
 // shared code reads them through an accessor the includer defines:
@@ -26,6 +29,9 @@ const uint MORTON_KEY_BITS = 30u;
 const uint RADIX_DIGIT_BITS = 8u;
 const uint RADIX_BUCKETS = 256u;
 const uint RADIX_PASSES = 4u;  // ceil(MORTON_KEY_BITS / RADIX_DIGIT_BITS)
+// Each internal level lengthens the extended-key common prefix (at most
+// MORTON_KEY_BITS + 31, karrasCommonPrefix), so a tree has at most this many.
+const uint BVH_MAX_INTERNAL_LEVELS = MORTON_KEY_BITS + 32u;
 
 SHARED_FN uint sortedKeyAt(SortedKeysView keys, uint index);
 

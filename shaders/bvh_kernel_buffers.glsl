@@ -30,6 +30,18 @@ struct SegmentBoxRecord {
   vec4 hi;
 };
 
+// One depth of the tree's internal nodes for the bottom-up box pass
+// (lbvh_node_levels.comp): the vkCmdDispatchIndirect group counts over the
+// level's nodes, then which nodes, levelNodes[firstSlot .. firstSlot +
+// nodeCount - 1]. C++ twin in host/geometry/gpu_lbvh.cpp.
+struct BvhLevelRecord {
+  uint groupsX;
+  uint groupsY;
+  uint groupsZ;
+  uint nodeCount;
+  uint firstSlot;
+};
+
 // Floats as uints whose unsigned order is the floats' order (sign bit
 // flipped for positives, all bits for negatives), so atomicMin/atomicMax on
 // uints reduce floats. 0xFFFFFFFF and 0 are the identities of min and max.

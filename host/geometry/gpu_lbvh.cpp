@@ -27,6 +27,15 @@ struct SegmentBoxRecord {
   glm::vec4 lo, hi;
 };
 
+// shaders/bvh_kernel_buffers.glsl BvhLevelRecord; its first three words are
+// vkCmdDispatchIndirect arguments.
+struct LevelRecord {
+  uint32_t groupsX, groupsY, groupsZ;
+  uint32_t nodeCount;
+  uint32_t firstSlot;
+};
+static_assert(sizeof(LevelRecord) == 20, "std430 stride of BvhLevelRecord");
+
 struct RadixPassPush {
   uint32_t keyCount;
   uint32_t radixPass;
@@ -46,18 +55,6 @@ void requireSubgroupArithmetic(const vk::Context& ctx) {
     throw vk::VulkanError("the GPU BVH build needs subgroup arithmetic in compute shaders, which '" +
                           ctx.deviceInfo().name + "' does not support");
   }
-}
-
-// Whether the bottom-up pass fences its climb (lbvh_node_boxes.comp). Not
-// on lavapipe: there a memoryBarrierBuffer() inside the climb loop, where
-// invocations have diverged, loses later stores of some invocations
-// (measured with Mesa 22.3.6: a quarter to a third of the nodes kept no
-// boxes; without the fences every tree matched the CPU build), and lavapipe
-// needs no fence: its atomics are sequentially consistent and its memory is
-// the host's, coherent.
-bool climbNeedsFences(const vk::Context& ctx) {
-  return !(ctx.properties().vendorID == VK_VENDOR_ID_MESA &&
-           ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU);
 }
 
 uint32_t groupsFor(const vk::Context& ctx, uint64_t items, uint32_t localSize, const char* pass) {
@@ -123,6 +120,14 @@ class RadixSorter {
   vk::Buffer keysScratch_, valuesScratch_, digitOffsets_;
 };
 
+// The level records before lbvh_node_levels.comp's first dispatch: the
+// root (node 0) alone at level 0, no nodes below it yet.
+std::vector<LevelRecord> rootLevelRecords() {
+  std::vector<LevelRecord> levels(f32::BVH_MAX_INTERNAL_LEVELS, LevelRecord{0, 1, 1, 0, 0});
+  levels[0] = LevelRecord{1, 1, 1, 1, 0};
+  return levels;
+}
+
 // Trees of fewer than two segments have no internal node for the Karras
 // pass to compute; buildLbvh's special case is uploaded as it is.
 void uploadTinyTree(GpuBvh& gpu, const HairCurves& curves) {
@@ -168,23 +173,27 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4, {{1, gpu.curveMode}});
   const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", 4);
   const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 4);
-  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4, {{1, climbNeedsFences(ctx) ? 1u : 0u}});
+  const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", 3);
+  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4);
   const RadixSorter sorter(ctx, count);
 
   vk::Buffer segmentBoxes = deviceBuffer(ctx, "segment boxes", uint64_t(count) * sizeof(SegmentBoxRecord));
   vk::Buffer centroidBounds = deviceBuffer(ctx, "centroid bounds", 6 * sizeof(uint32_t));
   vk::Buffer keys = deviceBuffer(ctx, "morton keys", uint64_t(count) * 4);
   vk::Buffer sortedSegments = deviceBuffer(ctx, "sorted segments", uint64_t(count) * 4);
-  vk::Buffer arrivals = deviceBuffer(ctx, "node arrivals", uint64_t(nodeCount) * 4);
+  vk::Buffer levels(ctx, "bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord), vk::MemoryKind::DeviceLocal,
+                    vk::BufferUsage::StorageAndIndirectArgs);
+  vk::Buffer levelNodes = deviceBuffer(ctx, "bvh nodes by level", uint64_t(nodeCount) * 4);
   // The identities of min (lo) and max (hi) as order-preserving uints.
   const std::array<uint32_t, 6> emptyBounds{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0u, 0u};
   centroidBounds.upload(emptyBounds);
+  levels.upload(rootLevelRecords());
+  levelNodes.upload(std::array<uint32_t, 1>{0});
 
   const vk::Buffer& points = gpu.pointRadius;
   const vk::Buffer& firstPoints = gpu.segmentFirstPoint;
   const vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
     cmd.fill(gpu.nodes, 0);  // reserved words stay 0, as in buildLbvh
-    cmd.fill(arrivals, 0);
     cmd.barrier();
     const auto push = vk::pushConstants(count);
     cmd.dispatch(bounds, {&points, &firstPoints, &segmentBoxes, &centroidBounds}, push, segmentGroups);
@@ -198,8 +207,20 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
     cmd.dispatch(hierarchy, {&keys, &sortedSegments, &gpu.nodes, &gpu.segmentParent}, push, segmentGroups);
     cmd.barrier();
     cmd.timestamp("karras hierarchy");
-    cmd.dispatch(nodeBoxes, {&segmentBoxes, &gpu.segmentParent, &gpu.nodes, &arrivals}, push, segmentGroups);
-    cmd.barrier();
+    // A dispatch per possible level, those below the tree's depth empty: the
+    // depth is known only on the device, and an empty dispatch costs little.
+    // The deepest level's nodes have only leaves, so none lists below it.
+    for (uint32_t level = 0; level + 1 < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
+      cmd.dispatchIndirect(nodeLevels, {&gpu.nodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
+                           level * sizeof(LevelRecord));
+      cmd.barrier();
+    }
+    cmd.timestamp("node levels");
+    for (uint32_t level = f32::BVH_MAX_INTERNAL_LEVELS; level-- > 0;) {
+      cmd.dispatchIndirect(nodeBoxes, {&segmentBoxes, &gpu.nodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
+                           level * sizeof(LevelRecord));
+      cmd.barrier();
+    }
     cmd.timestamp("bottom-up boxes");
   });
   if (stages) *stages = timings;

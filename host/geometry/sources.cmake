@@ -17,6 +17,7 @@ set(HAIRVK_GEOMETRY_KERNELS
   shaders/lbvh_radix_scan.comp
   shaders/lbvh_radix_scatter.comp
   shaders/lbvh_hierarchy.comp
+  shaders/lbvh_node_levels.comp
   shaders/lbvh_node_boxes.comp
   shaders/trace_rays.comp
 )
