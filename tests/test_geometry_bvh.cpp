@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "curve_brute_force.h"
+#include "geometry_test_models.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/hair_file.h"
@@ -115,17 +116,6 @@ void expectValid(const Scene& scene) {
   ::testing::Test::RecordProperty("maxDepth", int(check.maxDepth));
 }
 
-HairGeneratorParams smallParams(uint32_t strands, uint32_t points) {
-  HairGeneratorParams p;
-  p.strandCount = strands;
-  p.pointsPerStrand = points;
-  p.length = 0.6f;
-  p.rootRadius = 0.01f;
-  p.tipRadius = 0.003f;
-  p.randomness = 0.5f;
-  p.seed = 42;
-  return p;
-}
 
 TEST(RadixSort, MatchesStableSort) {
   // 10,001 keys (partial last block), many duplicates, seed 1.
@@ -147,19 +137,19 @@ TEST(RadixSort, MatchesStableSort) {
 
 // Generators: 1,600 segments each; 100,000 rays each against brute force.
 TEST(Bvh, FurBallValidAndMatchesBruteForce) {
-  const auto scene = makeScene(generateFurBall(smallParams(200, 9)));
+  const auto scene = makeScene(generateFurBall(test::testModelParams(200, 9)));
   expectValid(*scene);
   expectTraversalMatchesBruteForce(*scene, 100000, 21);
 }
 
 TEST(Bvh, StraightHairValidAndMatchesBruteForce) {
-  const auto scene = makeScene(generateStraightHair(smallParams(100, 17)));
+  const auto scene = makeScene(generateStraightHair(test::testModelParams(100, 17)));
   expectValid(*scene);
   expectTraversalMatchesBruteForce(*scene, 100000, 22);
 }
 
 TEST(Bvh, CurlyHairValidAndMatchesBruteForce) {
-  const auto scene = makeScene(generateCurlyHair(smallParams(100, 17)));
+  const auto scene = makeScene(generateCurlyHair(test::testModelParams(100, 17)));
   expectValid(*scene);
   expectTraversalMatchesBruteForce(*scene, 100000, 23);
 }
@@ -167,7 +157,7 @@ TEST(Bvh, CurlyHairValidAndMatchesBruteForce) {
 // 1,000,000 segments (62,500 strands x 17 points): valid, built in well
 // under a few seconds (the time is recorded, not asserted: shared CI cores).
 TEST(Bvh, MillionSegmentsValid) {
-  HairGeneratorParams p = smallParams(62500, 17);
+  HairGeneratorParams p = test::testModelParams(62500, 17);
   const HairModel model = generateFurBall(p);
   ASSERT_EQ(model.segmentCount(), 1000000u);
   const auto start = std::chrono::steady_clock::now();
@@ -322,10 +312,10 @@ TEST(CubicBvh, GeneratedModelsValidAndMatchBruteForce) {
     HairModel model;
     CurveMode mode;
   };
-  const Case cases[] = {{generateFurBall(smallParams(200, 9)), CurveMode::CatmullRom},
-                        {generateStraightHair(smallParams(100, 17)), CurveMode::CatmullRom},
-                        {generateCurlyHair(smallParams(100, 17)), CurveMode::CatmullRom},
-                        {generateCurlyHair(smallParams(100, 17)), CurveMode::BSpline}};
+  const Case cases[] = {{generateFurBall(test::testModelParams(200, 9)), CurveMode::CatmullRom},
+                        {generateStraightHair(test::testModelParams(100, 17)), CurveMode::CatmullRom},
+                        {generateCurlyHair(test::testModelParams(100, 17)), CurveMode::CatmullRom},
+                        {generateCurlyHair(test::testModelParams(100, 17)), CurveMode::BSpline}};
   unsigned seed = 51;
   for (const Case& c : cases) {
     SCOPED_TRACE(::testing::Message() << "case seed " << seed << ", " << curveModeName(c.mode));

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "curve_brute_force.h"
+#include "geometry_test_models.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
@@ -23,17 +24,6 @@ namespace {
 
 const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
 
-HairGeneratorParams modelParams(uint32_t strands, uint32_t points) {
-  HairGeneratorParams p;
-  p.strandCount = strands;
-  p.pointsPerStrand = points;
-  p.length = 0.6f;
-  p.rootRadius = 0.01f;
-  p.tipRadius = 0.003f;
-  p.randomness = 0.5f;
-  p.seed = 42;
-  return p;
-}
 
 // 0, 1, 2 and 3 segments on one strand.
 HairModel lineModel(uint32_t points) {
@@ -104,7 +94,7 @@ TEST_F(GpuGeometryTest, RadixSortMatchesCpu) {
 // 16,000 segments each (2,000 strands x 8 segments), as linear segments
 // and as Catmull-Rom curves; B-spline curves for the curly hair.
 TEST_F(GpuGeometryTest, BuildMatchesCpuForGeneratedModels) {
-  const HairGeneratorParams p = modelParams(2000, 9);
+  const HairGeneratorParams p = test::testModelParams(2000, 9);
   for (const HairModel& model : {generateFurBall(p), generateStraightHair(p), generateCurlyHair(p)}) {
     expectSameAsCpuBuild(makeHairCurves(model, CurveMode::Linear));
     expectSameAsCpuBuild(makeHairCurves(model, CurveMode::CatmullRom));
@@ -230,31 +220,31 @@ void traceAndCompare(vk::Context& ctx, const HairModel& model, CurveMode mode, u
 }
 
 TEST_F(GpuGeometryTest, TraceFurBallMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), CurveMode::Linear, 41);
+  traceAndCompare(ctx(), generateFurBall(test::testModelParams(400, 9)), CurveMode::Linear, 41);
 }
 
 TEST_F(GpuGeometryTest, TraceStraightHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), CurveMode::Linear, 42);
+  traceAndCompare(ctx(), generateStraightHair(test::testModelParams(100, 17)), CurveMode::Linear, 42);
 }
 
 TEST_F(GpuGeometryTest, TraceCurlyHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::Linear, 43);
+  traceAndCompare(ctx(), generateCurlyHair(test::testModelParams(100, 17)), CurveMode::Linear, 43);
 }
 
 TEST_F(GpuGeometryTest, TraceCatmullRomFurBallMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateFurBall(modelParams(400, 9)), CurveMode::CatmullRom, 45);
+  traceAndCompare(ctx(), generateFurBall(test::testModelParams(400, 9)), CurveMode::CatmullRom, 45);
 }
 
 TEST_F(GpuGeometryTest, TraceCatmullRomStraightHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateStraightHair(modelParams(100, 17)), CurveMode::CatmullRom, 46);
+  traceAndCompare(ctx(), generateStraightHair(test::testModelParams(100, 17)), CurveMode::CatmullRom, 46);
 }
 
 TEST_F(GpuGeometryTest, TraceCatmullRomCurlyHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::CatmullRom, 47);
+  traceAndCompare(ctx(), generateCurlyHair(test::testModelParams(100, 17)), CurveMode::CatmullRom, 47);
 }
 
 TEST_F(GpuGeometryTest, TraceBSplineCurlyHairMatchesCpuAndBruteForce) {
-  traceAndCompare(ctx(), generateCurlyHair(modelParams(100, 17)), CurveMode::BSpline, 48);
+  traceAndCompare(ctx(), generateCurlyHair(test::testModelParams(100, 17)), CurveMode::BSpline, 48);
 }
 
 // The real model (150,000 segments or curves): 100,000 rays device == CPU,
