@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 
 #include "errors.h"
@@ -51,6 +53,17 @@ uint64_t Options::unsignedValue(const std::string& name, uint64_t fallback, uint
   if (!ok || used != text.size() || value < lo || value > hi)
     throw InputError(command_ + ": " + name + " = '" + text + "' is not an integer in [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "]");
+  return value;
+}
+
+double Options::positiveNumber(const std::string& name, double fallback) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  const std::string& text = it->second;
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value) || !(value > 0))
+    throw InputError(command_ + ": " + name + " = '" + text + "' is not a number greater than 0");
   return value;
 }
 

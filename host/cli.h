@@ -26,6 +26,8 @@ class Options {
   std::string get(const std::string& name, const std::string& fallback) const;
   // Whole-string unsigned integer within [lo, hi].
   uint64_t unsignedValue(const std::string& name, uint64_t fallback, uint64_t lo, uint64_t hi) const;
+  // Whole-string finite number greater than 0.
+  double positiveNumber(const std::string& name, double fallback) const;
   // One of `choices`.
   std::string choice(const std::string& name, const std::string& fallback, const std::set<std::string>& choices) const;
 

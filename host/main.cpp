@@ -20,6 +20,7 @@ const char* kUsage =
     "  bench bsdf [--count N] [--device NAME]\n"
     "                          BSDF evaluations and samples per second, CPU and GPU\n"
     "  bench trace [MODEL] [--curve linear|catmull-rom|bspline|all] [--device NAME] [--stats]\n"
+    "              [--cubic-depth 1..10] [--cubic-tolerance X]\n"
     "                          BVH build time and memory, rays per second, CPU and GPU\n"
     "  render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S] [--device cpu]\n"
     "         [--precision float|double] [--stats]\n"

@@ -62,7 +62,8 @@
 // derivative c'(u) (the piece's axis where c'(u) vanishes), and h measured
 // against that tangent from c(u) with radius r(u), clamped to [-1, 1], with
 // the sign convention of curve_intersect.glsl (h > 0 when the ray passes
-// the axis on the side of cross(dir, tangent)).
+// the axis on the side of cross(dir, tangent); both measure it with
+// fibreOffset).
 //
 // Continuing rays. A ray leaving a hit passes cubicCurveExit's result as
 // tMin, so neither the inside of the fibre nor the inner surfaces where
@@ -229,14 +230,9 @@ SHARED_FN CurveHit cubicCurveHit(CubicCurve local, CubicRayFrame frame, CurveHit
   // the device's hits are to be the CPU's bit for bit.
   tangent = dot(tangent, tangent) > REAL_EPSILON * REAL_EPSILON * polygonScale ? tangent / length(tangent)
                                                                              : pieceHit.tangent;
-  // h against the ray frame's dir = +z: cross(dir, tangent) = (-ty, tx, 0),
-  // q = ray origin - c(u) = -c(u).
   Real4 centre = cubicBlossom(local, u, u, u);
-  Real acrossLength = length(Real2(tangent.x, tangent.y));
-  Real h = Real(0);
-  if (acrossLength > REAL_EPSILON && centre.w > Real(0)) {
-    h = clamp((centre.x * tangent.y - centre.y * tangent.x) / (acrossLength * centre.w), Real(-1), Real(1));
-  }
+  CurveRay frameRay = cubicFrameRay();
+  Real h = fibreOffset(frameRay.origin, frameRay.dir, Real3(centre.x, centre.y, centre.z), tangent, centre.w);
   CurveHit hit = pieceHit;
   hit.u = u;
   Real3 worldTangent = tangent.x * frame.axisX + tangent.y * frame.axisY + tangent.z * frame.dir;

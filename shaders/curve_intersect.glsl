@@ -226,6 +226,20 @@ SHARED_FN Real3 curvePerpendicular(Real3 n) {
   return Real3(Real(1) + signZ * n.x * n.x * a, signZ * n.x * n.y * a, -signZ * n.x);
 }
 
+// The signed offset h across the fibre (see "The offset h across the
+// fibre" above) of a ray passing the axis through axisPoint along the unit
+// tangent, with radius the fibre's radius there. Linear segment and cubic
+// curve hits both measure h here.
+SHARED_FN Real fibreOffset(Real3 rayOrigin, Real3 rayDir, Real3 axisPoint, Real3 tangent, Real radius) {
+  Real3 across = cross(rayDir, tangent);
+  Real across2 = dot(across, across);
+  Real h = Real(0);
+  if (across2 > REAL_EPSILON * REAL_EPSILON && radius > Real(0)) {
+    h = clamp(dot(rayOrigin - axisPoint, across) / (sqrt(across2) * radius), Real(-1), Real(1));
+  }
+  return h;
+}
+
 // Closest entry into the segment's solid with tMin < t < tMax.
 SHARED_FN CurveHit intersectCurveSegment(CurveSegment seg, uint segmentIndex, CurveRay ray, Real tMin, Real tMax) {
   CurveHit result = curveMiss();
@@ -249,17 +263,12 @@ SHARED_FN CurveHit intersectCurveSegment(CurveSegment seg, uint segmentIndex, Cu
     u = clamp(dot(hitLocal, tangent) / len, Real(0), Real(1));
   }
   Real radius = mix(seg.r0, seg.r1, u);
-  Real3 across = cross(ray.dir, tangent);
-  Real across2 = dot(across, across);
-  Real h = Real(0);
-  if (across2 > REAL_EPSILON * REAL_EPSILON && radius > Real(0)) {
-    h = clamp(dot(local.origin, across) / (sqrt(across2) * radius), Real(-1), Real(1));
-  }
   result.hit = true;
   result.t = t;
   result.segment = segmentIndex;
   result.u = u;
   result.tangent = tangent;
-  result.h = h;
+  // local.origin is relative to p0, a point of the axis.
+  result.h = fibreOffset(local.origin, local.dir, Real3(Real(0)), tangent, radius);
   return result;
 }

@@ -13,3 +13,6 @@ hairvk_add_gtest(test_geometry_gpu
 
 # Round cubic curves: Catmull-Rom / B-spline conversion, ray intersection.
 hairvk_add_gtest(test_geometry_cubic test_geometry_cubic.cpp)
+
+# `hairvk bench trace`'s flags, on a tiny model (needs the Vulkan device).
+hairvk_add_gtest(test_cli_bench test_cli_bench.cpp)

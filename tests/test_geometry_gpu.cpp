@@ -109,6 +109,32 @@ TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
   }
 }
 
+// A model whose nodes are just over maxStorageBufferRange (128 MiB on
+// lavapipe: about 2.1M segments) fails with an error naming the node buffer,
+// its size and the limit. The nodes are the build's first and largest
+// buffer, so the error comes before any device memory is taken.
+TEST_F(GpuGeometryTest, BuildRejectsNodesBeyondStorageBufferRange) {
+  const uint64_t limit = ctx().limits().maxStorageBufferRange;
+  const uint64_t nodeCount = limit / sizeof(BvhNodeRecord) + 1;
+  if (nodeCount > 4'000'000) GTEST_SKIP() << "maxStorageBufferRange " << limit << " needs too large a model";
+  HairGeneratorParams params;
+  params.pointsPerStrand = 65;  // 64 segments
+  params.strandCount = uint32_t((nodeCount + 1 + 63) / 64);  // segments = nodes + 1
+  const HairCurves curves = makeHairCurves(generateStraightHair(params), CurveMode::Linear);
+  ASSERT_GT(curves.segmentCount() - 1, limit / sizeof(BvhNodeRecord));
+  const uint64_t nodeBytes = uint64_t(curves.segmentCount() - 1) * sizeof(BvhNodeRecord);
+  try {
+    buildLbvhOnGpu(ctx(), curves);
+    FAIL() << "no error for " << nodeBytes << " bytes of nodes";
+  } catch (const vk::VulkanError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("'bvh nodes'"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::to_string(nodeBytes) + " bytes"), std::string::npos) << message;
+    EXPECT_NE(message.find("maxStorageBufferRange"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::to_string(limit) + " bytes"), std::string::npos) << message;
+  }
+}
+
 // 150,000 segments, linear and Catmull-Rom.
 TEST_F(GpuGeometryTest, BuildMatchesCpuForRealModel) {
   if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";

@@ -88,18 +88,20 @@ struct ModelResult {
   ThroughputRow camera, secondary;
 };
 
-ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, uint32_t seed) {
+ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
+                       uint32_t seed) {
   ModelResult result;
   result.name = model.name;
   result.mode = mode;
   const HairCurves curves = makeHairCurves(model.hair, mode);
-  const BvhView curvesOnly = curveView(curves);
+  const BvhView curvesOnly = curveView(curves, flattening);
   result.segments = curves.segmentCount();
 
   const auto cpuStart = std::chrono::steady_clock::now();
   const Bvh cpuBvh = buildLbvh(curvesOnly);
   result.cpuBuildMs = secondsSince(cpuStart) * 1e3;
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, &result.stages);
+  GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, &result.stages);
+  gpuBvh.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
   result.identical = sameTree(gpuBvh.download(), cpuBvh);
   result.bvhBytes = gpuBvh.nodeBytes();
@@ -117,7 +119,11 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   return result;
 }
 
-void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, bool stats) {
+void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, CurveFlattening flattening,
+                bool stats) {
+  std::printf("cubic curves flattened to at most 2^%u pieces within %g radii (--cubic-depth %u, "
+              "--cubic-tolerance %g)\n\n",
+              flattening.maxDepth, double(flattening.tolerance), flattening.maxDepth, double(flattening.tolerance));
   int nameWidth = 24;  // wide enough for the generated models' names; .hair paths widen it
   for (const ModelResult& r : results) nameWidth = std::max(nameWidth, int(r.name.size()));
   std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", nameWidth,
@@ -134,14 +140,13 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
                 r.identical ? "yes" : "NO", r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
                 r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6);
   }
-  const CurveFlattening flattening;
   std::printf("\ndevice: %s (build and rays/s from timestamps); CPU: float traversal on all threads, single-threaded "
-              "build, wall clock.\nprimitives: linear segments or cubic Bezier curves (one per strand segment), "
-              "cubic flattened to at most 2^%u pieces within %g radii.\nsame tree: the device's BVH is byte for "
+              "build, wall clock.\nprimitives: linear segments or cubic Bezier curves (one per strand segment)."
+              "\nsame tree: the device's BVH is byte for "
               "byte the CPU's. BVH/geo: node bytes over point (control point) and segment-index bytes.\ncamera: "
               "%ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, z up; bounce: one uniform random "
               "direction from each camera hit.\n",
-              deviceName.c_str(), flattening.maxDepth, double(flattening.tolerance), kImageSize, kImageSize,
+              deviceName.c_str(), kImageSize, kImageSize,
               double(kFovDegrees));
   for (const ModelResult& r : results) {
     std::printf("%s, %s: %zu camera rays, %zu bounce rays\n", r.name.c_str(), curveModeName(r.mode), r.cameraRays,
@@ -161,10 +166,15 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
 int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
-                        {"--device", "--strands", "--segments", "--seed", "--curve"}, {"--stats"});
+                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance"},
+                        {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 8, 1, 10000));
   const uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xFFFFFFFFu));
+  CurveFlattening flattening;
+  flattening.maxDepth =
+      uint32_t(options.unsignedValue("--cubic-depth", flattening.maxDepth, 1, uint64_t(f32::CUBIC_MAX_DEPTH)));
+  flattening.tolerance = float(options.positiveNumber("--cubic-tolerance", flattening.tolerance));
   // Without --curve: linear and Catmull-Rom, the modes issue 3 compares.
   const std::string curve =
       options.has("--curve") ? options.choice("--curve", "all", {"linear", "catmull-rom", "bspline", "all"}) : "";
@@ -191,9 +201,9 @@ int runBenchTraceCommand(const Args& args) {
   vk::Context context(contextOptions);
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
-    for (CurveMode mode : modes) results.push_back(benchModel(context, model, mode, seed));
+    for (CurveMode mode : modes) results.push_back(benchModel(context, model, mode, flattening, seed));
   }
-  printTable(results, context.deviceInfo().name, options.has("--stats"));
+  printTable(results, context.deviceInfo().name, flattening, options.has("--stats"));
   return exitStatusAfterValidation(context, 0);
 }
 

@@ -1,0 +1,65 @@
+// `hairvk bench trace` run as a subprocess (HAIRVK_BINARY) with
+// HAIRVK_VALIDATION=1: the cubic flattening flags reach the run and its
+// table, and bad values are rejected with exit 2 and a message naming the
+// flag. Runs use a tiny generated model; the default models take minutes.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "run_command.h"
+
+namespace hairvk {
+namespace {
+
+using test::RunResult;
+
+RunResult benchTrace(const std::vector<std::string>& extra) {
+  const test::TemporaryDirectory dir;
+  std::vector<std::string> args = {"bench", "trace", "straight", "--strands", "4", "--segments", "2",
+                                   "--curve", "catmull-rom"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return test::runCommand(HAIRVK_BINARY, args, {{"HAIRVK_VALIDATION", "1"}}, dir);
+}
+
+TEST(BenchTraceCommand, CubicFlatteningFlagsAppearInTheTableHeader) {
+  const RunResult r = benchTrace({"--cubic-depth", "3", "--cubic-tolerance", "0.25"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("(--cubic-depth 3, --cubic-tolerance 0.25)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" yes |"), std::string::npos) << "device and CPU trees differ:\n" << r.out;
+}
+
+TEST(BenchTraceCommand, DefaultCubicFlatteningIsDepth5Tolerance1Over16) {
+  const RunResult r = benchTrace({});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("(--cubic-depth 5, --cubic-tolerance 0.0625)"), std::string::npos) << r.out;
+}
+
+TEST(BenchTraceCommand, BadCubicDepthExits2NamingTheFlag) {
+  for (const char* value : {"0", "11", "-1", "2.5", "deep", ""}) {
+    const RunResult r = benchTrace({"--cubic-depth", value});
+    EXPECT_EQ(r.status, 2) << "'" << value << "': " << r.err;
+    EXPECT_NE(r.err.find("--cubic-depth = '" + std::string(value) + "' is not an integer in [1, 10]"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
+TEST(BenchTraceCommand, BadCubicToleranceExits2NamingTheFlag) {
+  for (const char* value : {"0", "-0.5", "inf", "nan", "0.1x", " 0.1", ""}) {
+    const RunResult r = benchTrace({"--cubic-tolerance", value});
+    EXPECT_EQ(r.status, 2) << "'" << value << "': " << r.err;
+    EXPECT_NE(r.err.find("--cubic-tolerance = '" + std::string(value) + "' is not a number greater than 0"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
+TEST(BenchTraceCommand, CubicFlagWithoutValueExits2NamingTheFlag) {
+  const RunResult r = benchTrace({"--cubic-tolerance"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--cubic-tolerance needs a value"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace hairvk
