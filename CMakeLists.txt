@@ -24,8 +24,9 @@ set(HAIRVK_KERNELS
 )
 include(host/vk/sources.cmake)        # HAIRVK_VULKAN_SOURCES, HAIRVK_TEST_KERNELS
 include(host/geometry/sources.cmake)  # HAIRVK_GEOMETRY_SOURCES, HAIRVK_GEOMETRY_KERNELS
-include(host/render/sources.cmake)    # HAIRVK_RENDER_SOURCES
-hairvk_add_shaders(hairvk_shaders ${HAIRVK_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_TEST_KERNELS})
+include(host/render/sources.cmake)    # HAIRVK_RENDER_SOURCES, HAIRVK_RENDER_KERNELS
+hairvk_add_shaders(hairvk_shaders ${HAIRVK_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_RENDER_KERNELS}
+                   ${HAIRVK_TEST_KERNELS})
 
 add_library(hairvk_core STATIC
   ${HAIRVK_VULKAN_SOURCES}

@@ -1,6 +1,8 @@
 // Buffer records and accessors of the BVH kernels (kernel side only; the
 // C++ twins are host/geometry/lbvh.h BvhNodeRecord and
 // host/geometry/geometry_access.h). Include after shared_geometry.glsl.
+// A kernel that traverses defines BVH_NODES_BINDING first; it then gets
+// bvhNodeAt over a read-only node buffer there.
 // A kernel that reads segments defines SEGMENT_POINTS_BINDING and
 // SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt,
 // bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
@@ -53,6 +55,22 @@ uint orderedUintFromFloat(float value) {
 float floatFromOrderedUint(uint ordered) {
   return uintBitsToFloat((ordered & 0x80000000u) != 0u ? ordered & 0x7FFFFFFFu : ~ordered);
 }
+
+#ifdef BVH_NODES_BINDING
+layout(std430, binding = BVH_NODES_BINDING) readonly buffer Nodes { BvhNodeRecord nodes[]; };
+
+BvhNode bvhNodeAt(BvhView view, uint nodeIndex) {
+  BvhNodeRecord record = nodes[nodeIndex];
+  BvhNode node;
+  node.box[0].lo = record.lo0;
+  node.box[0].hi = record.hi0;
+  node.box[1].lo = record.lo1;
+  node.box[1].hi = record.hi1;
+  node.child[0] = record.child0;
+  node.child[1] = record.child1;
+  return node;
+}
+#endif
 
 #ifdef SEGMENT_POINTS_BINDING
 layout(std430, binding = SEGMENT_POINTS_BINDING) readonly buffer SegmentPoints {

@@ -16,6 +16,7 @@ layout(constant_id = 4) const float FLATTENING_TOLERANCE = 0.0625;
 #include "glsl_prelude.glsl"
 #include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
+#define BVH_NODES_BINDING 0
 #define SEGMENT_POINTS_BINDING 1
 #define SEGMENT_FIRST_POINT_BINDING 2
 #include "bvh_kernel_buffers.glsl"
@@ -36,7 +37,6 @@ struct TraceHitRecord {
   float h;
 };
 
-layout(std430, binding = 0) readonly buffer Nodes { BvhNodeRecord nodes[]; };
 layout(std430, binding = 3) readonly buffer Rays { TraceRayRecord rays[]; };
 layout(std430, binding = 4) writeonly buffer Hits { TraceHitRecord hits[]; };
 layout(push_constant) uniform Push {
@@ -44,18 +44,6 @@ layout(push_constant) uniform Push {
   uint nodeCount;
   uint segmentCount;
 };
-
-BvhNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  BvhNodeRecord record = nodes[nodeIndex];
-  BvhNode node;
-  node.box[0].lo = record.lo0;
-  node.box[0].hi = record.hi0;
-  node.box[1].lo = record.lo1;
-  node.box[1].hi = record.hi1;
-  node.child[0] = record.child0;
-  node.child[1] = record.child1;
-  return node;
-}
 
 void main() {
   uint index = gl_GlobalInvocationID.x;

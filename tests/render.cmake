@@ -1,8 +1,11 @@
 # The renderer: scene files (good and bad), the white furnace and finite
-# pixels on the CPU renderer, image files, and `hairvk render` / `merge` as
-# subprocesses (bad flags, Ctrl-C).
+# pixels on the CPU and GPU renderers, GPU against CPU images, image files,
+# and `hairvk render` / `merge` as subprocesses (bad flags, Ctrl-C).
 hairvk_add_gtest(test_render_scene test_render_scene.cpp)
 hairvk_add_gtest(test_render_cpu test_render_cpu.cpp)
 hairvk_add_gtest(test_render_cli test_render_cli.cpp)
 target_compile_definitions(test_render_cpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 target_compile_definitions(test_render_cli PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The GPU wavefront renderer: the furnace, the CPU reference, finite pixels.
+hairvk_add_gtest(test_render_gpu test_render_gpu.cpp)
+target_compile_definitions(test_render_gpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -1,13 +1,22 @@
-// Helpers of the renderer tests: a fresh temporary directory per test and
-// small files written into it.
+// Helpers of the renderer tests: a fresh temporary directory per test,
+// small files written into it, and the white-furnace test that the CPU and
+// GPU renderers both pass.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "render/cpu_renderer.h"
+#include "render/image_io.h"
+#include "render/scene.h"
 
 namespace hairvk::test {
 
@@ -29,6 +38,89 @@ inline std::string readText(const fs::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// z such that a standard normal exceeds |z| with probability p (two-sided).
+inline double twoSidedNormalQuantile(double p) {
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    double mid = 0.5 * (lo + hi);
+    (std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+// The sample mean and the variance of one pixel channel's samples. A
+// variance under 1e-10 mean^2 is taken as 0: it is the rounding of sums of
+// equal samples (the GPU film adds float chunk sums), no path tracer's noise.
+struct PixelEstimate {
+  double mean;
+  double variance;
+};
+
+inline PixelEstimate pixelEstimate(const Film& film, size_t pixel, int channel) {
+  const double n = film.samplesPerPixel;
+  const double mean = film.sum[pixel][channel] / n;
+  const double variance = (film.sumSquares[pixel][channel] - n * mean * mean) / (n - 1);
+  return {mean, variance > 1e-10 * mean * mean ? variance : 0.0};
+}
+
+// White furnace: sigma_a = 0 hair under a uniform environment of radiance 1
+// (furnace.json at 24x24; with `environmentMap` the environment as a white
+// 8x4 EXR map written into `mapDirectory`).
+inline Scene whiteFurnaceScene(const std::string& furnaceJson, bool environmentMap, const fs::path& mapDirectory) {
+  Scene scene = loadScene(furnaceJson);
+  scene.camera.width = scene.camera.height = 24;
+  if (environmentMap) {
+    const fs::path map = mapDirectory / "white.exr";
+    writeImage(map.string(), RgbImage{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))}, {});
+    EXPECT_EQ(scene.lights.size(), 1u);
+    scene.lights[0].mapFile = map.string();
+  }
+  return scene;
+}
+
+// Each furnace path's radiance is bounded (the MIS weights keep every NEE
+// term <= 1/2 of the throughput, and the throughput stays 1), so per pixel
+// the mean of N samples is close to normal with the standard error
+// sqrt(s^2 / N) from the pixel's own sample variance s^2.
+//  - per pixel: |mean - 1| / se <= z, z for a family-wise false-alarm rate of
+//    1e-4 over all pixels (Bonferroni: 1e-4 / pixels per pixel, two-sided);
+//    pixels with s^2 = 0 (rays that see only the environment) must be 1.
+//  - over all pixels: the mean of the pixel means against 1, same test with
+//    its pooled standard error, which resolves a bias of ~0.2% at 256 spp.
+// Seeds are fixed, so the result is deterministic; the rates say how
+// unlikely a failure of a correct renderer is over seeds.
+inline void expectFurnaceConverges(const Film& film) {
+  const size_t pixels = film.sum.size();
+  const double n = film.samplesPerPixel;
+  const double z = twoSidedNormalQuantile(1e-4 / double(pixels));
+  double meanSum = 0, varianceOfMeanSum = 0;
+  size_t hairPixels = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const PixelEstimate e = pixelEstimate(film, i, c);
+      if (e.variance == 0) {
+        EXPECT_NEAR(e.mean, 1, 1e-6) << "pixel " << i << " channel " << c;
+        continue;
+      }
+      const double standardError = std::sqrt(e.variance / n);
+      EXPECT_LE(std::abs(e.mean - 1), z * standardError)
+          << "pixel " << i << " channel " << c << ": mean " << e.mean << ", standard error " << standardError;
+      if (c == 1) {
+        ++hairPixels;
+        meanSum += e.mean;
+        varianceOfMeanSum += e.variance / n;
+      }
+    }
+  }
+  ASSERT_GT(hairPixels, pixels / 4) << "the fur ball should cover much of the image";
+  const double pooledMean = meanSum / double(hairPixels);
+  const double pooledError = std::sqrt(varianceOfMeanSum) / double(hairPixels);
+  EXPECT_LE(std::abs(pooledMean - 1), twoSidedNormalQuantile(1e-4) * pooledError)
+      << "mean over hair pixels " << pooledMean << " +- " << pooledError;
+  std::printf("furnace: %zu hair pixels, pooled mean %.5f +- %.5f, per-pixel z limit %.2f\n", hairPixels, pooledMean,
+              pooledError, z);
 }
 
 }  // namespace hairvk::test

@@ -70,8 +70,8 @@ const BadFlags kBadFlags[] = {
     {"res_one_number", {kFurnace, "-o", "out.exr", "--res", "64"}, "render: --res = '64' is not WxH"},
     {"res_zero", {kFurnace, "-o", "out.exr", "--res", "0x8"}, "render: --res = '0x8' is not WxH"},
     {"seed_negative", {kFurnace, "-o", "out.exr", "--seed", "-1"}, "render: --seed = '-1' is not an integer"},
-    {"device_gpu", {kFurnace, "-o", "out.exr", "--device", "gpu"}, "the GPU renderer is not implemented yet; use --device cpu"},
-    {"device_unknown", {kFurnace, "-o", "out.exr", "--device", "tpu"}, "render: --device = 'tpu' is not one of: cpu, gpu"},
+    {"gpu_double", {kFurnace, "-o", "out.exr", "--device", "gpu", "--precision", "double"},
+     "render: --precision double runs on the CPU only (--device cpu)"},
     {"precision", {kFurnace, "-o", "out.exr", "--precision", "half"}, "render: --precision = 'half' is not one of"},
     {"unknown_flag", {kFurnace, "-o", "out.exr", "--fast"}, "render: unknown option '--fast'"},
     {"missing_value", {kFurnace, "-o", "out.exr", "--spp"}, "render: --spp needs a value"},
@@ -121,15 +121,48 @@ TEST(RenderCommand, MergeAveragesBySpp) {
   EXPECT_FALSE(fs::exists(dir / "d.exr"));
 }
 
-// A render of 10^6 passes gets SIGINT after its third pass: it exits 0 and
-// writes an image whose spp is the number of passes it reported.
-TEST(RenderCommand, SigintWritesThePassesDone) {
+// --device gpu: the same image file and metadata; --stats adds the device
+// and its time per kernel. A device name that matches nothing exits 3
+// (a Vulkan error) and writes nothing.
+TEST(RenderCommand, GpuWritesAnExrWithKernelTimes) {
+  const fs::path dir = test::freshTestDirectory();
+  CommandRun run = runHairvk(
+      {"render", kFurnace, "-o", "out.exr", "--spp", "3", "--res", "8x6", "--seed", "77", "--device", "gpu", "--stats"},
+      dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("render: pass 3/3"), std::string::npos) << run.err;
+  const std::string stats = test::readText(dir / "stdout.txt");
+  for (const char* line : {"shadow rays", "kernel extend", "kernel shade", "kernel connect"})
+    EXPECT_NE(stats.find(line), std::string::npos) << line << " in\n" << stats;
+  const ExrFile exr = readExr((dir / "out.exr").string());
+  EXPECT_EQ(exr.image.width, 8u);
+  EXPECT_EQ(exr.image.height, 6u);
+  EXPECT_EQ(exr.metadata.spp, 3u);
+  EXPECT_EQ(exr.metadata.seed, 77u);
+  run = runHairvk({"render", kFurnace, "-o", "none.exr", "--res", "8x6", "--device", "no-such-device"}, dir);
+  EXPECT_EQ(run.status, 3) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "none.exr"));
+}
+
+// A render of 10^6 passes gets SIGINT after a few passes (the third on the
+// CPU; the GPU's passes hold up to 64 samples, so its first): it exits 0
+// and writes an image whose spp is the number of samples it reported.
+struct SigintCase {
+  const char* device;
+  const char* waitFor;  // in stderr before SIGINT
+  uint32_t leastSamples;
+};
+
+class RenderSigint : public ::testing::TestWithParam<SigintCase> {};
+
+TEST_P(RenderSigint, WritesThePassesDone) {
   const fs::path dir = test::freshTestDirectory();
   const std::string out = (dir / "partial.exr").string(), err = (dir / "stderr.txt").string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> args = {HAIRVK_BINARY, "render", kFurnace, "-o", out, "--spp", "1000000", "--res", "16x16"};
+  std::vector<std::string> args = {HAIRVK_BINARY, "render", kFurnace, "-o", out, "--spp", "1000000", "--res", "16x16",
+                                   "--device", GetParam().device};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -137,7 +170,7 @@ TEST(RenderCommand, SigintWritesThePassesDone) {
   ASSERT_EQ(posix_spawn(&pid, HAIRVK_BINARY, &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (test::readText(err).find("pass 3/") == std::string::npos && std::chrono::steady_clock::now() < deadline)
+  while (test::readText(err).find(GetParam().waitFor) == std::string::npos && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
@@ -148,11 +181,15 @@ TEST(RenderCommand, SigintWritesThePassesDone) {
   std::smatch match;
   ASSERT_TRUE(std::regex_search(log, match, std::regex("stopped by a signal after (\\d+) of 1000000"))) << log;
   const uint32_t done = uint32_t(std::stoul(match[1]));
-  EXPECT_GE(done, 3u);
+  EXPECT_GE(done, GetParam().leastSamples);
   EXPECT_LT(done, 1000000u);
   EXPECT_NE(log.find("pass " + std::to_string(done) + "/1000000"), std::string::npos) << log;
   EXPECT_EQ(readExr(out).metadata.spp, done);
 }
+
+INSTANTIATE_TEST_SUITE_P(Devices, RenderSigint,
+                         ::testing::Values(SigintCase{"cpu", "pass 3/", 3}, SigintCase{"gpu", "pass ", 1}),
+                         [](const auto& info) { return std::string(info.param.device); });
 
 }  // namespace
 }  // namespace hairvk

@@ -19,16 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// z such that a standard normal exceeds |z| with probability p (two-sided).
-double twoSidedNormalQuantile(double p) {
-  double lo = 0, hi = 40;
-  for (int i = 0; i < 200; ++i) {
-    double mid = 0.5 * (lo + hi);
-    (std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
-  }
-  return hi;
-}
-
 struct FurnaceCase {
   const char* name;
   Precision precision;
@@ -36,29 +26,12 @@ struct FurnaceCase {
   bool environmentMap;  // the white environment as a constant 8x4 EXR map
 };
 
-// White furnace: sigma_a = 0 hair under a uniform environment of radiance 1
-// (scenes/furnace.json at 24x24). Each path's radiance is bounded (the MIS
-// weights keep every NEE term <= 1/2 of the throughput, and the throughput
-// stays 1), so per pixel the mean of N samples is close to normal with the
-// standard error sqrt(s^2 / N) from the pixel's own sample variance s^2.
-//  - per pixel: |mean - 1| / se <= z, z for a family-wise false-alarm rate of
-//    1e-4 over all pixels (Bonferroni: 1e-4 / pixels per pixel, two-sided);
-//    pixels with s^2 = 0 (rays that see only the environment) must be 1.
-//  - over all pixels: the mean of the pixel means against 1, same test with
-//    its pooled standard error, which resolves a bias of ~0.2%.
-// Seeds are fixed, so the result is deterministic; the rates say how
-// unlikely a failure of a correct renderer is over seeds.
+// The white furnace (test::expectFurnaceConverges) in each precision.
 class WhiteFurnace : public ::testing::TestWithParam<FurnaceCase> {};
 
 TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
-  Scene scene = loadScene(HAIRVK_SCENES_DIR "/furnace.json");
-  scene.camera.width = scene.camera.height = 24;
-  if (GetParam().environmentMap) {
-    const fs::path map = test::freshTestDirectory() / "white.exr";
-    writeImage(map.string(), RgbImage{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))}, {});
-    ASSERT_EQ(scene.lights.size(), 1u);
-    scene.lights[0].mapFile = map.string();
-  }
+  const Scene scene =
+      test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam().environmentMap, test::freshTestDirectory());
   const RenderScene renderScene = buildRenderScene(scene);
   CpuRenderOptions options;
   options.spp = GetParam().spp;
@@ -66,37 +39,7 @@ TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
   options.precision = GetParam().precision;
   const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
   ASSERT_EQ(film.samplesPerPixel, options.spp);
-
-  const double n = film.samplesPerPixel;
-  const size_t pixels = film.sum.size();
-  const double z = twoSidedNormalQuantile(1e-4 / double(pixels));
-  double meanSum = 0, varianceOfMeanSum = 0;
-  size_t hairPixels = 0;
-  for (size_t i = 0; i < pixels; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      const double mean = film.sum[i][c] / n;
-      const double variance = std::max(0.0, (film.sumSquares[i][c] - n * mean * mean) / (n - 1));
-      if (variance == 0) {
-        EXPECT_NEAR(mean, 1, 1e-6) << "pixel " << i << " channel " << c;
-        continue;
-      }
-      const double standardError = std::sqrt(variance / n);
-      EXPECT_LE(std::abs(mean - 1), z * standardError)
-          << "pixel " << i << " channel " << c << ": mean " << mean << ", standard error " << standardError;
-      if (c == 1) {
-        ++hairPixels;
-        meanSum += mean;
-        varianceOfMeanSum += variance / n;
-      }
-    }
-  }
-  ASSERT_GT(hairPixels, pixels / 4) << "the fur ball should cover much of the image";
-  const double pooledMean = meanSum / double(hairPixels);
-  const double pooledError = std::sqrt(varianceOfMeanSum) / double(hairPixels);
-  EXPECT_LE(std::abs(pooledMean - 1), twoSidedNormalQuantile(1e-4) * pooledError)
-      << "mean over hair pixels " << pooledMean << " +- " << pooledError;
-  std::printf("furnace: %zu hair pixels, pooled mean %.5f +- %.5f, per-pixel z limit %.2f\n", hairPixels, pooledMean,
-              pooledError, z);
+  test::expectFurnaceConverges(film);
 }
 
 INSTANTIATE_TEST_SUITE_P(Precisions, WhiteFurnace,

@@ -1,4 +1,5 @@
-// hairvk render: a scene file to an image on the CPU reference renderer.
+// hairvk render: a scene file to an image on the CPU reference renderer or
+// the GPU wavefront renderer.
 // hairvk merge: renders of one scene with different seeds averaged by spp.
 #include <unistd.h>
 
@@ -6,11 +7,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "cli.h"
 #include "commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
+#include "render/gpu_renderer.h"
 #include "render/image_io.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
@@ -21,13 +24,15 @@ namespace {
 
 const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
-    "                     [--device cpu|gpu] [--precision float|double] [--threads N] [--stats]\n"
+    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--stats]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
     "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
-    "reference renderer in --precision float (default) or double; the GPU renderer is not implemented\n"
-    "yet. Ctrl-C or SIGTERM finishes the current pass and writes the image with the samples done.\n";
+    "reference renderer in --precision float (default) or double; gpu runs the wavefront renderer in\n"
+    "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
+    "hairvk devices lists). --stats adds the GPU's time per kernel. Ctrl-C or SIGTERM finishes the\n"
+    "current pass and writes the image with the samples done.\n";
 
 const char* kMergeHelp =
     "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
@@ -88,7 +93,7 @@ int runRenderCommand(const Args& allArgs) {
   const std::string scenePath = allArgs[0];
   Options options("render", Args(allArgs.begin() + 1, allArgs.end()),
                   {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads"}, {"--stats"});
-  const std::string device = options.choice("--device", "cpu", {"cpu", "gpu"});
+  const std::string device = options.get("--device", "cpu");
   const Precision precision =
       options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
   const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
@@ -96,7 +101,8 @@ int runRenderCommand(const Args& allArgs) {
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
   if (options.has("-o")) imageFormatOf(options.get("-o", ""));
-  if (device == "gpu") throw InputError("render: the GPU renderer is not implemented yet; use --device cpu");
+  if (device != "cpu" && precision == Precision::Double)
+    throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
 
   Scene scene = loadScene(scenePath);
   if (options.has("--res")) {
@@ -111,46 +117,70 @@ int runRenderCommand(const Args& allArgs) {
   checkOutputDirectory(output);
 
   const RenderScene renderScene = buildRenderScene(scene);
-  CpuRenderOptions renderOptions;
-  renderOptions.spp = scene.film.spp;
-  renderOptions.seed = scene.film.seed;
-  renderOptions.precision = precision;
-  renderOptions.threads = threads;
-  renderOptions.stop = &gStopRequested;
   const bool tty = ::isatty(STDERR_FILENO);
-  renderOptions.onPass = [&](uint32_t done, const RenderStats& stats) {
+  auto onPass = [&](uint32_t done, const RenderStats& stats) {
     std::fprintf(stderr, tty ? "\rrender: pass %u/%u, %.2f s" : "render: pass %u/%u, %.2f s\n", done,
                  scene.film.spp, stats.seconds);
     std::fflush(stderr);
   };
-  CpuRender render;
+  std::optional<vk::Context> context;
+  Film film;
+  RenderStats stats;
+  vk::StageTimings kernelMilliseconds;
   {
     StopOnSignal stopOnSignal;
-    render = renderCpu(renderScene, scene.camera, scene.integrator, renderOptions);
+    if (device == "cpu") {
+      CpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.seed = scene.film.seed;
+      renderOptions.precision = precision;
+      renderOptions.threads = threads;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      CpuRender render = renderCpu(renderScene, scene.camera, scene.integrator, renderOptions);
+      film = std::move(render.film);
+      stats = render.stats;
+    } else {
+      context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
+      GpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.seed = scene.film.seed;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      GpuRender render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
+      film = std::move(render.film);
+      stats = render.stats;
+      kernelMilliseconds = std::move(render.kernelMilliseconds);
+    }
   }
   if (tty) std::fputc('\n', stderr);
-  if (render.film.samplesPerPixel < scene.film.spp)
-    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n",
-                 render.film.samplesPerPixel, scene.film.spp);
-  if (render.film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
+  if (film.samplesPerPixel < scene.film.spp)
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", film.samplesPerPixel,
+                 scene.film.spp);
+  if (film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
+  // Validation messages make the run a failure, which must not replace a good output.
+  const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
+  if (status != 0) return status;
 
   ImageMetadata metadata;
-  metadata.spp = render.film.samplesPerPixel;
+  metadata.spp = film.samplesPerPixel;
   metadata.seed = scene.film.seed;
-  metadata.renderSeconds = render.stats.seconds;
+  metadata.renderSeconds = stats.seconds;
   metadata.scene = scenePath;
-  writeImage(output, render.film.mean(), metadata);
+  writeImage(output, film.mean(), metadata);
 
   if (options.has("--stats")) {
-    const RenderStats& s = render.stats;
-    std::printf("resolution      %ux%u\n", render.film.width, render.film.height);
-    std::printf("spp             %u\n", render.film.samplesPerPixel);
+    std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
+    std::printf("resolution      %ux%u\n", film.width, film.height);
+    std::printf("spp             %u\n", film.samplesPerPixel);
     std::printf("segments        %zu\n", renderScene.hairSegments.segmentFirstPoint.size());
-    std::printf("render seconds  %.3f\n", s.seconds);
-    std::printf("paths           %llu\n", (unsigned long long)s.paths);
-    std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)s.rays, s.rays / s.seconds * 1e-6);
-    std::printf("shadow rays     %llu (%.3f M/s)\n", (unsigned long long)s.shadowRays, s.shadowRays / s.seconds * 1e-6);
-    std::printf("rays per path   %.2f\n", double(s.rays) / double(s.paths));
+    std::printf("render seconds  %.3f\n", stats.seconds);
+    std::printf("paths           %llu\n", (unsigned long long)stats.paths);
+    std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)stats.rays, stats.rays / stats.seconds * 1e-6);
+    std::printf("shadow rays     %llu (%.3f M/s)\n", (unsigned long long)stats.shadowRays,
+                stats.shadowRays / stats.seconds * 1e-6);
+    std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
+    for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
   }
   return 0;
 }

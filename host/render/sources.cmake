@@ -1,5 +1,6 @@
 # The renderer: scene files, the shared path tracer's C++ build, the CPU
-# reference renderer, image files and the render/merge commands.
+# reference renderer, the GPU wavefront renderer and its kernels, image
+# files and the render/merge commands.
 # nlohmann-json parses scenes; OpenEXR writes and reads EXR; zlib deflates PNG.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
@@ -10,7 +11,15 @@ set(HAIRVK_RENDER_SOURCES
   host/render/render_scene.cpp
   host/render/image_io.cpp
   host/render/cpu_renderer.cpp
+  host/render/gpu_renderer.cpp
   host/render/cmd_render.cpp
+)
+set(HAIRVK_RENDER_KERNELS
+  shaders/render_generate.comp
+  shaders/render_extend.comp
+  shaders/render_shade.comp
+  shaders/render_connect.comp
+  shaders/render_accumulate.comp
 )
 # hairvk_core is created after this file is included (its source list names
 # HAIRVK_RENDER_SOURCES); link the libraries once it exists.
