@@ -67,6 +67,19 @@ double Options::positiveNumber(const std::string& name, double fallback) const {
   return value;
 }
 
+Resolution Options::resolution(const std::string& name, Resolution fallback) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  const std::string& text = it->second;
+  unsigned w = 0, h = 0;
+  char x = 0, extra = 0;
+  // sscanf's %u accepts a sign, which a resolution must not have.
+  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
+      h > 16384 || text[0] == '-' || text[0] == '+')
+    throw InputError(command_ + ": " + name + " = '" + text + "' is not WxH with W and H in [1, 16384]");
+  return {w, h};
+}
+
 std::string Options::choice(const std::string& name, const std::string& fallback,
                             const std::set<std::string>& choices) const {
   std::string value = get(name, fallback);

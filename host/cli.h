@@ -2,6 +2,7 @@
 // flags; anything unknown or missing is an InputError naming it.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -14,6 +15,11 @@ namespace hairvk {
 namespace vk {
 class Context;
 }
+
+struct Resolution {
+  uint32_t width = 0;
+  uint32_t height = 0;
+};
 
 class Options {
  public:
@@ -30,6 +36,8 @@ class Options {
   double positiveNumber(const std::string& name, double fallback) const;
   // One of `choices`.
   std::string choice(const std::string& name, const std::string& fallback, const std::set<std::string>& choices) const;
+  // "WxH" with W and H in [1, 16384].
+  Resolution resolution(const std::string& name, Resolution fallback) const;
 
  private:
   std::string command_;

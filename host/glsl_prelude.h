@@ -20,7 +20,13 @@
 namespace hairvk::glsl {
 using namespace glm;
 using uint = std::uint32_t;
+// The test hook of shaders/shared_math.glsl, read by the shared math of
+// both precisions. renderCpu sets it from CpuRenderOptions::fault for the
+// length of a render and puts 0 back, so renders that inject different
+// faults must not run at the same time.
+inline uint RENDER_FAULT = 0u;
 }  // namespace hairvk::glsl
+#define RENDER_FAULT_DECLARED
 
 // Opens the types a shared file sees, for one precision. Used only by
 // host/shader_math.h, inside the namespace the math goes into.

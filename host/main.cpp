@@ -38,7 +38,8 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
     if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));
-    throw hairvk::InputError("bench: expected a benchmark name: bsdf, trace");
+    if (!args.empty() && args[0] == "render") return hairvk::runBenchRenderCommand(hairvk::Args(args.begin() + 1, args.end()));
+    throw hairvk::InputError("bench: expected a benchmark name: bsdf, trace, render");
   }
   throw hairvk::InputError("unknown command '" + command + "'\n" + kUsage);
 }

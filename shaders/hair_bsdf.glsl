@@ -213,7 +213,7 @@ struct HairAttenuation {
 // this form goes to its limit 0 instead of 0/0.
 SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos thetaO, Real gammaT) {
     Real cosGammaO = safeSqrt((Real(1) - h) * (Real(1) + h));
-    Real f = fresnelDielectric(thetaO.c * cosGammaO, eta);
+    Real f = RENDER_FAULT == RENDER_FAULT_NO_FRESNEL ? Real(0) : fresnelDielectric(thetaO.c * cosGammaO, eta);
     Real sinThetaT = thetaO.s / eta;
     Real cosThetaT = safeSqrt((Real(1) - sinThetaT) * (Real(1) + sinThetaT));
     Real3 opticalDepth = sigmaA * (Real(2) * cos(gammaT) / cosThetaT);
@@ -296,6 +296,7 @@ SHARED_FN HairScatter hairScatter(HairBsdf b, HairOutgoing o, Real3 wi) {
     r.projected = Real3(0);
     r.pdf = Real(0);
     for (int p = 0; p < HAIR_LOBES; ++p) {
+        if (RENDER_FAULT == RENDER_FAULT_DROP_TRT && p == 2) continue;
         Real mp = longitudinalScattering(thetaI, tiltedThetaO(b, p, o.thetaO), b.v[p]);
         Real np = p == HAIR_RESIDUAL ? INV_TWO_PI : azimuthalScattering(phi, p, b.s, b.gammaO, o.gammaT);
         r.projected += (mp * np) * o.ap[p];

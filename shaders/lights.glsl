@@ -37,6 +37,12 @@ SHARED_FN bool lightIsDelta(Light light) {
     return light.type == LIGHT_DIRECTIONAL && light.oneMinusCosMax <= Real(0);
 }
 
+// The solid-angle pdf of sampling the cone a sphere light subtends.
+SHARED_FN Real sphereLightPdf(Real oneMinusCosMax) {
+    Real pdf = uniformConePdf(oneMinusCosMax);
+    return RENDER_FAULT == RENDER_FAULT_SPHERE_PDF_DOUBLED ? Real(2) * pdf : pdf;
+}
+
 // The cone a sphere subtends from p: 1 - cos of its half angle, computed as
 // sin^2 / (1 + cos) so that small, distant spheres keep their precision.
 // Negative when p is inside the sphere.
@@ -77,7 +83,7 @@ SHARED_FN LightSample sampleLight(Light light, Real3 p, Real2 u) {
         // Nearer intersection of the ray with the sphere: d cos - sqrt(r^2 - d^2 sin^2).
         Real sin2 = sqr(local.x) + sqr(local.y);
         s.distance = distanceToCenter * local.z - safeSqrt(sqr(light.radius) - sqr(distanceToCenter) * sin2);
-        s.pdf = uniformConePdf(oneMinusCosMax);
+        s.pdf = sphereLightPdf(oneMinusCosMax);
     }
     return s;
 }
@@ -91,7 +97,7 @@ SHARED_FN Real lightPdf(Light light, Real3 p, Real3 wi) {
         return uniformConePdf(light.oneMinusCosMax);
     }
     Real oneMinusCosMax = sphereConeOneMinusCos(light, p);
-    return oneMinusCosMax > Real(0) ? uniformConePdf(oneMinusCosMax) : Real(0);
+    return oneMinusCosMax > Real(0) ? sphereLightPdf(oneMinusCosMax) : Real(0);
 }
 
 // Radiance a ray leaving the scene in direction wi receives from a light at

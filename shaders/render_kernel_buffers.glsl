@@ -15,6 +15,9 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint CURVE_MODE = 0u;
 layout(constant_id = 2) const uint FLATTENING_MAX_DEPTH = 5u;
 layout(constant_id = 3) const float FLATTENING_TOLERANCE = 0.0625;
+// The test hook of shared_math.glsl; 0 (no fault) folds away.
+layout(constant_id = 4) const uint RENDER_FAULT = 0u;
+#define RENDER_FAULT_DECLARED
 
 #include "bvh_kernel_view.glsl"
 #include "shared_math.glsl"

@@ -9,3 +9,10 @@ target_compile_definitions(test_render_cli PRIVATE HAIRVK_SCENES_DIR="${PROJECT_
 # The GPU wavefront renderer: the furnace, the CPU reference, finite pixels.
 hairvk_add_gtest(test_render_gpu test_render_gpu.cpp)
 target_compile_definitions(test_render_gpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# `hairvk bench render` bad flags as a subprocess.
+hairvk_add_gtest(test_cli_bench_render test_cli_bench_render.cpp)
+target_compile_definitions(test_cli_bench_render PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Injected faults (RENDER_FAULT) fail the GPU-vs-CPU comparison; the error
+# falls like 1/sqrt(spp).
+hairvk_add_gtest(test_render_faults test_render_faults.cpp)
+target_compile_definitions(test_render_faults PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -1,6 +1,6 @@
 // Helpers of the renderer tests: a fresh temporary directory per test,
-// small files written into it, and the white-furnace test that the CPU and
-// GPU renderers both pass.
+// small files written into it, the white-furnace test that the CPU and GPU
+// renderers both pass, and the statistical comparison of two images.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -121,6 +122,63 @@ inline void expectFurnaceConverges(const Film& film) {
       << "mean over hair pixels " << pooledMean << " +- " << pooledError;
   std::printf("furnace: %zu hair pixels, pooled mean %.5f +- %.5f, per-pixel z limit %.2f\n", hairPixels, pooledMean,
               pooledError, z);
+}
+
+// Two films of one scene rendered with different seeds: their pixel means
+// are independent estimates of the same value, so per pixel and channel
+// (mean_a - mean_b) / sqrt(s_a^2 / N_a + s_b^2 / N_b) is close to standard
+// normal and must stay within z for a family-wise false-alarm rate of 1e-4
+// over all pixels and channels (Bonferroni). Pixel channels where both
+// sample variances are 0 (environment only) must agree to float rounding.
+// The summed difference over all pixels is tested the same way (two-sided
+// 1e-4), which resolves a bias far smaller than one pixel's noise.
+struct ImageComparison {
+  size_t noisyChannels = 0;
+  size_t constantMismatches = 0;  // zero-variance channels that differ
+  double largestZ = 0;
+  size_t largestZPixel = 0;
+  double zLimit = 0;
+  double summedZ = 0;
+  double summedZLimit = 0;
+
+  bool agrees() const {
+    return constantMismatches == 0 && largestZ <= zLimit && std::abs(summedZ) <= summedZLimit;
+  }
+};
+
+inline std::ostream& operator<<(std::ostream& out, const ImageComparison& c) {
+  return out << c.noisyChannels << " noisy pixel channels, largest |z| " << c.largestZ << " at pixel "
+             << c.largestZPixel << " (limit " << c.zLimit << "), summed z " << c.summedZ << " (limit +-"
+             << c.summedZLimit << "), " << c.constantMismatches << " constant channels differ";
+}
+
+inline ImageComparison compareImages(const Film& a, const Film& b) {
+  EXPECT_EQ(a.sum.size(), b.sum.size());
+  const size_t pixels = a.sum.size();
+  ImageComparison c;
+  c.zLimit = twoSidedNormalQuantile(1e-4 / double(3 * pixels));
+  c.summedZLimit = twoSidedNormalQuantile(1e-4);
+  double differenceSum = 0, varianceSum = 0;
+  for (size_t i = 0; i < pixels; ++i) {
+    for (int ch = 0; ch < 3; ++ch) {
+      const PixelEstimate ea = pixelEstimate(a, i, ch), eb = pixelEstimate(b, i, ch);
+      const double variance = ea.variance / a.samplesPerPixel + eb.variance / b.samplesPerPixel;
+      if (variance == 0) {
+        c.constantMismatches += std::abs(ea.mean - eb.mean) > 1e-5 * std::max(1.0, std::abs(eb.mean));
+        continue;
+      }
+      ++c.noisyChannels;
+      const double z = std::abs(ea.mean - eb.mean) / std::sqrt(variance);
+      if (z > c.largestZ) {
+        c.largestZ = z;
+        c.largestZPixel = i;
+      }
+      differenceSum += ea.mean - eb.mean;
+      varianceSum += variance;
+    }
+  }
+  c.summedZ = varianceSum > 0 ? differenceSum / std::sqrt(varianceSum) : 0;
+  return c;
 }
 
 }  // namespace hairvk::test

@@ -37,14 +37,8 @@ TEST_P(GpuWhiteFurnace, EveryPixelConvergesToTheEnvironment) {
 INSTANTIATE_TEST_SUITE_P(Environments, GpuWhiteFurnace, ::testing::Bool(),
                          [](const auto& info) { return info.param ? "EnvironmentMap" : "Constant"; });
 
-// GPU and CPU images of one scene at equal spp with different seeds, so
-// their pixel means are independent estimates of the same value: per pixel
-// and channel, (mean_gpu - mean_cpu) / sqrt(s_gpu^2 / N + s_cpu^2 / N) is
-// close to standard normal, and must stay within z for a family-wise
-// false-alarm rate of 1e-4 over all pixels and channels (Bonferroni). Pixels
-// where both samples' variances are 0 (environment only) must agree to
-// float rounding. The sum over all pixels is tested the same way, which
-// resolves a bias far smaller than one pixel's noise.
+// GPU and CPU images of one scene at equal spp with different seeds agree
+// within their noise (test::compareImages).
 class GpuMatchesCpu : public test::VulkanTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
@@ -62,31 +56,11 @@ TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
   const Film cpu = renderCpu(renderScene, scene.camera, scene.integrator, cpuOptions).film;
   ASSERT_EQ(gpu.samplesPerPixel, kSpp);
 
-  const size_t pixels = gpu.sum.size();
-  const double z = test::twoSidedNormalQuantile(1e-4 / double(3 * pixels));
-  double worst = 0, differenceSum = 0, varianceSum = 0;
-  size_t noisy = 0;
-  for (size_t i = 0; i < pixels; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      const test::PixelEstimate g = test::pixelEstimate(gpu, i, c), r = test::pixelEstimate(cpu, i, c);
-      const double variance = (g.variance + r.variance) / kSpp;
-      if (variance == 0) {
-        EXPECT_NEAR(g.mean, r.mean, 1e-5 * std::max(1.0, std::abs(r.mean))) << "pixel " << i << " channel " << c;
-        continue;
-      }
-      ++noisy;
-      const double score = std::abs(g.mean - r.mean) / std::sqrt(variance);
-      worst = std::max(worst, score);
-      EXPECT_LE(score, z) << "pixel " << i << " channel " << c << ": gpu " << g.mean << ", cpu " << r.mean;
-      differenceSum += g.mean - r.mean;
-      varianceSum += variance;
-    }
-  }
-  ASSERT_GT(noisy, pixels) << "the hair should cover much of the image";
-  EXPECT_LE(std::abs(differenceSum), test::twoSidedNormalQuantile(1e-4) * std::sqrt(varianceSum))
-      << "summed difference " << differenceSum << " +- " << std::sqrt(varianceSum);
-  std::printf("gpu vs cpu: %zu noisy pixel channels, largest |z| %.2f (limit %.2f), summed z %.2f\n", noisy, worst, z,
-              differenceSum / std::sqrt(varianceSum));
+  const test::ImageComparison comparison = test::compareImages(gpu, cpu);
+  ASSERT_GT(comparison.noisyChannels, gpu.sum.size()) << "the hair should cover much of the image";
+  EXPECT_TRUE(comparison.agrees()) << comparison;
+  std::printf("gpu vs cpu: %zu noisy pixel channels, largest |z| %.2f (limit %.2f), summed z %.2f\n",
+              comparison.noisyChannels, comparison.largestZ, comparison.zLimit, comparison.summedZ);
 }
 
 // A sun, an environment and a diffuse floor (triangles); a sphere light

@@ -64,14 +64,16 @@ class StopOnSignal {
   struct sigaction previousTerm_ {};
 };
 
-// "WxH" with both in [1, 16384].
-glm::uvec2 parseResolution(const std::string& text) {
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
-      h > 16384 || text[0] == '-' || text[0] == '+')
-    throw InputError("render: --res = '" + text + "' is not WxH with W and H in [1, 16384]");
-  return {w, h};
+// The line a pass ends with on a terminal: redrawn in place (\r, then clear
+// to the end of the line) so a long render shows one line, not thousands.
+void printProgressLine(uint32_t samplesDone, uint32_t spp, uint64_t pixels, double seconds) {
+  constexpr int kBarWidth = 10;
+  const int filled = int(uint64_t(kBarWidth) * samplesDone / spp);
+  const double samplesPerSecond = double(samplesDone) * double(pixels) / seconds;
+  const double etaSeconds = seconds / samplesDone * (spp - samplesDone);
+  std::fprintf(stderr, "\rrender: [%s%s] %u/%u spp, %.2f Msamples/s, ETA %.1f s\033[K",
+               std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), samplesDone, spp,
+               samplesPerSecond * 1e-6, etaSeconds);
 }
 
 // The output's directory must exist before hours of rendering go into it.
@@ -97,7 +99,7 @@ int runRenderCommand(const Args& allArgs) {
   const Precision precision =
       options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
   const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
-  if (options.has("--res")) parseResolution(options.get("--res", ""));
+  options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
   if (options.has("-o")) imageFormatOf(options.get("-o", ""));
@@ -105,11 +107,9 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
 
   Scene scene = loadScene(scenePath);
-  if (options.has("--res")) {
-    glm::uvec2 res = parseResolution(options.get("--res", ""));
-    scene.camera.width = res.x;
-    scene.camera.height = res.y;
-  }
+  const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+  scene.camera.width = resolution.width;
+  scene.camera.height = resolution.height;
   scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
   scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
   const std::string output = options.get("-o", scene.film.output);
@@ -119,8 +119,10 @@ int runRenderCommand(const Args& allArgs) {
   const RenderScene renderScene = buildRenderScene(scene);
   const bool tty = ::isatty(STDERR_FILENO);
   auto onPass = [&](uint32_t done, const RenderStats& stats) {
-    std::fprintf(stderr, tty ? "\rrender: pass %u/%u, %.2f s" : "render: pass %u/%u, %.2f s\n", done,
-                 scene.film.spp, stats.seconds);
+    if (tty)
+      printProgressLine(done, scene.film.spp, uint64_t(scene.camera.width) * scene.camera.height, stats.seconds);
+    else
+      std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
   };
   std::optional<vk::Context> context;

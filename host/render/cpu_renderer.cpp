@@ -77,6 +77,12 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
   const f32::RenderSettings settings32 = f32::settingsFor(integrator, options.seed);
   const f64::RenderSettings settings64 = f64::settingsFor(integrator, options.seed);
   const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  // The workers read the shared math's fault switch; 0 again when the
+  // render ends, however it ends.
+  glsl::RENDER_FAULT = options.fault;
+  struct FaultReset {
+    ~FaultReset() { glsl::RENDER_FAULT = 0u; }
+  } faultReset;
   const auto start = std::chrono::steady_clock::now();
 
   for (uint32_t pass = 0; pass < options.spp; ++pass) {

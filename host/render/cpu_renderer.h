@@ -40,6 +40,10 @@ struct CpuRenderOptions {
   uint32_t seed = 1;
   Precision precision = Precision::Float;
   unsigned threads = 0;  // 0 = one per hardware thread
+  // Test hook: one of the RENDER_FAULT_* bugs of shaders/shared_math.glsl
+  // (f32::RENDER_FAULT_DROP_TRT, ...) injected into the shared math for this
+  // render; 0 = none. Renders with different faults must not overlap.
+  uint32_t fault = 0;
   // Checked between passes: when set, the render stops with the passes done.
   const std::atomic<bool>* stop = nullptr;
   // After each pass, with the passes done so far.

@@ -207,7 +207,8 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
   const vk::Specialization specialization{{0, kRenderLocalSize},
                                           {1, bvh.curveMode},
                                           {2, bvh.flattening.maxDepth},
-                                          {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)}};
+                                          {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
+                                          {4, options.fault}};
   auto kernel = [&](const char* name) {
     return vk::Kernel(ctx, name, embeddedShader(name), kBindingCount, sizeof(RenderPush), specialization);
   };

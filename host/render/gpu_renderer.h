@@ -27,6 +27,10 @@ struct GpuRenderOptions {
   // Paths in flight; fixes the pool's memory (about 200 bytes a path),
   // whatever the resolution and spp.
   uint32_t poolSize = 1u << 18;
+  // Test hook: one of the RENDER_FAULT_* bugs of shaders/shared_math.glsl
+  // (f32::RENDER_FAULT_DROP_TRT, ...) compiled into the render kernels as
+  // a specialization constant; 0 = none, which folds away.
+  uint32_t fault = 0;
   // Checked between passes of whole samples: when set, the render stops
   // with the samples done.
   const std::atomic<bool>* stop = nullptr;

@@ -1,6 +1,6 @@
 # The renderer: scene files, the shared path tracer's C++ build, the CPU
 # reference renderer, the GPU wavefront renderer and its kernels, image
-# files and the render/merge commands.
+# files, the render/merge commands and bench render.
 # nlohmann-json parses scenes; OpenEXR writes and reads EXR; zlib deflates PNG.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
@@ -13,6 +13,7 @@ set(HAIRVK_RENDER_SOURCES
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/cmd_render.cpp
+  host/render/bench_render.cpp
 )
 set(HAIRVK_RENDER_KERNELS
   shaders/render_generate.comp
