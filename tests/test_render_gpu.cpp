@@ -63,9 +63,11 @@ TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
               comparison.noisyChannels, comparison.largestZ, comparison.zLimit, comparison.summedZ);
 }
 
-// A sun, an environment and a diffuse floor (triangles); a sphere light
-// and a diffuse sphere.
-INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu, ::testing::Values("straight_blond", "furball"),
+// Every scene in scenes/: a sun, an environment and a diffuse floor
+// (triangles); a sphere light and a diffuse sphere; deep paths in white
+// hair (furnace); dark hair under a sphere light with Russian roulette.
+INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
+                         ::testing::Values("straight_blond", "furball", "furnace", "curly_dark"),
                          [](const auto& info) { return std::string(info.param); });
 
 // Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
