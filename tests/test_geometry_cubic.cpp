@@ -9,12 +9,16 @@
 
 #include <gtest/gtest.h>
 
+#include "curve_test_rays.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "shader_math.h"
 
 namespace hairvk {
 namespace {
+
+using test::ray64;
+using test::toFloat;
 
 // The flattening the tests use unless they say otherwise: deviation at most
 // 1/16 of the radius, at most 64 pieces.
@@ -52,20 +56,6 @@ f32::CubicCurve toFloat(const f64::CubicCurve& c) {
 
 // Inputs exactly representable in float, so both builds see the same curve.
 f64::CubicCurve roundedToFloat(const f64::CubicCurve& c) { return toDouble(toFloat(c)); }
-
-f64::CurveRay ray64(glm::dvec3 origin, glm::dvec3 dir) {
-  f64::CurveRay r;
-  r.origin = origin;
-  r.dir = glm::normalize(dir);
-  return r;
-}
-
-f32::CurveRay toFloat(const f64::CurveRay& r) {
-  f32::CurveRay f;
-  f.origin = glm::vec3(r.origin);
-  f.dir = glm::normalize(glm::vec3(r.dir));
-  return f;
-}
 
 // The float ray's origin; its direction renormalised in double (the
 // intersectors take unit directions), which rounds back to the same float.

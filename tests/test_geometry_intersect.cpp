@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include "curve_test_rays.h"
 #include "shader_math.h"
 
 namespace hairvk {
 namespace {
+
+using test::ray64;
+using test::toFloat;
 
 f64::CurveSegment segment64(glm::dvec3 p0, double r0, glm::dvec3 p1, double r1) {
   f64::CurveSegment s;
@@ -19,13 +23,6 @@ f64::CurveSegment segment64(glm::dvec3 p0, double r0, glm::dvec3 p1, double r1) 
   return s;
 }
 
-f64::CurveRay ray64(glm::dvec3 origin, glm::dvec3 dir) {
-  f64::CurveRay r;
-  r.origin = origin;
-  r.dir = glm::normalize(dir);
-  return r;
-}
-
 // The float build's view of the same inputs, rounded to float.
 f32::CurveSegment toFloat(const f64::CurveSegment& s) {
   f32::CurveSegment f;
@@ -33,13 +30,6 @@ f32::CurveSegment toFloat(const f64::CurveSegment& s) {
   f.r0 = float(s.r0);
   f.p1 = glm::vec3(s.p1);
   f.r1 = float(s.r1);
-  return f;
-}
-
-f32::CurveRay toFloat(const f64::CurveRay& r) {
-  f32::CurveRay f;
-  f.origin = glm::vec3(r.origin);
-  f.dir = glm::normalize(glm::vec3(r.dir));
   return f;
 }
 
