@@ -72,15 +72,19 @@ TEST(SceneRenders, EveryShippedSceneIsFinite) {
 // The fibre frame against the geometry of a cylinder: a ray down -z passing
 // a fibre along x at y = +r/2 meets the surface where the normal is
 // (0, 1/2, sqrt(3)/2); the centre of the R lobe (alpha = 0, smooth) must be
-// the mirror direction about that normal, (0, sqrt(3)/2, 1/2).
-TEST(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
+// the mirror direction about that normal, (0, sqrt(3)/2, 1/2). The same for
+// the fibre as a straight cubic curve (a two-point Catmull-Rom strand), whose
+// hits must follow the linear segment's offset convention.
+class FibreFrame : public ::testing::TestWithParam<CurveMode> {};
+
+TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   HairModel model;
   model.points = {glm::vec3(-1, 0, 0), glm::vec3(1, 0, 0)};
   model.radii = {0.1f, 0.1f};
   model.strandFirstPoint = {0, 2};
   RenderScene scene;
-  scene.hairSegments = makeSegmentBuffers(model);
-  scene.hairBvh = buildLbvh(scene.hairSegments);
+  scene.hairCurves = makeHairCurves(model, GetParam());
+  scene.hairBvh = buildLbvh(curveView(scene.hairCurves));
   scene.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
   MaterialRecord material{};
   material.type = f64::MATERIAL_HAIR;
@@ -100,6 +104,9 @@ TEST(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   const glm::dvec3 wi = f64::frameToWorld(bsdf.frame, draw.wiLocal);
   EXPECT_GT(glm::dot(wi, glm::dvec3(0, std::sqrt(0.75), 0.5)), 0.995) << wi.x << " " << wi.y << " " << wi.z;
 }
+
+INSTANTIATE_TEST_SUITE_P(CurveModes, FibreFrame, ::testing::Values(CurveMode::Linear, CurveMode::CatmullRom),
+                         [](const auto& info) { return info.param == CurveMode::Linear ? "Linear" : "CatmullRom"; });
 
 // Light sampling: every sample's pdf is the one lightPdf gives its
 // direction, a sphere's sample lands on the sphere, and the estimate of the

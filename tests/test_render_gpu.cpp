@@ -65,7 +65,8 @@ TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
 
 // Every scene in scenes/: a sun, an environment and a diffuse floor
 // (triangles); a sphere light and a diffuse sphere; deep paths in white
-// hair (furnace); dark hair under a sphere light with Russian roulette.
+// hair (furnace); dark hair as cubic curves under a sphere light with
+// Russian roulette.
 INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
                          ::testing::Values("straight_blond", "furball", "furnace", "curly_dark"),
                          [](const auto& info) { return std::string(info.param); });

@@ -103,6 +103,7 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_EQ(scene.materials[2].type, MaterialType::Diffuse);
   EXPECT_GT(scene.materials[3].sigmaA.z, scene.materials[3].sigmaA.x);  // red hair absorbs blue most
   ASSERT_EQ(scene.objects.size(), 4u);
+  EXPECT_EQ(scene.objects[0].curveMode, CurveMode::Linear);
   // translate * rotate(90 about y) * scale 2 maps +x to -2z, then up by 1.
   const glm::dvec4 x = scene.objects[0].transform * glm::dvec4(1, 0, 0, 1);
   EXPECT_NEAR(x.x, 0, 1e-12);
@@ -119,8 +120,8 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_EQ(render.hairShading.size(), 5u * 3 + 3u * 15);  // curly 5 x 3 segments, straight 3 x 15 (default 16 points)
   EXPECT_FLOAT_EQ(render.triangles[0].p0.y, -1);
   // Radii: curly root 0.01 x radius_scale 1.5 x transform scale 2.
-  EXPECT_NEAR(render.hairSegments.pointRadius[0].w, 0.03, 1e-6);
-  EXPECT_FLOAT_EQ(render.hairSegments.pointRadius.back().w, 0.02f);
+  EXPECT_NEAR(render.hairCurves.pointRadius[0].w, 0.03, 1e-6);
+  EXPECT_FLOAT_EQ(render.hairCurves.pointRadius.back().w, 0.02f);
   // The sun: L = E / (pi sin^2(theta)), theta = half of 0.53 degrees.
   const double theta = 0.5 * 0.53 * M_PI / 180;
   EXPECT_NEAR(render.lights[1].radiance.x / (3 / (M_PI * std::pow(std::sin(theta), 2))), 1, 1e-6);
@@ -138,6 +139,30 @@ TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
   EXPECT_EQ(scene.integrator.clamp, 0);
   EXPECT_TRUE(scene.lights.empty());
   EXPECT_TRUE(scene.objects.empty());
+}
+
+// Cubic curve modes: one Bezier segment (4 control points) per polyline
+// segment, shading records still one per segment, and the integrator's
+// flattening reaches the traversal view.
+TEST_F(SceneFileTest, CubicCurveModesBuildCubicSegments) {
+  for (const char* mode : {"cubic", "catmull-rom", "bspline"}) {
+    json file = fullScene();
+    file["objects"][0]["curve_mode"] = mode;
+    file["objects"][1]["curve_mode"] = mode;
+    file["integrator"]["cubic_max_depth"] = 3;
+    file["integrator"]["cubic_tolerance"] = 0.25;
+    const Scene scene = loadScene(write(file));
+    const CurveMode expected = std::string(mode) == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;
+    EXPECT_EQ(scene.objects[1].curveMode, expected) << mode;
+    const RenderScene render = buildRenderScene(scene);
+    EXPECT_EQ(render.hairCurves.mode, expected) << mode;
+    EXPECT_EQ(render.hairCurves.segmentCount(), render.hairShading.size()) << mode;
+    EXPECT_EQ(render.hairCurves.pointRadius.size(), 4 * render.hairShading.size()) << mode;
+    const RenderSceneView view = render.view();
+    EXPECT_EQ(view.hair.curveMode, f32::BVH_CURVE_CUBIC);
+    EXPECT_EQ(view.hair.cubicMaxDepth, 3u);
+    EXPECT_FLOAT_EQ(view.hair.cubicTolerance, 0.25f);
+  }
 }
 
 struct BadField {
@@ -190,7 +215,10 @@ const BadField kBadFields[] = {
     {"file_and_generator", "/objects/0/file", "\"x.hair\"", "objects[0]: expected exactly one of \"file\", \"generator\""},
     {"missing_hair_file", "/objects/1", "{\"type\": \"hair\", \"file\": \"missing.hair\", \"material\": \"red\"}", "objects[1].file: no such file: "},
     {"missing_mesh_file", "/objects/3/file", "\"missing.obj\"", "objects[3].file: no such file: "},
-    {"cubic_curves", "/objects/0/curve_mode", "\"cubic\"", "objects[0].curve_mode: cubic curves are not supported by the renderer yet"},
+    {"curve_mode_unknown", "/objects/0/curve_mode", "\"hermite\"", "objects[0].curve_mode: expected one of \"linear\", \"cubic\", \"catmull-rom\", \"bspline\", got \"hermite\""},
+    {"curve_modes_mixed", "/objects/1/curve_mode", "\"bspline\"", "objects[1]: expected the curve_mode of objects[0] (\"linear\"): every hair object uses the same one"},
+    {"cubic_max_depth_range", "/integrator/cubic_max_depth", "9", "integrator.cubic_max_depth: expected an integer in [0, 8], got 9"},
+    {"cubic_tolerance_zero", "/integrator/cubic_tolerance", "0", "integrator.cubic_tolerance: expected a number in (0, inf), got 0"},
     {"transform_matrix_and_translate", "/objects/3/transform/translate", "[1, 2, 3]", "objects[3].transform.translate: expected either \"matrix\" or translate/rotate/scale"},
     {"singular_transform", "/objects/3/transform/matrix", "[1,0,0,0, 0,0,0,0, 0,0,1,0, 0,0,0,1]", "objects[3].transform: expected an invertible transform"},
     {"scale_negative", "/objects/0/transform/scale", "-2", "objects[0].transform.scale: expected a number in (0, inf), got -2"},

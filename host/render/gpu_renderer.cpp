@@ -142,8 +142,8 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
     throw vk::VulkanError("GPU renderer: a pool of " + std::to_string(options.poolSize) +
                           " paths exceeds one dispatch on " + ctx.deviceInfo().name);
   const auto start = std::chrono::steady_clock::now();
-  const HairCurves curves{CurveMode::Linear, scene.hairSegments.pointRadius, scene.hairSegments.segmentFirstPoint};
-  const GpuBvh bvh = buildLbvhOnGpu(ctx, curves);
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves);
+  bvh.flattening = scene.curveFlattening;
 
   const uint32_t pool = options.poolSize;
   const uint32_t pixels = camera.width * camera.height;

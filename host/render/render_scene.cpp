@@ -187,14 +187,17 @@ RenderScene buildRenderScene(const Scene& scene) {
     }
     out.lights.push_back(r);
   }
-  out.hairSegments = makeSegmentBuffers(merged);
-  out.hairBvh = buildLbvh(out.hairSegments);
+  const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                 [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
+  out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
+  out.curveFlattening = scene.integrator.curveFlattening;
+  out.hairBvh = buildLbvh(curveView(out.hairCurves));
   return out;
 }
 
 RenderSceneView RenderScene::view() const {
   RenderSceneView v{};
-  v.hair = makeBvhView(hairBvh, hairSegments);
+  v.hair = makeBvhView(hairBvh, curveView(hairCurves, curveFlattening));
   v.hairShading = hairShading.data();
   v.sphereCount = uint32_t(spheres.size());
   v.spheres = spheres.data();

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "geometry/cubic_curves.h"
 #include "geometry/lbvh.h"
 #include "render/image_io.h"
 #include "render/scene.h"
@@ -28,7 +29,9 @@ struct EnvironmentMap {
 EnvironmentMap buildEnvironmentMap(const RgbImage& image);
 
 struct RenderScene {
-  SegmentBuffers hairSegments;
+  // Hair of every object, in the scene's curve mode (one for all hair).
+  HairCurves hairCurves{CurveMode::Linear, {}, {}};
+  CurveFlattening curveFlattening;
   Bvh hairBvh;
   std::vector<HairShadingRecord> hairShading;  // one per segment
   std::vector<SphereRecord> spheres;           // objects, then sphere lights

@@ -187,6 +187,8 @@ IntegratorDesc readIntegrator(const Field& f) {
   r.optional("max_depth", [&](const Field& v) { d.maxDepth = v.integer(0, 1024); });
   r.optional("rr_start", [&](const Field& v) { d.rouletteStartDepth = v.integer(0, 1024); });
   r.optional("clamp", [&](const Field& v) { d.clamp = v.nonNegative(); });
+  r.optional("cubic_max_depth", [&](const Field& v) { d.curveFlattening.maxDepth = v.integer(0, 8); });
+  r.optional("cubic_tolerance", [&](const Field& v) { d.curveFlattening.tolerance = float(v.positive()); });
   r.finish();
   return d;
 }
@@ -382,8 +384,8 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
   if (r.has("file")) o.file = resolveFile(r.take("file"), sceneDir);
   r.optional("generator", [&](const Field& v) { o.generatorParams = readGenerator(v, o.generator); });
   r.optional("curve_mode", [&](const Field& v) {
-    if (v.value == "cubic") v.fail("cubic curves are not supported by the renderer yet; expected \"linear\"");
-    choice(v, {"linear"});
+    const std::string mode = choice(v, {"linear", "cubic", "catmull-rom", "bspline"});
+    o.curveMode = mode == "linear" ? CurveMode::Linear : mode == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;
   });
   r.optional("radius_scale", [&](const Field& v) { o.radiusScale = v.positive(); });
   r.optional("radius", [&](const Field& v) { o.radiusOverride = v.positive(); });
@@ -436,6 +438,16 @@ Scene loadScene(const std::string& path) {
     if (!v.value.is_array()) v.fail("expected an array, " + v.got());
     for (size_t i = 0; i < v.value.size(); ++i)
       scene.objects.push_back(readObject(v.element(i), scene.materials, sceneDir));
+    // All hair shares one BVH, whose leaves are of one curve mode.
+    const size_t none = scene.objects.size();
+    size_t firstHair = none;
+    for (size_t i = 0; i < scene.objects.size(); ++i) {
+      if (scene.objects[i].type != ObjectType::Hair) continue;
+      if (firstHair == none) firstHair = i;
+      else if (scene.objects[i].curveMode != scene.objects[firstHair].curveMode)
+        v.element(i).fail("expected the curve_mode of " + v.element(firstHair).path + " (\"" +
+                          curveModeName(scene.objects[firstHair].curveMode) + "\"): every hair object uses the same one");
+    }
   });
   r.finish();
   return scene;

@@ -4,11 +4,14 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
+#include "geometry/lbvh.h"
 
 namespace hairvk {
 
@@ -31,6 +34,8 @@ struct IntegratorDesc {
   uint32_t maxDepth = 64;
   uint32_t rouletteStartDepth = 8;
   double clamp = 0;  // 0 = off
+  // How traversals flatten cubic curves (unused for linear ones).
+  CurveFlattening curveFlattening;
 };
 
 enum class LightType { Directional, Sphere, Environment };
@@ -72,6 +77,7 @@ struct ObjectDesc {
   glm::dmat4 transform{1};
   double radiusScale = 1;
   double radiusOverride = 0;  // > 0: every point's radius
+  CurveMode curveMode = CurveMode::Linear;  // hair; the same for every hair object
   glm::dvec3 center{0};       // sphere
   double radius = 1;          // sphere
   uint32_t material = 0;      // index into Scene::materials
