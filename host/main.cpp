@@ -23,7 +23,7 @@ const char* kUsage =
     "              [--cubic-depth 1..10] [--cubic-tolerance X]\n"
     "                          BVH build time and memory, rays per second, CPU and GPU\n"
     "  render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S] [--device cpu|gpu|NAME]\n"
-    "         [--precision float|double] [--stats]\n"
+    "         [--precision float|double] [--threads N] [--pool N] [--stats]\n"
     "                          render a scene on the CPU reference or the GPU wavefront renderer\n"
     "  merge A.exr B.exr -o C.exr\n"
     "                          average renders of one scene by their spp\n"

@@ -62,8 +62,8 @@ Film renderCpuFilm(const SmallScene& f, uint32_t spp, uint32_t seed, uint32_t fa
 Film renderGpuFilm(vk::Context& ctx, const SmallScene& f, uint32_t spp, uint32_t seed, uint32_t fault) {
   GpuRenderOptions options;
   options.spp = spp;
-  options.seed = seed;
-  options.fault = fault;
+  options.settings.seed = seed;
+  options.settings.fault = fault;
   return renderGpu(ctx, f.render, f.scene.camera, f.scene.integrator, options).film;
 }
 

@@ -27,8 +27,8 @@ TEST_P(GpuWhiteFurnace, EveryPixelConvergesToTheEnvironment) {
   const Scene scene = test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam(), test::freshTestDirectory());
   GpuRenderOptions options;
   options.spp = 96;
-  options.seed = 12345;
-  options.poolSize = 5000;
+  options.settings.seed = 12345;
+  options.settings.poolSize = 5000;
   const Film film = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).film;
   ASSERT_EQ(film.samplesPerPixel, options.spp);
   test::expectFurnaceConverges(film);
@@ -48,7 +48,7 @@ TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
   constexpr uint32_t kSpp = 256;
   GpuRenderOptions gpuOptions;
   gpuOptions.spp = kSpp;
-  gpuOptions.seed = 7;
+  gpuOptions.settings.seed = 7;
   const Film gpu = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, gpuOptions).film;
   CpuRenderOptions cpuOptions;
   cpuOptions.spp = kSpp;
@@ -72,9 +72,16 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
                          [](const auto& info) { return std::string(info.param); });
 
 // Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
-class GpuRenderer : public test::VulkanTest {};
+class GpuRendererTest : public test::VulkanTest {
+ protected:
+  static Scene smallScene(const char* name, uint32_t size) {
+    Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/") + name + ".json");
+    scene.camera.width = scene.camera.height = size;
+    return scene;
+  }
+};
 
-TEST_F(GpuRenderer, EveryShippedSceneIsFinite) {
+TEST_F(GpuRendererTest, EveryShippedSceneIsFinite) {
   size_t scenes = 0;
   for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
     if (entry.path().extension() != ".json") continue;
@@ -83,7 +90,7 @@ TEST_F(GpuRenderer, EveryShippedSceneIsFinite) {
     scene.camera.width = scene.camera.height = 16;
     GpuRenderOptions options;
     options.spp = 2;
-    options.seed = 3;
+    options.settings.seed = 3;
     const Film film = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).film;
     size_t bad = 0;
     for (size_t i = 0; i < film.sum.size(); ++i)
@@ -92,6 +99,89 @@ TEST_F(GpuRenderer, EveryShippedSceneIsFinite) {
     EXPECT_EQ(bad, 0u) << entry.path();
   }
   EXPECT_GE(scenes, 4u);
+}
+
+// Peak device memory follows the path pool, not the image or the spp: the
+// same pool at 8x8 x 1 spp and 48x48 x 4 spp peaks alike (up to the
+// staging copies of one chunk's sums, which devices without mappable device
+// memory make; none on lavapipe), a 4x pool higher by at least the pool's
+// own growth.
+TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
+  auto peak = [&](uint32_t size, uint32_t spp, uint32_t pool) {
+    const Scene scene = smallScene("furball", size);
+    GpuRenderOptions options;
+    options.spp = spp;
+    options.settings.poolSize = pool;
+    return renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).peakDeviceBytes;
+  };
+  const uint64_t small = peak(8, 1, 4096);
+  const uint64_t large = peak(48, 4, 4096);
+  const uint64_t biggerPool = peak(8, 1, 16384);
+  EXPECT_GT(small, 0u);
+  // The film's pixels never reach the device: only the chunk (<= pool) does.
+  EXPECT_GE(large, small);
+  EXPECT_LE(large - small, uint64_t(4096) * 2 * 16);
+  // About 250 bytes a path (the pool's buffers and the chunk sums).
+  EXPECT_GE(biggerPool - small, uint64_t(16384 - 4096) * 200);
+}
+
+// The preview's bounded steps (advance) trace the same chunks as whole
+// passes (addSamples) when the image takes several chunks per pass, so the
+// films are identical; a pass in progress is visible through meanImage.
+TEST_F(GpuRendererTest, AdvanceInBoundedStepsMatchesWholePasses) {
+  const Scene scene = smallScene("straight_blond", 16);
+  const RenderScene renderScene = buildRenderScene(scene);
+  GpuRendererSettings settings;
+  settings.poolSize = 100;  // 256 pixels: chunks of 100, 100, 56
+  GpuRenderer whole(ctx(), renderScene, scene.camera, scene.integrator, settings);
+  whole.addSamples(2);
+  GpuRenderer stepped(ctx(), renderScene, scene.camera, scene.integrator, settings);
+  stepped.advance(1);
+  EXPECT_EQ(stepped.film().samplesPerPixel, 0u);
+  EXPECT_EQ(stepped.passPixelsDone(), 100u);
+  const RgbImage partial = stepped.meanImage();
+  EXPECT_EQ(partial.pixels[200], glm::vec3(0));  // not reached yet
+  for (int step = 0; step < 5; ++step) stepped.advance(1);
+  ASSERT_EQ(stepped.film().samplesPerPixel, 2u);
+  EXPECT_EQ(stepped.passPixelsDone(), 0u);
+  EXPECT_EQ(stepped.film().sum, whole.film().sum);
+  EXPECT_EQ(stepped.film().sumSquares, whole.film().sumSquares);
+  EXPECT_EQ(stepped.stats().paths, whole.stats().paths);
+}
+
+// What the preview's panel and camera do: a shading change (the hair made
+// white) restarts the film and then renders exactly what a renderer made
+// for the changed scene renders; a camera change to another resolution
+// restarts at the new size; samples then accumulate again.
+TEST_F(GpuRendererTest, ShadingAndCameraChangesRestartTheFilm) {
+  Scene scene = smallScene("furball", 12);
+  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator);
+  renderer.addSamples(4);
+  const Film ginger = renderer.film();
+  for (MaterialDesc& m : scene.materials)
+    if (m.type == MaterialType::Hair) m.sigmaA = glm::dvec3(0);
+  const RenderScene white = buildRenderScene(scene);
+  renderer.updateShading(white);
+  EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
+  EXPECT_EQ(renderer.stats().paths, 0u);
+  renderer.addSamples(4);
+  GpuRenderer fresh(ctx(), white, scene.camera, scene.integrator);
+  fresh.addSamples(4);
+  EXPECT_EQ(renderer.film().sum, fresh.film().sum);
+  EXPECT_NE(renderer.film().sum, ginger.sum);
+
+  CameraDesc camera = scene.camera;
+  camera.width = 20;
+  camera.height = 10;
+  renderer.setCamera(camera);
+  EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
+  renderer.advance(1);
+  EXPECT_EQ(renderer.film().width, 20u);
+  EXPECT_EQ(renderer.film().sum.size(), 200u);
+  EXPECT_GE(renderer.film().samplesPerPixel, 1u);
+
+  Scene other = smallScene("curly_dark", 12);
+  EXPECT_THROW(renderer.updateShading(buildRenderScene(other)), std::invalid_argument);
 }
 
 }  // namespace

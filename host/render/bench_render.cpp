@@ -29,6 +29,7 @@ struct BenchRow {
   std::string renderer;
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;  // empty on the CPU and without timestamps
+  uint64_t memoryBytes;
 };
 
 // The scene files a run benchmarks: --scene alone, else every .json in
@@ -91,12 +92,12 @@ void printTable(const std::vector<BenchRow>& rows, Resolution resolution, uint32
                 r.renderer.c_str(), perSecond(s.paths, s.seconds).c_str(), perSecond(s.paths, s.seconds).c_str(),
                 perSecond(s.rays - s.paths, s.seconds).c_str(), perSecond(s.shadowRays, s.seconds).c_str());
     for (const char* kernel : kKernels) std::printf(" %10s |", kernelTime(r.kernelMilliseconds, kernel).c_str());
-    std::printf(" %11s |\n", "n/a");
+    std::printf(" %11s |\n", vk::formatBytes(r.memoryBytes).c_str());
   }
   std::printf("\nper second: over each renderer's own render time, wall clock; the device's includes its BVH "
               "build, uploads and pipelines, the CPU's (float, all threads) starts with its BVH built.\ncamera rays: one per path; extension: the closest-hit rays after "
-              "it; kernels: device time summed over the render (timestamps).\npeak memory: n/a, the GPU renderer "
-              "does not report its buffer sizes.\n");
+              "it; kernels: device time summed over the render (timestamps).\npeak memory: the device's most buffer "
+              "memory held at once (BVH build, scene, path pool, staging); the CPU's, the scene records it reads.\n");
 }
 
 }  // namespace
@@ -120,15 +121,15 @@ int runBenchRenderCommand(const Args& args) {
 
     GpuRenderOptions gpuOptions;
     gpuOptions.spp = spp;
-    gpuOptions.seed = scene.film.seed;
+    gpuOptions.settings.seed = scene.film.seed;
     GpuRender gpu = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
-    rows.push_back({name, context.deviceInfo().name, gpu.stats, std::move(gpu.kernelMilliseconds)});
+    rows.push_back({name, context.deviceInfo().name, gpu.stats, std::move(gpu.kernelMilliseconds), gpu.peakDeviceBytes});
 
     CpuRenderOptions cpuOptions;
     cpuOptions.spp = spp;
     cpuOptions.seed = scene.film.seed;
     const CpuRender cpu = renderCpu(renderScene, scene.camera, scene.integrator, cpuOptions);
-    rows.push_back({name, "CPU reference", cpu.stats, {}});
+    rows.push_back({name, "CPU reference", cpu.stats, {}, renderScene.recordBytes()});
   }
   printTable(rows, resolution, spp);
   return exitStatusAfterValidation(context, 0);

@@ -24,14 +24,17 @@ namespace {
 
 const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
-    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--stats]\n"
+    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
+    "                     [--stats]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
     "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
     "reference renderer in --precision float (default) or double; gpu runs the wavefront renderer in\n"
     "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
-    "hairvk devices lists). --stats adds the GPU's time per kernel. Ctrl-C or SIGTERM finishes the\n"
+    "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
+    "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
+    "--spp. --stats adds the GPU's time per kernel and peak memory. Ctrl-C or SIGTERM finishes the\n"
     "current pass and writes the image with the samples done.\n";
 
 const char* kMergeHelp =
@@ -94,17 +97,23 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError(std::string("render: expected a scene file first\n") + kRenderHelp);
   const std::string scenePath = allArgs[0];
   Options options("render", Args(allArgs.begin() + 1, allArgs.end()),
-                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads"}, {"--stats"});
+                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool"},
+                  {"--stats"});
   const std::string device = options.get("--device", "cpu");
   const Precision precision =
       options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
   const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
+  const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
   options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
   if (options.has("-o")) imageFormatOf(options.get("-o", ""));
   if (device != "cpu" && precision == Precision::Double)
     throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
+  if (device == "cpu" && options.has("--pool"))
+    throw InputError("render: --pool sizes the GPU renderer's path pool; it has no meaning with --device cpu");
+  if (device != "cpu" && options.has("--threads"))
+    throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
 
   Scene scene = loadScene(scenePath);
   const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
@@ -129,6 +138,7 @@ int runRenderCommand(const Args& allArgs) {
   Film film;
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
+  uint64_t peakDeviceBytes = 0;
   {
     StopOnSignal stopOnSignal;
     if (device == "cpu") {
@@ -146,13 +156,15 @@ int runRenderCommand(const Args& allArgs) {
       context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
       GpuRenderOptions renderOptions;
       renderOptions.spp = scene.film.spp;
-      renderOptions.seed = scene.film.seed;
+      renderOptions.settings.seed = scene.film.seed;
+      renderOptions.settings.poolSize = poolSize;
       renderOptions.stop = &gStopRequested;
       renderOptions.onPass = onPass;
       GpuRender render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
       film = std::move(render.film);
       stats = render.stats;
       kernelMilliseconds = std::move(render.kernelMilliseconds);
+      peakDeviceBytes = render.peakDeviceBytes;
     }
   }
   if (tty) std::fputc('\n', stderr);
@@ -183,6 +195,7 @@ int runRenderCommand(const Args& allArgs) {
                 stats.shadowRays / stats.seconds * 1e-6);
     std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
     for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
+    if (context) std::printf("peak device memory %s\n", vk::formatBytes(peakDeviceBytes).c_str());
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <bit>
 #include <chrono>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -106,15 +107,21 @@ void addTimings(vk::StageTimings& total, const vk::StageTimings& run) {
   }
 }
 
-RenderConstantsRecord constantsFor(const RenderScene& scene, const GpuBvh& bvh, const CameraDesc& camera,
-                                   const IntegratorDesc& integrator, const GpuRenderOptions& options) {
+// The camera's part of the constants: film size and view.
+void setCameraConstants(RenderConstantsRecord& c, const CameraDesc& camera) {
   const f32::PinholeCamera pinhole = f32::cameraFor(camera);
-  const f32::RenderSettings settings = f32::settingsFor(integrator, options.seed);
-  RenderConstantsRecord c{};
   c.cameraEye = glm::vec4(pinhole.eye, 0);
   c.cameraForward = glm::vec4(pinhole.forward, 0);
   c.cameraRight = glm::vec4(pinhole.right, 0);
   c.cameraUp = glm::vec4(pinhole.up, 0);
+  c.filmWidth = camera.width;
+  c.filmHeight = camera.height;
+}
+
+// The scene's and the integrator's part.
+void setSceneConstants(RenderConstantsRecord& c, const RenderScene& scene, const GpuBvh& bvh,
+                       const IntegratorDesc& integrator, const GpuRendererSettings& rendererSettings) {
+  const f32::RenderSettings settings = f32::settingsFor(integrator, rendererSettings.seed);
   c.nodeCount = bvh.nodeCount;
   c.segmentCount = bvh.segmentCount;
   c.sphereCount = uint32_t(scene.spheres.size());
@@ -122,113 +129,119 @@ RenderConstantsRecord constantsFor(const RenderScene& scene, const GpuBvh& bvh, 
   c.lightCount = uint32_t(scene.lights.size());
   c.environmentWidth = scene.environment.width;
   c.environmentHeight = scene.environment.height;
-  c.poolSize = options.poolSize;
-  c.filmWidth = camera.width;
-  c.filmHeight = camera.height;
+  c.poolSize = rendererSettings.poolSize;
   c.maxDepth = settings.maxDepth;
   c.rouletteStartDepth = settings.rouletteStartDepth;
   c.seed = settings.seed;
   c.clampRadiance = settings.clampRadiance;
-  return c;
+}
+
+GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene) {
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves);
+  bvh.flattening = scene.curveFlattening;
+  return bvh;
+}
+
+const GpuRendererSettings& checkedSettings(const vk::Context& ctx, const GpuRendererSettings& settings) {
+  if (settings.poolSize == 0) throw InputError("GPU renderer: the path pool needs at least one slot");
+  // A round's queue may hold the whole pool in one dispatch.
+  if (uint64_t(settings.poolSize) > uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kRenderLocalSize)
+    throw vk::VulkanError("GPU renderer: a pool of " + std::to_string(settings.poolSize) +
+                          " paths exceeds one dispatch on " + ctx.deviceInfo().name);
+  return settings;
 }
 
 }  // namespace
 
-GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
-                    const IntegratorDesc& integrator, const GpuRenderOptions& options) {
-  if (options.poolSize == 0) throw InputError("GPU renderer: the path pool needs at least one slot");
-  // A round's queue may hold the whole pool in one dispatch.
-  if (uint64_t(options.poolSize) > uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kRenderLocalSize)
-    throw vk::VulkanError("GPU renderer: a pool of " + std::to_string(options.poolSize) +
-                          " paths exceeds one dispatch on " + ctx.deviceInfo().name);
-  const auto start = std::chrono::steady_clock::now();
-  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves);
-  bvh.flattening = scene.curveFlattening;
+struct GpuRenderer::State {
+  State(vk::Context& context, const RenderScene& scene, const CameraDesc& cameraDesc,
+        const IntegratorDesc& integratorDesc, const GpuRendererSettings& rendererSettings)
+      : ctx(context),
+        settings(checkedSettings(context, rendererSettings)),
+        camera(cameraDesc),
+        integrator(integratorDesc),
+        rounds(integratorDesc.maxDepth + 1),  // shadePath ends every path at depth maxDepth
+        start(std::chrono::steady_clock::now()),
+        bvh(sceneBvhOnGpu(context, scene)),
+        constants(context, "render constants", sizeof(RenderConstantsRecord), vk::MemoryKind::DeviceLocal),
+        hairShading(uploadedBuffer(context, "hair shading", scene.hairShading)),
+        spheres(uploadedBuffer(context, "spheres", scene.spheres)),
+        triangles(uploadedBuffer(context, "triangles", scene.triangles)),
+        lights(uploadedBuffer(context, "lights", scene.lights)),
+        materials(uploadedBuffer(context, "materials", scene.materials)),
+        environmentTexels(uploadedBuffer(context, "environment texels", scene.environment.texels)),
+        environmentRowCdf(uploadedBuffer(context, "environment row cdf", scene.environment.rowCdf)),
+        environmentColumnCdf(uploadedBuffer(context, "environment column cdf", scene.environment.columnCdf)),
+        pathOriginDepth(poolBuffer(context, "path origins", uint64_t(settings.poolSize) * 16)),
+        pathDirectionPdf(poolBuffer(context, "path directions", uint64_t(settings.poolSize) * 16)),
+        pathThroughputFlags(poolBuffer(context, "path throughputs", uint64_t(settings.poolSize) * 16)),
+        pathRadianceIgnore(poolBuffer(context, "path radiances", uint64_t(settings.poolSize) * 16)),
+        pathPixelSample(poolBuffer(context, "path pixels", uint64_t(settings.poolSize) * 8)),
+        hits(poolBuffer(context, "path hits", uint64_t(settings.poolSize) * 64)),
+        shadowOriginTMax(poolBuffer(context, "shadow origins", uint64_t(settings.poolSize) * 16)),
+        shadowDirectionIgnore(poolBuffer(context, "shadow directions", uint64_t(settings.poolSize) * 16)),
+        shadowContribution(poolBuffer(context, "shadow contributions", uint64_t(settings.poolSize) * 16)),
+        pathQueues(poolBuffer(context, "path queues", uint64_t(settings.poolSize) * 2 * 4)),
+        shadowQueue(poolBuffer(context, "shadow queue", uint64_t(settings.poolSize) * 4)),
+        queues(context, "render queues", uint64_t(rounds + 1) * sizeof(RenderQueueRecord), vk::MemoryKind::DeviceLocal,
+               vk::BufferUsage::StorageAndIndirectArgs),
+        // A chunk holds at most the pool's paths, so at most that many pixels
+        // whatever the camera becomes.
+        chunkSums(poolBuffer(context, "chunk sums", uint64_t(settings.poolSize) * 16)),
+        chunkSquaredDeviations(poolBuffer(context, "chunk squared deviations", uint64_t(settings.poolSize) * 16)),
+        generate(kernel("render_generate")),
+        extend(kernel("render_extend")),
+        shade(kernel("render_shade")),
+        connect(kernel("render_connect")),
+        accumulate(kernel("render_accumulate")) {
+    // In the order of render_kernel_buffers.glsl (enum Binding).
+    bindings = {&bvh.nodes, &bvh.pointRadius, &bvh.segmentFirstPoint, &constants, &hairShading, &spheres, &triangles,
+                &lights, &materials, &environmentTexels, &environmentRowCdf, &environmentColumnCdf, &pathOriginDepth,
+                &pathDirectionPdf, &pathThroughputFlags, &pathRadianceIgnore, &pathPixelSample, &hits,
+                &shadowOriginTMax, &shadowDirectionIgnore, &shadowContribution, &pathQueues, &shadowQueue, &queues,
+                &chunkSums, &chunkSquaredDeviations};
+    static_assert(kBindingCount == 26);
+    setCameraConstants(constantsRecord, camera);
+    setSceneConstants(constantsRecord, scene, bvh, integrator, settings);
+    constants.upload(&constantsRecord, sizeof(constantsRecord));
+    clearFilm();
+  }
 
-  const uint32_t pool = options.poolSize;
-  const uint32_t pixels = camera.width * camera.height;
-  const uint32_t rounds = integrator.maxDepth + 1;  // shadePath ends every path at depth maxDepth
-  const RenderConstantsRecord constants = constantsFor(scene, bvh, camera, integrator, options);
-  vk::Buffer constantsBuffer(ctx, "render constants", sizeof(constants), vk::MemoryKind::DeviceLocal);
-  constantsBuffer.upload(&constants, sizeof(constants));
-  const vk::Buffer hairShading = uploadedBuffer(ctx, "hair shading", scene.hairShading);
-  const vk::Buffer spheres = uploadedBuffer(ctx, "spheres", scene.spheres);
-  const vk::Buffer triangles = uploadedBuffer(ctx, "triangles", scene.triangles);
-  const vk::Buffer lights = uploadedBuffer(ctx, "lights", scene.lights);
-  const vk::Buffer materials = uploadedBuffer(ctx, "materials", scene.materials);
-  const vk::Buffer environmentTexels = uploadedBuffer(ctx, "environment texels", scene.environment.texels);
-  const vk::Buffer environmentRowCdf = uploadedBuffer(ctx, "environment row cdf", scene.environment.rowCdf);
-  const vk::Buffer environmentColumnCdf = uploadedBuffer(ctx, "environment column cdf", scene.environment.columnCdf);
-  const vk::Buffer pathOriginDepth = poolBuffer(ctx, "path origins", uint64_t(pool) * 16);
-  const vk::Buffer pathDirectionPdf = poolBuffer(ctx, "path directions", uint64_t(pool) * 16);
-  const vk::Buffer pathThroughputFlags = poolBuffer(ctx, "path throughputs", uint64_t(pool) * 16);
-  const vk::Buffer pathRadianceIgnore = poolBuffer(ctx, "path radiances", uint64_t(pool) * 16);
-  const vk::Buffer pathPixelSample = poolBuffer(ctx, "path pixels", uint64_t(pool) * 8);
-  const vk::Buffer hits = poolBuffer(ctx, "path hits", uint64_t(pool) * 64);
-  const vk::Buffer shadowOriginTMax = poolBuffer(ctx, "shadow origins", uint64_t(pool) * 16);
-  const vk::Buffer shadowDirectionIgnore = poolBuffer(ctx, "shadow directions", uint64_t(pool) * 16);
-  const vk::Buffer shadowContribution = poolBuffer(ctx, "shadow contributions", uint64_t(pool) * 16);
-  const vk::Buffer pathQueues = poolBuffer(ctx, "path queues", uint64_t(pool) * 2 * 4);
-  const vk::Buffer shadowQueue = poolBuffer(ctx, "shadow queue", uint64_t(pool) * 4);
-  vk::Buffer queues(ctx, "render queues", uint64_t(rounds + 1) * sizeof(RenderQueueRecord),
-                    vk::MemoryKind::DeviceLocal, vk::BufferUsage::StorageAndIndirectArgs);
-  const uint32_t pixelsPerChunk = std::min(pixels, pool);
-  const uint32_t samplesPerChunk = std::clamp(pool / pixelsPerChunk, 1u, kMaxSamplesPerChunk);
-  const vk::Buffer chunkSums = poolBuffer(ctx, "chunk sums", uint64_t(pixelsPerChunk) * 16);
-  const vk::Buffer chunkSquaredDeviations = poolBuffer(ctx, "chunk squared deviations", uint64_t(pixelsPerChunk) * 16);
-  std::vector<const vk::Buffer*> bindings(kBindingCount);
-  bindings[kNodes] = &bvh.nodes;
-  bindings[kPointRadius] = &bvh.pointRadius;
-  bindings[kSegmentFirstPoint] = &bvh.segmentFirstPoint;
-  bindings[kConstants] = &constantsBuffer;
-  bindings[kHairShading] = &hairShading;
-  bindings[kSpheres] = &spheres;
-  bindings[kTriangles] = &triangles;
-  bindings[kLights] = &lights;
-  bindings[kMaterials] = &materials;
-  bindings[kEnvironmentTexels] = &environmentTexels;
-  bindings[kEnvironmentRowCdf] = &environmentRowCdf;
-  bindings[kEnvironmentColumnCdf] = &environmentColumnCdf;
-  bindings[kPathOriginDepth] = &pathOriginDepth;
-  bindings[kPathDirectionPdf] = &pathDirectionPdf;
-  bindings[kPathThroughputFlags] = &pathThroughputFlags;
-  bindings[kPathRadianceIgnore] = &pathRadianceIgnore;
-  bindings[kPathPixelSample] = &pathPixelSample;
-  bindings[kHits] = &hits;
-  bindings[kShadowOriginTMax] = &shadowOriginTMax;
-  bindings[kShadowDirectionIgnore] = &shadowDirectionIgnore;
-  bindings[kShadowContribution] = &shadowContribution;
-  bindings[kPathQueues] = &pathQueues;
-  bindings[kShadowQueue] = &shadowQueue;
-  bindings[kQueues] = &queues;
-  bindings[kChunkSums] = &chunkSums;
-  bindings[kChunkSquaredDeviations] = &chunkSquaredDeviations;
-
-  const vk::Specialization specialization{{0, kRenderLocalSize},
-                                          {1, bvh.curveMode},
-                                          {2, bvh.flattening.maxDepth},
-                                          {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
-                                          {4, options.fault}};
-  auto kernel = [&](const char* name) {
+  vk::Kernel kernel(const char* name) const {
+    const vk::Specialization specialization{{0, kRenderLocalSize},
+                                            {1, bvh.curveMode},
+                                            {2, bvh.flattening.maxDepth},
+                                            {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
+                                            {4, settings.fault}};
     return vk::Kernel(ctx, name, embeddedShader(name), kBindingCount, sizeof(RenderPush), specialization);
-  };
-  const vk::Kernel generate = kernel("render_generate");
-  const vk::Kernel extend = kernel("render_extend");
-  const vk::Kernel shade = kernel("render_shade");
-  const vk::Kernel connect = kernel("render_connect");
-  const vk::Kernel accumulate = kernel("render_accumulate");
+  }
 
-  GpuRender render;
-  Film& film = render.film;
-  film.width = camera.width;
-  film.height = camera.height;
-  film.sum.assign(pixels, glm::dvec3(0));
-  film.sumSquares = film.sum;
+  uint32_t pixelCount() const { return camera.width * camera.height; }
+  uint32_t pixelsPerChunk() const { return std::min(pixelCount(), settings.poolSize); }
+  uint32_t samplesPerChunk() const { return std::clamp(settings.poolSize / pixelsPerChunk(), 1u, kMaxSamplesPerChunk); }
+
+  // Stats time the render from the start of the constructor (BVH build and
+  // pipelines included) or from the last restart.
+  void restart() {
+    clearFilm();
+    start = std::chrono::steady_clock::now();
+  }
+
+  void clearFilm() {
+    film = Film{};
+    film.width = camera.width;
+    film.height = camera.height;
+    film.sum.assign(pixelCount(), glm::dvec3(0));
+    film.sumSquares = film.sum;
+    passPixelsDone = 0;
+    stats = RenderStats{};
+    kernelMilliseconds.clear();
+  }
 
   // One chunk: paths from generation to their end, then into the film. The
   // chunk's sum S and squared deviations M2 over its k samples add
   // M2 + S^2 / k to the film's sum of squares, in double.
-  auto traceChunk = [&](RenderPush push) {
+  void traceChunk(RenderPush push) {
     const uint32_t paths = push.pixelCount * push.sampleCount;
     std::vector<RenderQueueRecord> initial(rounds + 1, RenderQueueRecord{0, 1, 1, 0, 0, 1, 1, 0});
     initial[0].pathGroupsX = vk::groupCountFor(paths, kRenderLocalSize);
@@ -236,7 +249,7 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
     queues.upload(initial);
     for (uint32_t first = 0; first < rounds; first += kRoundsPerSubmission) {
       const uint32_t end = std::min(rounds, first + kRoundsPerSubmission);
-      addTimings(render.kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
+      addTimings(kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
         if (first == 0) {
           cmd.dispatch(generate, bindings, vk::pushConstants(push), vk::groupCountFor(paths, kRenderLocalSize));
           cmd.barrier();
@@ -257,7 +270,7 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
       }));
       if (queues.download<RenderQueueRecord>(1, end * sizeof(RenderQueueRecord))[0].pathCount == 0) break;
     }
-    addTimings(render.kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
+    addTimings(kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
       cmd.dispatch(accumulate, bindings, vk::pushConstants(push), vk::groupCountFor(push.pixelCount, kRenderLocalSize));
       cmd.timestamp("accumulate");
     }));
@@ -270,24 +283,140 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
           glm::dvec3(glm::vec3(squaredDeviations[i])) + sum * sum / double(push.sampleCount);
     }
     for (const RenderQueueRecord& q : queues.download<RenderQueueRecord>(rounds + 1)) {
-      render.stats.rays += q.pathCount;
-      render.stats.shadowRays += q.shadowCount;
+      stats.rays += q.pathCount;
+      stats.shadowRays += q.shadowCount;
     }
-  };
-
-  while (film.samplesPerPixel < options.spp) {
-    if (options.stop && options.stop->load()) break;
-    const uint32_t samples = std::min(samplesPerChunk, options.spp - film.samplesPerPixel);
-    for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
-      traceChunk(RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), film.samplesPerPixel, samples, 0});
-    film.samplesPerPixel += samples;
-    render.stats.paths += uint64_t(pixels) * samples;
-    render.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.onPass) options.onPass(film.samplesPerPixel, render.stats);
+    stats.paths += paths;
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  render.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return render;
+  vk::Context& ctx;
+  const GpuRendererSettings settings;
+  CameraDesc camera;
+  const IntegratorDesc integrator;
+  const uint32_t rounds;
+  std::chrono::steady_clock::time_point start;
+  const GpuBvh bvh;
+  RenderConstantsRecord constantsRecord{};
+  vk::Buffer constants;
+  vk::Buffer hairShading, spheres, triangles, lights, materials;
+  vk::Buffer environmentTexels, environmentRowCdf, environmentColumnCdf;
+  const vk::Buffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
+  const vk::Buffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue;
+  vk::Buffer queues;
+  const vk::Buffer chunkSums, chunkSquaredDeviations;
+  const vk::Kernel generate, extend, shade, connect, accumulate;
+  std::vector<const vk::Buffer*> bindings;
+
+  Film film;
+  uint32_t passPixelsDone = 0;
+  RenderStats stats;
+  vk::StageTimings kernelMilliseconds;
+};
+
+GpuRenderer::GpuRenderer(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
+                         const IntegratorDesc& integrator, const GpuRendererSettings& settings)
+    : state_(std::make_unique<State>(ctx, scene, camera, integrator, settings)) {}
+
+GpuRenderer::~GpuRenderer() = default;
+
+void GpuRenderer::setCamera(const CameraDesc& camera) {
+  State& s = *state_;
+  s.camera = camera;
+  setCameraConstants(s.constantsRecord, camera);
+  s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
+  s.restart();
+}
+
+void GpuRenderer::updateShading(const RenderScene& scene) {
+  State& s = *state_;
+  if (scene.hairShading.size() != s.bvh.segmentCount || scene.triangles.size() != s.constantsRecord.triangleCount)
+    throw std::invalid_argument("GpuRenderer::updateShading: the scene's geometry is not the renderer's");
+  s.hairShading = uploadedBuffer(s.ctx, "hair shading", scene.hairShading);
+  s.spheres = uploadedBuffer(s.ctx, "spheres", scene.spheres);
+  s.triangles = uploadedBuffer(s.ctx, "triangles", scene.triangles);
+  s.lights = uploadedBuffer(s.ctx, "lights", scene.lights);
+  s.materials = uploadedBuffer(s.ctx, "materials", scene.materials);
+  s.environmentTexels = uploadedBuffer(s.ctx, "environment texels", scene.environment.texels);
+  s.environmentRowCdf = uploadedBuffer(s.ctx, "environment row cdf", scene.environment.rowCdf);
+  s.environmentColumnCdf = uploadedBuffer(s.ctx, "environment column cdf", scene.environment.columnCdf);
+  setSceneConstants(s.constantsRecord, scene, s.bvh, s.integrator, s.settings);
+  s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
+  s.restart();
+}
+
+void GpuRenderer::restart() { state_->restart(); }
+
+void GpuRenderer::addSamples(uint32_t samples) {
+  State& s = *state_;
+  if (s.passPixelsDone != 0)
+    throw std::logic_error("GpuRenderer::addSamples: a pass is in progress (advance); restart first");
+  const uint32_t pixels = s.pixelCount();
+  const uint32_t pixelsPerChunk = s.pixelsPerChunk();
+  for (uint32_t done = 0; done < samples;) {
+    const uint32_t batch = std::min(s.samplesPerChunk(), samples - done);
+    for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
+      s.traceChunk(
+          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.film.samplesPerPixel, batch, 0});
+    s.film.samplesPerPixel += batch;
+    done += batch;
+  }
+}
+
+void GpuRenderer::advance(uint64_t pathBudget) {
+  State& s = *state_;
+  const uint32_t pixels = s.pixelCount();
+  uint64_t traced = 0;
+  do {
+    if (s.passPixelsDone == 0 && pixels <= s.pixelsPerChunk()) {
+      // The whole image fits a chunk: as many whole samples as the budget allows.
+      const uint64_t affordable = std::max<uint64_t>(1, (pathBudget - traced) / pixels);
+      const uint32_t batch = uint32_t(std::min<uint64_t>(s.samplesPerChunk(), affordable));
+      s.traceChunk(RenderPush{0, pixels, s.film.samplesPerPixel, batch, 0});
+      s.film.samplesPerPixel += batch;
+      traced += uint64_t(pixels) * batch;
+      continue;
+    }
+    const uint32_t count = std::min(s.pixelsPerChunk(), pixels - s.passPixelsDone);
+    s.traceChunk(RenderPush{s.passPixelsDone, count, s.film.samplesPerPixel, 1, 0});
+    traced += count;
+    s.passPixelsDone += count;
+    if (s.passPixelsDone == pixels) {
+      s.passPixelsDone = 0;
+      ++s.film.samplesPerPixel;
+    }
+  } while (traced < pathBudget);
+}
+
+const Film& GpuRenderer::film() const { return state_->film; }
+uint32_t GpuRenderer::passPixelsDone() const { return state_->passPixelsDone; }
+const RenderStats& GpuRenderer::stats() const { return state_->stats; }
+const vk::StageTimings& GpuRenderer::kernelMilliseconds() const { return state_->kernelMilliseconds; }
+uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk(); }
+
+RgbImage GpuRenderer::meanImage() const {
+  const State& s = *state_;
+  RgbImage image;
+  image.width = s.film.width;
+  image.height = s.film.height;
+  image.pixels.resize(s.film.sum.size());
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    const uint32_t samples = s.film.samplesPerPixel + (i < s.passPixelsDone ? 1 : 0);
+    image.pixels[i] = samples ? glm::vec3(s.film.sum[i] / double(samples)) : glm::vec3(0);
+  }
+  return image;
+}
+
+GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
+                    const IntegratorDesc& integrator, const GpuRenderOptions& options) {
+  ctx.resetPeakDeviceBytes();
+  GpuRenderer renderer(ctx, scene, camera, integrator, options.settings);
+  while (renderer.film().samplesPerPixel < options.spp) {
+    if (options.stop && options.stop->load()) break;
+    renderer.addSamples(std::min(renderer.samplesPerChunk(), options.spp - renderer.film().samplesPerPixel));
+    if (options.onPass) options.onPass(renderer.film().samplesPerPixel, renderer.stats());
+  }
+  return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes()};
 }
 
 }  // namespace hairvk

@@ -11,8 +11,11 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "render/cpu_renderer.h"
 #include "render/render_scene.h"
@@ -21,8 +24,7 @@
 
 namespace hairvk {
 
-struct GpuRenderOptions {
-  uint32_t spp = 1;
+struct GpuRendererSettings {
   uint32_t seed = 1;
   // Paths in flight; fixes the pool's memory (about 200 bytes a path),
   // whatever the resolution and spp.
@@ -31,6 +33,56 @@ struct GpuRenderOptions {
   // (f32::RENDER_FAULT_DROP_TRT, ...) compiled into the render kernels as
   // a specialization constant; 0 = none, which folds away.
   uint32_t fault = 0;
+};
+
+// A scene held on the device (BVH, records, kernels, path pool) rendering
+// into a film on the host. Batch renders add whole samples (addSamples);
+// the interactive preview advances by bounded steps (advance) and restarts
+// whenever the camera or the shading changes.
+class GpuRenderer {
+ public:
+  GpuRenderer(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera, const IntegratorDesc& integrator,
+              const GpuRendererSettings& settings = {});
+  ~GpuRenderer();
+  GpuRenderer(const GpuRenderer&) = delete;
+  GpuRenderer& operator=(const GpuRenderer&) = delete;
+
+  // Each of these restarts the film at 0 samples.
+  void setCamera(const CameraDesc& camera);  // the resolution may change
+  // Materials, lights and hair absorption of `scene`, whose hair geometry
+  // must be the one the renderer was made with (buildRenderScene of the
+  // same objects); throws std::invalid_argument otherwise.
+  void updateShading(const RenderScene& scene);
+  void restart();
+
+  // Adds `samples` samples to every pixel.
+  void addSamples(uint32_t samples);
+  // Traces the next chunk of the current pass, then more while fewer than
+  // `pathBudget` paths were traced; a pass is one sample of every pixel.
+  void advance(uint64_t pathBudget);
+
+  // Passes completed in samplesPerPixel; pixels [0, passPixelsDone()) also
+  // hold the sample of the pass in progress.
+  const Film& film() const;
+  uint32_t passPixelsDone() const;
+  // Per pixel, the mean of the samples it holds (0 for none).
+  RgbImage meanImage() const;
+
+  const RenderStats& stats() const;
+  // Device time per kernel since the last restart (empty without timestamps).
+  const vk::StageTimings& kernelMilliseconds() const;
+  // Samples of every pixel one chunk holds: several when the whole image
+  // fits the pool, else 1 (the image takes several chunks per sample).
+  uint32_t samplesPerChunk() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+struct GpuRenderOptions {
+  uint32_t spp = 1;
+  GpuRendererSettings settings;
   // Checked between passes of whole samples: when set, the render stops
   // with the samples done.
   const std::atomic<bool>* stop = nullptr;
@@ -43,6 +95,9 @@ struct GpuRender {
   RenderStats stats;
   // Device time per kernel, summed over the render (empty without timestamps).
   vk::StageTimings kernelMilliseconds;
+  // The most device memory held at once during the render (BVH build,
+  // scene, pool, staging), from the context's buffer accounting.
+  uint64_t peakDeviceBytes = 0;
 };
 
 GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,

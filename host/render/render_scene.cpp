@@ -195,6 +195,21 @@ RenderScene buildRenderScene(const Scene& scene) {
   return out;
 }
 
+namespace {
+
+template <class T>
+uint64_t bytesOf(const std::vector<T>& values) {
+  return values.size() * sizeof(T);
+}
+
+}  // namespace
+
+uint64_t RenderScene::recordBytes() const {
+  return bytesOf(hairCurves.pointRadius) + bytesOf(hairCurves.segmentFirstPoint) + bytesOf(hairBvh.nodes) +
+         bytesOf(hairShading) + bytesOf(spheres) + bytesOf(triangles) + bytesOf(lights) + bytesOf(materials) +
+         bytesOf(environment.texels) + bytesOf(environment.rowCdf) + bytesOf(environment.columnCdf);
+}
+
 RenderSceneView RenderScene::view() const {
   RenderSceneView v{};
   v.hair = makeBvhView(hairBvh, curveView(hairCurves, curveFlattening));

@@ -41,6 +41,8 @@ struct RenderScene {
   EnvironmentMap environment;
 
   RenderSceneView view() const;
+  // Bytes of the records the renderers read (curves, BVH, shading, lights, ...).
+  uint64_t recordBytes() const;
 };
 
 // Loads the hair and mesh files and runs the generators. Throws InputError

@@ -70,6 +70,7 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
   check(vkAllocateMemory(ctx.device(), &allocation, nullptr, &deviceMemory), "vkAllocateMemory",
         "allocating " + formatBytes(requirements.size) + " for '" + name_ + "'");
   memory_ = {ctx, deviceMemory};
+  account_ = MemoryAccount(ctx, requirements.size);
   check(vkBindBufferMemory(ctx.device(), buffer, deviceMemory, 0), "vkBindBufferMemory", name_);
 
   if ((ctx.memoryProperties().memoryTypes[type].propertyFlags & kMappable) == kMappable) {

@@ -5,6 +5,7 @@
 #include <ranges>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "vk/handle.h"
@@ -61,12 +62,40 @@ class Buffer {
  private:
   void checkRange(const char* operation, VkDeviceSize bytes, VkDeviceSize offset) const;
 
+  // Counts the buffer's memory in its context's deviceBytesInUse while it
+  // lives; moves hand the count over.
+  class MemoryAccount {
+   public:
+    MemoryAccount() = default;
+    MemoryAccount(Context& ctx, VkDeviceSize bytes) : ctx_(&ctx), bytes_(bytes) { ctx.recordAllocation(bytes); }
+    MemoryAccount(MemoryAccount&& other) noexcept
+        : ctx_(other.ctx_), bytes_(std::exchange(other.bytes_, 0)) {}
+    MemoryAccount& operator=(MemoryAccount&& other) noexcept {
+      if (this != &other) {
+        release();
+        ctx_ = other.ctx_;
+        bytes_ = std::exchange(other.bytes_, 0);
+      }
+      return *this;
+    }
+    ~MemoryAccount() { release(); }
+
+   private:
+    void release() {
+      if (bytes_ != 0) ctx_->recordRelease(bytes_);
+      bytes_ = 0;
+    }
+    Context* ctx_ = nullptr;
+    VkDeviceSize bytes_ = 0;
+  };
+
   Context* ctx_;
   std::string name_;
   VkDeviceSize size_;
   BufferUsage usage_;
   DeviceHandle<VkDeviceMemory, vkFreeMemory> memory_;  // outlives buffer_
   DeviceHandle<VkBuffer, vkDestroyBuffer> buffer_;
+  MemoryAccount account_;
   std::byte* mapped_ = nullptr;  // null when transfers go through staging
 };
 

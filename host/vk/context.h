@@ -3,6 +3,7 @@
 
 #include "vk/loader.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -112,6 +113,17 @@ class Context {
   uint32_t queueFamily() const { return queueFamily_; }
   VkPipelineCache pipelineCache() const { return pipelineCache_; }
 
+  // Device memory held by Buffers now, and the most held at once since the
+  // context was made or resetPeakDeviceBytes().
+  uint64_t deviceBytesInUse() const { return deviceBytesInUse_; }
+  uint64_t peakDeviceBytes() const { return peakDeviceBytes_; }
+  void resetPeakDeviceBytes() { peakDeviceBytes_ = deviceBytesInUse_; }
+  void recordAllocation(uint64_t bytes) {
+    deviceBytesInUse_ += bytes;
+    peakDeviceBytes_ = std::max(peakDeviceBytes_, deviceBytesInUse_);
+  }
+  void recordRelease(uint64_t bytes) { deviceBytesInUse_ -= bytes; }
+
   // Names an object in validation messages; no-op without validation.
   void setObjectName(VkObjectType type, uint64_t handle, const std::string& name) const;
 
@@ -139,6 +151,8 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<size_t> validationMessages_{0};
   bool broken_ = false;
+  uint64_t deviceBytesInUse_ = 0;
+  uint64_t peakDeviceBytes_ = 0;
 };
 
 }  // namespace hairvk::vk
