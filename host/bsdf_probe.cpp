@@ -29,6 +29,7 @@ BsdfResult probeQuery(const BsdfQuery& q, ProbeMode mode) {
   params.betaN = Real(q.betaN);
   params.alpha = Real(q.alpha);
   params.sigmaA = Real3(q.sigmaA);
+  params.explicitLobes = q.explicitLobes;
   auto bsdf = hairBsdfCreate(params);
   Real3 wo(q.wo);
 
@@ -89,8 +90,10 @@ struct BsdfQueryRecord {
   float wo[3];
   float wi[3];
   float u[4];
+  int32_t explicitLobes;
 };
-static_assert(sizeof(BsdfQueryRecord) == 72);
+static_assert(sizeof(BsdfQueryRecord) == 76);
+static_assert(BsdfQuery{}.explicitLobes == f32::HAIR_DEFAULT_EXPLICIT_LOBES);
 
 struct BsdfResultRecord {
   float f[3];
@@ -115,6 +118,7 @@ BsdfQueryRecord toRecord(const BsdfQuery& q) {
     r.wi[k] = float(q.wi[k]);
   }
   for (int k = 0; k < 4; ++k) r.u[k] = float(q.u[k]);
+  r.explicitLobes = q.explicitLobes;
   return r;
 }
 

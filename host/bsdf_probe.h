@@ -26,6 +26,7 @@ struct BsdfQuery {
   glm::dvec3 wo{0, 0, 1};
   glm::dvec3 wi{0, 0, 1};  // evaluated direction (Evaluate mode)
   glm::dvec4 u{0};         // random numbers (Sample mode), each in [0, 1)
+  int explicitLobes = 3;   // pMax, HAIR_DEFAULT_EXPLICIT_LOBES (shaders/hair_bsdf.glsl)
 };
 
 struct BsdfResult {

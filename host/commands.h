@@ -15,5 +15,6 @@ int runBenchTraceCommand(const Args& args);  // host/geometry/bench_trace.cpp
 int runBenchRenderCommand(const Args& args); // host/render/bench_render.cpp
 int runRenderCommand(const Args& args);      // host/render/cmd_render.cpp
 int runMergeCommand(const Args& args);       // host/render/cmd_render.cpp
+int runTradeoffCommand(const Args& args);    // host/render/cmd_tradeoff.cpp
 
 }  // namespace hairvk

@@ -27,6 +27,8 @@ const char* kUsage =
     "                          render a scene on the CPU reference or the GPU wavefront renderer\n"
     "  merge A.exr B.exr -o C.exr\n"
     "                          average renders of one scene by their spp\n"
+    "  tradeoff SCENE.json [--res WxH] [--spp N] [--reference-spp N] [--device NAME] [-o OUT.csv]\n"
+    "                          error against time for each speed/accuracy knob, as CSV\n"
     "\n"
     "Run 'hairvk <command> --help' for a command's options.\n";
 
@@ -35,6 +37,7 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "bsdf") return hairvk::runBsdfCommand(args);
   if (command == "render") return hairvk::runRenderCommand(args);
   if (command == "merge") return hairvk::runMergeCommand(args);
+  if (command == "tradeoff") return hairvk::runTradeoffCommand(args);
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
     if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));

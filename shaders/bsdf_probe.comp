@@ -15,6 +15,7 @@ struct BsdfQueryRecord {
     float wo[3];
     float wi[3];
     float u[4];
+    int explicitLobes;
 };
 
 struct BsdfResultRecord {
@@ -42,6 +43,7 @@ void main() {
     params.betaN = q.betaN;
     params.alpha = q.alpha;
     params.sigmaA = vec3(q.sigmaA[0], q.sigmaA[1], q.sigmaA[2]);
+    params.explicitLobes = q.explicitLobes;
     HairBsdf bsdf = hairBsdfCreate(params);
     vec3 wo = vec3(q.wo[0], q.wo[1], q.wo[2]);
 

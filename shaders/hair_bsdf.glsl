@@ -8,8 +8,12 @@
 // f is pbrt-v3's: an integrator multiplies it by |wi.z|; that product
 // ("projected") is the sum over lobes of Mp * Ap * Np.
 
-const int HAIR_LOBES = 4;  // R, TT, TRT and the residual (pMax = 3)
-const int HAIR_RESIDUAL = 3;
+// Lobes p = 0 .. pMax - 1 are explicit (R, TT, TRT, TRRT), the residual
+// sums the rest (p >= pMax) with an isotropic Np. pMax = 3 as in pbrt-v3
+// by default; 1 to 4 trades accuracy for speed (issue 6's knob).
+const int HAIR_DEFAULT_EXPLICIT_LOBES = 3;
+const int HAIR_MAX_EXPLICIT_LOBES = 4;
+const int HAIR_MAX_LOBES = HAIR_MAX_EXPLICIT_LOBES + 1;
 
 const Real3 LUMINANCE_WEIGHTS = Real3(0.212671, 0.715160, 0.072169);
 
@@ -21,6 +25,7 @@ struct HairParams {
     Real betaN;       // azimuthal roughness, [0.01, 1]
     Real alpha;       // cuticle tilt in radians
     Real3 sigmaA;     // absorption per unit fibre radius
+    int explicitLobes;// pMax, [1, HAIR_MAX_EXPLICIT_LOBES]
 };
 
 // HairParams turned into the quantities the lobes use.
@@ -28,8 +33,9 @@ struct HairBsdf {
     Real h;
     Real eta;
     Real3 sigmaA;
+    int residual;                // index of the residual lobe = pMax
     Real gammaO;                 // asin(h)
-    Real v[HAIR_LOBES];          // variance of each lobe's Mp
+    Real v[HAIR_MAX_LOBES];      // variance of each lobe's Mp
     Real s;                      // logistic scale of Np
     Real sin2kAlpha[3];          // sin(2^k alpha), k = 0, 1, 2
     Real cos2kAlpha[3];
@@ -40,8 +46,8 @@ struct HairOutgoing {
     SinCos thetaO;
     Real phiO;
     Real gammaT;                 // refracted offset angle inside the cortex
-    Real3 ap[HAIR_LOBES];        // attenuation of each lobe
-    Real lobePdf[HAIR_LOBES];    // lobe choice, proportional to luminance of ap
+    Real3 ap[HAIR_MAX_LOBES];    // attenuation of each lobe, 0 past the residual
+    Real lobePdf[HAIR_MAX_LOBES];// lobe choice, proportional to luminance of ap
 };
 
 // ---------------------------------------------------------------------------
@@ -117,8 +123,10 @@ SHARED_FN Real longitudinalScattering(SinCos thetaI, SinCos thetaO, Real v) {
 }
 
 // theta_o of lobe p as shifted by the cuticle tilt: R by -2 alpha, TT by
-// +alpha, TRT by +4 alpha; the residual is not shifted.
+// +alpha, TRT by +4 alpha; TRRT and the residual are not shifted (as
+// pbrt-v3's residual, from which an explicit TRRT is carved).
 SHARED_FN SinCos tiltedThetaO(HairBsdf b, int p, SinCos thetaO) {
+    if (p == b.residual) return thetaO;
     SinCos t = thetaO;
     if (p == 0) {
         t.s = thetaO.s * b.cos2kAlpha[1] - thetaO.c * b.sin2kAlpha[1];
@@ -204,14 +212,16 @@ SHARED_FN Real refractedOffsetAngle(Real h, Real eta, SinCos thetaO) {
 }
 
 struct HairAttenuation {
-    Real3 ap[HAIR_LOBES];
+    Real3 ap[HAIR_MAX_LOBES];  // 0 past the residual
 };
 
-// A0 = F, A1 = (1-F)^2 T, Ap = A(p-1) T F, residual A2 T F / (1 - T F).
-// The residual is written as (1-F) F^2 T^3 (1-F) / ((1-T) + T(1-F)): at
-// h = +-1 with sigma_a = 0, F = T = 1 and both 1 - F and 1 - T F vanish;
-// this form goes to its limit 0 instead of 0/0.
-SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos thetaO, Real gammaT) {
+// A0 = F, A1 = (1-F)^2 T, Ap = A(p-1) T F for the explicit lobes p < pMax,
+// and the residual sum over p >= pMax, (1-F)^2 F^(pMax-1) T^pMax / (1 - T F),
+// written as (1-F) F^(pMax-1) T^pMax (1-F) / ((1-T) + T(1-F)): at h = +-1
+// with sigma_a = 0, F = T = 1 and both 1 - F and 1 - T F vanish; this form
+// goes to its limit 0 instead of 0/0.
+SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos thetaO, Real gammaT,
+                                          int explicitLobes) {
     Real cosGammaO = safeSqrt((Real(1) - h) * (Real(1) + h));
     Real f = RENDER_FAULT == RENDER_FAULT_NO_FRESNEL ? Real(0) : fresnelDielectric(thetaO.c * cosGammaO, eta);
     Real sinThetaT = thetaO.s / eta;
@@ -223,12 +233,19 @@ SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos
     Real oneMinusF = Real(1) - f;
 
     HairAttenuation a;
+    // chain = (1-F) F^(p-1) T^p for lobe p >= 1: A_p = (1-F) chain.
+    Real3 chain = oneMinusF * t;
     a.ap[0] = Real3(f);
-    a.ap[1] = sqr(oneMinusF) * t;
-    a.ap[2] = a.ap[1] * t * f;
+    for (int p = 1; p < HAIR_MAX_LOBES; ++p) {
+        a.ap[p] = Real3(Real(0));
+        if (p < explicitLobes) {
+            a.ap[p] = oneMinusF * chain;
+            chain *= t * f;
+        }
+    }
     Real3 escape = oneMinusT + t * oneMinusF;
     Real3 ratio = oneMinusF / max(escape, Real3(Real(1e-30)));  // <= 1 / T; 0 when F = T = 1
-    a.ap[3] = oneMinusF * sqr(f) * t * t * t * ratio;
+    a.ap[explicitLobes] = chain * ratio;
     return a;
 }
 
@@ -240,11 +257,11 @@ SHARED_FN HairBsdf hairBsdfCreate(HairParams params) {
     b.h = params.h;
     b.eta = params.eta;
     b.sigmaA = params.sigmaA;
+    b.residual = clamp(params.explicitLobes, 1, HAIR_MAX_EXPLICIT_LOBES);
     b.gammaO = safeAsin(params.h);
     b.v[0] = longitudinalVariance(params.betaM);
     b.v[1] = Real(0.25) * b.v[0];
-    b.v[2] = Real(4) * b.v[0];
-    b.v[3] = b.v[2];
+    for (int p = 2; p < HAIR_MAX_LOBES; ++p) b.v[p] = Real(4) * b.v[0];
     b.s = azimuthalScale(params.betaN);
     b.sin2kAlpha[0] = sin(params.alpha);
     b.cos2kAlpha[0] = cos(params.alpha);
@@ -271,14 +288,14 @@ SHARED_FN HairOutgoing hairOutgoing(HairBsdf b, Real3 wo) {
     o.thetaO = fibreTheta(wo);
     o.phiO = safeAtan2(wo.z, wo.y);
     o.gammaT = refractedOffsetAngle(b.h, b.eta, o.thetaO);
-    HairAttenuation a = hairAttenuation(b.h, b.eta, b.sigmaA, o.thetaO, o.gammaT);
+    HairAttenuation a = hairAttenuation(b.h, b.eta, b.sigmaA, o.thetaO, o.gammaT, b.residual);
     Real total = Real(0);
-    for (int p = 0; p < HAIR_LOBES; ++p) {
+    for (int p = 0; p < HAIR_MAX_LOBES; ++p) {
         o.ap[p] = a.ap[p];
         o.lobePdf[p] = dot(a.ap[p], LUMINANCE_WEIGHTS);
         total += o.lobePdf[p];
     }
-    for (int p = 0; p < HAIR_LOBES; ++p) {
+    for (int p = 0; p < HAIR_MAX_LOBES; ++p) {
         o.lobePdf[p] = total > Real(0) ? o.lobePdf[p] / total : Real(0);
     }
     return o;
@@ -295,10 +312,10 @@ SHARED_FN HairScatter hairScatter(HairBsdf b, HairOutgoing o, Real3 wi) {
     HairScatter r;
     r.projected = Real3(0);
     r.pdf = Real(0);
-    for (int p = 0; p < HAIR_LOBES; ++p) {
+    for (int p = 0; p <= b.residual; ++p) {
         if (RENDER_FAULT == RENDER_FAULT_DROP_TRT && p == 2) continue;
         Real mp = longitudinalScattering(thetaI, tiltedThetaO(b, p, o.thetaO), b.v[p]);
-        Real np = p == HAIR_RESIDUAL ? INV_TWO_PI : azimuthalScattering(phi, p, b.s, b.gammaO, o.gammaT);
+        Real np = p == b.residual ? INV_TWO_PI : azimuthalScattering(phi, p, b.s, b.gammaO, o.gammaT);
         r.projected += (mp * np) * o.ap[p];
         r.pdf += o.lobePdf[p] * mp * np;
     }
@@ -340,7 +357,7 @@ SHARED_FN HairSample hairBsdfSample(HairBsdf b, Real3 wo, Real4 u) {
 
     int p = 0;
     Real pick = u.x;
-    while (p < HAIR_RESIDUAL && pick >= o.lobePdf[p]) {
+    while (p < b.residual && pick >= o.lobePdf[p]) {
         pick -= o.lobePdf[p];
         ++p;
     }
@@ -362,7 +379,7 @@ SHARED_FN HairSample hairBsdfSample(HairBsdf b, Real3 wo, Real4 u) {
     Real sinThetaI = along;
     Real cosThetaI = sqrt(sqr(radial) + sqr(aside));
 
-    Real dphi = p == HAIR_RESIDUAL ? TWO_PI * u.w
+    Real dphi = p == b.residual ? TWO_PI * u.w
                                    : azimuthalShift(p, b.gammaO, o.gammaT) + sampleTrimmedLogistic(u.w, b.s);
     Real phiI = o.phiO + dphi;
 

@@ -10,7 +10,10 @@
 // samples the BSDF for the next ray and applies Russian roulette. Both
 // strategies that can reach a light (light sampling, BSDF sampling) are
 // weighted by the power heuristic; delta lights only by light sampling,
-// and emitters seen straight from the camera count in full.
+// and emitters seen straight from the camera count in full. The settings'
+// lightStrategy can keep one strategy alone instead (issue 6's knob):
+// light sampling alone is unbiased too, BSDF sampling alone never reaches a
+// delta light (biased by their light; the trade-off measures it).
 //
 // Random numbers: uniform4(pixel, sample, depth * RNG_DIMENSIONS_PER_BOUNCE
 // + dimension, seed), so every draw is fixed by where it is used.
@@ -24,11 +27,17 @@ const uint RNG_DIMENSIONS_PER_BOUNCE = 4u;
 const uint PATH_ACTIVE = 1u;
 const uint PATH_FROM_CAMERA = 2u;  // the ray leaves the camera: emitters count without MIS
 
+const uint LIGHT_STRATEGY_MIS = 0u;         // light and BSDF sampling, power heuristic
+const uint LIGHT_STRATEGY_LIGHT_ONLY = 1u;  // next-event estimation alone
+const uint LIGHT_STRATEGY_BSDF_ONLY = 2u;   // emitters only where BSDF-sampled rays hit them
+
 struct RenderSettings {
     uint maxDepth;           // the most scattering events on a path
     uint rouletteStartDepth; // scattering events before Russian roulette may end a path
     Real clampRadiance;      // > 0: each added contribution is clamped to it per channel
     uint seed;
+    int hairExplicitLobes;   // pMax of hair_bsdf.glsl
+    uint lightStrategy;      // LIGHT_STRATEGY_*
 };
 
 struct PathState {
@@ -87,8 +96,10 @@ SHARED_FN Real3 clampContribution(RenderSettings settings, Real3 c) {
 }
 
 // MIS weight of a BSDF-sampled ray that reached `light` from s.origin.
-SHARED_FN Real emitterWeight(RenderSceneView view, PathState s, Light light) {
+SHARED_FN Real emitterWeight(RenderSceneView view, RenderSettings settings, PathState s, Light light) {
     if ((s.flags & PATH_FROM_CAMERA) != 0u) return Real(1);
+    if (settings.lightStrategy == LIGHT_STRATEGY_LIGHT_ONLY) return Real(0);
+    if (settings.lightStrategy == LIGHT_STRATEGY_BSDF_ONLY) return Real(1);
     Real selectPdf = Real(1) / Real(sceneLightCount(view));
     return powerHeuristic(s.bsdfPdf, selectPdf * sceneLightPdf(view, light, s.origin, s.dir));
 }
@@ -101,7 +112,7 @@ struct SurfaceBsdf {
     Real3 reflectance;
 };
 
-SHARED_FN SurfaceBsdf surfaceBsdfAt(Material m, SurfaceHit hit, Real3 wo) {
+SHARED_FN SurfaceBsdf surfaceBsdfAt(Material m, SurfaceHit hit, Real3 wo, RenderSettings settings) {
     SurfaceBsdf b;
     b.type = m.type;
     b.reflectance = m.color;
@@ -112,6 +123,7 @@ SHARED_FN SurfaceBsdf surfaceBsdfAt(Material m, SurfaceHit hit, Real3 wo) {
     params.betaN = m.betaN;
     params.alpha = m.alpha;
     params.sigmaA = hit.sigmaA;
+    params.explicitLobes = settings.hairExplicitLobes;
     b.hair = hairBsdfCreate(params);
     if (m.type == MATERIAL_HAIR) {
         b.frame = fibreFrame(hit.direction, wo);
@@ -178,7 +190,7 @@ SHARED_FN ShadowRequest sampleDirectLight(RenderSceneView view, RenderSettings s
                                           SurfaceHit hit, SurfaceBsdf bsdf, Real3 woLocal) {
     ShadowRequest r = noShadowRay();
     uint lightCount = sceneLightCount(view);
-    if (lightCount == 0u) return r;
+    if (lightCount == 0u || settings.lightStrategy == LIGHT_STRATEGY_BSDF_ONLY) return r;
     Real4 u = pathRandom(settings, s, RNG_LIGHT);
     uint index = min(uint(u.x * Real(lightCount)), lightCount - 1u);
     Real selectPdf = Real(1) / Real(lightCount);
@@ -187,7 +199,9 @@ SHARED_FN ShadowRequest sampleDirectLight(RenderSceneView view, RenderSettings s
     if (ls.pdf <= Real(0)) return r;
     BsdfValue f = surfaceBsdfEvaluate(bsdf, woLocal, frameToLocal(bsdf.frame, ls.wi));
     if (max(f.projected.x, max(f.projected.y, f.projected.z)) <= Real(0)) return r;
-    Real weight = ls.isDelta ? Real(1) : powerHeuristic(selectPdf * ls.pdf, f.pdf);
+    Real weight = ls.isDelta || settings.lightStrategy == LIGHT_STRATEGY_LIGHT_ONLY
+                      ? Real(1)
+                      : powerHeuristic(selectPdf * ls.pdf, f.pdf);
     r.requested = true;
     r.origin = hit.position;
     r.dir = ls.wi;
@@ -213,14 +227,14 @@ SHARED_FN ShadeResult shadePath(RenderSceneView view, RenderSettings settings, P
             Light light = sceneLightAt(view, i);
             Real3 emitted = sceneLightRadianceAtInfinity(view, light, s.dir);
             if (max(emitted.x, max(emitted.y, emitted.z)) > Real(0))
-                s.radiance += clampContribution(settings, s.throughput * emitted * emitterWeight(view, s, light));
+                s.radiance += clampContribution(settings, s.throughput * emitted * emitterWeight(view, settings, s, light));
         }
         result.state = pathTerminated(s);
         return result;
     }
     if (hit.kind == SURFACE_EMITTER) {
         Light light = sceneLightAt(view, hit.light);
-        s.radiance += clampContribution(settings, s.throughput * light.radiance * emitterWeight(view, s, light));
+        s.radiance += clampContribution(settings, s.throughput * light.radiance * emitterWeight(view, settings, s, light));
         result.state = pathTerminated(s);
         return result;
     }
@@ -230,7 +244,7 @@ SHARED_FN ShadeResult shadePath(RenderSceneView view, RenderSettings settings, P
     }
 
     Real3 wo = -s.dir;
-    SurfaceBsdf bsdf = surfaceBsdfAt(sceneMaterialAt(view, hit.material), hit, wo);
+    SurfaceBsdf bsdf = surfaceBsdfAt(sceneMaterialAt(view, hit.material), hit, wo, settings);
     Real3 woLocal = frameToLocal(bsdf.frame, wo);
     result.shadow = sampleDirectLight(view, settings, s, hit, bsdf, woLocal);
 

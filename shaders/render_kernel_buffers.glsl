@@ -18,6 +18,18 @@ layout(constant_id = 3) const float FLATTENING_TOLERANCE = 0.0625;
 // The test hook of shared_math.glsl; 0 (no fault) folds away.
 layout(constant_id = 4) const uint RENDER_FAULT = 0u;
 #define RENDER_FAULT_DECLARED
+// Integrator knobs fixed for a render (RenderSettings), so their branches fold.
+layout(constant_id = 5) const int HAIR_EXPLICIT_LOBES = 3;
+layout(constant_id = 6) const uint LIGHT_STRATEGY = 0u;
+// What the scene holds (FEATURE_* of scene_intersect.glsl, from the host's
+// sceneFeaturesOf), so code for what it lacks folds away: the accessors
+// below return 0 counts for absent primitive kinds, the one material or
+// light type a scene uses as a constant (so the type switches fold), no
+// tilt or absorption when no hair has any. The defaults are the general
+// kernel, which has every feature.
+layout(constant_id = 7) const uint SCENE_FEATURES = 31u;
+layout(constant_id = 8) const int SOLE_MATERIAL_TYPE = -1;  // or MIXED_TYPES
+layout(constant_id = 9) const int SOLE_LIGHT_TYPE = -1;     // or MIXED_TYPES
 
 #include "bvh_kernel_view.glsl"
 #include "shared_math.glsl"
@@ -169,13 +181,13 @@ layout(push_constant) uniform Push {
 
 RenderSceneView renderSceneView() {
   RenderSceneView view;
-  view.hair.nodeCount = constants.nodeCount;
+  view.hair.nodeCount = (SCENE_FEATURES & FEATURE_HAIR) != 0u ? constants.nodeCount : 0u;
   view.hair.segmentCount = constants.segmentCount;
   view.hair.curveMode = CURVE_MODE;
   view.hair.cubicMaxDepth = FLATTENING_MAX_DEPTH;
   view.hair.cubicTolerance = FLATTENING_TOLERANCE;
-  view.sphereCount = constants.sphereCount;
-  view.triangleCount = constants.triangleCount;
+  view.sphereCount = (SCENE_FEATURES & FEATURE_SPHERES) != 0u ? constants.sphereCount : 0u;
+  view.triangleCount = (SCENE_FEATURES & FEATURE_TRIANGLES) != 0u ? constants.triangleCount : 0u;
   view.lightCount = constants.lightCount;
   view.environmentWidth = constants.environmentWidth;
   view.environmentHeight = constants.environmentHeight;
@@ -188,6 +200,8 @@ RenderSettings renderSettings() {
   s.rouletteStartDepth = constants.rouletteStartDepth;
   s.clampRadiance = constants.clampRadiance;
   s.seed = constants.seed;
+  s.hairExplicitLobes = HAIR_EXPLICIT_LOBES;
+  s.lightStrategy = LIGHT_STRATEGY;
   return s;
 }
 
@@ -205,7 +219,7 @@ BvhView sceneHairBvh(RenderSceneView view) { return view.hair; }
 HairShading sceneHairShadingAt(RenderSceneView view, uint segment) {
   HairShading s;
   s.material = hairShadings[segment].material;
-  s.sigmaA = hairShadings[segment].sigmaA;
+  s.sigmaA = (SCENE_FEATURES & FEATURE_ABSORPTION) != 0u ? hairShadings[segment].sigmaA : vec3(0.0);
   return s;
 }
 
@@ -238,7 +252,7 @@ uint sceneLightCount(RenderSceneView view) { return view.lightCount; }
 Light sceneLightAt(RenderSceneView view, uint index) {
   LightRecord r = lights[index];
   Light l;
-  l.type = r.type;
+  l.type = SOLE_LIGHT_TYPE != MIXED_TYPES ? SOLE_LIGHT_TYPE : r.type;
   l.radiance = r.radiance;
   l.direction = r.direction;
   l.oneMinusCosMax = r.oneMinusCosMax;
@@ -250,11 +264,11 @@ Light sceneLightAt(RenderSceneView view, uint index) {
 Material sceneMaterialAt(RenderSceneView view, uint index) {
   MaterialRecord r = materials[index];
   Material m;
-  m.type = r.type;
+  m.type = SOLE_MATERIAL_TYPE != MIXED_TYPES ? SOLE_MATERIAL_TYPE : r.type;
   m.eta = r.eta;
   m.betaM = r.betaM;
   m.betaN = r.betaN;
-  m.alpha = r.alpha;
+  m.alpha = (SCENE_FEATURES & FEATURE_TILT) != 0u ? r.alpha : 0.0;
   m.color = r.color;
   return m;
 }

@@ -18,6 +18,14 @@ const uint NO_LIGHT = 0xFFFFFFFFu;
 const int MATERIAL_HAIR = 0;
 const int MATERIAL_DIFFUSE = 1;
 
+// What a scene holds, for kernels specialised to it (render_kernel_buffers.glsl).
+const uint FEATURE_HAIR = 1u;
+const uint FEATURE_SPHERES = 2u;
+const uint FEATURE_TRIANGLES = 4u;
+const uint FEATURE_TILT = 8u;        // a hair material with alpha != 0
+const uint FEATURE_ABSORPTION = 16u; // hair with sigma_a != 0
+const int MIXED_TYPES = -1;          // not one material (light) type throughout
+
 struct Material {
     int type;
     Real eta;      // hair

@@ -46,7 +46,8 @@ inline std::vector<double> longitudinalBreakpoints(SinCos axis, double v) {
   return points;
 }
 
-inline HairBsdf makeBsdf(double h, double betaM, double betaN, double alpha, double eta, Real3 sigmaA) {
+inline HairBsdf makeBsdf(double h, double betaM, double betaN, double alpha, double eta, Real3 sigmaA,
+                         int explicitLobes = HAIR_DEFAULT_EXPLICIT_LOBES) {
   HairParams p;
   p.h = h;
   p.eta = eta;
@@ -54,6 +55,7 @@ inline HairBsdf makeBsdf(double h, double betaM, double betaN, double alpha, dou
   p.betaN = betaN;
   p.alpha = alpha;
   p.sigmaA = sigmaA;
+  p.explicitLobes = explicitLobes;
   return hairBsdfCreate(p);
 }
 

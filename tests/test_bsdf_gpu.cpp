@@ -167,6 +167,7 @@ ErrorBound floatErrorBound(const BsdfQuery& q) {
   params.betaN = q.betaN;
   params.alpha = q.alpha;
   params.sigmaA = q.sigmaA;
+  params.explicitLobes = f64::HAIR_DEFAULT_EXPLICIT_LOBES;
   f64::HairBsdf b = f64::hairBsdfCreate(params);
   f64::HairOutgoing o = f64::hairOutgoing(b, q.wo);
   f64::SinCos thetaI = f64::fibreTheta(q.wi);

@@ -47,11 +47,11 @@ Quadrature integrateNp(const HairBsdf& b, int p, double gammaT) {
 template <class G>
 Quadrature integrateSphere(const HairBsdf& b, const HairOutgoing& o, const G& g) {
   std::vector<double> thetaBreaks, phiBreaks;
-  for (int p = 0; p < HAIR_LOBES; ++p) {
+  for (int p = 0; p <= b.residual; ++p) {
     std::vector<double> points = longitudinalBreakpoints(tiltedThetaO(b, p, o.thetaO), b.v[p]);
     thetaBreaks.insert(thetaBreaks.end(), points.begin(), points.end());
   }
-  for (int p = 0; p < HAIR_RESIDUAL; ++p) {
+  for (int p = 0; p < b.residual; ++p) {
     std::vector<double> points = azimuthalBreakpoints(b, p, o.gammaT);
     phiBreaks.insert(phiBreaks.end(), points.begin(), points.end());
   }
@@ -76,7 +76,7 @@ TEST(BsdfFurnace, LongitudinalLobesIntegrateToOne) {
   for (double betaM : kBetas)
     for (double thetaO : kThetaO) {
       HairBsdf b = makeBsdf(0, betaM, 0.3, 0, 1.55, Real3(0));
-      for (int p = 0; p < HAIR_LOBES; ++p) {
+      for (int p = 0; p <= b.residual; ++p) {
         Quadrature q = integrateMp(b, p, sinCosOf(thetaO));
         ASSERT_EQ(q.unconvergedPieces, 0);
         EXPECT_NEAR(q.value, 1, 1e-4) << "beta_m " << betaM << " theta_o " << thetaO << " lobe " << p;
@@ -124,7 +124,7 @@ TEST(BsdfFurnace, AzimuthalLobesIntegrateToOne) {
       for (double thetaO : kThetaO) {
         HairBsdf b = makeBsdf(h, 0.3, betaN, 0, 1.55, Real3(0));
         HairOutgoing o = hairOutgoing(b, outgoingFrom(thetaO));
-        for (int p = 0; p < HAIR_RESIDUAL; ++p) {
+        for (int p = 0; p < b.residual; ++p) {
           Quadrature q = integrateNp(b, p, o.gammaT);
           ASSERT_EQ(q.unconvergedPieces, 0);
           EXPECT_NEAR(q.value, 1, 1e-4) << "beta_n " << betaN << " h " << h << " theta_o " << thetaO;
@@ -134,16 +134,31 @@ TEST(BsdfFurnace, AzimuthalLobesIntegrateToOne) {
   std::printf("worst |integral of Np - 1| over the furnace grid: %.3g\n", worst);
 }
 
+// For every pMax: the explicit lobes and the residual sum to 1, nothing
+// sits past the residual, and with absorption the lobes below pMax are the
+// same whatever pMax is (the residual only takes over the rest).
 TEST(BsdfFurnace, AttenuationSumsToOneWithoutAbsorption) {
-  for (double h : {-1.0, -0.9, 0.0, 0.5, 0.999999, 1.0})
-    for (double thetaO : kThetaO)
-      for (double eta : {1.0001, 1.01, 1.55, 2.5, 3.0}) {
-        HairBsdf b = makeBsdf(h, 0.3, 0.3, 0, eta, Real3(0));
-        HairOutgoing o = hairOutgoing(b, outgoingFrom(thetaO));
-        double sum = 0;
-        for (int p = 0; p < HAIR_LOBES; ++p) sum += o.ap[p].x;
-        EXPECT_NEAR(sum, 1, 1e-12) << "h " << h << " theta_o " << thetaO << " eta " << eta;
-      }
+  for (int lobes = 1; lobes <= HAIR_MAX_EXPLICIT_LOBES; ++lobes)
+    for (double h : {-1.0, -0.9, 0.0, 0.5, 0.999999, 1.0})
+      for (double thetaO : kThetaO)
+        for (double eta : {1.0001, 1.01, 1.55, 2.5, 3.0}) {
+          HairBsdf b = makeBsdf(h, 0.3, 0.3, 0, eta, Real3(0), lobes);
+          ASSERT_EQ(b.residual, lobes);
+          HairOutgoing o = hairOutgoing(b, outgoingFrom(thetaO));
+          double sum = 0;
+          for (int p = 0; p <= b.residual; ++p) sum += o.ap[p].x;
+          for (int p = b.residual + 1; p < HAIR_MAX_LOBES; ++p) EXPECT_EQ(o.ap[p].x, 0);
+          EXPECT_NEAR(sum, 1, 1e-12) << "pMax " << lobes << " h " << h << " theta_o " << thetaO << " eta " << eta;
+
+          HairBsdf absorbing = makeBsdf(h, 0.3, 0.3, 0, eta, Real3(0.4), lobes);
+          HairBsdf full = makeBsdf(h, 0.3, 0.3, 0, eta, Real3(0.4), HAIR_MAX_EXPLICIT_LOBES);
+          HairOutgoing oa = hairOutgoing(absorbing, outgoingFrom(thetaO));
+          HairOutgoing of = hairOutgoing(full, outgoingFrom(thetaO));
+          double tail = 0;
+          for (int p = lobes; p < HAIR_MAX_LOBES; ++p) tail += of.ap[p].x;
+          for (int p = 0; p < lobes; ++p) EXPECT_EQ(oa.ap[p].x, of.ap[p].x) << "pMax " << lobes << " lobe " << p;
+          EXPECT_NEAR(oa.ap[lobes].x, tail, 1e-14) << "pMax " << lobes << " h " << h << " eta " << eta;
+        }
 }
 
 // The whole sphere, f |wi.z| as a black box. beta_m and beta_n are taken
@@ -184,9 +199,9 @@ TEST(BsdfPdf, EachLobeIntegratesToOneWithTilt) {
         for (double alphaDeg : {0.0, 2.0, 10.0}) {
           HairBsdf b = makeBsdf(h, beta, beta, alphaDeg * kDegree, 1.55, Real3(0.2));
           HairOutgoing o = hairOutgoing(b, outgoingFrom(thetaO));
-          for (int p = 0; p < HAIR_LOBES; ++p) {
+          for (int p = 0; p <= b.residual; ++p) {
             double mp = integrateMp(b, p, o.thetaO).value;
-            double np = p == HAIR_RESIDUAL ? 1 : integrateNp(b, p, o.gammaT).value;
+            double np = p == b.residual ? 1 : integrateNp(b, p, o.gammaT).value;
             EXPECT_NEAR(mp * np, 1, 1e-4) << "beta " << beta << " h " << h << " theta_o " << thetaO << " alpha "
                                           << alphaDeg << " lobe " << p;
             worst = std::max(worst, std::abs(mp * np - 1));

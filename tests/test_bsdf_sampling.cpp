@@ -27,6 +27,7 @@ using namespace test;
 struct SamplingCase {
   const char* name;
   double h, betaM, betaN, alphaDeg, eta, sigmaA, thetaO;
+  int explicitLobes = HAIR_DEFAULT_EXPLICIT_LOBES;
 };
 
 // Names the case in test listings instead of dumping its bytes.
@@ -55,6 +56,11 @@ const std::vector<SamplingCase> kCases = {
     {"SmoothEdgeGrazing", 1, 0.01, 0.01, 2, 1.55, 0, kGrazing},
     {"SmoothTiltedDense", -0.6, 0.01, 0.05, 10, 2.5, 0, -1.2},
     {"SmoothNearOneDark", 0.9, 0.05, 0.01, -10, 1.01, 50, 1.0},
+    // pMax: the residual at index 1, 2 and 4 (untilted, isotropic in phi).
+    {"OneExplicitLobe", 0.3, 0.3, 0.3, 5, 1.55, 0.2, 0.4, 1},
+    {"TwoExplicitLobes", 0.3, 0.3, 0.3, 5, 1.55, 0.2, 0.4, 2},
+    {"FourExplicitLobes", 0.3, 0.3, 0.3, 5, 1.55, 0.2, 0.4, 4},
+    {"FourExplicitLobesSmooth", -0.5, 0.05, 0.05, 5, 1.55, 0, -0.8, 4},
 };
 
 const int kThetaBins = 32;
@@ -63,7 +69,8 @@ const size_t kSamples = size_t(1) << 19;
 const double kSignificance = 1e-3;
 
 HairBsdf caseBsdf(const SamplingCase& c) {
-  return makeBsdf(c.h, c.betaM, c.betaN, c.alphaDeg * kDegree, c.eta, Real3(c.sigmaA, 0.6 * c.sigmaA, 0.2 * c.sigmaA));
+  return makeBsdf(c.h, c.betaM, c.betaN, c.alphaDeg * kDegree, c.eta, Real3(c.sigmaA, 0.6 * c.sigmaA, 0.2 * c.sigmaA),
+                  c.explicitLobes);
 }
 
 // wo has phi_o = 0, so a direction's bin is read from its phi directly.
@@ -80,10 +87,10 @@ std::vector<double> expectedCounts(const SamplingCase& c) {
   HairBsdf b = caseBsdf(c);
   HairOutgoing o = hairOutgoing(b, directionFrom(c.thetaO, 0));
   std::vector<double> xBreaks, phiBreaks;
-  for (int p = 0; p < HAIR_LOBES; ++p)
+  for (int p = 0; p <= b.residual; ++p)
     for (double theta : longitudinalBreakpoints(tiltedThetaO(b, p, o.thetaO), b.v[p]))
       if (std::abs(theta) < kPi / 2) xBreaks.push_back(std::sin(theta));
-  for (int p = 0; p < HAIR_RESIDUAL; ++p)
+  for (int p = 0; p < b.residual; ++p)
     for (double phi : azimuthalBreakpoints(b, p, o.gammaT)) phiBreaks.push_back(phi);
 
   std::vector<double> expected(kThetaBins * kPhiBins);
@@ -115,6 +122,7 @@ std::vector<BsdfQuery> sampleQueries(const SamplingCase& c, uint32_t seed) {
     q.sigmaA = glm::dvec3(c.sigmaA, 0.6 * c.sigmaA, 0.2 * c.sigmaA);
     q.wo = directionFrom(c.thetaO, 0);
     q.u = uniform4(glm::uvec4(uint32_t(k), seed, 0x53414d50u, 0));
+    q.explicitLobes = c.explicitLobes;
   }
   return queries;
 }

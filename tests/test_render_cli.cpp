@@ -12,7 +12,10 @@
 #include <fcntl.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <map>
+#include <sstream>
 #include <regex>
 #include <thread>
 
@@ -193,6 +196,44 @@ TEST_P(RenderSigint, WritesThePassesDone) {
 INSTANTIATE_TEST_SUITE_P(Devices, RenderSigint,
                          ::testing::Values(SigintCase{"cpu", "pass 3/", 3}, SigintCase{"gpu", "pass ", 1}),
                          [](const auto& info) { return std::string(info.param.device); });
+
+// hairvk tradeoff on a few knobs at a tiny size: one CSV row per setting
+// with finite, positive figures, and the error falling with spp (8 spp
+// against 1: at 16x16 with the same seed, an 8x smaller variance is not
+// lost to chance). A knob the scene lacks is an input error.
+TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
+  const fs::path dir = test::freshTestDirectory();
+  const CommandRun run = runHairvk({"tradeoff", kFurnace, "--res", "16x16", "--spp", "2", "--reference-spp", "64",
+                                    "--knobs", "spp,hair_lobes,precision", "-o", "t.csv"},
+                                   dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::istringstream csv(test::readText(dir / "t.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse");
+  std::map<std::string, double> errorBySpp;
+  size_t rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 10u) << line;
+    EXPECT_EQ(cells[0], "furnace");
+    for (size_t i = 5; i < cells.size(); ++i) {
+      const double value = std::stod(cells[i]);
+      EXPECT_TRUE(std::isfinite(value) && value > 0) << line;
+    }
+    if (cells[1] == "spp") errorBySpp[cells[2]] = std::stod(cells[8]);
+  }
+  EXPECT_EQ(rows, 4u + 4u + 2u);  // spp 1, 2, 4, 8; pMax 1-4; float and double
+  ASSERT_EQ(errorBySpp.size(), 4u);
+  EXPECT_LT(errorBySpp["8"], errorBySpp["1"] / 2);
+
+  const CommandRun bad = runHairvk({"tradeoff", kFurnace, "--knobs", "spp,warp", "-o", "u.csv"}, dir);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("tradeoff: --knobs: 'warp' is not a knob of this scene"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "u.csv"));
+}
 
 }  // namespace
 }  // namespace hairvk

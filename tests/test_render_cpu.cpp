@@ -98,7 +98,9 @@ TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   ASSERT_EQ(hit.kind, f64::SURFACE_HAIR);
   EXPECT_NEAR(hit.h, 0.5, 1e-6);
   EXPECT_NEAR(hit.position.z, 0.1 * std::sqrt(0.75), 1e-6);
-  const f64::SurfaceBsdf bsdf = f64::surfaceBsdfAt(f64::sceneMaterialAt(view, 0), hit, -dir);
+  f64::RenderSettings settings{};
+  settings.hairExplicitLobes = f64::HAIR_DEFAULT_EXPLICIT_LOBES;
+  const f64::SurfaceBsdf bsdf = f64::surfaceBsdfAt(f64::sceneMaterialAt(view, 0), hit, -dir, settings);
   const glm::dvec3 woLocal = f64::frameToLocal(bsdf.frame, -dir);
   const f64::BsdfDraw draw = f64::surfaceBsdfSample(bsdf, woLocal, glm::dvec4(0, 0.5, 0.25, 0.5));
   const glm::dvec3 wi = f64::frameToWorld(bsdf.frame, draw.wiLocal);
@@ -107,6 +109,34 @@ TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
 
 INSTANTIATE_TEST_SUITE_P(CurveModes, FibreFrame, ::testing::Values(CurveMode::Linear, CurveMode::CatmullRom),
                          [](const auto& info) { return info.param == CurveMode::Linear ? "Linear" : "CatmullRom"; });
+
+// Each way of reaching a light is unbiased on its own where no light is a
+// delta: the furball (environment + sphere light) renders the same with
+// MIS, light sampling alone and BSDF sampling alone. Only the image-wide
+// test of compareImages applies here (the summed difference over all pixel
+// channels against its standard error, false-alarm rate 1e-4): alone, each
+// strategy has samples too heavy-tailed for per-pixel z-tests (measured at
+// 16x16: light sampling alone gives one pixel a mean of 0.067 at 192 spp
+// and 0.246, standard deviation 1.73, at 2048 spp, where MIS gives 0.25 with
+// 0.09). Per-pixel agreement of each strategy between CPU and GPU is
+// GpuMatchesCpuPerKnob's.
+TEST(LightStrategies, AgreeWithoutDeltaLights) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/furball.json");
+  scene.camera.width = scene.camera.height = 16;
+  auto render = [&](LightStrategy strategy, uint32_t seed) {
+    scene.integrator.lightStrategy = strategy;
+    CpuRenderOptions options;
+    options.spp = 192;
+    options.seed = seed;
+    return renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  };
+  const Film mis = render(LightStrategy::Mis, 1);
+  for (LightStrategy strategy : {LightStrategy::LightOnly, LightStrategy::BsdfOnly}) {
+    const test::ImageComparison c = test::compareImages(render(strategy, 2), mis);
+    EXPECT_GT(c.noisyChannels, mis.sum.size());
+    EXPECT_LE(std::abs(c.summedZ), c.summedZLimit) << "strategy " << int(strategy) << ": " << c;
+  }
+}
 
 // Light sampling: every sample's pdf is the one lightPdf gives its
 // direction, a sphere's sample lands on the sphere, and the estimate of the

@@ -71,6 +71,71 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
                          ::testing::Values("straight_blond", "furball", "furnace", "curly_dark"),
                          [](const auto& info) { return std::string(info.param); });
 
+// The integrator's knobs reach the kernels (as specialization constants)
+// as they reach the CPU: GPU and CPU images agree for each light strategy
+// and for pMax at both ends. straight_blond has a sun (delta: BSDF sampling
+// alone loses it on both sides alike) and a sky.
+struct IntegratorKnobs {
+  const char* name;
+  LightStrategy strategy;
+  uint32_t hairLobes;
+};
+
+class GpuMatchesCpuPerKnob : public test::VulkanTest, public ::testing::WithParamInterface<IntegratorKnobs> {};
+
+TEST_P(GpuMatchesCpuPerKnob, ImageAgreesWithinTheNoise) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/straight_blond.json");
+  scene.camera.width = scene.camera.height = 16;
+  scene.integrator.lightStrategy = GetParam().strategy;
+  scene.integrator.hairExplicitLobes = GetParam().hairLobes;
+  const RenderScene renderScene = buildRenderScene(scene);
+  constexpr uint32_t kSpp = 128;
+  GpuRenderOptions gpuOptions;
+  gpuOptions.spp = kSpp;
+  gpuOptions.settings.seed = 17;
+  const Film gpu = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, gpuOptions).film;
+  CpuRenderOptions cpuOptions;
+  cpuOptions.spp = kSpp;
+  cpuOptions.seed = 18;
+  const Film cpu = renderCpu(renderScene, scene.camera, scene.integrator, cpuOptions).film;
+  const test::ImageComparison comparison = test::compareImages(gpu, cpu);
+  ASSERT_GT(comparison.noisyChannels, gpu.sum.size()) << "the hair should cover much of the image";
+  EXPECT_TRUE(comparison.agrees()) << comparison;
+}
+
+INSTANTIATE_TEST_SUITE_P(Knobs, GpuMatchesCpuPerKnob,
+                         ::testing::Values(IntegratorKnobs{"LightOnly", LightStrategy::LightOnly, 3},
+                                           IntegratorKnobs{"BsdfOnly", LightStrategy::BsdfOnly, 3},
+                                           IntegratorKnobs{"OneLobe", LightStrategy::Mis, 1},
+                                           IntegratorKnobs{"FourLobes", LightStrategy::Mis, 4}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// Kernels specialised to each scene (GpuRendererSettings::specialize: no
+// code for absent primitive kinds, the sole material and light types as
+// constants, no tilt or absorption where none is) render what the general
+// kernels render: images of every shipped scene agree within their noise.
+class SpecializedMatchesGeneral : public test::VulkanTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SpecializedMatchesGeneral, ImageAgreesWithinTheNoise) {
+  Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/") + GetParam() + ".json");
+  scene.camera.width = scene.camera.height = 16;
+  const RenderScene renderScene = buildRenderScene(scene);
+  auto render = [&](bool specialize, uint32_t seed) {
+    GpuRenderOptions options;
+    options.spp = 64;
+    options.settings.seed = seed;
+    options.settings.specialize = specialize;
+    return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).film;
+  };
+  const test::ImageComparison comparison = test::compareImages(render(true, 21), render(false, 22));
+  ASSERT_GT(comparison.noisyChannels, renderScene.hairShading.empty() ? 0u : 256u);
+  EXPECT_TRUE(comparison.agrees()) << comparison;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SpecializedMatchesGeneral,
+                         ::testing::Values("straight_blond", "furball", "furnace", "curly_dark"),
+                         [](const auto& info) { return std::string(info.param); });
+
 // Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
 class GpuRendererTest : public test::VulkanTest {
  protected:
@@ -182,6 +247,27 @@ TEST_F(GpuRendererTest, ShadingAndCameraChangesRestartTheFilm) {
 
   Scene other = smallScene("curly_dark", 12);
   EXPECT_THROW(renderer.updateShading(buildRenderScene(other)), std::invalid_argument);
+}
+
+// A shading change that gives the scene a feature its kernels were
+// specialised without (tilt, absorption) rebuilds them: the white furnace
+// given tilted, absorbing hair renders as a renderer made for that scene.
+TEST_F(GpuRendererTest, ShadingChangeRespecialisesTheKernels) {
+  Scene scene = smallScene("furnace", 12);
+  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator);
+  for (MaterialDesc& m : scene.materials) {
+    m.sigmaA = glm::dvec3(0.5, 1, 2);
+    m.alphaDeg = 3;
+  }
+  const RenderScene changed = buildRenderScene(scene);
+  renderer.updateShading(changed);
+  renderer.addSamples(4);
+  GpuRendererSettings general;
+  general.specialize = false;
+  GpuRenderer reference(ctx(), changed, scene.camera, scene.integrator, general);
+  reference.addSamples(4);
+  const test::ImageComparison c = test::compareImages(renderer.film(), reference.film());
+  EXPECT_EQ(c.largestZ, 0) << "the same seed and features: the same image";
 }
 
 }  // namespace

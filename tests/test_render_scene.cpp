@@ -24,7 +24,7 @@ json fullScene() {
     "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 30,
                "resolution": [32, 16]},
     "film": {"output": "out.png", "spp": 4, "seed": 9},
-    "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10},
+    "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10, "hair_lobes": 2, "light_sampling": "light"},
     "lights": [
       {"type": "environment", "radiance": [0.1, 0.2, 0.3]},
       {"type": "directional", "direction": [0, 2, 0], "irradiance": [3, 3, 3], "angular_diameter_deg": 0.53},
@@ -91,6 +91,8 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_EQ(scene.integrator.maxDepth, 12u);
   EXPECT_EQ(scene.integrator.rouletteStartDepth, 3u);
   EXPECT_DOUBLE_EQ(scene.integrator.clamp, 10);
+  EXPECT_EQ(scene.integrator.hairExplicitLobes, 2u);
+  EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::LightOnly);
   ASSERT_EQ(scene.lights.size(), 3u);
   EXPECT_EQ(scene.lights[1].direction, glm::dvec3(0, 1, 0));  // normalised
   EXPECT_DOUBLE_EQ(scene.lights[1].angularDiameterDeg, 0.53);
@@ -137,6 +139,8 @@ TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
   EXPECT_EQ(scene.integrator.maxDepth, 64u);
   EXPECT_EQ(scene.integrator.rouletteStartDepth, 8u);
   EXPECT_EQ(scene.integrator.clamp, 0);
+  EXPECT_EQ(scene.integrator.hairExplicitLobes, 3u);
+  EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::Mis);
   EXPECT_TRUE(scene.lights.empty());
   EXPECT_TRUE(scene.objects.empty());
 }
@@ -218,6 +222,8 @@ const BadField kBadFields[] = {
     {"curve_mode_unknown", "/objects/0/curve_mode", "\"hermite\"", "objects[0].curve_mode: expected one of \"linear\", \"cubic\", \"catmull-rom\", \"bspline\", got \"hermite\""},
     {"curve_modes_mixed", "/objects/1/curve_mode", "\"bspline\"", "objects[1]: expected the curve_mode of objects[0] (\"linear\"): every hair object uses the same one"},
     {"cubic_max_depth_range", "/integrator/cubic_max_depth", "9", "integrator.cubic_max_depth: expected an integer in [0, 8], got 9"},
+    {"hair_lobes_range", "/integrator/hair_lobes", "5", "integrator.hair_lobes: expected an integer in [1, 4], got 5"},
+    {"light_sampling_unknown", "/integrator/light_sampling", "\"path\"", "integrator.light_sampling: expected one of \"mis\", \"light\", \"bsdf\", got \"path\""},
     {"cubic_tolerance_zero", "/integrator/cubic_tolerance", "0", "integrator.cubic_tolerance: expected a number in (0, inf), got 0"},
     {"transform_matrix_and_translate", "/objects/3/transform/translate", "[1, 2, 3]", "objects[3].transform.translate: expected either \"matrix\" or translate/rotate/scale"},
     {"singular_transform", "/objects/3/transform/matrix", "[1,0,0,0, 0,0,0,0, 0,0,1,0, 0,0,0,1]", "objects[3].transform: expected an invertible transform"},

@@ -100,6 +100,23 @@ void printTable(const std::vector<BenchRow>& rows, Resolution resolution, uint32
               "memory held at once (BVH build, scene, path pool, staging); the CPU's, the scene records it reads.\n");
 }
 
+// The GPU's render time per scene with kernels specialised to it and with
+// the general kernels.
+struct SpecializationRow {
+  std::string scene;
+  double generalSeconds;
+  double specializedSeconds;
+};
+
+void printSpecializationTable(const std::vector<SpecializationRow>& rows) {
+  std::printf("\nspecialisation (GPU): render seconds with the general kernels and with kernels specialised to the "
+              "scene\n\n| %-16s | %9s | %11s | %8s |\n|------------------|-----------|-------------|----------|\n",
+              "scene", "general", "specialised", "speed-up");
+  for (const SpecializationRow& r : rows)
+    std::printf("| %-16s | %9.3f | %11.3f | %7.3fx |\n", r.scene.c_str(), r.generalSeconds, r.specializedSeconds,
+                r.generalSeconds / r.specializedSeconds);
+}
+
 }  // namespace
 
 int runBenchRenderCommand(const Args& args) {
@@ -112,6 +129,7 @@ int runBenchRenderCommand(const Args& args) {
   contextOptions.deviceSelector = options.get("--device", "");
   vk::Context context(contextOptions);
   std::vector<BenchRow> rows;
+  std::vector<SpecializationRow> specializationRows;
   for (const fs::path& path : scenePaths) {
     Scene scene = loadScene(path.string());
     scene.camera.width = resolution.width;
@@ -124,6 +142,9 @@ int runBenchRenderCommand(const Args& args) {
     gpuOptions.settings.seed = scene.film.seed;
     GpuRender gpu = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
     rows.push_back({name, context.deviceInfo().name, gpu.stats, std::move(gpu.kernelMilliseconds), gpu.peakDeviceBytes});
+    gpuOptions.settings.specialize = false;
+    const GpuRender general = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
+    specializationRows.push_back({name, general.stats.seconds, gpu.stats.seconds});
 
     CpuRenderOptions cpuOptions;
     cpuOptions.spp = spp;
@@ -132,6 +153,7 @@ int runBenchRenderCommand(const Args& args) {
     rows.push_back({name, "CPU reference", cpu.stats, {}, renderScene.recordBytes()});
   }
   printTable(rows, resolution, spp);
+  printSpecializationTable(specializationRows);
   return exitStatusAfterValidation(context, 0);
 }
 

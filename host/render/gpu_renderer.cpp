@@ -136,6 +136,40 @@ void setSceneConstants(RenderConstantsRecord& c, const RenderScene& scene, const
   c.clampRadiance = settings.clampRadiance;
 }
 
+// What a scene holds, as render_kernel_buffers.glsl's SCENE_FEATURES and
+// SOLE_*_TYPE constants say it.
+struct SceneFeatures {
+  uint32_t mask = f32::FEATURE_HAIR | f32::FEATURE_SPHERES | f32::FEATURE_TRIANGLES | f32::FEATURE_TILT |
+                  f32::FEATURE_ABSORPTION;
+  int soleMaterialType = f32::MIXED_TYPES;
+  int soleLightType = f32::MIXED_TYPES;
+
+  bool operator==(const SceneFeatures&) const = default;
+};
+
+template <class Record>
+int soleTypeOf(const std::vector<Record>& records) {
+  if (records.empty()) return f32::MIXED_TYPES;
+  for (const Record& r : records)
+    if (r.type != records.front().type) return f32::MIXED_TYPES;
+  return records.front().type;
+}
+
+SceneFeatures sceneFeaturesOf(const RenderScene& scene) {
+  SceneFeatures f;
+  f.mask = 0;
+  if (scene.hairCurves.segmentCount() > 0) f.mask |= f32::FEATURE_HAIR;
+  if (!scene.spheres.empty()) f.mask |= f32::FEATURE_SPHERES;
+  if (!scene.triangles.empty()) f.mask |= f32::FEATURE_TRIANGLES;
+  for (const MaterialRecord& m : scene.materials)
+    if (m.type == f32::MATERIAL_HAIR && m.alpha != 0) f.mask |= f32::FEATURE_TILT;
+  for (const HairShadingRecord& s : scene.hairShading)
+    if (s.sigmaA != glm::vec3(0)) f.mask |= f32::FEATURE_ABSORPTION;
+  f.soleMaterialType = soleTypeOf(scene.materials);
+  f.soleLightType = soleTypeOf(scene.lights);
+  return f;
+}
+
 GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene) {
   GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves);
   bvh.flattening = scene.curveFlattening;
@@ -163,6 +197,7 @@ struct GpuRenderer::State {
         rounds(integratorDesc.maxDepth + 1),  // shadePath ends every path at depth maxDepth
         start(std::chrono::steady_clock::now()),
         bvh(sceneBvhOnGpu(context, scene)),
+        features(settings.specialize ? sceneFeaturesOf(scene) : SceneFeatures{}),
         constants(context, "render constants", sizeof(RenderConstantsRecord), vk::MemoryKind::DeviceLocal),
         hairShading(uploadedBuffer(context, "hair shading", scene.hairShading)),
         spheres(uploadedBuffer(context, "spheres", scene.spheres)),
@@ -207,12 +242,28 @@ struct GpuRenderer::State {
     clearFilm();
   }
 
+  // The kernels of the current features, rebuilt when updateShading
+  // changes them.
+  void buildKernels() {
+    generate = kernel("render_generate");
+    extend = kernel("render_extend");
+    shade = kernel("render_shade");
+    connect = kernel("render_connect");
+    accumulate = kernel("render_accumulate");
+  }
+
   vk::Kernel kernel(const char* name) const {
+    const f32::RenderSettings renderSettings = f32::settingsFor(integrator, settings.seed);
     const vk::Specialization specialization{{0, kRenderLocalSize},
                                             {1, bvh.curveMode},
                                             {2, bvh.flattening.maxDepth},
                                             {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
-                                            {4, settings.fault}};
+                                            {4, settings.fault},
+                                            {5, uint32_t(renderSettings.hairExplicitLobes)},
+                                            {6, renderSettings.lightStrategy},
+                                            {7, features.mask},
+                                            {8, uint32_t(features.soleMaterialType)},
+                                            {9, uint32_t(features.soleLightType)}};
     return vk::Kernel(ctx, name, embeddedShader(name), kBindingCount, sizeof(RenderPush), specialization);
   }
 
@@ -297,6 +348,7 @@ struct GpuRenderer::State {
   const uint32_t rounds;
   std::chrono::steady_clock::time_point start;
   const GpuBvh bvh;
+  SceneFeatures features;
   RenderConstantsRecord constantsRecord{};
   vk::Buffer constants;
   vk::Buffer hairShading, spheres, triangles, lights, materials;
@@ -305,7 +357,7 @@ struct GpuRenderer::State {
   const vk::Buffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue;
   vk::Buffer queues;
   const vk::Buffer chunkSums, chunkSquaredDeviations;
-  const vk::Kernel generate, extend, shade, connect, accumulate;
+  vk::Kernel generate, extend, shade, connect, accumulate;
   std::vector<const vk::Buffer*> bindings;
 
   Film film;
@@ -342,6 +394,10 @@ void GpuRenderer::updateShading(const RenderScene& scene) {
   s.environmentColumnCdf = uploadedBuffer(s.ctx, "environment column cdf", scene.environment.columnCdf);
   setSceneConstants(s.constantsRecord, scene, s.bvh, s.integrator, s.settings);
   s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
+  if (s.settings.specialize && sceneFeaturesOf(scene) != s.features) {
+    s.features = sceneFeaturesOf(scene);
+    s.buildKernels();
+  }
   s.restart();
 }
 

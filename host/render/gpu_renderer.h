@@ -33,6 +33,10 @@ struct GpuRendererSettings {
   // (f32::RENDER_FAULT_DROP_TRT, ...) compiled into the render kernels as
   // a specialization constant; 0 = none, which folds away.
   uint32_t fault = 0;
+  // Kernels specialised to what the scene holds (primitive kinds, the one
+  // material or light type, tilt, absorption); false runs the general
+  // kernels, which handle any scene (for the tests and the benchmark).
+  bool specialize = true;
 };
 
 // A scene held on the device (BVH, records, kernels, path pool) rendering

@@ -38,5 +38,9 @@ inline RenderSettings settingsFor(const ::hairvk::IntegratorDesc& integrator, ui
   s.rouletteStartDepth = integrator.rouletteStartDepth;
   s.clampRadiance = Real(integrator.clamp);
   s.seed = seed;
+  s.hairExplicitLobes = int(integrator.hairExplicitLobes);
+  s.lightStrategy = integrator.lightStrategy == ::hairvk::LightStrategy::Mis         ? LIGHT_STRATEGY_MIS
+                    : integrator.lightStrategy == ::hairvk::LightStrategy::LightOnly ? LIGHT_STRATEGY_LIGHT_ONLY
+                                                                                   : LIGHT_STRATEGY_BSDF_ONLY;
   return s;
 }

@@ -189,6 +189,13 @@ IntegratorDesc readIntegrator(const Field& f) {
   r.optional("clamp", [&](const Field& v) { d.clamp = v.nonNegative(); });
   r.optional("cubic_max_depth", [&](const Field& v) { d.curveFlattening.maxDepth = v.integer(0, 8); });
   r.optional("cubic_tolerance", [&](const Field& v) { d.curveFlattening.tolerance = float(v.positive()); });
+  r.optional("hair_lobes", [&](const Field& v) { d.hairExplicitLobes = v.integer(1, 4); });
+  r.optional("light_sampling", [&](const Field& v) {
+    const std::string strategy = choice(v, {"mis", "light", "bsdf"});
+    d.lightStrategy = strategy == "mis"     ? LightStrategy::Mis
+                      : strategy == "light" ? LightStrategy::LightOnly
+                                            : LightStrategy::BsdfOnly;
+  });
   r.finish();
   return d;
 }

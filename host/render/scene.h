@@ -30,12 +30,17 @@ struct FilmDesc {
   uint32_t seed = 1;
 };
 
+// Which ways of reaching a light a path uses (shaders/path_shade.glsl).
+enum class LightStrategy { Mis, LightOnly, BsdfOnly };
+
 struct IntegratorDesc {
   uint32_t maxDepth = 64;
   uint32_t rouletteStartDepth = 8;
   double clamp = 0;  // 0 = off
   // How traversals flatten cubic curves (unused for linear ones).
   CurveFlattening curveFlattening;
+  uint32_t hairExplicitLobes = 3;  // pMax of the hair BSDF, [1, 4]
+  LightStrategy lightStrategy = LightStrategy::Mis;
 };
 
 enum class LightType { Directional, Sphere, Environment };

@@ -1,0 +1,232 @@
+// hairvk tradeoff: what each knob buys and costs. Renders an accuracy
+// reference on the CPU in double precision, then the scene once per
+// setting of each knob (the others at the scene's own values), and writes
+// per render its wall time, samples per second and relative MSE against
+// the reference as CSV (tools/plot_tradeoff.py draws error against time
+// with the Pareto front). docs/tradeoff.md reads the results.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "errors.h"
+#include "output_file.h"
+#include "render/cpu_renderer.h"
+#include "render/gpu_renderer.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+#include "vk/context.h"
+
+namespace hairvk {
+namespace {
+
+const char* kTradeoffHelp =
+    "usage: hairvk tradeoff SCENE.json [--res WxH] [--spp N] [--reference-spp N] [--knobs A,B,...]\n"
+    "                       [--device NAME] [-o OUT.csv]\n"
+    "\n"
+    "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
+    "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
+    "other knobs at the scene's values: spp, max depth, Russian roulette start, hair lobes (pMax),\n"
+    "light sampling, curve mode and cubic flattening (where the scene has hair), CPU float against\n"
+    "double (--knobs names a subset: spp, max_depth, rr_start, hair_lobes, light_sampling, curve_mode,\n"
+    "cubic_tolerance, precision). GPU renders run on the automatic Vulkan device or --device NAME.\n"
+    "Writes one CSV row per\n"
+    "render (-o, default tradeoff.csv): seconds of sampling and of setup (records, BVH, pipelines),\n"
+    "samples per second, relative MSE against the reference, and the reference's own noise in the\n"
+    "same measure. Every render uses the same seed, so knobs differ by what they change, not by luck.\n";
+
+// Relative MSE (x - r)^2 / (r^2 + kRelMseEpsilon) over pixel channels: the
+// epsilon keeps dark pixels from dominating (as in the denoising
+// literature's relMSE).
+constexpr double kRelMseEpsilon = 1e-2;
+
+double relativeMse(const Film& image, const Film& reference) {
+  double sum = 0;
+  for (size_t i = 0; i < reference.sum.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double r = reference.sum[i][c] / reference.samplesPerPixel;
+      const double x = image.sum[i][c] / image.samplesPerPixel;
+      sum += (x - r) * (x - r) / (r * r + kRelMseEpsilon);
+    }
+  return sum / double(3 * reference.sum.size());
+}
+
+// The reference's own expected relative MSE: its per-pixel variance of the
+// mean in the same measure, the floor under every error measured here.
+double referenceNoise(const Film& reference) {
+  const double n = reference.samplesPerPixel;
+  double sum = 0;
+  for (size_t i = 0; i < reference.sum.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double mean = reference.sum[i][c] / n;
+      const double variance = std::max(0.0, reference.sumSquares[i][c] / n - mean * mean) * n / (n - 1);
+      sum += variance / n / (mean * mean + kRelMseEpsilon);
+    }
+  return sum / double(3 * reference.sum.size());
+}
+
+enum class Engine { Gpu, CpuFloat, CpuDouble };
+
+const char* engineName(Engine engine) {
+  switch (engine) {
+    case Engine::Gpu: return "gpu";
+    case Engine::CpuFloat: return "cpu-float";
+    case Engine::CpuDouble: return "cpu-double";
+  }
+  return "";
+}
+
+struct Setting {
+  std::string knob;
+  std::string value;
+  Engine engine = Engine::Gpu;
+  uint32_t spp;
+  std::function<void(Scene&)> apply = [](Scene&) {};
+};
+
+// seconds: sampling alone; setupSeconds: the scene's records and BVH, and
+// on the GPU its upload, BVH build and pipelines, with one warm-up sample
+// (lavapipe finishes compiling a pipeline at its first dispatch). Compiling
+// takes seconds per set of specialization constants on lavapipe and would
+// hide what the knobs cost per sample at trade-off sizes.
+struct Measured {
+  Film film;
+  double seconds;
+  double setupSeconds;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Measured render(const Scene& scene, Engine engine, uint32_t spp, uint32_t seed, vk::Context* context) {
+  const auto start = std::chrono::steady_clock::now();
+  const RenderScene renderScene = buildRenderScene(scene);
+  if (engine == Engine::Gpu) {
+    GpuRendererSettings settings;
+    settings.seed = seed;
+    GpuRenderer renderer(*context, renderScene, scene.camera, scene.integrator, settings);
+    renderer.addSamples(1);
+    renderer.restart();
+    const double setup = secondsSince(start);
+    const auto sampling = std::chrono::steady_clock::now();
+    renderer.addSamples(spp);
+    return {renderer.film(), secondsSince(sampling), setup};
+  }
+  const double setup = secondsSince(start);
+  CpuRenderOptions options;
+  options.spp = spp;
+  options.seed = seed;
+  options.precision = engine == Engine::CpuDouble ? Precision::Double : Precision::Float;
+  CpuRender cpu = renderCpu(renderScene, scene.camera, scene.integrator, options);
+  return {std::move(cpu.film), cpu.stats.seconds, setup};
+}
+
+void setCurveMode(Scene& scene, CurveMode mode) {
+  for (ObjectDesc& o : scene.objects)
+    if (o.type == ObjectType::Hair) o.curveMode = mode;
+}
+
+std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
+  std::vector<Setting> s;
+  for (uint32_t n = 1; n <= 4 * spp; n *= 2) s.push_back({"spp", std::to_string(n), Engine::Gpu, n});
+  for (uint32_t depth : {1u, 2u, 4u, 8u, 16u, 32u, 64u, 128u})
+    s.push_back({"max_depth", std::to_string(depth), Engine::Gpu, spp,
+                 [depth](Scene& sc) { sc.integrator.maxDepth = depth; }});
+  for (uint32_t start : {1u, 2u, 4u, 8u, 16u, 1024u})
+    s.push_back({"rr_start", start == 1024 ? "off" : std::to_string(start), Engine::Gpu, spp,
+                 [start](Scene& sc) { sc.integrator.rouletteStartDepth = start; }});
+  for (uint32_t lobes = 1; lobes <= 4; ++lobes)
+    s.push_back({"hair_lobes", std::to_string(lobes), Engine::Gpu, spp,
+                 [lobes](Scene& sc) { sc.integrator.hairExplicitLobes = lobes; }});
+  const std::pair<const char*, LightStrategy> strategies[] = {
+      {"mis", LightStrategy::Mis}, {"light", LightStrategy::LightOnly}, {"bsdf", LightStrategy::BsdfOnly}};
+  for (const auto& [name, strategy] : strategies)
+    s.push_back({"light_sampling", name, Engine::Gpu, spp,
+                 [strategy](Scene& sc) { sc.integrator.lightStrategy = strategy; }});
+  if (std::any_of(scene.objects.begin(), scene.objects.end(),
+                  [](const ObjectDesc& o) { return o.type == ObjectType::Hair; })) {
+    for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline})
+      s.push_back({"curve_mode", curveModeName(mode), Engine::Gpu, spp, [mode](Scene& sc) { setCurveMode(sc, mode); }});
+    // In the scene's cubic mode, or Catmull-Rom for linear hair.
+    const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                   [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
+    const CurveMode cubic = hair->curveMode == CurveMode::Linear ? CurveMode::CatmullRom : hair->curveMode;
+    for (float tolerance : {1.0f, 0.25f, 0.0625f, 0.015625f})
+      s.push_back({"cubic_tolerance", std::to_string(tolerance), Engine::Gpu, spp, [cubic, tolerance](Scene& sc) {
+                     setCurveMode(sc, cubic);
+                     sc.integrator.curveFlattening.tolerance = tolerance;
+                   }});
+  }
+  s.push_back({"precision", "float", Engine::CpuFloat, spp});
+  s.push_back({"precision", "double", Engine::CpuDouble, spp});
+  return s;
+}
+
+}  // namespace
+
+int runTradeoffCommand(const Args& allArgs) {
+  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
+    std::fputs(kTradeoffHelp, stdout);
+    return 0;
+  }
+  if (allArgs.empty() || allArgs[0].empty() || allArgs[0][0] == '-')
+    throw InputError(std::string("tradeoff: expected a scene file first\n") + kTradeoffHelp);
+  const Options options("tradeoff", Args(allArgs.begin() + 1, allArgs.end()),
+                        {"--res", "--spp", "--reference-spp", "--knobs", "--device", "-o"});
+  Scene scene = loadScene(allArgs[0]);
+  const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+  scene.camera.width = resolution.width;
+  scene.camera.height = resolution.height;
+  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 20));
+  const uint32_t referenceSpp = uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24));
+  const std::string output = options.get("-o", "tradeoff.csv");
+  std::vector<Setting> settings = settingsFor(scene, spp);
+  if (options.has("--knobs")) {
+    std::set<std::string> chosen;
+    std::stringstream list(options.get("--knobs", ""));
+    for (std::string knob; std::getline(list, knob, ',');) {
+      if (std::none_of(settings.begin(), settings.end(), [&](const Setting& s) { return s.knob == knob; }))
+        throw InputError("tradeoff: --knobs: '" + knob + "' is not a knob of this scene\n" + kTradeoffHelp);
+      chosen.insert(knob);
+    }
+    std::erase_if(settings, [&](const Setting& s) { return !chosen.contains(s.knob); });
+  }
+  vk::ContextOptions contextOptions;
+  contextOptions.deviceSelector = options.get("--device", "");
+  vk::Context context(contextOptions);
+
+  std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
+  const Measured reference = render(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
+  const double floor = referenceNoise(reference.film);
+
+  std::ostringstream csv;
+  csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse\n";
+  const std::string sceneName = std::filesystem::path(allArgs[0]).stem().string();
+  const double pixels = double(resolution.width) * resolution.height;
+  for (const Setting& setting : settings) {
+    Scene variant = scene;
+    setting.apply(variant);
+    const Measured m = render(variant, setting.engine, setting.spp, 1, &context);
+    const double error = relativeMse(m.film, reference.film);
+    std::fprintf(stderr, "tradeoff: %-15s %-12s %-10s %5u spp %8.3f s  relMSE %.3g\n", setting.knob.c_str(),
+                 setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds, error);
+    char row[512];
+    std::snprintf(row, sizeof row, "%s,%s,%s,%s,%u,%.6g,%.6g,%.6g,%.6g,%.6g\n", sceneName.c_str(),
+                  setting.knob.c_str(), setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds,
+                  m.setupSeconds, pixels * setting.spp / m.seconds, error, floor);
+    csv << row;
+  }
+  writeFileAtomically(output, csv.str());
+  return exitStatusAfterValidation(context, 0);
+}
+
+}  // namespace hairvk
