@@ -98,4 +98,14 @@ int exitStatusAfterValidation(const vk::Context& context, int status) {
   return 5;
 }
 
+std::optional<SceneCommandArgs> sceneCommandArgs(const std::string& command, const Args& args, const char* help) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::fputs(help, stdout);
+    return std::nullopt;
+  }
+  if (args.empty() || args[0].empty() || args[0][0] == '-')
+    throw InputError(command + ": expected a scene file first\n" + help);
+  return SceneCommandArgs{args[0], Args(args.begin() + 1, args.end())};
+}
+
 }  // namespace hairvk

@@ -44,6 +44,16 @@ class Options {
   std::map<std::string, std::string> values_;
 };
 
+// A command of the form `NAME SCENE.json [options]`: empty when the first
+// argument asks for help (-h, --help; `help` is printed), else the scene
+// file and the arguments after it. Throws InputError when no scene file
+// comes first.
+struct SceneCommandArgs {
+  std::string scene;
+  Args options;
+};
+std::optional<SceneCommandArgs> sceneCommandArgs(const std::string& command, const Args& args, const char* help);
+
 // The exit status of a command that used a Vulkan context: `status`, or 5
 // when the validation layer reported anything (tests run with it on).
 int exitStatusAfterValidation(const vk::Context& context, int status);

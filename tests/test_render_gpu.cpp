@@ -39,28 +39,31 @@ INSTANTIATE_TEST_SUITE_P(Environments, GpuWhiteFurnace, ::testing::Bool(),
 
 // GPU and CPU images of one scene at equal spp with different seeds agree
 // within their noise (test::compareImages).
-class GpuMatchesCpu : public test::VulkanTest, public ::testing::WithParamInterface<const char*> {};
-
-TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
-  Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/") + GetParam() + ".json");
-  scene.camera.width = scene.camera.height = 16;
+void expectGpuMatchesCpu(vk::Context& ctx, const Scene& scene, uint32_t spp, uint32_t gpuSeed, uint32_t cpuSeed) {
   const RenderScene renderScene = buildRenderScene(scene);
-  constexpr uint32_t kSpp = 256;
   GpuRenderOptions gpuOptions;
-  gpuOptions.spp = kSpp;
-  gpuOptions.settings.seed = 7;
-  const Film gpu = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, gpuOptions).film;
+  gpuOptions.spp = spp;
+  gpuOptions.settings.seed = gpuSeed;
+  const Film gpu = renderGpu(ctx, renderScene, scene.camera, scene.integrator, gpuOptions).film;
   CpuRenderOptions cpuOptions;
-  cpuOptions.spp = kSpp;
-  cpuOptions.seed = 8;
+  cpuOptions.spp = spp;
+  cpuOptions.seed = cpuSeed;
   const Film cpu = renderCpu(renderScene, scene.camera, scene.integrator, cpuOptions).film;
-  ASSERT_EQ(gpu.samplesPerPixel, kSpp);
+  ASSERT_EQ(gpu.samplesPerPixel, spp);
 
   const test::ImageComparison comparison = test::compareImages(gpu, cpu);
   ASSERT_GT(comparison.noisyChannels, gpu.sum.size()) << "the hair should cover much of the image";
   EXPECT_TRUE(comparison.agrees()) << comparison;
   std::printf("gpu vs cpu: %zu noisy pixel channels, largest |z| %.2f (limit %.2f), summed z %.2f\n",
               comparison.noisyChannels, comparison.largestZ, comparison.zLimit, comparison.summedZ);
+}
+
+class GpuMatchesCpu : public test::VulkanTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(GpuMatchesCpu, ImageAgreesWithinTheNoise) {
+  Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/") + GetParam() + ".json");
+  scene.camera.width = scene.camera.height = 16;
+  expectGpuMatchesCpu(ctx(), scene, 256, 7, 8);
 }
 
 // Every scene in scenes/: a sun, an environment and a diffuse floor
@@ -88,19 +91,7 @@ TEST_P(GpuMatchesCpuPerKnob, ImageAgreesWithinTheNoise) {
   scene.camera.width = scene.camera.height = 16;
   scene.integrator.lightStrategy = GetParam().strategy;
   scene.integrator.hairExplicitLobes = GetParam().hairLobes;
-  const RenderScene renderScene = buildRenderScene(scene);
-  constexpr uint32_t kSpp = 128;
-  GpuRenderOptions gpuOptions;
-  gpuOptions.spp = kSpp;
-  gpuOptions.settings.seed = 17;
-  const Film gpu = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, gpuOptions).film;
-  CpuRenderOptions cpuOptions;
-  cpuOptions.spp = kSpp;
-  cpuOptions.seed = 18;
-  const Film cpu = renderCpu(renderScene, scene.camera, scene.integrator, cpuOptions).film;
-  const test::ImageComparison comparison = test::compareImages(gpu, cpu);
-  ASSERT_GT(comparison.noisyChannels, gpu.sum.size()) << "the hair should cover much of the image";
-  EXPECT_TRUE(comparison.agrees()) << comparison;
+  expectGpuMatchesCpu(ctx(), scene, 128, 17, 18);
 }
 
 INSTANTIATE_TEST_SUITE_P(Knobs, GpuMatchesCpuPerKnob,

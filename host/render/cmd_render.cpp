@@ -89,14 +89,10 @@ void checkOutputDirectory(const std::string& path) {
 }  // namespace
 
 int runRenderCommand(const Args& allArgs) {
-  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
-    std::fputs(kRenderHelp, stdout);
-    return 0;
-  }
-  if (allArgs.empty() || allArgs[0].empty() || allArgs[0][0] == '-')
-    throw InputError(std::string("render: expected a scene file first\n") + kRenderHelp);
-  const std::string scenePath = allArgs[0];
-  Options options("render", Args(allArgs.begin() + 1, allArgs.end()),
+  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("render", allArgs, kRenderHelp);
+  if (!parsed) return 0;
+  const std::string& scenePath = parsed->scene;
+  Options options("render", parsed->options,
                   {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool"},
                   {"--stats"});
   const std::string device = options.get("--device", "cpu");

@@ -174,15 +174,11 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
 }  // namespace
 
 int runTradeoffCommand(const Args& allArgs) {
-  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
-    std::fputs(kTradeoffHelp, stdout);
-    return 0;
-  }
-  if (allArgs.empty() || allArgs[0].empty() || allArgs[0][0] == '-')
-    throw InputError(std::string("tradeoff: expected a scene file first\n") + kTradeoffHelp);
-  const Options options("tradeoff", Args(allArgs.begin() + 1, allArgs.end()),
+  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("tradeoff", allArgs, kTradeoffHelp);
+  if (!parsed) return 0;
+  const Options options("tradeoff", parsed->options,
                         {"--res", "--spp", "--reference-spp", "--knobs", "--device", "-o"});
-  Scene scene = loadScene(allArgs[0]);
+  Scene scene = loadScene(parsed->scene);
   const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
   scene.camera.width = resolution.width;
   scene.camera.height = resolution.height;
@@ -210,7 +206,7 @@ int runTradeoffCommand(const Args& allArgs) {
 
   std::ostringstream csv;
   csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse\n";
-  const std::string sceneName = std::filesystem::path(allArgs[0]).stem().string();
+  const std::string sceneName = std::filesystem::path(parsed->scene).stem().string();
   const double pixels = double(resolution.width) * resolution.height;
   for (const Setting& setting : settings) {
     Scene variant = scene;
