@@ -161,7 +161,8 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
                                    [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
     const CurveMode cubic = hair->curveMode == CurveMode::Linear ? CurveMode::CatmullRom : hair->curveMode;
     for (float tolerance : {1.0f, 0.25f, 0.0625f, 0.015625f})
-      s.push_back({"cubic_tolerance", std::to_string(tolerance), Engine::Gpu, spp, [cubic, tolerance](Scene& sc) {
+      s.push_back({"cubic_tolerance", (std::ostringstream() << tolerance).str(), Engine::Gpu, spp,
+                   [cubic, tolerance](Scene& sc) {
                      setCurveMode(sc, cubic);
                      sc.integrator.curveFlattening.tolerance = tolerance;
                    }});
