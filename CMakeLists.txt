@@ -47,8 +47,10 @@ target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
 target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
                       ${CMAKE_DL_LIBS})
 
+include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
+
 add_executable(hairvk host/main.cpp)
-target_link_libraries(hairvk PRIVATE hairvk_core)
+target_link_libraries(hairvk PRIVATE hairvk_core hairvk_preview)
 
 enable_testing()
 add_subdirectory(tests)

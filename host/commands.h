@@ -16,5 +16,6 @@ int runBenchRenderCommand(const Args& args); // host/render/bench_render.cpp
 int runRenderCommand(const Args& args);      // host/render/cmd_render.cpp
 int runMergeCommand(const Args& args);       // host/render/cmd_render.cpp
 int runTradeoffCommand(const Args& args);    // host/render/cmd_tradeoff.cpp
+int runPreviewCommand(const Args& args);     // host/preview/cmd_preview.cpp
 
 }  // namespace hairvk

@@ -29,6 +29,8 @@ const char* kUsage =
     "                          average renders of one scene by their spp\n"
     "  tradeoff SCENE.json [--res WxH] [--spp N] [--reference-spp N] [--device NAME] [-o OUT.csv]\n"
     "                          error against time for each speed/accuracy knob, as CSV\n"
+    "  preview SCENE.json [--device gpu|NAME] [--res WxH] [--spp N] [--frames N] [--save OUT.exr]\n"
+    "                          a window rendering progressively, orbit camera, look-development panel\n"
     "\n"
     "Run 'hairvk <command> --help' for a command's options.\n";
 
@@ -38,6 +40,7 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "render") return hairvk::runRenderCommand(args);
   if (command == "merge") return hairvk::runMergeCommand(args);
   if (command == "tradeoff") return hairvk::runTradeoffCommand(args);
+  if (command == "preview") return hairvk::runPreviewCommand(args);
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
     if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));

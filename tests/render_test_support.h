@@ -140,6 +140,7 @@ struct ImageComparison {
   double zLimit = 0;
   double summedZ = 0;
   double summedZLimit = 0;
+  double summedStandardError = 0;  // of the summed difference: sqrt of the summed variances
 
   bool agrees() const {
     return constantMismatches == 0 && largestZ <= zLimit && std::abs(summedZ) <= summedZLimit;
@@ -177,7 +178,8 @@ inline ImageComparison compareImages(const Film& a, const Film& b) {
       varianceSum += variance;
     }
   }
-  c.summedZ = varianceSum > 0 ? differenceSum / std::sqrt(varianceSum) : 0;
+  c.summedStandardError = std::sqrt(varianceSum);
+  c.summedZ = varianceSum > 0 ? differenceSum / c.summedStandardError : 0;
   return c;
 }
 

@@ -3,7 +3,8 @@
 set -eu
 packages="cmake ninja-build g++ pkg-config libglm-dev libvulkan-dev vulkan-validationlayers
   mesa-vulkan-drivers glslang-tools spirv-tools libglfw3-dev libopenexr-dev zlib1g-dev nlohmann-json3-dev libgtest-dev
-  python3 python3-numpy python3-matplotlib"
+  python3 python3-numpy python3-matplotlib
+  libimgui-dev xvfb xauth"
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq

@@ -125,7 +125,7 @@ struct InstanceOwner {
 
 // Loads the Vulkan functions first (vk/loader.h): everything that uses Vulkan
 // starts here.
-VkInstance createInstance(bool validation) {
+VkInstance createInstance(bool validation, const std::vector<std::string>& requiredExtensions) {
   loadGlobalFunctions();
   uint32_t loaderVersion = VK_API_VERSION_1_0;  // what a loader without the function supports
   if (vkEnumerateInstanceVersion) {
@@ -138,6 +138,7 @@ VkInstance createInstance(bool validation) {
 
   std::vector<const char*> layers;
   std::vector<const char*> extensions;
+  for (const std::string& extension : requiredExtensions) extensions.push_back(extension.c_str());
   VkValidationFeaturesEXT features{};
   features.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT;
   const VkValidationFeatureEnableEXT synchronization =
@@ -331,7 +332,7 @@ const DeviceInfo& select(const std::vector<DeviceInfo>& infos, const std::string
 }  // namespace
 
 std::vector<DeviceInfo> listDevices() {
-  InstanceOwner owner{createInstance(false)};
+  InstanceOwner owner{createInstance(false, {})};
   return describeAll(physicalDevices(owner.instance));
 }
 
@@ -355,7 +356,7 @@ Context::~Context() {
 
 void Context::create(const ContextOptions& options) {
   const bool validation = options.validation || validationFromEnvironment();
-  instance_ = createInstance(validation);
+  instance_ = createInstance(validation, options.instanceExtensions);
 
   if (validation) {
     auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
@@ -385,6 +386,19 @@ void Context::create(const ContextOptions& options) {
   vkGetPhysicalDeviceMemoryProperties(physicalDevice_, &memory_);
   const std::vector<VkQueueFamilyProperties> families = queueFamilies(physicalDevice_);
   queueFamily_ = *computeQueueFamily(families);  // select() took only devices that have one
+  if (options.canPresent) {
+    const auto presents = [&](uint32_t i) {
+      const VkQueueFlags needed = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_GRAPHICS_BIT;
+      return (families[i].queueFlags & needed) == needed && options.canPresent(instance_, physicalDevice_, i);
+    };
+    uint32_t family = 0;
+    while (family < families.size() && !presents(family)) ++family;
+    if (family == families.size()) {
+      throw VulkanError("Vulkan device " + std::to_string(info_.index) + " (" + info_.name +
+                        ") has no queue that can compute, draw and present to this display");
+    }
+    queueFamily_ = family;
+  }
   timestampValidBits_ = families[queueFamily_].timestampValidBits;
 
   const float priority = 1.0f;
@@ -396,8 +410,12 @@ void Context::create(const ContextOptions& options) {
   VkPhysicalDeviceFeatures features{};
   features.shaderFloat64 = info_.float64;
   features.shaderInt64 = info_.int64;
+  std::vector<const char*> deviceExtensions;
+  for (const std::string& extension : options.deviceExtensions) deviceExtensions.push_back(extension.c_str());
   VkDeviceCreateInfo deviceInfo{};
   deviceInfo.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+  deviceInfo.enabledExtensionCount = uint32_t(deviceExtensions.size());
+  deviceInfo.ppEnabledExtensionNames = deviceExtensions.data();
   deviceInfo.queueCreateInfoCount = 1;
   deviceInfo.pQueueCreateInfos = &queueInfo;
   deviceInfo.pEnabledFeatures = &features;

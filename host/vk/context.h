@@ -60,6 +60,13 @@ struct ContextOptions {
   // Khronos validation layer (with synchronization validation). Also on when
   // the environment has HAIRVK_VALIDATION=1, as every test does.
   bool validation = false;
+  // Extensions a window needs (surface, swapchain); none for compute.
+  std::vector<std::string> instanceExtensions{};
+  std::vector<std::string> deviceExtensions{};
+  // When set, the queue must also do graphics and pass this test (can it
+  // present to the window's display?); a device without such a queue
+  // family throws VulkanError.
+  std::function<bool(VkInstance, VkPhysicalDevice, uint32_t queueFamily)> canPresent{};
 };
 
 class CommandList;

@@ -1,0 +1,164 @@
+// hairvk preview (docs/preview.md): under Xvfb the window's saved image
+// agrees with the batch GPU render of the same scene and spp; a change
+// through the look-development panel's path restarts the accumulation and
+// renders what a fresh renderer of the edited scene renders; without a
+// display the command exits naming `hairvk render`.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "errors.h"
+#include "preview/look_dev.h"
+#include "render/gpu_renderer.h"
+#include "render/image_io.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+#include "render_test_support.h"
+#include "run_command.h"
+#include "vk_test_fixture.h"
+
+namespace hairvk {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFurball = HAIRVK_SCENES_DIR "/furball.json";
+
+// The first `name` on PATH, or "" when there is none.
+std::string findOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir) / name;
+    if (!dir.empty() && ::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return "";
+}
+
+// A Film with the saved mean and per-pixel sample variance of `spp`
+// samples: the sums that give back exactly that mean and variance.
+Film filmFromSavedImages(const RgbImage& mean, const RgbImage& variance, uint32_t spp) {
+  Film film;
+  film.width = mean.width;
+  film.height = mean.height;
+  film.samplesPerPixel = spp;
+  const double n = spp;
+  for (size_t i = 0; i < mean.pixels.size(); ++i) {
+    const glm::dvec3 m(mean.pixels[i]), v(variance.pixels[i]);
+    film.sum.push_back(m * n);
+    film.sumSquares.push_back(v * (n - 1) + m * m * n);
+  }
+  return film;
+}
+
+// The preview window under Xvfb on the lavapipe device, validation on (the
+// test environment's HAIRVK_VALIDATION=1; a message would exit 5), saves
+// after --spp 32 the 64x64 image of 32 samples per pixel, which agrees with
+// renderGpu (what `hairvk render --device gpu` runs, here in process for its
+// film's variances) of the same scene and spp with another seed, by
+// test::compareImages: a family-wise false-alarm rate of 1e-4 over all
+// pixel channels plus 1e-4 for the summed difference. The preview's 2048-path
+// pool cuts each pass into chunks; the batch render's holds the whole image.
+// At this size a camera 3% closer fails it (summed z about -7.6), a 2 degree
+// orbit does not: the fur ball looks the same from there.
+TEST(PreviewWindow, SavedImageAgreesWithTheBatchRender) {
+  const std::string xvfbRun = findOnPath("xvfb-run");
+  if (xvfbRun.empty())
+    GTEST_SKIP() << "xvfb-run not found (Debian: xvfb, xauth; tools/install-deps.sh installs them, CI must have them)";
+  test::TemporaryDirectory dir;
+  const fs::path saved = dir.path() / "preview.exr";
+  constexpr uint32_t kSpp = 32;
+  const test::RunResult run = test::runCommand(
+      xvfbRun,
+      {"-a", "-s", "-screen 0 320x240x24", HAIRVK_BINARY, "preview", kFurball, "--res", "64x64", "--spp",
+       std::to_string(kSpp), "--seed", "5", "--save", saved.string(), "--save-variance"},
+      {{"HAIRVK_VALIDATION", "1"}}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err.find("validation"), std::string::npos) << run.err;
+  ASSERT_TRUE(fs::exists(dir.path() / "preview.png"));
+  const ExrFile mean = readExr(saved.string());
+  const ExrFile variance = readExr((dir.path() / "preview.variance.exr").string());
+  ASSERT_EQ(mean.image.width, 64u);
+  ASSERT_EQ(mean.image.height, 64u);
+  ASSERT_EQ(mean.metadata.spp, kSpp);
+  ASSERT_EQ(mean.metadata.seed, 5u);
+  const Film preview = filmFromSavedImages(mean.image, variance.image, kSpp);
+
+  vk::Context ctx(vk::ContextOptions{.validation = true});
+  Scene scene = loadScene(kFurball);
+  scene.camera.width = scene.camera.height = 64;
+  GpuRenderOptions options;
+  options.spp = kSpp;
+  options.settings.seed = 6;
+  const Film batch = renderGpu(ctx, buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  EXPECT_EQ(ctx.validationMessageCount(), 0u);
+
+  const test::ImageComparison comparison = test::compareImages(preview, batch);
+  ASSERT_GT(comparison.noisyChannels, preview.sum.size()) << "the fur ball should cover much of the image";
+  EXPECT_TRUE(comparison.agrees()) << comparison;
+  std::printf("preview vs render: %s\n", (std::ostringstream() << comparison).str().c_str());
+}
+
+// Through applyLookDev, what the panel calls on a change: the film restarts
+// at 0 samples, the image then differs from the one before (by the same
+// comparison, which must now disagree) and agrees with a new renderer made
+// from the edited scene (another seed). A refused value changes nothing.
+class LookDevTest : public test::VulkanTest {};
+
+TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
+  Scene scene = loadScene(kFurball);
+  scene.camera.width = scene.camera.height = 16;
+  constexpr uint32_t kSpp = 64;
+  GpuRendererSettings settings;
+  settings.seed = 3;
+  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+  renderer.addSamples(kSpp);
+  const Film before = renderer.film();
+
+  LookDev lookDev = lookDevOf(scene);
+  ASSERT_EQ(scene.materials[lookDev.material].name, "ginger");
+  LookDev refused = lookDev;
+  refused.betaM = 5;
+  EXPECT_THROW(applyLookDev(scene, refused, renderer), InputError);
+  EXPECT_EQ(renderer.film().samplesPerPixel, kSpp) << "a refused change must leave the accumulation alone";
+  EXPECT_EQ(scene.materials[lookDev.material].betaM, 0.25);
+
+  lookDev.absorption = AbsorptionSource::Color;
+  lookDev.absorptionValues = {0.2, 0.3, 0.9};  // ginger to blue
+  applyLookDev(scene, lookDev, renderer);
+  EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
+  EXPECT_EQ(renderer.passPixelsDone(), 0u);
+  for (const glm::vec3& p : renderer.meanImage().pixels) ASSERT_EQ(p, glm::vec3(0)) << "accumulation restarted";
+
+  renderer.addSamples(kSpp);
+  const Film after = renderer.film();
+  const test::ImageComparison changed = test::compareImages(after, before);
+  EXPECT_FALSE(changed.agrees()) << "the colour change should show: " << changed;
+
+  GpuRendererSettings freshSettings;
+  freshSettings.seed = 4;
+  GpuRenderer fresh(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, freshSettings);
+  fresh.addSamples(kSpp);
+  const test::ImageComparison same = test::compareImages(after, fresh.film());
+  ASSERT_GT(same.noisyChannels, after.sum.size()) << "the fur ball should cover much of the image";
+  EXPECT_TRUE(same.agrees()) << same;
+}
+
+// No display: exit 2 with a message that `hairvk render` works headless,
+// before any window or Vulkan work.
+TEST(PreviewCli, WithoutADisplayExitsPointingToRender) {
+  test::TemporaryDirectory dir;
+  const test::RunResult run =
+      test::runCommand(HAIRVK_BINARY, {"preview", kFurball}, {{"DISPLAY", ""}, {"WAYLAND_DISPLAY", ""}}, dir);
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find("no display"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("hairvk render works headless"), std::string::npos) << run.err;
+}
+
+}  // namespace
+}  // namespace hairvk

@@ -1,0 +1,344 @@
+// Numerical stability at the extremes (docs/stability.md): scenes and hair
+// at the edges of their ranges, each rendered in float on the GPU and in
+// double on the CPU from the same records. Every pixel must be finite and
+// >= 0 on both, and the images must agree within their noise
+// (test::compareImages: family-wise false-alarm rate 1e-4 per case over all
+// pixel channels, plus the summed difference at 1e-4). Where float cannot
+// agree (hair far from the origin), the case is a documented limit: finite,
+// and the error of the image mean under the bound docs/stability.md gives.
+//
+// CI renders each case at 16x16 (the dense model at 100k segments); with
+// HAIRVK_STABILITY_FULL set the same cases run at the benchmark's sizes
+// (64x64, the dense model at 1M segments): tools/stability_report.sh.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "render/cpu_renderer.h"
+#include "render/gpu_renderer.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+#include "render_test_support.h"
+#include "vk_test_fixture.h"
+
+namespace hairvk {
+namespace {
+
+const bool kFullSize = std::getenv("HAIRVK_STABILITY_FULL") != nullptr;
+const uint32_t kResolution = kFullSize ? 64 : 16;
+
+// A stability case: the scene description (camera, integrator) and the
+// records both renderers read.
+struct CaseScene {
+  Scene scene;
+  RenderScene render;
+};
+
+// Camera, a sun (the 0.53 degree cone) and a dim environment, one hair
+// material "hair" of moderate absorption; no objects. The sun is 8.6
+// degrees off the normal plane of the sheets' strands (along y), on the
+// camera's side, so their R and TRT lobes reflect it towards the camera
+// even at beta_m = 0.01.
+Scene baseScene(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double vfovDeg) {
+  Scene scene;
+  scene.camera.eye = eye;
+  scene.camera.target = target;
+  scene.camera.up = up;
+  scene.camera.vfovDeg = vfovDeg;
+  scene.camera.width = scene.camera.height = kResolution;
+  LightDesc sun;
+  sun.type = LightType::Directional;
+  sun.direction = glm::normalize(glm::dvec3(0.5, 0.15, 0.85));
+  sun.irradiance = glm::dvec3(3);
+  sun.angularDiameterDeg = 0.53;
+  LightDesc sky;
+  sky.type = LightType::Environment;
+  sky.radiance = glm::dvec3(0.2);
+  scene.lights = {sun, sky};
+  MaterialDesc hair;
+  hair.name = "hair";
+  hair.sigmaA = glm::dvec3(0.3, 0.5, 0.9);
+  scene.materials = {hair};
+  return scene;
+}
+
+ObjectDesc generatedHair(HairGenerator generator, uint32_t strands, uint32_t pointsPerStrand, float length) {
+  ObjectDesc hair;
+  hair.type = ObjectType::Hair;
+  hair.where = "objects[0]";
+  hair.generator = generator;
+  hair.generatorParams.strandCount = strands;
+  hair.generatorParams.pointsPerStrand = pointsPerStrand;
+  hair.generatorParams.length = length;
+  hair.generatorParams.seed = 3;
+  return hair;
+}
+
+CaseScene fromObjects(Scene scene) {
+  RenderScene render = buildRenderScene(scene);
+  return {std::move(scene), std::move(render)};
+}
+
+// A hand-made model the generators cannot make, as buildRenderScene lays
+// out hair: one shading record per segment, material 0.
+CaseScene withHandMadeHair(Scene scene, const HairModel& model, CurveMode mode) {
+  RenderScene render = buildRenderScene(scene);
+  render.hairCurves = makeHairCurves(model, mode);
+  render.hairBvh = buildLbvh(curveView(render.hairCurves));
+  render.hairShading.assign(model.segmentCount(), HairShadingRecord{glm::vec3(scene.materials[0].sigmaA), 0});
+  return {std::move(scene), std::move(render)};
+}
+
+// The straight sheet (x in [-0.5, 0.5], falling 1 along -y) seen face on
+// under the sun, with its hair material changed by `edit`.
+template <typename Edit>
+CaseScene sheet(Edit edit) {
+  Scene scene = baseScene({0, -0.5, 2.2}, {0, -0.5, 0}, {0, 1, 0}, 28);
+  edit(scene.materials[0]);
+  scene.objects = {generatedHair(HairGenerator::Straight, 1500, 8, 1)};
+  return fromObjects(std::move(scene));
+}
+
+CaseScene nearlySpecularSun() {
+  return sheet([](MaterialDesc& m) { m.betaM = m.betaN = 0.01; });
+}
+CaseScene roughest() {
+  return sheet([](MaterialDesc& m) { m.betaM = m.betaN = 1; });
+}
+CaseScene etaNearOne() {
+  return sheet([](MaterialDesc& m) { m.eta = 1.01; });
+}
+CaseScene etaHigh() {
+  return sheet([](MaterialDesc& m) { m.eta = 2.5; });
+}
+CaseScene blackHair() {
+  return sheet([](MaterialDesc& m) { m.sigmaA = glm::dvec3(1e3); });
+}
+
+// A bundle of 20 x 20 strands falling 10 along -y from y = 0, swaying
+// gently (so cubic curves differ from linear ones; slope under 0.5
+// degrees), seen by a camera above looking down the bundle: every ray is
+// within ~1.4 degrees of the strands (theta_o beyond 88 degrees).
+CaseScene grazing(CurveMode mode) {
+  HairModel model;
+  uint32_t state = 12345;
+  auto uniform = [&state] {  // [0, 1), a fixed LCG so the model is the same everywhere
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) * (1.0f / 16777216.0f);
+  };
+  constexpr int kSide = 20, kPoints = 12;
+  constexpr float kLength = 10;
+  for (int i = 0; i < kSide; ++i) {
+    for (int k = 0; k < kSide; ++k) {
+      model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+      const float x = 0.6f * ((i + uniform()) / kSide - 0.5f), z = 0.6f * ((k + uniform()) / kSide - 0.5f);
+      const float phase = 6.2831853f * uniform();
+      for (int p = 0; p < kPoints; ++p) {
+        const float y = -kLength * float(p) / float(kPoints - 1);
+        model.points.push_back(glm::vec3(x + 0.003f * std::sin(phase + 3 * y), y, z));
+        model.radii.push_back(0.004f);
+      }
+    }
+  }
+  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+  Scene scene = baseScene({0, 10, 0}, {0.1, -10, 0.06}, {0, 0, 1}, 2);
+  return withHandMadeHair(std::move(scene), model, mode);
+}
+
+// One straight fibre of radius 1 seen side on through a camera so narrow
+// that its rays are nearly parallel and every hair hit has h in
+// [0.997, 1].
+CaseScene silhouette() {
+  HairModel model;
+  model.points = {glm::vec3(-20, 0, 0), glm::vec3(20, 0, 0)};
+  model.radii = {1.0f, 1.0f};
+  model.strandFirstPoint = {0, 2};
+  const double distance = 30, halfHeight = 0.002;
+  Scene scene = baseScene({0, 0.999, distance}, {0, 0.999, 0}, {0, 1, 0},
+                          glm::degrees(2 * std::atan(halfHeight / distance)));
+  return withHandMadeHair(std::move(scene), model, CurveMode::Linear);
+}
+
+// The sheet, radius 1e-3, moved `offset` along x with the camera. Float's
+// spacing is 2^-10 ~ 1e-3, the fibre radius, at 1e4 and 2^-7 (8 radii) at
+// 1e5: float hit positions start bounce and shadow rays up to half a
+// spacing off the fibre. At 1e4 that biases the image by ~1%, a documented
+// limit (docs/stability.md); at 1e5 no bias is found.
+CaseScene farFromOrigin(double offset) {
+  const glm::dvec3 shift(offset, 0, 0);
+  Scene scene = baseScene(shift + glm::dvec3(0, -0.5, 1), shift + glm::dvec3(0, -0.5, 0), {0, 1, 0}, 30);
+  ObjectDesc hair = generatedHair(HairGenerator::Straight, 2000, 8, 1);
+  hair.transform = glm::translate(glm::dmat4(1), shift);
+  hair.radiusOverride = 1e-3;
+  scene.objects = {hair};
+  return fromObjects(std::move(scene));
+}
+
+// 20000 strands of radius 1e-5 seen from 0.6 through a 4 degree camera, so
+// a pixel covers ~50 fibres, ~40% of it.
+CaseScene thinRadius() {
+  Scene scene = baseScene({0, -0.5, 0.6}, {0, -0.5, 0}, {0, 1, 0}, 4);
+  ObjectDesc hair = generatedHair(HairGenerator::Straight, 20000, 4, 1);
+  hair.radiusOverride = 1e-5;
+  scene.objects = {hair};
+  return fromObjects(std::move(scene));
+}
+
+// Curly hair without randomness: helices of radius 0.01 with 3 turns over
+// length 0.5, whose curvature radius (R^2 + c^2) / R is 0.070, as fibres of
+// radius 0.07: each turn touches the next, and the 0.005-long segments lie
+// deep inside their neighbours.
+CaseScene curvatureRadius(CurveMode mode) {
+  Scene scene = baseScene({0, -0.25, 2.4}, {0, -0.25, 0}, {0, 1, 0}, 30);
+  ObjectDesc hair = generatedHair(HairGenerator::Curly, 60, 97, 0.5);
+  hair.generatorParams.randomness = 0;
+  hair.radiusOverride = 0.07;
+  hair.curveMode = mode;
+  scene.objects = {hair};
+  return fromObjects(std::move(scene));
+}
+
+// The fur ball at 100k segments (1M at full size), so the BVH is deep.
+CaseScene denseModel() {
+  Scene scene = baseScene({0, 0.6, 4.2}, {0, 0, 0}, {0, 1, 0}, 40);
+  scene.objects = {kFullSize ? generatedHair(HairGenerator::FurBall, 62500, 17, 0.5)
+                             : generatedHair(HairGenerator::FurBall, 12500, 9, 0.5)};
+  return fromObjects(std::move(scene));
+}
+
+// sigma_a = 0 in the white furnace (scenes/furnace.json), with its hair
+// material changed by `edit`: no energy may be lost or gained.
+template <typename Edit>
+CaseScene whiteFurnace(Edit edit) {
+  Scene scene = test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", false, {});
+  scene.camera.width = scene.camera.height = kResolution;
+  edit(scene.materials[0]);
+  return fromObjects(std::move(scene));
+}
+
+CaseScene whiteFurnaceAsShipped() {
+  return whiteFurnace([](MaterialDesc&) {});
+}
+// Nearly specular under uniform light: BSDF sampling alone carries the
+// estimate with little noise, so any float loss in Mp, Np or their
+// sampling at beta = 0.01 shows.
+CaseScene nearlySpecularFurnace() {
+  return whiteFurnace([](MaterialDesc& m) { m.betaM = m.betaN = 0.01; });
+}
+
+struct StabilityCase {
+  const char* name;
+  CaseScene (*build)();
+  uint32_t spp;
+  bool whiteFurnace = false;
+  // > 0: a documented limit (docs/stability.md), where float cannot agree
+  // with double; the bound on |relative error of the image mean|.
+  double knownLimitMeanError = 0;
+};
+
+size_t nonFiniteOrNegative(const Film& film) {
+  size_t bad = 0;
+  for (size_t i = 0; i < film.sum.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      bad += !(std::isfinite(film.sum[i][c]) && film.sum[i][c] >= 0 && std::isfinite(film.sumSquares[i][c]));
+  return bad;
+}
+
+double imageMean(const Film& film) {
+  double sum = 0;
+  for (const glm::dvec3& s : film.sum) sum += s.x + s.y + s.z;
+  return sum / (3.0 * double(film.sum.size()) * film.samplesPerPixel);
+}
+
+void PrintTo(const StabilityCase& c, std::ostream* out) { *out << c.name; }
+
+class Stability : public test::VulkanTest, public ::testing::WithParamInterface<StabilityCase> {};
+
+TEST_P(Stability, FloatGpuAgreesWithDoubleCpu) {
+  const StabilityCase& c = GetParam();
+  const CaseScene s = c.build();
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  };
+  GpuRenderOptions gpuOptions;
+  gpuOptions.spp = c.spp;
+  gpuOptions.settings.seed = 7;
+  // Bounds each submission's work (paths are fixed by pixel and sample, so
+  // the pool changes only the summation order): at full size on lavapipe a
+  // slow case (hair at 1e6, docs/stability.md) outlasted the 60 s fence wait.
+  gpuOptions.settings.poolSize = 1u << 16;
+  const Clock::time_point gpuStart = Clock::now();
+  const Film gpu = renderGpu(ctx(), s.render, s.scene.camera, s.scene.integrator, gpuOptions).film;
+  const double gpuSeconds = seconds(gpuStart);
+  CpuRenderOptions cpuOptions;
+  cpuOptions.spp = c.spp;
+  cpuOptions.seed = 8;
+  cpuOptions.precision = Precision::Double;
+  const Clock::time_point cpuStart = Clock::now();
+  const Film cpu = renderCpu(s.render, s.scene.camera, s.scene.integrator, cpuOptions).film;
+  const double cpuSeconds = seconds(cpuStart);
+  ASSERT_EQ(gpu.samplesPerPixel, c.spp);
+
+  const size_t gpuBad = nonFiniteOrNegative(gpu), cpuBad = nonFiniteOrNegative(cpu);
+  EXPECT_EQ(gpuBad, 0u) << "GPU pixel channels not finite or negative";
+  EXPECT_EQ(cpuBad, 0u) << "CPU pixel channels not finite or negative";
+  const test::ImageComparison comparison = test::compareImages(gpu, cpu);
+  ASSERT_GT(comparison.noisyChannels, gpu.sum.size()) << "the hair should cover much of the image";
+  // The relative error of the image mean, and the smallest one the summed
+  // test would detect (its limit times the standard error of the sum).
+  const double cpuMean = imageMean(cpu);
+  const double meanError = (imageMean(gpu) - cpuMean) / cpuMean;
+  if (c.knownLimitMeanError > 0)
+    EXPECT_LE(std::abs(meanError), c.knownLimitMeanError) << comparison;
+  else
+    EXPECT_TRUE(comparison.agrees()) << comparison;
+  if (c.whiteFurnace) {
+    test::expectFurnaceConverges(gpu);
+    test::expectFurnaceConverges(cpu);
+  }
+  const double channels = 3.0 * double(cpu.sum.size());
+  std::printf("| %s | %ux%u x %u | %zu | %.2f (%.2f) | %.2f (%.2f) | %+.1e | %.1e | %zu / %zu | %.1f | %.1f |\n",
+              c.name, gpu.width, gpu.height, c.spp, s.render.hairShading.size(), comparison.largestZ,
+              comparison.zLimit, comparison.summedZ, comparison.summedZLimit, meanError,
+              comparison.summedZLimit * comparison.summedStandardError / (cpuMean * channels), gpuBad, cpuBad,
+              gpuSeconds, cpuSeconds);
+}
+
+CaseScene grazingLinear() { return grazing(CurveMode::Linear); }
+CaseScene grazingCatmullRom() { return grazing(CurveMode::CatmullRom); }
+CaseScene farFromOrigin1e4() { return farFromOrigin(1e4); }
+CaseScene farFromOrigin1e5() { return farFromOrigin(1e5); }
+CaseScene curvatureRadiusLinear() { return curvatureRadius(CurveMode::Linear); }
+CaseScene curvatureRadiusCatmullRom() { return curvatureRadius(CurveMode::CatmullRom); }
+
+INSTANTIATE_TEST_SUITE_P(Cases, Stability,
+                         ::testing::Values(StabilityCase{"NearlySpecularSun", nearlySpecularSun, 256},
+                                           StabilityCase{"NearlySpecularFurnace", nearlySpecularFurnace, 64, true},
+                                           StabilityCase{"Roughest", roughest, 128},
+                                           StabilityCase{"GrazingLinear", grazingLinear, 128},
+                                           StabilityCase{"GrazingCatmullRom", grazingCatmullRom, 128},
+                                           StabilityCase{"Silhouette", silhouette, 128},
+                                           StabilityCase{"FarFromOrigin", farFromOrigin1e4, 128, false, 0.05},
+                                           StabilityCase{"FarFromOrigin1e5", farFromOrigin1e5, 128},
+                                           StabilityCase{"ThinRadius", thinRadius, 128},
+                                           StabilityCase{"CurvatureRadiusLinear", curvatureRadiusLinear, 128},
+                                           StabilityCase{"CurvatureRadiusCatmullRom", curvatureRadiusCatmullRom, 128},
+                                           StabilityCase{"EtaNearOne", etaNearOne, 128},
+                                           StabilityCase{"EtaHigh", etaHigh, 128},
+                                           StabilityCase{"WhiteFurnace", whiteFurnaceAsShipped, 64, true},
+                                           StabilityCase{"BlackHair", blackHair, 128},
+                                           StabilityCase{"DenseModel", denseModel, 64}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace hairvk
