@@ -15,6 +15,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+include(tests/sanitizer/sanitize.cmake)  # HAIRVK_SANITIZE
 
 # Compute kernels: compiled to SPIR-V, validated with spirv-val and embedded
 # in the binary, so it runs from any directory.
@@ -54,3 +55,4 @@ target_link_libraries(hairvk PRIVATE hairvk_core hairvk_preview)
 
 enable_testing()
 add_subdirectory(tests)
+include(tests/fuzz.cmake)  # HAIRVK_FUZZ

@@ -16,6 +16,8 @@ function(hairvk_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${HAIRVK_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+include(robustness.cmake)  # bad-input and loader regression tests (docs/robustness.md)
+
 include(bsdf.cmake)
 include(vulkan_core.cmake)
 include(geometry.cmake)

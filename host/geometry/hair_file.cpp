@@ -4,9 +4,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <string_view>
 #include <vector>
 
 #include "errors.h"
@@ -30,7 +32,7 @@ enum HairArrayBit : uint32_t {
 // The file's bytes; reads are in bounds once the sizes are checked.
 class HairFileBytes {
  public:
-  HairFileBytes(const std::string& path, std::vector<char> bytes) : path_(path), bytes_(std::move(bytes)) {}
+  HairFileBytes(const std::string& path, std::string_view bytes) : path_(path), bytes_(bytes) {}
 
   template <typename T>
   T read(std::size_t offset) const {
@@ -66,25 +68,29 @@ class HairFileBytes {
 
  private:
   std::string path_;
-  std::vector<char> bytes_;
+  std::string_view bytes_;
 };
-
-HairFileBytes readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("hair file '" + path + "': cannot open: " + std::strerror(errno));
-  }
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    throw InputError("hair file '" + path + "': read error");
-  }
-  return HairFileBytes(path, std::move(bytes));
-}
 
 }  // namespace
 
 HairModel loadHairFile(const std::string& path) {
-  const HairFileBytes file = readWholeFile(path);
+  // A directory opens, then fails the first read with an exception.
+  if (std::filesystem::is_directory(path)) {
+    throw InputError("hair file '" + path + "': is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError("hair file '" + path + "': cannot open: " + std::strerror(errno));
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    throw InputError("hair file '" + path + "': read error");
+  }
+  return parseHairFile(bytes, path);
+}
+
+HairModel parseHairFile(std::string_view bytes, const std::string& name) {
+  const HairFileBytes file(name, bytes);
   if (file.size() < kHeaderBytes) {
     file.fail("truncated header: " + std::to_string(file.size()) + " bytes, the header alone is 128");
   }
@@ -124,6 +130,12 @@ HairModel loadHairFile(const std::string& path) {
   if (file.size() > expectedBytes) {
     file.fail("file size " + std::to_string(file.size()) + " bytes disagrees with the header's counts, which need " +
               std::to_string(expectedBytes));
+  }
+
+  // Checked before the per-strand table is sized by the header's count.
+  if (strandCount > pointCount) {
+    file.fail(std::to_string(strandCount) + " strands but " + std::to_string(pointCount) +
+              " points: every strand has at least one point");
   }
 
   HairModel model;

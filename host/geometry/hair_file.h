@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "geometry/hair_model.h"
 
@@ -16,5 +17,9 @@ namespace hairvk {
 // other or overflow, zero strands, no points array, and NaN, infinite or
 // negative values.
 HairModel loadHairFile(const std::string& path);
+
+// The same for a .hair file's bytes already in memory; `name` is the file
+// named in messages.
+HairModel parseHairFile(std::string_view bytes, const std::string& name);
 
 }  // namespace hairvk

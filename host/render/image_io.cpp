@@ -1,10 +1,16 @@
 #include "render/image_io.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <utility>
 
+#include <Iex.h>
 #include <ImfChannelList.h>
 #include <ImfDoubleAttribute.h>
 #include <ImfFrameBuffer.h>
@@ -23,6 +29,114 @@ namespace hairvk {
 
 namespace {
 
+// An EXR file's bytes as an OpenEXR input stream; a read past the end
+// throws, as OpenEXR's own file stream does.
+class ExrMemoryStream : public Imf::IStream {
+ public:
+  ExrMemoryStream(std::string_view bytes, const std::string& name) : Imf::IStream(name.c_str()), bytes_(bytes) {}
+
+  bool read(char c[], int n) override {
+    if (n < 0 || position_ > bytes_.size() || uint64_t(n) > bytes_.size() - position_)
+      throw Iex::InputExc("unexpected end of file");
+    std::memcpy(c, bytes_.data() + position_, size_t(n));
+    position_ += uint64_t(n);
+    return position_ < bytes_.size();
+  }
+  uint64_t tellg() override { return position_; }
+  void seekg(uint64_t position) override { position_ = position; }
+
+ private:
+  std::string_view bytes_;
+  uint64_t position_ = 0;
+};
+
+// OpenEXR sizes its offset tables from a header as it opens the file, before
+// the caller could look at the data window; its limit is process-wide and
+// applies to writes too, so both set it.
+void limitExrSize() {
+  Imf::Header::setMaxImageSize(kMaxExrSide, kMaxExrSide);
+  Imf::Header::setMaxTileSize(kMaxExrSide, kMaxExrSide);
+}
+
+// The value sizes of the attribute types OpenEXR 3.1 reads by their layout
+// rather than by the size the header declares.
+size_t fixedAttributeSize(std::string_view type) {
+  static const std::pair<std::string_view, size_t> kSizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"box2d", 32}, {"int", 4}, {"float", 4}, {"double", 8}, {"compression", 1},
+      {"lineOrder", 1}, {"envmap", 1}, {"deepImageState", 1}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12},
+      {"v3f", 12}, {"v3d", 24}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128}, {"chromaticities", 32},
+      {"keycode", 28}, {"timecode", 8}, {"rational", 8}, {"tiledesc", 9}};
+  for (const auto& [name, size] : kSizes)
+    if (type == name) return size;
+  return 0;
+}
+
+// OpenEXR 3.1 allocates an attribute's value at the size the header declares
+// before it reads the value (a 500-byte file could make it allocate 2 GiB for
+// one string, or a preview image of 2^32 x 2^32), and reads fixed-size types
+// and channel lists by their layout, so a wrong size leaves it reading the
+// next attribute from the middle of a value. Rejects such headers here,
+// walking them as the format lays them out: the magic number, the version
+// and flags, then per header attributes "name\0type\0", a 32-bit size and
+// the value, up to an empty name; a multi-part file's headers end with an
+// empty header. A truncated header is left to OpenEXR, which names it.
+void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
+  constexpr size_t kFirstHeader = 8;
+  constexpr uint32_t kMultipartFlag = 1u << 12;
+  if (bytes.size() < kFirstHeader) return;
+  uint32_t version;
+  std::memcpy(&version, bytes.data() + 4, 4);
+  auto fail = [&](const std::string& attribute, const std::string& problem) {
+    throw InputError(name + ": cannot read the EXR file: attribute \"" + attribute + "\" " + problem);
+  };
+  size_t at = kFirstHeader;
+  bool headerHasAttributes = false;
+  while (true) {
+    const size_t nameEnd = bytes.find('\0', at);
+    if (nameEnd == std::string_view::npos) return;
+    if (nameEnd == at) {
+      ++at;
+      if (!(version & kMultipartFlag) || !headerHasAttributes) return;
+      headerHasAttributes = false;
+      continue;
+    }
+    const std::string attribute(bytes.substr(at, nameEnd - at));
+    const size_t typeEnd = bytes.find('\0', nameEnd + 1);
+    if (typeEnd == std::string_view::npos || bytes.size() - typeEnd - 1 < 4) return;
+    const std::string_view type = bytes.substr(nameEnd + 1, typeEnd - nameEnd - 1);
+    int32_t size;
+    std::memcpy(&size, bytes.data() + typeEnd + 1, 4);
+    at = typeEnd + 5;
+    if (size < 0 || uint64_t(size) > bytes.size() - at)
+      fail(attribute, "declares " + std::to_string(size) + " bytes, the file has " + std::to_string(bytes.size() - at) +
+                          " left");
+    const std::string_view value = bytes.substr(at, size_t(size));
+    const size_t fixedSize = fixedAttributeSize(type);
+    if (fixedSize && value.size() != fixedSize)
+      fail(attribute, "of type " + std::string(type) + " declares " + std::to_string(size) + " bytes, not " +
+                          std::to_string(fixedSize));
+    if (type == "chlist") {
+      // Channels "name\0" and 16 bytes each, then an empty name.
+      size_t channel = 0;
+      while (channel < value.size() && value[channel] != '\0') {
+        const size_t channelNameEnd = value.find('\0', channel);
+        if (channelNameEnd == std::string_view::npos) break;
+        channel = channelNameEnd + 1 + 16;
+      }
+      if (channel + 1 != value.size()) fail(attribute, "(a channel list) does not end where its size says");
+    }
+    if (type == "preview" && value.size() >= 8) {
+      uint32_t previewSize[2];
+      std::memcpy(previewSize, value.data(), 8);
+      if (8 + 4 * uint64_t(previewSize[0]) * previewSize[1] != value.size())
+        fail(attribute, "holds a " + std::to_string(previewSize[0]) + "x" + std::to_string(previewSize[1]) +
+                            " preview image in " + std::to_string(size) + " bytes");
+    }
+    at += value.size();
+    headerHasAttributes = true;
+  }
+}
+
 std::string temporaryPathFor(const std::string& path) {
   // Keeps the extension: OpenEXR does not care, but a reader of the
   // directory sees what the file is.
@@ -31,6 +145,7 @@ std::string temporaryPathFor(const std::string& path) {
 }
 
 void writeExr(const std::string& path, const RgbImage& image, const ImageMetadata& metadata) {
+  limitExrSize();
   Imf::Header header(int(image.width), int(image.height));
   for (const char* channel : {"R", "G", "B"}) header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
   header.insert("spp", Imf::IntAttribute(int(metadata.spp)));
@@ -123,21 +238,35 @@ void writeImage(const std::string& path, const RgbImage& image, const ImageMetad
 }
 
 ExrFile readExr(const std::string& path) {
+  // A directory opens, then fails the first read with an exception.
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": cannot read the EXR file: is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the EXR file: cannot open: " + std::strerror(errno));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parseExr(bytes, path);
+}
+
+ExrFile parseExr(std::string_view bytes, const std::string& name) {
+  checkExrAttributeSizes(bytes, name);
+  limitExrSize();
   ExrFile out;
   try {
-    Imf::InputFile file(path.c_str());
+    ExrMemoryStream stream(bytes, name);
+    Imf::InputFile file(stream);
     const Imath::Box2i window = file.header().dataWindow();
     out.image.width = uint32_t(window.max.x - window.min.x + 1);
     out.image.height = uint32_t(window.max.y - window.min.y + 1);
     out.image.pixels.assign(size_t(out.image.width) * out.image.height, glm::vec3(0));
     const size_t pixelStride = sizeof(glm::vec3);
     const size_t rowStride = pixelStride * out.image.width;
-    // Slices are addressed by absolute pixel coordinates: shift the base.
-    char* base = (char*)out.image.pixels.data() - window.min.x * pixelStride - window.min.y * rowStride;
+    // Slices are addressed by absolute pixel coordinates; Slice::Make shifts
+    // the base by the data window in integers (a shifted pointer may point
+    // outside the image, which is undefined behaviour).
+    const char* pixels = (const char*)out.image.pixels.data();
     Imf::FrameBuffer frame;
-    frame.insert("R", Imf::Slice(Imf::FLOAT, base, pixelStride, rowStride));
-    frame.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), pixelStride, rowStride));
-    frame.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), pixelStride, rowStride));
+    frame.insert("R", Imf::Slice::Make(Imf::FLOAT, pixels, window, pixelStride, rowStride));
+    frame.insert("G", Imf::Slice::Make(Imf::FLOAT, pixels + sizeof(float), window, pixelStride, rowStride));
+    frame.insert("B", Imf::Slice::Make(Imf::FLOAT, pixels + 2 * sizeof(float), window, pixelStride, rowStride));
     file.setFrameBuffer(frame);
     file.readPixels(window.min.y, window.max.y);
     const Imf::Header& h = file.header();
@@ -146,7 +275,7 @@ ExrFile readExr(const std::string& path) {
     if (auto* a = h.findTypedAttribute<Imf::DoubleAttribute>("renderTimeSeconds")) out.metadata.renderSeconds = a->value();
     if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("scene")) out.metadata.scene = a->value();
   } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read the EXR file: " + e.what());
+    throw InputError(name + ": cannot read the EXR file: " + e.what());
   }
   return out;
 }

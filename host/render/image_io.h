@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -39,8 +40,18 @@ struct ExrFile {
   ImageMetadata metadata;  // fields missing from the file stay at their defaults
 };
 
-// Reads the R, G, B channels of a scanline or tiled EXR. Throws InputError.
+// Reads the R, G, B channels of a scanline or tiled EXR of at most
+// kMaxExrSide pixels a side. Throws InputError.
 ExrFile readExr(const std::string& path);
+
+// The same for an EXR file's bytes already in memory; `name` is the file
+// named in messages.
+ExrFile parseExr(std::string_view bytes, const std::string& name);
+
+// The largest side of an EXR image read or written, the largest resolution
+// a scene or --res may ask for: a bound on what a damaged header can make
+// the reader allocate.
+constexpr int kMaxExrSide = 16384;
 
 // Linear to the sRGB transfer curve, [0, 1] in and out.
 double linearToSrgb(double linear);

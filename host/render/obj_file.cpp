@@ -42,6 +42,10 @@ uint32_t parseCorner(const std::string& token, size_t positionCount, const std::
 TriangleMesh loadObjFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the mesh file");
+  return parseObjFile(in, path);
+}
+
+TriangleMesh parseObjFile(std::istream& in, const std::string& path) {
   TriangleMesh mesh;
   std::string text;
   size_t lineNumber = 0;

@@ -1,6 +1,7 @@
 // Wavefront OBJ meshes: positions and faces only.
 #pragma once
 
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,8 @@ struct TriangleMesh {
 // for malformed numbers, out-of-range indices, faces with fewer than three
 // corners and files without faces.
 TriangleMesh loadObjFile(const std::string& path);
+
+// The same for OBJ text from a stream; `path` is the file named in messages.
+TriangleMesh parseObjFile(std::istream& in, const std::string& path);
 
 }  // namespace hairvk

@@ -203,7 +203,7 @@ IntegratorDesc readIntegrator(const Field& f) {
 std::string resolveFile(const Field& f, const fs::path& sceneDir) {
   fs::path p(f.string());
   if (p.is_relative()) p = sceneDir / p;
-  if (!fs::is_regular_file(p)) f.fail("no such file: " + p.string());
+  if (!fs::is_regular_file(p)) f.fail((fs::exists(p) ? "not a regular file: " : "no such file: ") + p.string());
   return p.string();
 }
 
@@ -401,15 +401,12 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
   return o;
 }
 
-json parseFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
+json parseJson(std::string_view text, const std::string& path) {
   try {
-    return json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    // e.what() names the line and column.
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    // A syntax error (e.what() names the line and column) or a number out of
+    // double's range (out_of_range).
     throw InputError(path + ": malformed JSON: " + e.what());
   }
 }
@@ -417,7 +414,17 @@ json parseFile(const std::string& path) {
 }  // namespace
 
 Scene loadScene(const std::string& path) {
-  json root = parseFile(path);
+  // A directory opens and reads as empty.
+  if (fs::is_directory(path)) throw InputError(path + ": is a directory, expected a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScene(text.str(), path);
+}
+
+Scene parseScene(std::string_view text, const std::string& path) {
+  json root = parseJson(text, path);
   Scene scene;
   scene.path = path;
   const fs::path sceneDir = fs::path(path).parent_path();

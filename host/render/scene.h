@@ -103,4 +103,8 @@ struct Scene {
 // unknown field or a reference to a material that is not there.
 Scene loadScene(const std::string& path);
 
+// The same for a scene file's text already in memory; `path` is the file
+// named in messages, and relative file names resolve against its directory.
+Scene parseScene(std::string_view text, const std::string& path);
+
 }  // namespace hairvk

@@ -1,0 +1,50 @@
+# HAIRVK_FUZZ=ON: libFuzzer targets for every loader (tests/fuzz/), built
+# with ASan and UBSan; tools/fuzz.sh configures build-fuzz/ with clang and
+# runs them (docs/robustness.md). The targets link only the loaders, so the
+# fuzz build skips the kernels and the renderers.
+option(HAIRVK_FUZZ "Build the libFuzzer targets in tests/fuzz/ (needs clang)" OFF)
+if(NOT HAIRVK_FUZZ)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "HAIRVK_FUZZ=ON needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++, "
+                      "as tools/fuzz.sh does; this build's compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(HAIRVK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+add_library(hairvk_fuzz_loaders STATIC
+  host/geometry/hair_file.cpp
+  host/geometry/hair_model.cpp
+  host/geometry/cubic_curves.cpp
+  host/render/obj_file.cpp
+  host/render/image_io.cpp
+  host/render/scene.cpp
+  host/hair_params.cpp
+  host/output_file.cpp
+)
+target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
+target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})
+target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
+target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)
+
+foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr)
+  add_executable(${target} tests/fuzz/${target}.cpp)
+  target_link_libraries(${target} PRIVATE hairvk_fuzz_loaders)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_compile_definitions(fuzz_scene PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Seed corpora, one directory per target under corpus/: the project's own
+# scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair
+# and EXR files written by make_fuzz_seeds.
+add_executable(make_fuzz_seeds tests/fuzz/make_fuzz_seeds.cpp)
+target_link_libraries(make_fuzz_seeds PRIVATE hairvk_fuzz_loaders)
+set(HAIRVK_FUZZ_CORPUS "${PROJECT_BINARY_DIR}/corpus")
+file(GLOB HAIRVK_FUZZ_SCENE_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.json")
+file(GLOB HAIRVK_FUZZ_OBJ_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.obj" "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/obj/*.obj")
+add_custom_target(fuzz_corpus
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_scene" "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
+  COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_SCENE_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_scene"
+  COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_OBJ_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
+  COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
+  COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

@@ -1,0 +1,126 @@
+// Writes the generated seed inputs of the fuzz targets: small .hair files
+// (every optional array, default segments, points only) and small EXR
+// images (hairvk's own writer, then each OpenEXR compression, a tiled file,
+// half channels and a data window off the origin).
+// usage: make_fuzz_seeds HAIR_DIR EXR_DIR
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
+#include <ImfTiledRgbaFile.h>
+
+#include "hair_file_bytes.h"
+#include "render/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The two-strand model with some of its arrays: the rest from the header's
+// defaults.
+void writeHairSeed(const fs::path& path, uint32_t arrays) {
+  hairvk::test::HairFileContents c = hairvk::test::twoStrandHair();
+  c.arrays = arrays;
+  if (!(arrays & 1)) {
+    c.segments.clear();
+    c.strandCount = 1;
+    c.defaultSegments = 4;
+  }
+  if (!(arrays & 4)) c.thickness.clear();
+  if (!(arrays & 8)) c.transparency.clear();
+  if (!(arrays & 16)) c.colors.clear();
+  std::ofstream(path, std::ios::binary) << hairvk::test::hairFileBytes(c);
+}
+
+constexpr int kWidth = 8, kHeight = 4;
+
+hairvk::RgbImage gradient() {
+  hairvk::RgbImage image{kWidth, kHeight, {}};
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) image.pixels.emplace_back(x / 8.0f, y / 4.0f, 0.25f);
+  return image;
+}
+
+Imf::FrameBuffer frameOf(const hairvk::RgbImage& image, const Imath::Box2i& window) {
+  Imf::FrameBuffer frame;
+  const size_t pixel = sizeof(glm::vec3), row = pixel * image.width;
+  const char* pixels = reinterpret_cast<const char*>(image.pixels.data());
+  frame.insert("R", Imf::Slice::Make(Imf::FLOAT, pixels, window, pixel, row));
+  frame.insert("G", Imf::Slice::Make(Imf::FLOAT, pixels + sizeof(float), window, pixel, row));
+  frame.insert("B", Imf::Slice::Make(Imf::FLOAT, pixels + 2 * sizeof(float), window, pixel, row));
+  return frame;
+}
+
+Imf::Header headerOf(Imf::Compression compression, const Imath::Box2i& window) {
+  Imf::Header header(window, window);
+  header.compression() = compression;
+  for (const char* channel : {"R", "G", "B"}) header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
+  return header;
+}
+
+void writeScanlineSeed(const fs::path& path, Imf::Compression compression, const Imath::Box2i& window) {
+  const hairvk::RgbImage image = gradient();
+  Imf::OutputFile file(path.c_str(), headerOf(compression, window));
+  file.setFrameBuffer(frameOf(image, window));
+  file.writePixels(kHeight);
+}
+
+// Half channels, as most environment maps are stored.
+std::vector<Imf::Rgba> halfGradient() {
+  std::vector<Imf::Rgba> pixels;
+  for (const glm::vec3& p : gradient().pixels) pixels.emplace_back(p.x, p.y, p.z);
+  return pixels;
+}
+
+void writeHalfSeed(const fs::path& path) {
+  std::vector<Imf::Rgba> pixels = halfGradient();
+  Imf::RgbaOutputFile file(path.c_str(), kWidth, kHeight, Imf::WRITE_RGB, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y,
+                           Imf::PIZ_COMPRESSION);
+  file.setFrameBuffer(pixels.data(), 1, kWidth);
+  file.writePixels(kHeight);
+}
+
+void writeTiledSeed(const fs::path& path) {
+  std::vector<Imf::Rgba> pixels = halfGradient();
+  Imf::TiledRgbaOutputFile file(path.c_str(), kWidth, kHeight, 4, 4, Imf::ONE_LEVEL, Imf::ROUND_DOWN, Imf::WRITE_RGB);
+  file.setFrameBuffer(pixels.data(), 1, kWidth);
+  file.writeTiles(0, file.numXTiles() - 1, 0, file.numYTiles() - 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fputs("usage: make_fuzz_seeds HAIR_DIR EXR_DIR\n", stderr);
+    return 2;
+  }
+  const fs::path hairDir = argv[1], exrDir = argv[2];
+  fs::create_directories(hairDir);
+  fs::create_directories(exrDir);
+  writeHairSeed(hairDir / "all_arrays.hair", 0x1F);
+  writeHairSeed(hairDir / "default_segments.hair", 0x02 | 0x04);
+  writeHairSeed(hairDir / "segments_and_points.hair", 0x03);
+
+  hairvk::writeImage((exrDir / "hairvk.exr").string(), gradient(), hairvk::ImageMetadata{16, 3, 1.5, "seed.json"});
+  const Imath::Box2i origin(Imath::V2i(0, 0), Imath::V2i(kWidth - 1, kHeight - 1));
+  const struct {
+    const char* name;
+    Imf::Compression compression;
+  } compressions[] = {{"none", Imf::NO_COMPRESSION}, {"rle", Imf::RLE_COMPRESSION},   {"zips", Imf::ZIPS_COMPRESSION},
+                      {"piz", Imf::PIZ_COMPRESSION}, {"pxr24", Imf::PXR24_COMPRESSION}, {"b44", Imf::B44_COMPRESSION},
+                      {"b44a", Imf::B44A_COMPRESSION}, {"dwaa", Imf::DWAA_COMPRESSION}};
+  for (const auto& c : compressions) writeScanlineSeed(exrDir / (std::string(c.name) + ".exr"), c.compression, origin);
+  writeHalfSeed(exrDir / "half_piz.exr");
+  writeScanlineSeed(exrDir / "offset_window.exr", Imf::NO_COMPRESSION,
+                    Imath::Box2i(Imath::V2i(-3, 5), Imath::V2i(-3 + kWidth - 1, 5 + kHeight - 1)));
+  writeTiledSeed(exrDir / "tiled.exr");
+  return 0;
+}

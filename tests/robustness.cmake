@@ -1,0 +1,10 @@
+# Robustness (docs/robustness.md).
+# Inputs that once crashed a loader (tests/fuzz/regressions/) now fail with
+# a clean InputError.
+hairvk_add_gtest(test_loader_regressions fuzz/test_loader_regressions.cpp)
+target_compile_definitions(test_loader_regressions PRIVATE
+  HAIRVK_FUZZ_REGRESSIONS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/regressions")
+
+# Bad input to `hairvk render`, one test per row of docs/robustness.md's
+# table: exit 2, a message naming the file and field, no output written.
+hairvk_add_gtest(test_bad_input test_bad_input.cpp)

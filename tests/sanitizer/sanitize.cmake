@@ -1,0 +1,19 @@
+# HAIRVK_SANITIZE=ON: every target (the host, the CPU reference, the tests)
+# with AddressSanitizer and UndefinedBehaviorSanitizer. UB aborts instead of
+# printing and going on, so it fails the test that hit it.
+option(HAIRVK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(NOT HAIRVK_SANITIZE)
+  return()
+endif()
+add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+add_link_options(-fsanitize=address,undefined)
+
+# Every target created from here on links sanitizer_runtime.cpp: the
+# sanitizers' default options (leak suppressions from lsan.supp) and the
+# Vulkan driver and layers kept mapped for LeakSanitizer. Options compiled in,
+# not set in the tests' ENVIRONMENT: gtest_discover_tests keeps only the
+# first entry of a list there.
+add_library(hairvk_sanitizer_runtime OBJECT tests/sanitizer/sanitizer_runtime.cpp)
+target_compile_definitions(hairvk_sanitizer_runtime PRIVATE
+  HAIRVK_LSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/tests/sanitizer/lsan.supp")
+link_libraries(hairvk_sanitizer_runtime ${CMAKE_DL_LIBS})
