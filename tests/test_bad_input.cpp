@@ -289,15 +289,23 @@ TEST_P(BadRenderInput, ExitsTwoNamingTheFileAndWritesNothing) {
   bad.setup(f);
   const fs::path output = directory.path() / "out.exr";
   test::writeFile(output, kPreviousRender);
+  // As root, chmod 000 stops nobody reading: the render then runs as the
+  // user nobody (setpriv), for whom the test's directories are opened up.
+  std::vector<std::string> command = {HAIRVK_BINARY, "render", f.scene.string(), "-o", output.string(), "--device", "cpu"};
   if (bad.unreadable) {
     fs::permissions(f.named, fs::perms::none);
-    if (::access(f.named.c_str(), R_OK) == 0)
-      GTEST_SKIP() << "chmod 000 does not stop this user (root?) from reading " << f.named;
+    if (::access(f.named.c_str(), R_OK) == 0) {
+      if (::geteuid() != 0) GTEST_SKIP() << "chmod 000 does not stop this user from reading " << f.named;
+      for (const fs::path& dir : {directory.path(), f.dir})
+        fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                 fs::perms::others_read | fs::perms::others_exec);
+      command.insert(command.begin(), {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"});
+    }
   }
   const std::set<fs::path> before = filesIn(directory.path());
 
-  const test::RunResult run = test::runCommand(HAIRVK_BINARY, {"render", f.scene.string(), "-o", output.string(), "--device", "cpu"},
-                                               {}, directory);
+  const test::RunResult run =
+      test::runCommand(command.front(), std::vector<std::string>(command.begin() + 1, command.end()), {}, directory);
   if (bad.unreadable) fs::permissions(f.named, fs::perms::owner_all);
   // In the XML report (--gtest_output=xml), for docs/robustness.md's table.
   RecordProperty("message", run.err);
