@@ -59,11 +59,15 @@ struct PixelEstimate {
   double variance;
 };
 
+// A sample variance below this times mean^2 is rounding in the sums, not
+// noise: the channel counts as constant (variance 0).
+constexpr double kConstantRelativeVariance = 1e-10;
+
 inline PixelEstimate pixelEstimate(const Film& film, size_t pixel, int channel) {
   const double n = film.samplesPerPixel;
   const double mean = film.sum[pixel][channel] / n;
   const double variance = (film.sumSquares[pixel][channel] - n * mean * mean) / (n - 1);
-  return {mean, variance > 1e-10 * mean * mean ? variance : 0.0};
+  return {mean, variance > kConstantRelativeVariance * mean * mean ? variance : 0.0};
 }
 
 // White furnace: sigma_a = 0 hair under a uniform environment of radiance 1
@@ -87,7 +91,8 @@ inline Scene whiteFurnaceScene(const std::string& furnaceJson, bool environmentM
 // sqrt(s^2 / N) from the pixel's own sample variance s^2.
 //  - per pixel: |mean - 1| / se <= z, z for a family-wise false-alarm rate of
 //    1e-4 over all pixels (Bonferroni: 1e-4 / pixels per pixel, two-sided);
-//    pixels with s^2 = 0 (rays that see only the environment) must be 1.
+//    pixels counted as constant (rays that see only the environment) must be
+//    1 within float rounding and the standard error a near-constant may have.
 //  - over all pixels: the mean of the pixel means against 1, same test with
 //    its pooled standard error, which resolves a bias of ~0.2% at 256 spp.
 // Seeds are fixed, so the result is deterministic; the rates say how
@@ -102,7 +107,9 @@ inline void expectFurnaceConverges(const Film& film) {
     for (int c = 0; c < 3; ++c) {
       const PixelEstimate e = pixelEstimate(film, i, c);
       if (e.variance == 0) {
-        EXPECT_NEAR(e.mean, 1, 1e-6) << "pixel " << i << " channel " << c;
+        // Float rounding, plus the largest standard error a channel that
+        // counts as constant can have (nearly specular hair has real ones).
+        EXPECT_NEAR(e.mean, 1, 1e-6 + z * std::sqrt(kConstantRelativeVariance / n)) << "pixel " << i << " channel " << c;
         continue;
       }
       const double standardError = std::sqrt(e.variance / n);
