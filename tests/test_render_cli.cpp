@@ -127,8 +127,8 @@ TEST(RenderCommand, MergeAveragesBySpp) {
   EXPECT_FALSE(fs::exists(dir / "d.exr"));
 }
 
-// --device gpu: the same image file and metadata; --stats adds the device
-// and its time per kernel. A device name that matches nothing exits 3
+// --device gpu: the same image file and metadata; --stats adds the device,
+// its time per kernel, the peak memory and the longest dispatch. A device name that matches nothing exits 3
 // (a Vulkan error) and writes nothing.
 TEST(RenderCommand, GpuWritesAnExrWithKernelTimes) {
   const fs::path dir = test::freshTestDirectory();
@@ -138,8 +138,18 @@ TEST(RenderCommand, GpuWritesAnExrWithKernelTimes) {
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.err.find("render: pass 3/3"), std::string::npos) << run.err;
   const std::string stats = test::readText(dir / "stdout.txt");
-  for (const char* line : {"shadow rays", "kernel extend", "kernel shade", "kernel connect"})
+  for (const char* line : {"shadow rays", "kernel extend", "kernel shade", "kernel connect", "peak device memory"})
     EXPECT_NE(stats.find(line), std::string::npos) << line << " in\n" << stats;
+  // The longest dispatch lies between 0 and the summed kernel times.
+  double kernelSum = 0, longest = -1;
+  std::istringstream lines(stats);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (std::regex_match(line, m, std::regex(R"(kernel \S+ +([0-9.]+) ms)"))) kernelSum += std::stod(m[1]);
+    if (std::regex_match(line, m, std::regex(R"(longest dispatch ([0-9.]+) ms)"))) longest = std::stod(m[1]);
+  }
+  EXPECT_GT(longest, 0) << stats;
+  EXPECT_LE(longest, kernelSum) << stats;
   const ExrFile exr = readExr((dir / "out.exr").string());
   EXPECT_EQ(exr.image.width, 8u);
   EXPECT_EQ(exr.image.height, 6u);

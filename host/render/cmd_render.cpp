@@ -135,6 +135,7 @@ int runRenderCommand(const Args& allArgs) {
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
   uint64_t peakDeviceBytes = 0;
+  double longestDispatchMs = 0;
   {
     StopOnSignal stopOnSignal;
     if (device == "cpu") {
@@ -161,6 +162,7 @@ int runRenderCommand(const Args& allArgs) {
       stats = render.stats;
       kernelMilliseconds = std::move(render.kernelMilliseconds);
       peakDeviceBytes = render.peakDeviceBytes;
+      longestDispatchMs = render.longestDispatchMs;
     }
   }
   if (tty) std::fputc('\n', stderr);
@@ -191,7 +193,10 @@ int runRenderCommand(const Args& allArgs) {
                 stats.shadowRays / stats.seconds * 1e-6);
     std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
     for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
-    if (context) std::printf("peak device memory %s\n", vk::formatBytes(peakDeviceBytes).c_str());
+    if (context) {
+      std::printf("peak device memory %s\n", vk::formatBytes(peakDeviceBytes).c_str());
+      std::printf("longest dispatch %.3f ms\n", longestDispatchMs);
+    }
   }
   return 0;
 }

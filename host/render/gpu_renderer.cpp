@@ -287,6 +287,13 @@ struct GpuRenderer::State {
     passPixelsDone = 0;
     stats = RenderStats{};
     kernelMilliseconds.clear();
+    longestDispatchMs = 0;
+  }
+
+  // Each timed stage is one dispatch (and its barrier).
+  void noteTimings(const vk::StageTimings& run) {
+    addTimings(kernelMilliseconds, run);
+    for (const auto& [label, ms] : run) longestDispatchMs = std::max(longestDispatchMs, ms);
   }
 
   // One chunk: paths from generation to their end, then into the film. The
@@ -300,7 +307,7 @@ struct GpuRenderer::State {
     queues.upload(initial);
     for (uint32_t first = 0; first < rounds; first += kRoundsPerSubmission) {
       const uint32_t end = std::min(rounds, first + kRoundsPerSubmission);
-      addTimings(kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
+      noteTimings(ctx.run([&](vk::CommandList& cmd) {
         if (first == 0) {
           cmd.dispatch(generate, bindings, vk::pushConstants(push), vk::groupCountFor(paths, kRenderLocalSize));
           cmd.barrier();
@@ -321,7 +328,7 @@ struct GpuRenderer::State {
       }));
       if (queues.download<RenderQueueRecord>(1, end * sizeof(RenderQueueRecord))[0].pathCount == 0) break;
     }
-    addTimings(kernelMilliseconds, ctx.run([&](vk::CommandList& cmd) {
+    noteTimings(ctx.run([&](vk::CommandList& cmd) {
       cmd.dispatch(accumulate, bindings, vk::pushConstants(push), vk::groupCountFor(push.pixelCount, kRenderLocalSize));
       cmd.timestamp("accumulate");
     }));
@@ -364,6 +371,7 @@ struct GpuRenderer::State {
   uint32_t passPixelsDone = 0;
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
+  double longestDispatchMs = 0;
 };
 
 GpuRenderer::GpuRenderer(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
@@ -448,6 +456,7 @@ const Film& GpuRenderer::film() const { return state_->film; }
 uint32_t GpuRenderer::passPixelsDone() const { return state_->passPixelsDone; }
 const RenderStats& GpuRenderer::stats() const { return state_->stats; }
 const vk::StageTimings& GpuRenderer::kernelMilliseconds() const { return state_->kernelMilliseconds; }
+double GpuRenderer::longestDispatchMs() const { return state_->longestDispatchMs; }
 uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk(); }
 
 RgbImage GpuRenderer::meanImage() const {
@@ -472,7 +481,8 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
     renderer.addSamples(std::min(renderer.samplesPerChunk(), options.spp - renderer.film().samplesPerPixel));
     if (options.onPass) options.onPass(renderer.film().samplesPerPixel, renderer.stats());
   }
-  return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes()};
+  return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
+                   renderer.longestDispatchMs()};
 }
 
 }  // namespace hairvk

@@ -75,6 +75,10 @@ class GpuRenderer {
   const RenderStats& stats() const;
   // Device time per kernel since the last restart (empty without timestamps).
   const vk::StageTimings& kernelMilliseconds() const;
+  // The longest single dispatch since the last restart (0 without
+  // timestamps). A dispatch covers at most one chunk, the pool's paths, so
+  // the pool size bounds it (real GPUs reset work that runs too long).
+  double longestDispatchMs() const;
   // Samples of every pixel one chunk holds: several when the whole image
   // fits the pool, else 1 (the image takes several chunks per sample).
   uint32_t samplesPerChunk() const;
@@ -102,6 +106,7 @@ struct GpuRender {
   // The most device memory held at once during the render (BVH build,
   // scene, pool, staging), from the context's buffer accounting.
   uint64_t peakDeviceBytes = 0;
+  double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
 };
 
 GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
