@@ -92,5 +92,33 @@ TEST(Generators, BadParamsThrow) {
   EXPECT_THROW(generateFurBall(p), InputError);
 }
 
+// splitLongSegments: a segment of length 10 at radius 1 cut at 4 radii
+// gives 3 equal pieces with the radius interpolated; a short one stays; a
+// tapering segment is measured against its larger end radius; strands and
+// their colours stay as they were.
+TEST(SplitLongSegments, CutsIntoTheFewestEqualPiecesAndKeepsStrands) {
+  HairModel model;
+  model.points = {{0, 0, 0}, {10, 0, 0}, {11, 0, 0}, {0, 0, 0}, {0, 8, 0}};
+  model.radii = {1, 1, 1, 2, 0.5f};
+  model.strandFirstPoint = {0, 3, 5};
+  model.strandColor = {{1, 0, 0}, {0, 1, 0}};
+  const HairModel split = splitLongSegments(model, 4);
+  ASSERT_EQ(split.strandCount(), 2u);
+  EXPECT_EQ(split.strandColor, model.strandColor);
+  // Strand 0: 10 long -> 3 pieces, then the 1-long segment; strand 1: 8 long
+  // against radius 2 -> exactly 4 radii, one piece.
+  ASSERT_EQ(split.strandFirstPoint, (std::vector<uint32_t>{0, 5, 7}));
+  EXPECT_NEAR(split.points[1].x, 10.0f / 3, 1e-5);
+  EXPECT_NEAR(split.points[2].x, 20.0f / 3, 1e-5);
+  EXPECT_EQ(split.points[3], glm::vec3(10, 0, 0));
+  EXPECT_EQ(split.points[4], glm::vec3(11, 0, 0));
+  EXPECT_EQ(split.radii[1], 1.0f);
+  EXPECT_EQ(split.points[6], glm::vec3(0, 8, 0));
+  EXPECT_EQ(split.radii[6], 0.5f);
+  const HairModel finer = splitLongSegments(model, 1);
+  EXPECT_EQ(finer.strandFirstPoint[1], 12u);  // 10 + 1 segments and the root
+  EXPECT_NEAR(finer.radii[finer.strandFirstPoint[1] + 1], 2 - 1.5f / 4, 1e-6);  // 8 / (1 x 2) = 4 pieces
+}
+
 }  // namespace
 }  // namespace hairvk

@@ -138,6 +138,25 @@ TEST(LightStrategies, AgreeWithoutDeltaLights) {
   }
 }
 
+// Splitting long segments leaves the hair's solid as it was (a cone-sphere
+// cut anywhere is the union of its parts): the furball renders the same
+// with its segments (about 9 radii long) cut into pieces of 2 radii.
+TEST(SegmentSplitting, RendersTheSameImage) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/furball.json");
+  scene.camera.width = scene.camera.height = 16;
+  CpuRenderOptions options;
+  options.spp = 128;
+  options.seed = 1;
+  const Film whole = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  for (ObjectDesc& o : scene.objects) o.maxSegmentLengthRadii = 2;
+  const RenderScene splitScene = buildRenderScene(scene);
+  options.seed = 2;
+  const Film split = renderCpu(splitScene, scene.camera, scene.integrator, options).film;
+  const test::ImageComparison c = test::compareImages(split, whole);
+  EXPECT_GT(c.noisyChannels, whole.sum.size());
+  EXPECT_TRUE(c.agrees()) << c;
+}
+
 // Light sampling: every sample's pdf is the one lightPdf gives its
 // direction, a sphere's sample lands on the sphere, and the estimate of the
 // irradiance of a directional light's cone at normal incidence is its E.

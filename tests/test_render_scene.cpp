@@ -169,6 +169,23 @@ TEST_F(SceneFileTest, CubicCurveModesBuildCubicSegments) {
   }
 }
 
+// split_segments 1 cuts the straight hair's segments (about 1/30 long at
+// 16 points over length 0.5; radius 0.02: 1.7 radii) into pieces of at
+// most one radius, and only that object's.
+TEST_F(SceneFileTest, SplitSegmentsCutsLongSegments) {
+  json file = fullScene();
+  file["objects"][1]["split_segments"] = 1;
+  const RenderScene split = buildRenderScene(loadScene(write(file)));
+  const RenderScene whole = buildRenderScene(loadScene(write(fullScene())));
+  EXPECT_GE(split.hairShading.size(), whole.hairShading.size() + 3u * 15);
+  EXPECT_EQ(split.hairCurves.segmentCount(), split.hairShading.size());
+  // The curly object's 5 x 3 segments come first and are not split.
+  const std::vector<glm::vec4>& p = split.hairCurves.pointRadius;
+  const std::vector<uint32_t>& firsts = split.hairCurves.segmentFirstPoint;
+  for (size_t i = 15; i < firsts.size(); ++i)
+    EXPECT_LE(glm::distance(glm::vec3(p[firsts[i]]), glm::vec3(p[firsts[i] + 1])), 0.02f * (1 + 1e-5f)) << i;
+}
+
 struct BadField {
   const char* name;
   const char* jsonPointer;  // the field to set (RFC 6901), or to remove when value is null
@@ -219,6 +236,8 @@ const BadField kBadFields[] = {
     {"file_and_generator", "/objects/0/file", "\"x.hair\"", "objects[0]: expected exactly one of \"file\", \"generator\""},
     {"missing_hair_file", "/objects/1", "{\"type\": \"hair\", \"file\": \"missing.hair\", \"material\": \"red\"}", "objects[1].file: no such file: "},
     {"missing_mesh_file", "/objects/3/file", "\"missing.obj\"", "objects[3].file: no such file: "},
+    {"split_segments_below_one", "/objects/1/split_segments", "0.5", "objects[1].split_segments: expected a number in [1, inf), got 0.5"},
+    {"split_segments_cubic", "/objects/1", "{\"type\": \"hair\", \"generator\": {\"type\": \"straight\"}, \"curve_mode\": \"bspline\", \"split_segments\": 4, \"material\": \"red\"}", "objects[1]: expected \"split_segments\" only with curve_mode \"linear\""},
     {"curve_mode_unknown", "/objects/0/curve_mode", "\"hermite\"", "objects[0].curve_mode: expected one of \"linear\", \"cubic\", \"catmull-rom\", \"bspline\", got \"hermite\""},
     {"curve_modes_mixed", "/objects/1/curve_mode", "\"bspline\"", "objects[1]: expected the curve_mode of objects[0] (\"linear\"): every hair object uses the same one"},
     {"cubic_max_depth_range", "/integrator/cubic_max_depth", "9", "integrator.cubic_max_depth: expected an integer in [0, 8], got 9"},

@@ -31,4 +31,11 @@ struct SegmentBuffers {
 
 SegmentBuffers makeSegmentBuffers(const HairModel& model);
 
+// Each segment longer than maxLengthInRadii times its larger end radius cut
+// into the fewest equal pieces that are not, with points and radii
+// interpolated linearly. The round linear segments' solid is unchanged (a
+// cone-sphere cut anywhere is the union of its two parts), but the BVH boxes
+// of long, oblique segments get tighter: the speed knob "segment splitting".
+HairModel splitLongSegments(const HairModel& model, double maxLengthInRadii);
+
 }  // namespace hairvk

@@ -34,14 +34,13 @@ const char* kTradeoffHelp =
     "\n"
     "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
     "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
-    "other knobs at the scene's values: spp, max depth, Russian roulette start, hair lobes (pMax),\n"
-    "light sampling, curve mode and cubic flattening (where the scene has hair), CPU float against\n"
-    "double (--knobs names a subset: spp, max_depth, rr_start, hair_lobes, light_sampling, curve_mode,\n"
-    "cubic_tolerance, precision). GPU renders run on the automatic Vulkan device or --device NAME.\n"
-    "Writes one CSV row per\n"
-    "render (-o, default tradeoff.csv): seconds of sampling and of setup (records, BVH, pipelines),\n"
-    "samples per second, relative MSE against the reference, and the reference's own noise in the\n"
-    "same measure. Every render uses the same seed, so knobs differ by what they change, not by luck.\n";
+    "other knobs at the scene's values. Knobs (--knobs names a subset): spp, max_depth, rr_start,\n"
+    "hair_lobes (pMax), light_sampling, and where the scene has hair curve_mode, split_segments and\n"
+    "cubic_tolerance; precision (CPU float against double). GPU renders run on the automatic Vulkan\n"
+    "device or --device NAME. Writes one CSV row per render (-o, default tradeoff.csv): seconds of\n"
+    "sampling and of setup (records, BVH, pipelines), samples per second, relative MSE against the\n"
+    "reference, and the reference's own noise in the same measure. Every render uses the same seed, so\n"
+    "knobs differ by what they change, not by luck.\n";
 
 // Relative MSE (x - r)^2 / (r^2 + kRelMseEpsilon) over pixel channels: the
 // epsilon keeps dark pixels from dominating (as in the denoising
@@ -156,6 +155,12 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
                   [](const ObjectDesc& o) { return o.type == ObjectType::Hair; })) {
     for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline})
       s.push_back({"curve_mode", curveModeName(mode), Engine::Gpu, spp, [mode](Scene& sc) { setCurveMode(sc, mode); }});
+    for (double radii : {0.0, 8.0, 4.0, 2.0})
+      s.push_back({"split_segments", radii == 0 ? "off" : (std::ostringstream() << radii).str(), Engine::Gpu, spp,
+                   [radii](Scene& sc) {
+                     setCurveMode(sc, CurveMode::Linear);
+                     for (ObjectDesc& o : sc.objects) o.maxSegmentLengthRadii = radii;
+                   }});
     // In the scene's cubic mode, or Catmull-Rom for linear hair.
     const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
                                    [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });

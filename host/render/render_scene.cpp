@@ -35,14 +35,17 @@ void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const S
   if (material.useStrandColor && model.strandColor.empty())
     throw InputError(object.where + ": material \"" + material.name +
                      "\" has use_strand_color but the hair has no strand colours");
+  // To world space first: the split compares lengths with the final radii.
   const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    model.points[i] = transformPoint(object.transform, glm::dvec3(model.points[i]));
+    model.radii[i] = float(object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale);
+  }
+  if (object.maxSegmentLengthRadii > 0) model = splitLongSegments(model, object.maxSegmentLengthRadii);
   const uint32_t pointBase = uint32_t(merged.points.size());
   if (merged.strandFirstPoint.empty()) merged.strandFirstPoint.push_back(0);
-  for (size_t i = 0; i < model.points.size(); ++i) {
-    merged.points.push_back(transformPoint(object.transform, glm::dvec3(model.points[i])));
-    double radius = object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale;
-    merged.radii.push_back(float(radius));
-  }
+  merged.points.insert(merged.points.end(), model.points.begin(), model.points.end());
+  merged.radii.insert(merged.radii.end(), model.radii.begin(), model.radii.end());
   for (size_t strand = 0; strand < model.strandCount(); ++strand) {
     merged.strandFirstPoint.push_back(pointBase + model.strandFirstPoint[strand + 1]);
     glm::dvec3 sigmaA = material.sigmaA;

@@ -394,6 +394,11 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
     const std::string mode = choice(v, {"linear", "cubic", "catmull-rom", "bspline"});
     o.curveMode = mode == "linear" ? CurveMode::Linear : mode == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;
   });
+  r.optional("split_segments", [&](const Field& v) {
+    o.maxSegmentLengthRadii = v.numberIn("[1, inf)", [](double x) { return x >= 1 && std::isfinite(x); });
+  });
+  if (o.maxSegmentLengthRadii > 0 && o.curveMode != CurveMode::Linear)
+    f.fail("expected \"split_segments\" only with curve_mode \"linear\" (cubic curves are flattened adaptively)");
   r.optional("radius_scale", [&](const Field& v) { o.radiusScale = v.positive(); });
   r.optional("radius", [&](const Field& v) { o.radiusOverride = v.positive(); });
   o.material = materialIndex(r.required("material"), materials, MaterialType::Hair);

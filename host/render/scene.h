@@ -83,6 +83,7 @@ struct ObjectDesc {
   double radiusScale = 1;
   double radiusOverride = 0;  // > 0: every point's radius
   CurveMode curveMode = CurveMode::Linear;  // hair; the same for every hair object
+  double maxSegmentLengthRadii = 0;         // hair, linear: > 0 splits longer segments (splitLongSegments)
   glm::dvec3 center{0};       // sphere
   double radius = 1;          // sphere
   uint32_t material = 0;      // index into Scene::materials
