@@ -214,22 +214,25 @@ INSTANTIATE_TEST_SUITE_P(Devices, RenderSigint,
 TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   const fs::path dir = test::freshTestDirectory();
   const CommandRun run = runHairvk({"tradeoff", kFurnace, "--res", "16x16", "--spp", "2", "--reference-spp", "64",
-                                    "--knobs", "spp,hair_lobes,precision", "-o", "t.csv"},
+                                    "--knobs", "spp,hair_lobes,precision", "--images", "img", "-o", "t.csv"},
                                    dir);
   ASSERT_EQ(run.status, 0) << run.err;
   std::istringstream csv(test::readText(dir / "t.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse");
+  EXPECT_EQ(line,
+            "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image");
+  EXPECT_EQ(readExr((dir / "img" / "reference.exr").string()).image.width, 16u);
   std::map<std::string, double> errorBySpp;
   size_t rows = 0;
   for (; std::getline(csv, line); ++rows) {
     std::vector<std::string> cells;
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 10u) << line;
+    ASSERT_EQ(cells.size(), 11u) << line;
     EXPECT_EQ(cells[0], "furnace");
-    for (size_t i = 5; i < cells.size(); ++i) {
+    EXPECT_TRUE(fs::is_regular_file(dir / "img" / cells[10])) << line;
+    for (size_t i = 5; i < 10; ++i) {
       const double value = std::stod(cells[i]);
       EXPECT_TRUE(std::isfinite(value) && value > 0) << line;
     }

@@ -4,7 +4,9 @@ one series per knob, each point labelled with its setting, the Pareto front
 (no other render is both faster and more accurate) as a line, and the
 reference's own noise as a dashed floor.
 
-usage: tools/plot_tradeoff.py TRADEOFF.csv OUT.png
+usage: tools/plot_tradeoff.py TRADEOFF.csv OUT.png [METRIC]
+
+METRIC is a CSV column: rel_mse (the default) or flip (tools/flip_tradeoff.py).
 """
 import csv
 import sys
@@ -27,29 +29,33 @@ def pareto_front(points):
 
 
 def main():
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
+    metric = sys.argv[3] if len(sys.argv) == 4 else "rel_mse"
     with open(sys.argv[1], newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit(f"{sys.argv[1]}: no rows")
+    if metric not in rows[0]:
+        sys.exit(f"{sys.argv[1]}: no column {metric}")
     figure, axes = plt.subplots(figsize=(8, 6))
     knobs = sorted({r["knob"] for r in rows}, key=[r["knob"] for r in rows].index)
     for knob in knobs:
         series = [r for r in rows if r["knob"] == knob]
         xs = [float(r["seconds"]) for r in series]
-        ys = [float(r["rel_mse"]) for r in series]
+        ys = [float(r[metric]) for r in series]
         axes.plot(xs, ys, "o-" if knob == "spp" else "o", label=knob, markersize=4)
         for r, x, y in zip(series, xs, ys):
             axes.annotate(r["value"], (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
-    front = pareto_front([(float(r["seconds"]), float(r["rel_mse"])) for r in rows])
+    front = pareto_front([(float(r["seconds"]), float(r[metric])) for r in rows])
     axes.plot([p[0] for p in front], [p[1] for p in front], "k-", linewidth=0.8, label="Pareto front")
-    axes.axhline(float(rows[0]["reference_rel_mse"]), color="gray", linestyle="--", linewidth=0.8,
-                 label="reference noise")
+    if metric == "rel_mse":
+        axes.axhline(float(rows[0]["reference_rel_mse"]), color="gray", linestyle="--", linewidth=0.8,
+                     label="reference noise")
     axes.set_xscale("log")
     axes.set_yscale("log")
     axes.set_xlabel("sampling seconds")
-    axes.set_ylabel("relative MSE against the reference")
+    axes.set_ylabel({"rel_mse": "relative MSE", "flip": "mean HDR-FLIP"}.get(metric, metric) + " against the reference")
     axes.set_title(f"{rows[0]['scene']}: error against time per knob")
     axes.legend(fontsize=7)
     figure.tight_layout()

@@ -21,6 +21,7 @@
 #include "output_file.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
+#include "render/image_io.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "vk/context.h"
@@ -30,7 +31,7 @@ namespace {
 
 const char* kTradeoffHelp =
     "usage: hairvk tradeoff SCENE.json [--res WxH] [--spp N] [--reference-spp N] [--knobs A,B,...]\n"
-    "                       [--device NAME] [-o OUT.csv]\n"
+    "                       [--device NAME] [--images DIR] [-o OUT.csv]\n"
     "\n"
     "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
     "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
@@ -40,7 +41,9 @@ const char* kTradeoffHelp =
     "device or --device NAME. Writes one CSV row per render (-o, default tradeoff.csv): seconds of\n"
     "sampling and of setup (records, BVH, pipelines), samples per second, relative MSE against the\n"
     "reference, and the reference's own noise in the same measure. Every render uses the same seed, so\n"
-    "knobs differ by what they change, not by luck.\n";
+    "knobs differ by what they change, not by luck. --images DIR also writes each render and the\n"
+    "reference as EXR (DIR/reference.exr, the row's file in the CSV's image column) for perceptual\n"
+    "metrics (tools/flip_tradeoff.py).\n";
 
 // Relative MSE (x - r)^2 / (r^2 + kRelMseEpsilon) over pixel channels: the
 // epsilon keeps dark pixels from dominating (as in the denoising
@@ -183,7 +186,7 @@ int runTradeoffCommand(const Args& allArgs) {
   const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("tradeoff", allArgs, kTradeoffHelp);
   if (!parsed) return 0;
   const Options options("tradeoff", parsed->options,
-                        {"--res", "--spp", "--reference-spp", "--knobs", "--device", "-o"});
+                        {"--res", "--spp", "--reference-spp", "--knobs", "--device", "--images", "-o"});
   Scene scene = loadScene(parsed->scene);
   const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
   scene.camera.width = resolution.width;
@@ -209,9 +212,14 @@ int runTradeoffCommand(const Args& allArgs) {
   std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
   const Measured reference = render(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   const double floor = referenceNoise(reference.film);
+  const std::string imageDir = options.get("--images", "");
+  if (!imageDir.empty()) {
+    std::filesystem::create_directories(imageDir);
+    writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
+  }
 
   std::ostringstream csv;
-  csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse\n";
+  csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image\n";
   const std::string sceneName = std::filesystem::path(parsed->scene).stem().string();
   const double pixels = double(resolution.width) * resolution.height;
   for (const Setting& setting : settings) {
@@ -221,10 +229,15 @@ int runTradeoffCommand(const Args& allArgs) {
     const double error = relativeMse(m.film, reference.film);
     std::fprintf(stderr, "tradeoff: %-15s %-12s %-10s %5u spp %8.3f s  relMSE %.3g\n", setting.knob.c_str(),
                  setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds, error);
+    std::string image;
+    if (!imageDir.empty()) {
+      image = setting.knob + "_" + setting.value + ".exr";
+      writeImage(imageDir + "/" + image, m.film.mean(), {});
+    }
     char row[512];
-    std::snprintf(row, sizeof row, "%s,%s,%s,%s,%u,%.6g,%.6g,%.6g,%.6g,%.6g\n", sceneName.c_str(),
+    std::snprintf(row, sizeof row, "%s,%s,%s,%s,%u,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", sceneName.c_str(),
                   setting.knob.c_str(), setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds,
-                  m.setupSeconds, pixels * setting.spp / m.seconds, error, floor);
+                  m.setupSeconds, pixels * setting.spp / m.seconds, error, floor, image.c_str());
     csv << row;
   }
   writeFileAtomically(output, csv.str());
