@@ -36,9 +36,10 @@ const char* kTradeoffHelp =
     "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
     "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
     "other knobs at the scene's values. Knobs (--knobs names a subset): spp, max_depth, rr_start,\n"
-    "hair_lobes (pMax), light_sampling, and where the scene has hair curve_mode, split_segments and\n"
-    "cubic_tolerance; precision (CPU float against double). GPU renders run on the automatic Vulkan\n"
-    "device or --device NAME. Writes one CSV row per render (-o, default tradeoff.csv): seconds of\n"
+    "hair_lobes (pMax), light_sampling, and where the scene has hair curve_mode, split_segments,\n"
+    "cubic_tolerance and cubic_max_depth; precision (CPU float against double). GPU renders run on\n"
+    "the automatic Vulkan device or --device NAME. Writes one CSV row per render (-o, default\n"
+    "tradeoff.csv): seconds of\n"
     "sampling and of setup (records, BVH, pipelines), samples per second, relative MSE against the\n"
     "reference, and the reference's own noise in the same measure. Every render uses the same seed, so\n"
     "knobs differ by what they change, not by luck. --images DIR also writes each render and the\n"
@@ -173,6 +174,11 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
                    [cubic, tolerance](Scene& sc) {
                      setCurveMode(sc, cubic);
                      sc.integrator.curveFlattening.tolerance = tolerance;
+                   }});
+    for (uint32_t depth : {1u, 2u, 3u, 4u, 5u, 6u})
+      s.push_back({"cubic_max_depth", std::to_string(depth), Engine::Gpu, spp, [cubic, depth](Scene& sc) {
+                     setCurveMode(sc, cubic);
+                     sc.integrator.curveFlattening.maxDepth = depth;
                    }});
   }
   s.push_back({"precision", "float", Engine::CpuFloat, spp});
