@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "errors.h"
+#include "fuzz/hair_file_bytes.h"
 #include "shader_math.h"
 #include "geometry/hair_file.h"
 #include "geometry/lbvh.h"
@@ -18,44 +19,18 @@ namespace {
 
 const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
 
-// A .hair file's fields, written exactly as the format lays them out.
-struct HairFileSpec {
+// A .hair file's contents and how a test damages it: another magic, bytes
+// cut from or added at the end.
+struct HairFileSpec : test::HairFileContents {
+  HairFileSpec() { defaultThickness = 0.2f; }
   char magic[4] = {'H', 'A', 'I', 'R'};
-  uint32_t strandCount = 0;
-  uint32_t pointCount = 0;
-  uint32_t arrays = 0;
-  uint32_t defaultSegments = 0;
-  float defaultThickness = 0.2f;
-  float defaultTransparency = 0.0f;
-  float defaultColor[3] = {0.5f, 0.4f, 0.3f};
-  std::vector<uint16_t> segments;
-  std::vector<float> points, thickness, transparency, colors;
   std::size_t truncateBy = 0;
   std::size_t extraBytes = 0;
 };
 
-template <typename T>
-void append(std::vector<char>& bytes, const T* data, std::size_t count) {
-  const char* p = reinterpret_cast<const char*>(data);
-  bytes.insert(bytes.end(), p, p + count * sizeof(T));
-}
-
 std::string writeHairFile(const std::string& name, const HairFileSpec& spec) {
-  std::vector<char> bytes;
-  append(bytes, spec.magic, 4);
-  append(bytes, &spec.strandCount, 1);
-  append(bytes, &spec.pointCount, 1);
-  append(bytes, &spec.arrays, 1);
-  append(bytes, &spec.defaultSegments, 1);
-  append(bytes, &spec.defaultThickness, 1);
-  append(bytes, &spec.defaultTransparency, 1);
-  append(bytes, spec.defaultColor, 3);
-  bytes.resize(128, '\0');  // info
-  append(bytes, spec.segments.data(), spec.segments.size());
-  append(bytes, spec.points.data(), spec.points.size());
-  append(bytes, spec.thickness.data(), spec.thickness.size());
-  append(bytes, spec.transparency.data(), spec.transparency.size());
-  append(bytes, spec.colors.data(), spec.colors.size());
+  std::string bytes = test::hairFileBytes(spec);
+  std::memcpy(bytes.data(), spec.magic, 4);
   bytes.resize(bytes.size() - spec.truncateBy + spec.extraBytes, '\0');
   const std::string path = (std::filesystem::temp_directory_path() / ("hairvk_test_" + name + ".hair")).string();
   std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
@@ -65,14 +40,7 @@ std::string writeHairFile(const std::string& name, const HairFileSpec& spec) {
 // Two strands, of 3 and 2 points (segments array 2, 1), with every array.
 HairFileSpec fullSpec() {
   HairFileSpec spec;
-  spec.strandCount = 2;
-  spec.pointCount = 5;
-  spec.arrays = 0x1F;
-  spec.segments = {2, 1};
-  spec.points = {0, 0, 0, 0, 1, 0, 0, 2, 0.5f, 3, 0, 0, 3, 1, 0};
-  spec.thickness = {0.2f, 0.1f, 0.05f, 0.4f, 0.3f};
-  spec.transparency = {0, 0.5f, 1, 0.25f, 0};
-  spec.colors = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0.2f, 0.2f, 0.2f, 0.4f, 0.6f, 0.8f};
+  static_cast<test::HairFileContents&>(spec) = test::twoStrandHair();
   return spec;
 }
 
