@@ -100,8 +100,9 @@ void printTable(const std::vector<BenchRow>& rows, Resolution resolution, uint32
               "memory held at once (BVH build, scene, path pool, staging); the CPU's, the scene records it reads.\n");
 }
 
-// The GPU's render time per scene with kernels specialised to it and with
-// the general kernels.
+// The GPU's sampling time per scene (timeSampling) with kernels specialised
+// to it and with the general kernels; the specialised run goes first, so
+// any warming of caches favours the general one.
 struct SpecializationRow {
   std::string scene;
   double generalSeconds;
@@ -109,8 +110,8 @@ struct SpecializationRow {
 };
 
 void printSpecializationTable(const std::vector<SpecializationRow>& rows) {
-  std::printf("\nspecialisation (GPU): render seconds with the general kernels and with kernels specialised to the "
-              "scene\n\n| %-16s | %9s | %11s | %8s |\n|------------------|-----------|-------------|----------|\n",
+  std::printf("\nspecialisation (GPU): sampling seconds (after a warm-up sample, without the BVH build and "
+              "pipelines) with the general kernels and with kernels specialised to the scene\n\n| %-16s | %9s | %11s | %8s |\n|------------------|-----------|-------------|----------|\n",
               "scene", "general", "specialised", "speed-up");
   for (const SpecializationRow& r : rows)
     std::printf("| %-16s | %9.3f | %11.3f | %7.3fx |\n", r.scene.c_str(), r.generalSeconds, r.specializedSeconds,
@@ -142,9 +143,14 @@ int runBenchRenderCommand(const Args& args) {
     gpuOptions.settings.seed = scene.film.seed;
     GpuRender gpu = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
     rows.push_back({name, context.deviceInfo().name, gpu.stats, std::move(gpu.kernelMilliseconds), gpu.peakDeviceBytes});
-    gpuOptions.settings.specialize = false;
-    const GpuRender general = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
-    specializationRows.push_back({name, general.stats.seconds, gpu.stats.seconds});
+    auto samplingSeconds = [&](bool specialize) {
+      GpuRendererSettings settings = gpuOptions.settings;
+      settings.specialize = specialize;
+      GpuRenderer renderer(context, renderScene, scene.camera, scene.integrator, settings);
+      return timeSampling(renderer, spp);
+    };
+    const double specialized = samplingSeconds(true);
+    specializationRows.push_back({name, samplingSeconds(false), specialized});
 
     CpuRenderOptions cpuOptions;
     cpuOptions.spp = spp;

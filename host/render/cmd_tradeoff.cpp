@@ -95,9 +95,8 @@ struct Setting {
   std::function<void(Scene&)> apply = [](Scene&) {};
 };
 
-// seconds: sampling alone; setupSeconds: the scene's records and BVH, and
-// on the GPU its upload, BVH build and pipelines, with one warm-up sample
-// (lavapipe finishes compiling a pipeline at its first dispatch). Compiling
+// seconds: sampling alone (timeSampling); setupSeconds: the scene's records
+// and BVH, and on the GPU its upload, BVH build and pipelines. Compiling
 // takes seconds per set of specialization constants on lavapipe and would
 // hide what the knobs cost per sample at trade-off sizes.
 struct Measured {
@@ -117,12 +116,9 @@ Measured render(const Scene& scene, Engine engine, uint32_t spp, uint32_t seed, 
     GpuRendererSettings settings;
     settings.seed = seed;
     GpuRenderer renderer(*context, renderScene, scene.camera, scene.integrator, settings);
-    renderer.addSamples(1);
-    renderer.restart();
     const double setup = secondsSince(start);
-    const auto sampling = std::chrono::steady_clock::now();
-    renderer.addSamples(spp);
-    return {renderer.film(), secondsSince(sampling), setup};
+    const double sampling = timeSampling(renderer, spp);
+    return {renderer.film(), sampling, setup};
   }
   const double setup = secondsSince(start);
   CpuRenderOptions options;

@@ -485,4 +485,12 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
                    renderer.longestDispatchMs()};
 }
 
+double timeSampling(GpuRenderer& renderer, uint32_t samples) {
+  renderer.addSamples(1);
+  renderer.restart();
+  const auto start = std::chrono::steady_clock::now();
+  renderer.addSamples(samples);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace hairvk

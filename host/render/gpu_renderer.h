@@ -112,4 +112,10 @@ struct GpuRender {
 GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
                     const IntegratorDesc& integrator, const GpuRenderOptions& options);
 
+// Seconds `renderer` takes to add `samples` samples, after one warm-up
+// sample (lavapipe finishes compiling a pipeline at its first dispatch)
+// and a restart: the sampling cost alone, for comparing settings. Leaves
+// the film with `samples` samples.
+double timeSampling(GpuRenderer& renderer, uint32_t samples);
+
 }  // namespace hairvk
