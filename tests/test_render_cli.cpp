@@ -246,6 +246,16 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("tradeoff: --knobs: 'warp' is not a knob of this scene"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "u.csv"));
+
+  const CommandRun noKnobs = runHairvk({"tradeoff", kFurnace, "--knobs", "", "-o", "u.csv"}, dir);
+  EXPECT_EQ(noKnobs.status, 2);
+  EXPECT_NE(noKnobs.err.find("tradeoff: --knobs: expected one or more knobs"), std::string::npos) << noKnobs.err;
+  test::writeText(dir / "a_file", "not a directory");
+  const CommandRun badImages = runHairvk({"tradeoff", kFurnace, "--images", "a_file", "-o", "u.csv"}, dir);
+  EXPECT_EQ(badImages.status, 2);
+  EXPECT_NE(badImages.err.find("tradeoff: --images: a_file is not a directory that can be made"), std::string::npos)
+      << badImages.err;
+  EXPECT_FALSE(fs::exists(dir / "u.csv"));
 }
 
 }  // namespace

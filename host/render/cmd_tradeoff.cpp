@@ -205,7 +205,17 @@ int runTradeoffCommand(const Args& allArgs) {
         throw InputError("tradeoff: --knobs: '" + knob + "' is not a knob of this scene\n" + kTradeoffHelp);
       chosen.insert(knob);
     }
+    if (chosen.empty()) throw InputError("tradeoff: --knobs: expected one or more knobs\n" + std::string(kTradeoffHelp));
     std::erase_if(settings, [&](const Setting& s) { return !chosen.contains(s.knob); });
+  }
+  // Checked before hours of rendering go into it.
+  const std::string imageDir = options.get("--images", "");
+  if (!imageDir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(imageDir, error);
+    if (!std::filesystem::is_directory(imageDir))
+      throw InputError("tradeoff: --images: " + imageDir + " is not a directory that can be made" +
+                       (error ? " (" + error.message() + ")" : ""));
   }
   vk::ContextOptions contextOptions;
   contextOptions.deviceSelector = options.get("--device", "");
@@ -214,11 +224,7 @@ int runTradeoffCommand(const Args& allArgs) {
   std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
   const Measured reference = render(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   const double floor = referenceNoise(reference.film);
-  const std::string imageDir = options.get("--images", "");
-  if (!imageDir.empty()) {
-    std::filesystem::create_directories(imageDir);
-    writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
-  }
+  if (!imageDir.empty()) writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
 
   std::ostringstream csv;
   csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image\n";
