@@ -15,6 +15,14 @@
 //      per level from the root (lbvh_node_levels.comp), then writes the
 //      boxes one dispatch per level from the deepest (lbvh_node_boxes.comp),
 //      so only the barriers between dispatches order the writes.
+//   6. collapse into the wide tree (bvh_node.glsl): bvhWideChildren picks
+//      each wide node's children by opening, while fewer than BVH_WIDTH,
+//      the internal child of largest surface area (the usual greedy
+//      collapse). The root is a wide node, and so is every internal child
+//      a wide node keeps: marked top-down, one binary level at a time.
+//      Wide nodes are numbered in binary-node order (an exclusive scan of
+//      the marks), so both builds number them alike, and encoded by
+//      bvhEncodeWideNode.
 //
 // Buffer access. Karras reads sorted keys at indices it computes, so the
 // shared code reads them through an accessor the includer defines:
@@ -22,7 +30,9 @@
 //   after including:  uint sortedKeyAt(SortedKeysView keys, uint index);
 // In a kernel the view carries only the count and the accessor reads the
 // bound buffer; in C++ (host/host/shader_math.h) the view also holds
-// the array.
+// the array. The collapse reads binary nodes likewise:
+//   before including: struct BinaryBvhView { uint nodeCount; ... };
+//   after including:  BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex);
 
 const uint MORTON_BITS_PER_AXIS = 10u;
 const uint MORTON_KEY_BITS = 30u;
@@ -34,6 +44,7 @@ const uint RADIX_PASSES = 4u;  // ceil(MORTON_KEY_BITS / RADIX_DIGIT_BITS)
 const uint BVH_MAX_INTERNAL_LEVELS = MORTON_KEY_BITS + 32u;
 
 SHARED_FN uint sortedKeyAt(SortedKeysView keys, uint index);
+SHARED_FN BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex);
 
 SHARED_FN uint radixDigit(uint key, uint pass) {
   return (key >> (pass * RADIX_DIGIT_BITS)) & (RADIX_BUCKETS - 1u);
@@ -128,4 +139,46 @@ SHARED_FN KarrasNode karrasInternalNode(SortedKeysView keys, uint nodeIndex) {
   node.child[0] = min(i, j) == gamma ? (BVH_LEAF_BIT | uint(gamma)) : uint(gamma);
   node.child[1] = max(i, j) == gamma + 1 ? (BVH_LEAF_BIT | uint(gamma + 1)) : uint(gamma + 1);
   return node;
+}
+
+// The children of the wide node at binary node `node` (pass 6), as binary
+// references: opens internal children, largest surface area first (the
+// first of equals), until BVH_WIDTH or only leaves remain. A one-segment
+// tree's root has a single child.
+SHARED_FN BvhWideChildren bvhWideChildren(BinaryBvhView view, uint nodeIndex) {
+  BvhBinaryNode root = bvhBinaryNodeAt(view, nodeIndex);
+  BvhWideChildren children;
+  children.count = 0u;
+  for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+    children.child[slot] = BVH_NO_CHILD;
+    children.box[slot] = aabbEmpty();
+  }
+  for (uint side = 0u; side < 2u; ++side) {
+    if (root.child[side] != BVH_NO_CHILD) {
+      children.child[children.count] = root.child[side];
+      children.box[children.count] = root.box[side];
+      ++children.count;
+    }
+  }
+  while (children.count < BVH_WIDTH) {
+    uint opened = BVH_WIDTH;
+    Real largestArea = Real(-1);
+    for (uint slot = 0u; slot < children.count; ++slot) {
+      Real area = aabbHalfArea(children.box[slot]);
+      if ((children.child[slot] & BVH_LEAF_BIT) == 0u && area > largestArea) {
+        opened = slot;
+        largestArea = area;
+      }
+    }
+    if (opened == BVH_WIDTH) {
+      break;
+    }
+    BvhBinaryNode inner = bvhBinaryNodeAt(view, children.child[opened]);
+    children.child[opened] = inner.child[0];
+    children.box[opened] = inner.box[0];
+    children.child[children.count] = inner.child[1];
+    children.box[children.count] = inner.box[1];
+    ++children.count;
+  }
+  return children;
 }

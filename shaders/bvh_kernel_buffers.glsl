@@ -1,8 +1,8 @@
 // Buffer records and accessors of the BVH kernels (kernel side only; the
-// C++ twins are host/geometry/lbvh.h BvhNodeRecord and
+// C++ twins are host/geometry/lbvh.h BvhNodeRecord, BinaryNodeRecord and
 // host/geometry/geometry_access.h). Include after shared_geometry.glsl.
 // A kernel that traverses defines BVH_NODES_BINDING first; it then gets
-// bvhNodeAt over a read-only node buffer there.
+// bvhNodeAt over a read-only wide-node buffer there.
 // A kernel that reads segments defines SEGMENT_POINTS_BINDING and
 // SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt,
 // bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
@@ -12,8 +12,9 @@
 #ifndef BVH_KERNEL_BUFFERS_GLSL
 #define BVH_KERNEL_BUFFERS_GLSL
 
-// std430 node, 64 bytes (layout in bvh_node.glsl).
-struct BvhNodeRecord {
+// std430 nodes, 64 bytes each: the build's binary node and the
+// traversal's wide node (layouts in bvh_node.glsl).
+struct BvhBinaryNodeRecord {
   vec3 lo0;
   uint child0;
   vec3 hi0;
@@ -23,6 +24,39 @@ struct BvhNodeRecord {
   vec3 hi1;
   uint reserved;
 };
+
+struct BvhNodeRecord {
+  vec3 origin;
+  uint scaleExponents;
+  uvec3 quantLo;
+  uint reserved0;
+  uvec3 quantHi;
+  uint reserved1;
+  uvec4 child;
+};
+
+BvhBinaryNode bvhBinaryNodeFromRecord(BvhBinaryNodeRecord record) {
+  BvhBinaryNode node;
+  node.box[0].lo = record.lo0;
+  node.box[0].hi = record.hi0;
+  node.box[1].lo = record.lo1;
+  node.box[1].hi = record.hi1;
+  node.child[0] = record.child0;
+  node.child[1] = record.child1;
+  return node;
+}
+
+BvhNodeRecord bvhNodeRecordFrom(BvhWideNode node) {
+  BvhNodeRecord record;
+  record.origin = node.origin;
+  record.scaleExponents = node.scaleExponents;
+  record.quantLo = node.quantLo;
+  record.reserved0 = 0u;
+  record.quantHi = node.quantHi;
+  record.reserved1 = 0u;
+  record.child = uvec4(node.child[0], node.child[1], node.child[2], node.child[3]);
+  return record;
+}
 
 const uint BVH_NO_PARENT = 0xFFFFFFFFu;
 
@@ -59,15 +93,16 @@ float floatFromOrderedUint(uint ordered) {
 #ifdef BVH_NODES_BINDING
 layout(std430, binding = BVH_NODES_BINDING) readonly buffer Nodes { BvhNodeRecord nodes[]; };
 
-BvhNode bvhNodeAt(BvhView view, uint nodeIndex) {
+BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
   BvhNodeRecord record = nodes[nodeIndex];
-  BvhNode node;
-  node.box[0].lo = record.lo0;
-  node.box[0].hi = record.hi0;
-  node.box[1].lo = record.lo1;
-  node.box[1].hi = record.hi1;
-  node.child[0] = record.child0;
-  node.child[1] = record.child1;
+  BvhWideNode node;
+  node.origin = record.origin;
+  node.scaleExponents = record.scaleExponents;
+  node.quantLo = record.quantLo;
+  node.quantHi = record.quantHi;
+  for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+    node.child[slot] = record.child[slot];
+  }
   return node;
 }
 #endif

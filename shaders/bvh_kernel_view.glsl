@@ -15,3 +15,6 @@ struct BvhView {
 struct SortedKeysView {
   uint count;
 };
+struct BinaryBvhView {
+  uint nodeCount;
+};

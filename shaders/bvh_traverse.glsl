@@ -17,7 +17,7 @@
 //   before including: struct BvhView { uint nodeCount; uint segmentCount;
 //                       uint curveMode; uint cubicMaxDepth;
 //                       float cubicTolerance; ... };
-//   after including:  BvhNode bvhNodeAt(BvhView view, uint nodeIndex);
+//   after including:  BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex);
 //                     CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex);
 //                     CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex);
 //                     uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step);
@@ -26,13 +26,15 @@
 // "segment" i as well (host/geometry/cubic_curves.h: curve i spans the
 // strand points of linear segment i).
 //
-// Stack. Depth-first with an explicit stack of BVH_STACK_SIZE entries: the
-// nearer internal child is visited next, the farther is pushed. A Karras
-// tree is at most MORTON_KEY_BITS + 32 = 62 internal levels deep (each level
-// lengthens the extended-key common prefix), so the stack cannot overflow
-// for trees built by the LBVH; were it full anyway, the farther child would
-// be dropped (hits in it missed). The checker in host/geometry/lbvh.cpp
-// verifies the depth.
+// Stack. Depth-first with an explicit stack of BVH_STACK_SIZE entries: at
+// each wide node the leaves the ray enters are tested, then the internal
+// children it enters before the current closest hit are pushed, nearest
+// on top, and the top is visited next. A node adds at most BVH_WIDTH - 1
+// entries net, so a path needs at most the sum of (internal children - 1)
+// over its nodes, plus one; checkBvh (host/geometry/lbvh.cpp) computes that
+// worst case for a tree and fails it when it exceeds the stack. Were the
+// stack full anyway, further children would be dropped (hits in them
+// missed).
 //
 // Continuing rays: pass the segment the ray leaves as ignoreSegment. Hits
 // then start where the ray leaves the strand's solid around its origin: the
@@ -51,7 +53,7 @@
 
 const uint BVH_STACK_SIZE = 64u;
 
-SHARED_FN BvhNode bvhNodeAt(BvhView view, uint nodeIndex);
+SHARED_FN BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex);
 SHARED_FN CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex);
 SHARED_FN CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex);
 SHARED_FN uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step);
@@ -75,33 +77,49 @@ SHARED_FN Aabb bvhPrimitiveBounds(BvhView view, uint segmentIndex) {
   return curveSegmentBounds(bvhSegmentAt(view, segmentIndex));
 }
 
-// 1/dir with zero components mapped to a finite huge value, so that slab
-// products are never 0 * inf.
+// 1/dir with components clamped to +-BVH_INVERSE_DIR_MAX (zero ones to
+// +BVH_INVERSE_DIR_MAX), so that the slab products of the wide nodes'
+// quantised boxes (bvhWideNodeEntries) stay finite: never 0 * inf.
+const Real BVH_INVERSE_DIR_MAX = Real(1e30);
+
 SHARED_FN Real3 rayInverseDir(Real3 dir) {
-  return Real3(dir.x != Real(0) ? Real(1) / dir.x : REAL_MAX,
-               dir.y != Real(0) ? Real(1) / dir.y : REAL_MAX,
-               dir.z != Real(0) ? Real(1) / dir.z : REAL_MAX);
+  Real3 inverse;
+  for (uint axis = 0u; axis < 3u; ++axis) {
+    inverse[axis] = dir[axis] != Real(0) ? clamp(Real(1) / dir[axis], -BVH_INVERSE_DIR_MAX, BVH_INVERSE_DIR_MAX)
+                                         : BVH_INVERSE_DIR_MAX;
+  }
+  return inverse;
 }
 
-struct BoxEntry {
-  bool hit;
-  Real t;
+struct BvhWideEntries {
+  bool hit[BVH_WIDTH];
+  Real t[BVH_WIDTH];  // where the ray enters slot i's box
 };
 
-// Slab test over [tMin, tMax]. The far distance is scaled by 1 + 8 epsilon,
-// more than Ize's (2013) 1 + 2 gamma(3), so rounding never culls a box the
-// ray touches.
-SHARED_FN BoxEntry rayBoxEntry(Aabb box, Real3 origin, Real3 invDir, Real tMin, Real tMax) {
-  Real3 t0 = (box.lo - origin) * invDir;
-  Real3 t1 = (box.hi - origin) * invDir;
-  Real3 tNear = min(t0, t1);
-  Real3 tFar = max(t0, t1);
-  Real enter = max(max(tNear.x, tNear.y), max(tNear.z, tMin));
-  Real leave = min(min(tFar.x, tFar.y), min(tFar.z, tMax)) * (Real(1) + Real(8) * REAL_EPSILON);
-  BoxEntry entry;
-  entry.hit = enter <= leave;
-  entry.t = enter;
-  return entry;
+// Slab tests of a wide node's child boxes over [tMin, tMax], in the node's
+// quantised frame: a corner's distance is (origin - o) / d + q (step / d),
+// one multiply-add per corner and axis. The far distance is scaled by
+// 1 + 8 epsilon, more than Ize's (2013) 1 + 2 gamma(3), so rounding never
+// culls a box the ray touches.
+SHARED_FN BvhWideEntries bvhWideNodeEntries(BvhWideNode node, Real3 origin, Real3 invDir, Real tMin, Real tMax) {
+  Real3 base = (node.origin - origin) * invDir;
+  Real3 stepT = bvhWideStep(node) * invDir;
+  BvhWideEntries entries;
+  for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+    Real3 t0;
+    Real3 t1;
+    for (uint axis = 0u; axis < 3u; ++axis) {
+      t0[axis] = base[axis] + Real(bvhQuantByte(node.quantLo, axis, slot)) * stepT[axis];
+      t1[axis] = base[axis] + Real(bvhQuantByte(node.quantHi, axis, slot)) * stepT[axis];
+    }
+    Real3 tNear = min(t0, t1);
+    Real3 tFar = max(t0, t1);
+    Real enter = max(max(tNear.x, tNear.y), max(tNear.z, tMin));
+    Real leave = min(min(tFar.x, tFar.y), min(tFar.z, tMax)) * (Real(1) + Real(8) * REAL_EPSILON);
+    entries.hit[slot] = node.child[slot] != BVH_NO_CHILD && enter <= leave;
+    entries.t[slot] = enter;
+  }
+  return entries;
 }
 
 // Where a ray starting on or in segment `start` leaves its strand (see
@@ -187,23 +205,12 @@ SHARED_FN CurveHit bvhTraverse(BvhView view, CurveRay ray, Real tMin, Real tMax,
   uint node = 0u;
   bool done = false;
   while (!done) {
-    BvhNode current = bvhNodeAt(view, node);
-    bool visit[2];
-    Real entry[2];
-    for (uint side = 0u; side < 2u; ++side) {
-      uint child = current.child[side];
-      visit[side] = false;
-      entry[side] = REAL_MAX;
-      if (child == BVH_NO_CHILD) {
-        continue;
-      }
-      BoxEntry box = rayBoxEntry(current.box[side], ray.origin, invDir, tStart, tEnd);
-      if (!box.hit) {
-        continue;
-      }
-      if ((child & BVH_LEAF_BIT) == 0u) {
-        visit[side] = true;
-        entry[side] = box.t;
+    BvhWideNode current = bvhNodeAt(view, node);
+    BvhWideEntries entries = bvhWideNodeEntries(current, ray.origin, invDir, tStart, tEnd);
+    // Leaves first: a hit shortens tEnd for the internal children.
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+      uint child = current.child[slot];
+      if (!entries.hit[slot] || (child & BVH_LEAF_BIT) == 0u) {
         continue;
       }
       uint segment = child & ~BVH_LEAF_BIT;
@@ -219,28 +226,32 @@ SHARED_FN CurveHit bvhTraverse(BvhView view, CurveRay ray, Real tMin, Real tMax,
     if (anyHit && best.hit) {
       break;
     }
-    // A leaf hit on one side may have moved tEnd before the other box.
-    visit[0] = visit[0] && entry[0] <= tEnd;
-    visit[1] = visit[1] && entry[1] <= tEnd;
-    if (visit[0] && visit[1]) {
-      uint nearSide = entry[1] < entry[0] ? 1u : 0u;
-      if (stackSize < BVH_STACK_SIZE) {
-        stackNode[stackSize] = current.child[1u - nearSide];
-        stackEntry[stackSize] = entry[1u - nearSide];
-        ++stackSize;
+    // The internal children the ray enters before tEnd go on the stack,
+    // the node's own entries sorted so the nearest is on top.
+    uint nodeBase = stackSize;
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+      uint child = current.child[slot];
+      if (!entries.hit[slot] || (child & BVH_LEAF_BIT) != 0u || entries.t[slot] > tEnd ||
+          stackSize == BVH_STACK_SIZE) {
+        continue;
       }
-      node = current.child[nearSide];
-    } else if (visit[0] || visit[1]) {
-      node = current.child[visit[0] ? 0u : 1u];
-    } else {
-      done = true;
-      while (stackSize > 0u) {
-        --stackSize;
-        if (stackEntry[stackSize] <= tEnd) {
-          node = stackNode[stackSize];
-          done = false;
-          break;
-        }
+      uint position = stackSize;
+      while (position > nodeBase && stackEntry[position - 1u] < entries.t[slot]) {
+        stackNode[position] = stackNode[position - 1u];
+        stackEntry[position] = stackEntry[position - 1u];
+        --position;
+      }
+      stackNode[position] = child;
+      stackEntry[position] = entries.t[slot];
+      ++stackSize;
+    }
+    done = true;
+    while (stackSize > 0u) {
+      --stackSize;
+      if (stackEntry[stackSize] <= tEnd) {
+        node = stackNode[stackSize];
+        done = false;
+        break;
       }
     }
   }

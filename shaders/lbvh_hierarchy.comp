@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // LBVH pass 4 (shaders/bvh_build.glsl): the children of each internal node
 // (karrasInternalNode over the sorted keys), with leaves renamed from sorted
-// positions to segment indices, and every child's parent link.
+// positions to segment indices, and every internal child's parent link.
 layout(local_size_x_id = 0) in;
 
 #include "glsl_prelude.glsl"
@@ -12,23 +12,21 @@ layout(local_size_x_id = 0) in;
 
 layout(std430, binding = 0) readonly buffer SortedKeys { uint sortedKeys[]; };
 layout(std430, binding = 1) readonly buffer SortedSegments { uint sortedSegments[]; };
-layout(std430, binding = 2) buffer Nodes { BvhNodeRecord nodes[]; };
-layout(std430, binding = 3) writeonly buffer SegmentParents { uint segmentParent[]; };
+layout(std430, binding = 2) buffer Nodes { BvhBinaryNodeRecord nodes[]; };
 layout(push_constant) uniform Push { uint segmentCount; };
 
 uint sortedKeyAt(SortedKeysView keys, uint index) {
   return sortedKeys[index];
 }
 
-// The child as the tree stores it; records `node` as its parent.
+// The child as the tree stores it; an internal child records `node` as
+// its parent.
 uint linkChild(uint child, uint node) {
   if ((child & BVH_LEAF_BIT) == 0u) {
     nodes[child].parent = node;
     return child;
   }
-  uint segment = sortedSegments[child & ~BVH_LEAF_BIT];
-  segmentParent[segment] = node;
-  return BVH_LEAF_BIT | segment;
+  return BVH_LEAF_BIT | sortedSegments[child & ~BVH_LEAF_BIT];
 }
 
 void main() {

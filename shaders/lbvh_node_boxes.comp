@@ -14,7 +14,7 @@ layout(local_size_x_id = 0) in;
 #include "bvh_kernel_buffers.glsl"
 
 layout(std430, binding = 0) readonly buffer SegmentBoxes { SegmentBoxRecord segmentBoxes[]; };
-layout(std430, binding = 1) buffer Nodes { BvhNodeRecord nodes[]; };
+layout(std430, binding = 1) buffer Nodes { BvhBinaryNodeRecord nodes[]; };
 layout(std430, binding = 2) readonly buffer Levels { BvhLevelRecord levels[]; };
 layout(std430, binding = 3) readonly buffer LevelNodes { uint levelNodes[]; };
 layout(push_constant) uniform Push { uint level; };

@@ -14,7 +14,7 @@ layout(local_size_x_id = 0) in;
 #include "shared_geometry.glsl"
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer Nodes { BvhNodeRecord nodes[]; };
+layout(std430, binding = 0) readonly buffer Nodes { BvhBinaryNodeRecord nodes[]; };
 // Level 0 holds the root; the others start with no nodes and no groups.
 layout(std430, binding = 1) buffer Levels { BvhLevelRecord levels[]; };
 layout(std430, binding = 2) buffer LevelNodes { uint levelNodes[]; };

@@ -114,6 +114,7 @@ void expectValid(const Scene& scene) {
   const BvhCheck check = checkBvh(scene.bvh, scene.curvesOnly());
   EXPECT_EQ(check.error, "");
   ::testing::Test::RecordProperty("maxDepth", int(check.maxDepth));
+  ::testing::Test::RecordProperty("maxStackNeed", int(check.maxStackNeed));
 }
 
 

@@ -8,6 +8,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/string_cast.hpp>
 
 #include "curve_brute_force.h"
 #include "geometry_test_models.h"
@@ -61,11 +63,10 @@ class GpuGeometryTest : public test::VulkanTest {
     const Bvh gpu = gpuBvh.download();
     EXPECT_EQ(checkBvh(gpu, curveView(curves)).error, "");
     ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
-    EXPECT_EQ(gpu.segmentParent, cpu.segmentParent);
     for (size_t i = 0; i < cpu.nodes.size(); ++i) {
       ASSERT_EQ(std::memcmp(&gpu.nodes[i], &cpu.nodes[i], sizeof(BvhNodeRecord)), 0)
-          << "node " << i << " of " << cpu.nodes.size() << ": children " << gpu.nodes[i].child0 << ","
-          << gpu.nodes[i].child1 << " vs " << cpu.nodes[i].child0 << "," << cpu.nodes[i].child1;
+          << "node " << i << " of " << cpu.nodes.size() << ": children " << glm::to_string(gpu.nodes[i].child)
+          << " vs " << glm::to_string(cpu.nodes[i].child);
     }
   }
 };
@@ -109,26 +110,25 @@ TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
   }
 }
 
-// A model whose nodes are just over maxStorageBufferRange (128 MiB on
-// lavapipe: about 2.1M segments) fails with an error naming the node buffer,
-// its size and the limit. The nodes are the build's first and largest
-// buffer, so the error comes before any device memory is taken.
+// A model whose binary build nodes are just over maxStorageBufferRange
+// (128 MiB on lavapipe: about 2.1M segments) fails with an error naming the
+// node buffer, its size and the limit.
 TEST_F(GpuGeometryTest, BuildRejectsNodesBeyondStorageBufferRange) {
   const uint64_t limit = ctx().limits().maxStorageBufferRange;
-  const uint64_t nodeCount = limit / sizeof(BvhNodeRecord) + 1;
+  const uint64_t nodeCount = limit / sizeof(BvhBinaryNodeRecord) + 1;
   if (nodeCount > 4'000'000) GTEST_SKIP() << "maxStorageBufferRange " << limit << " needs too large a model";
   HairGeneratorParams params;
   params.pointsPerStrand = 65;  // 64 segments
   params.strandCount = uint32_t((nodeCount + 1 + 63) / 64);  // segments = nodes + 1
   const HairCurves curves = makeHairCurves(generateStraightHair(params), CurveMode::Linear);
-  ASSERT_GT(curves.segmentCount() - 1, limit / sizeof(BvhNodeRecord));
-  const uint64_t nodeBytes = uint64_t(curves.segmentCount() - 1) * sizeof(BvhNodeRecord);
+  ASSERT_GT(curves.segmentCount() - 1, limit / sizeof(BvhBinaryNodeRecord));
+  const uint64_t nodeBytes = uint64_t(curves.segmentCount() - 1) * sizeof(BvhBinaryNodeRecord);
   try {
     buildLbvhOnGpu(ctx(), curves);
     FAIL() << "no error for " << nodeBytes << " bytes of nodes";
   } catch (const vk::VulkanError& error) {
     const std::string message = error.what();
-    EXPECT_NE(message.find("'bvh nodes'"), std::string::npos) << message;
+    EXPECT_NE(message.find("'bvh binary nodes (build scratch)'"), std::string::npos) << message;
     EXPECT_NE(message.find(std::to_string(nodeBytes) + " bytes"), std::string::npos) << message;
     EXPECT_NE(message.find("maxStorageBufferRange"), std::string::npos) << message;
     EXPECT_NE(message.find(std::to_string(limit) + " bytes"), std::string::npos) << message;

@@ -53,7 +53,7 @@ double sumMs(const vk::StageTimings& stages) {
 }
 
 bool sameTree(const Bvh& a, const Bvh& b) {
-  return a.nodes.size() == b.nodes.size() && a.segmentParent == b.segmentParent &&
+  return a.nodes.size() == b.nodes.size() &&
          std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNodeRecord)) == 0;
 }
 

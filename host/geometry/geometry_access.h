@@ -8,15 +8,26 @@ SHARED_FN uint sortedKeyAt(SortedKeysView keys, uint index) {
   return keys.keys[index];
 }
 
-SHARED_FN BvhNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  const ::hairvk::BvhNodeRecord& record = view.nodes[nodeIndex];
-  BvhNode node;
+SHARED_FN BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
+  const ::hairvk::BvhBinaryNodeRecord& record = view.nodes[nodeIndex];
+  BvhBinaryNode node;
   node.box[0].lo = Real3(record.lo0);
   node.box[0].hi = Real3(record.hi0);
   node.box[1].lo = Real3(record.lo1);
   node.box[1].hi = Real3(record.hi1);
   node.child[0] = record.child0;
   node.child[1] = record.child1;
+  return node;
+}
+
+SHARED_FN BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
+  const ::hairvk::BvhNodeRecord& record = view.nodes[nodeIndex];
+  BvhWideNode node;
+  node.origin = Real3(record.origin);
+  node.scaleExponents = record.scaleExponents;
+  node.quantLo = record.quantLo;
+  node.quantHi = record.quantHi;
+  for (uint slot = 0; slot < BVH_WIDTH; ++slot) node.child[slot] = record.child[slot];
   return node;
 }
 

@@ -128,12 +128,14 @@ std::vector<LevelRecord> rootLevelRecords() {
   return levels;
 }
 
-// Trees of fewer than two segments have no internal node for the Karras
-// pass to compute; buildLbvh's special case is uploaded as it is.
-void uploadTinyTree(GpuBvh& gpu, const HairCurves& curves) {
+// The nodes of trees of fewer than two segments, which have no internal
+// node for the Karras pass to compute: buildLbvh's, uploaded as they are.
+vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, uint32_t* nodeCount) {
   const Bvh bvh = buildLbvh(curveView(curves));
-  gpu.nodes.upload(bvh.nodes);
-  gpu.segmentParent.upload(bvh.segmentParent);
+  *nodeCount = uint32_t(bvh.nodes.size());
+  vk::Buffer nodes = deviceBuffer(ctx, "bvh nodes", bvh.nodes.size() * sizeof(BvhNodeRecord));
+  nodes.upload(bvh.nodes);
+  return nodes;
 }
 
 }  // namespace
@@ -141,7 +143,6 @@ void uploadTinyTree(GpuBvh& gpu, const HairCurves& curves) {
 Bvh GpuBvh::download() const {
   Bvh bvh;
   bvh.nodes = nodes.download<BvhNodeRecord>(nodeCount);
-  bvh.segmentParent = segmentParent.download<uint32_t>(segmentCount);
   return bvh;
 }
 
@@ -151,49 +152,54 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
                           " segments do not fit 31-bit leaf indices");
   }
   const uint32_t count = uint32_t(curves.segmentCount());
-  const uint32_t nodeCount = count == 0 ? 0 : std::max(count - 1, 1u);
-  GpuBvh gpu{count,
-             nodeCount,
-             curves.bvhCurveMode(),
-             CurveFlattening{},
-             deviceBuffer(ctx, "bvh nodes", uint64_t(nodeCount) * sizeof(BvhNodeRecord)),
-             deviceBuffer(ctx, "segment points", uint64_t(curves.pointRadius.size()) * sizeof(glm::vec4)),
-             deviceBuffer(ctx, "segment first points", uint64_t(count) * 4),
-             deviceBuffer(ctx, "segment parents", uint64_t(count) * 4)};
-  gpu.pointRadius.upload(curves.pointRadius);
-  gpu.segmentFirstPoint.upload(curves.segmentFirstPoint);
+  const uint32_t curveMode = curves.bvhCurveMode();
+  vk::Buffer points = deviceBuffer(ctx, "segment points", uint64_t(curves.pointRadius.size()) * sizeof(glm::vec4));
+  vk::Buffer firstPoints = deviceBuffer(ctx, "segment first points", uint64_t(count) * 4);
+  points.upload(curves.pointRadius);
+  firstPoints.upload(curves.segmentFirstPoint);
   if (stages) stages->clear();
   if (count < 2) {
-    uploadTinyTree(gpu, curves);
-    return gpu;
+    uint32_t nodeCount = 0;
+    vk::Buffer nodes = uploadTinyTree(ctx, curves, &nodeCount);
+    return GpuBvh{count, nodeCount, curveMode, CurveFlattening{}, std::move(nodes), std::move(points),
+                  std::move(firstPoints)};
   }
   requireSubgroupArithmetic(ctx);
 
+  const uint32_t binaryNodeCount = count - 1;
   const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
-  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4, {{1, gpu.curveMode}});
+  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4, {{1, curveMode}});
   const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", 4);
-  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 4);
+  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 3);
   const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", 3);
   const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4);
+  const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", 4);
+  const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", 3);
+  // The marks' exclusive scan; the sort's one-workgroup scan serves, as
+  // its chunks stay short enough (a few thousand entries per invocation
+  // for 4M segments).
+  const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t));
   const RadixSorter sorter(ctx, count);
 
+  vk::Buffer binaryNodes = deviceBuffer(ctx, "bvh binary nodes (build scratch)",
+                                        uint64_t(binaryNodeCount) * sizeof(BvhBinaryNodeRecord));
   vk::Buffer segmentBoxes = deviceBuffer(ctx, "segment boxes", uint64_t(count) * sizeof(SegmentBoxRecord));
   vk::Buffer centroidBounds = deviceBuffer(ctx, "centroid bounds", 6 * sizeof(uint32_t));
   vk::Buffer keys = deviceBuffer(ctx, "morton keys", uint64_t(count) * 4);
   vk::Buffer sortedSegments = deviceBuffer(ctx, "sorted segments", uint64_t(count) * 4);
   vk::Buffer levels(ctx, "bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord), vk::MemoryKind::DeviceLocal,
                     vk::BufferUsage::StorageAndIndirectArgs);
-  vk::Buffer levelNodes = deviceBuffer(ctx, "bvh nodes by level", uint64_t(nodeCount) * 4);
+  vk::Buffer levelNodes = deviceBuffer(ctx, "bvh nodes by level", uint64_t(binaryNodeCount) * 4);
+  vk::Buffer wideIndex = deviceBuffer(ctx, "bvh wide-node index", uint64_t(binaryNodeCount + 1) * 4);
   // The identities of min (lo) and max (hi) as order-preserving uints.
   const std::array<uint32_t, 6> emptyBounds{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0u, 0u};
   centroidBounds.upload(emptyBounds);
   levels.upload(rootLevelRecords());
   levelNodes.upload(std::array<uint32_t, 1>{0});
 
-  const vk::Buffer& points = gpu.pointRadius;
-  const vk::Buffer& firstPoints = gpu.segmentFirstPoint;
-  const vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
-    cmd.fill(gpu.nodes, 0);  // reserved words stay 0, as in buildLbvh
+  vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
+    cmd.fill(binaryNodes, 0);  // reserved words stay 0, as in buildLbvh
+    cmd.fill(wideIndex, 0);
     cmd.barrier();
     const auto push = vk::pushConstants(count);
     cmd.dispatch(bounds, {&points, &firstPoints, &segmentBoxes, &centroidBounds}, push, segmentGroups);
@@ -204,27 +210,46 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
     cmd.timestamp("morton codes");
     sorter.record(cmd, keys, sortedSegments);
     cmd.timestamp("radix sort");
-    cmd.dispatch(hierarchy, {&keys, &sortedSegments, &gpu.nodes, &gpu.segmentParent}, push, segmentGroups);
+    cmd.dispatch(hierarchy, {&keys, &sortedSegments, &binaryNodes}, push, segmentGroups);
     cmd.barrier();
     cmd.timestamp("karras hierarchy");
     // A dispatch per possible level, those below the tree's depth empty: the
     // depth is known only on the device, and an empty dispatch costs little.
     // The deepest level's nodes have only leaves, so none lists below it.
     for (uint32_t level = 0; level + 1 < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
-      cmd.dispatchIndirect(nodeLevels, {&gpu.nodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
+      cmd.dispatchIndirect(nodeLevels, {&binaryNodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
                            level * sizeof(LevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("node levels");
     for (uint32_t level = f32::BVH_MAX_INTERNAL_LEVELS; level-- > 0;) {
-      cmd.dispatchIndirect(nodeBoxes, {&segmentBoxes, &gpu.nodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
-                           level * sizeof(LevelRecord));
+      cmd.dispatchIndirect(nodeBoxes, {&segmentBoxes, &binaryNodes, &levels, &levelNodes}, vk::pushConstants(level),
+                           levels, level * sizeof(LevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("bottom-up boxes");
+    for (uint32_t level = 0; level < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
+      cmd.dispatchIndirect(wideMarks, {&binaryNodes, &levels, &levelNodes, &wideIndex}, vk::pushConstants(level),
+                           levels, level * sizeof(LevelRecord));
+      cmd.barrier();
+    }
+    cmd.dispatch(scan, {&wideIndex}, vk::pushConstants(binaryNodeCount + 1), 1);
+    cmd.barrier();
+    cmd.timestamp("wide-node marks");
   });
+  uint32_t wideCount = 0;
+  wideIndex.download(&wideCount, sizeof(wideCount), uint64_t(binaryNodeCount) * 4);
+  vk::Buffer nodes = deviceBuffer(ctx, "bvh nodes", uint64_t(wideCount) * sizeof(BvhNodeRecord));
+  const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
+    cmd.dispatch(wideNodes, {&binaryNodes, &wideIndex, &nodes}, vk::pushConstants(binaryNodeCount),
+                 groupsFor(ctx, binaryNodeCount, kElementLocalSize, "wide nodes"));
+    cmd.barrier();
+    cmd.timestamp("wide nodes");
+  });
+  timings.insert(timings.end(), encodeTimings.begin(), encodeTimings.end());
   if (stages) *stages = timings;
-  return gpu;
+  return GpuBvh{count, wideCount, curveMode, CurveFlattening{}, std::move(nodes), std::move(points),
+                std::move(firstPoints)};
 }
 
 void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vector<uint32_t>& values) {

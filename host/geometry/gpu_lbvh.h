@@ -13,11 +13,11 @@
 
 namespace hairvk {
 
-// A BVH as the kernels bind it: nodes (BvhNodeRecord), the curves' points
-// and first-point indices (HairCurves) and each segment's parent node.
+// A BVH as the kernels bind it: wide nodes (BvhNodeRecord) and the curves'
+// points and first-point indices (HairCurves).
 struct GpuBvh {
   uint32_t segmentCount;
-  uint32_t nodeCount;
+  uint32_t nodeCount;  // wide nodes
   uint32_t curveMode;  // BVH_CURVE_LINEAR or BVH_CURVE_CUBIC
   // How traversals flatten cubic curves; a traversal setting, free to
   // change after the build (boxes hold every flattening).
@@ -25,7 +25,6 @@ struct GpuBvh {
   vk::Buffer nodes;
   vk::Buffer pointRadius;
   vk::Buffer segmentFirstPoint;
-  vk::Buffer segmentParent;
 
   // Bytes of nodes the traversal reads, and of the geometry it indexes.
   uint64_t nodeBytes() const { return nodes.size(); }
@@ -35,12 +34,14 @@ struct GpuBvh {
   Bvh download() const;
 };
 
-// Runs the five passes of shaders/bvh_build.glsl in one submission; the
-// result is node-for-node what buildLbvh(curveView(curves)) builds. `stages` gets
-// each pass's device time (timestamps; empty without them). Throws
-// vk::VulkanError naming the buffer when one would exceed the device's
-// maxStorageBufferRange (nodes take 64 bytes per segment), and when the
-// device lacks the subgroup operations the sort uses.
+// Runs the six passes of shaders/bvh_build.glsl in two submissions (the
+// wide-node count is read back between them to size the node buffer); the
+// result is node-for-node what buildLbvh(curveView(curves)) builds.
+// `stages` gets each pass's device time (timestamps; empty without them).
+// Throws vk::VulkanError naming the buffer when one would exceed the
+// device's maxStorageBufferRange (the binary tree takes 64 bytes per
+// segment while it is built), and when the device lacks the subgroup
+// operations the sort uses.
 GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr);
 
 // The build's sort pass on its own: a stable LSD radix sort of (key, value)

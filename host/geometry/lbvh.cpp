@@ -84,15 +84,15 @@ void radixScatterPass(const std::vector<uint32_t>& keys, const std::vector<uint3
 }
 
 // The box of a child as its parent stores it.
-Aabb childBox(const std::vector<BvhNodeRecord>& nodes, const std::vector<Aabb>& segmentBoxes, uint32_t child) {
+Aabb childBox(const std::vector<BvhBinaryNodeRecord>& nodes, const std::vector<Aabb>& segmentBoxes, uint32_t child) {
   if (child & f32::BVH_LEAF_BIT) return segmentBoxes[child & ~f32::BVH_LEAF_BIT];
-  const BvhNodeRecord& n = nodes[child];
+  const BvhBinaryNodeRecord& n = nodes[child];
   Aabb a{n.lo0, n.hi0};
   Aabb b{n.lo1, n.hi1};
   return f32::aabbUnion(a, b);
 }
 
-void setChild(BvhNodeRecord& node, int side, uint32_t child, const Aabb& box) {
+void setChild(BvhBinaryNodeRecord& node, int side, uint32_t child, const Aabb& box) {
   (side == 0 ? node.child0 : node.child1) = child;
   (side == 0 ? node.lo0 : node.lo1) = box.lo;
   (side == 0 ? node.hi0 : node.hi1) = box.hi;
@@ -114,9 +114,11 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values) 
 
 Bvh buildLbvh(const SegmentBuffers& segments) { return buildLbvh(curveView(segments)); }
 
-Bvh buildLbvh(const BvhView& curves) {
+Bvh buildLbvh(const BvhView& curves) { return collapseBvh(buildBinaryLbvh(curves)); }
+
+BinaryBvh buildBinaryLbvh(const BvhView& curves) {
   const std::size_t count = curves.segmentCount;
-  Bvh bvh;
+  BinaryBvh bvh;
   if (count == 0) return bvh;
   const std::vector<Aabb> boxes = primitiveBoundsPass(curves);
   bvh.segmentParent.assign(count, 0);
@@ -140,7 +142,7 @@ Bvh buildLbvh(const BvhView& curves) {
   radixSortPairs(keys, order);
 
   // Pass 4: hierarchy; leaves name segments, not sorted positions.
-  bvh.nodes.assign(count - 1, BvhNodeRecord{});
+  bvh.nodes.assign(count - 1, BvhBinaryNodeRecord{});
   bvh.nodes[0].parent = kNoNode;
   const SortedKeysView keysView{uint32_t(count), keys.data()};
   for (uint32_t i = 0; i + 1 < count; ++i) {
@@ -163,7 +165,7 @@ Bvh buildLbvh(const BvhView& curves) {
   for (std::size_t segment = 0; segment < count; ++segment) {
     for (uint32_t node = bvh.segmentParent[segment]; node != kNoNode; node = bvh.nodes[node].parent) {
       if (arrivals[node]++ == 0) break;
-      BvhNodeRecord& record = bvh.nodes[node];
+      BvhBinaryNodeRecord& record = bvh.nodes[node];
       setChild(record, 0, record.child0, childBox(bvh.nodes, boxes, record.child0));
       setChild(record, 1, record.child1, childBox(bvh.nodes, boxes, record.child1));
     }
@@ -171,72 +173,146 @@ Bvh buildLbvh(const BvhView& curves) {
   return bvh;
 }
 
+Bvh collapseBvh(const BinaryBvh& binary) {
+  Bvh bvh;
+  if (binary.nodes.empty()) return bvh;
+  const BinaryBvhView view{uint32_t(binary.nodes.size()), binary.nodes.data()};
+  // Pass 6a: marks, parents before children (the GPU goes level by level).
+  std::vector<uint32_t> wideIndex(binary.nodes.size() + 1, 0);
+  wideIndex[0] = 1;
+  std::vector<uint32_t> pending{0};
+  while (!pending.empty()) {
+    const uint32_t node = pending.back();
+    pending.pop_back();
+    const BvhBinaryNodeRecord& record = binary.nodes[node];
+    for (const uint32_t child : {record.child0, record.child1}) {
+      if (!(child & f32::BVH_LEAF_BIT)) pending.push_back(child);
+    }
+    if (!wideIndex[node]) continue;
+    const f32::BvhWideChildren children = f32::bvhWideChildren(view, node);
+    for (uint32_t slot = 0; slot < children.count; ++slot) {
+      if (!(children.child[slot] & f32::BVH_LEAF_BIT)) wideIndex[children.child[slot]] = 1;
+    }
+  }
+  // Pass 6b: numbering.
+  radixScanPass(wideIndex);
+  // Pass 6c: encoding.
+  bvh.nodes.resize(wideIndex.back());
+  for (uint32_t node = 0; node < binary.nodes.size(); ++node) {
+    if (wideIndex[node + 1] == wideIndex[node]) continue;
+    f32::BvhWideChildren children = f32::bvhWideChildren(view, node);
+    for (uint32_t slot = 0; slot < children.count; ++slot) {
+      if (!(children.child[slot] & f32::BVH_LEAF_BIT)) children.child[slot] = wideIndex[children.child[slot]];
+    }
+    const f32::BvhWideNode wide = f32::bvhEncodeWideNode(children);
+    BvhNodeRecord& record = bvh.nodes[wideIndex[node]];
+    record = BvhNodeRecord{};
+    record.origin = wide.origin;
+    record.scaleExponents = wide.scaleExponents;
+    record.quantLo = wide.quantLo;
+    record.quantHi = wide.quantHi;
+    record.child = glm::uvec4(wide.child[0], wide.child[1], wide.child[2], wide.child[3]);
+  }
+  return bvh;
+}
+
+namespace {
+
+// Whether a slot's box, as each traversal precision decodes it, holds
+// `inner`.
+bool boxesHold(const f32::Aabb& outerFloat, const f64::Aabb& outerDouble, const f32::Aabb& inner) {
+  const f64::Aabb innerDouble{glm::dvec3(inner.lo), glm::dvec3(inner.hi)};
+  return f32::aabbContains(outerFloat, inner) && f64::aabbContains(outerDouble, innerDouble);
+}
+
+}  // namespace
+
 BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
   BvhCheck check;
   const std::size_t count = curves.segmentCount;
-  const std::size_t expectedNodes = count == 0 ? 0 : std::max<std::size_t>(count - 1, 1);
-  if (bvh.nodes.size() != expectedNodes) {
-    check.error = "node count " + std::to_string(bvh.nodes.size()) + ", expected " + std::to_string(expectedNodes);
+  if ((count == 0) != bvh.nodes.empty()) {
+    check.error = std::to_string(bvh.nodes.size()) + " nodes over " + std::to_string(count) + " segments";
     return check;
   }
   if (count == 0) return check;
-  if (bvh.nodes[0].parent != kNoNode) {
-    check.error = "root has a parent";
-    return check;
-  }
+  const BvhView view = makeBvhView(bvh, curves);
   std::vector<uint32_t> leafSeen(count, 0);
-  std::vector<uint32_t> nodeDepth(bvh.nodes.size(), 0);
-  std::vector<uint32_t> stack{0};
-  std::size_t visited = 0;
   std::vector<bool> reached(bvh.nodes.size(), false);
-  reached[0] = true;
-  auto fail = [&](uint32_t node, const std::string& what) {
-    check.error = "node " + std::to_string(node) + ": " + what;
+  // Structure, depth-first from the root, with the stack need of the path
+  // so far: entering a node with k internal children, a traversal holds up
+  // to k - 1 more entries while it descends into one of them.
+  struct Visit {
+    uint32_t node, depth, stackNeed;
   };
-  while (!stack.empty() && check.error.empty()) {
-    const uint32_t node = stack.back();
-    stack.pop_back();
-    ++visited;
-    check.maxDepth = std::max(check.maxDepth, nodeDepth[node] + 1);
-    const BvhNodeRecord& record = bvh.nodes[node];
-    for (int side = 0; side < 2 && check.error.empty(); ++side) {
-      const uint32_t child = side == 0 ? record.child0 : record.child1;
-      const Aabb box{side == 0 ? record.lo0 : record.lo1, side == 0 ? record.hi0 : record.hi1};
+  std::vector<Visit> pending{{0, 1, 1}};
+  std::vector<uint32_t> preorder;
+  reached[0] = true;
+  auto fail = [&](uint32_t node, const std::string& what) { check.error = "node " + std::to_string(node) + ": " + what; };
+  while (!pending.empty() && check.error.empty()) {
+    const Visit visit = pending.back();
+    pending.pop_back();
+    preorder.push_back(visit.node);
+    const BvhNodeRecord& record = bvh.nodes[visit.node];
+    uint32_t internalChildren = 0;
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH; ++slot) {
+      const uint32_t child = record.child[slot];
+      if (child != f32::BVH_NO_CHILD && !(child & f32::BVH_LEAF_BIT)) ++internalChildren;
+    }
+    bool unusedSeen = false;
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH && check.error.empty(); ++slot) {
+      const uint32_t child = record.child[slot];
       if (child == f32::BVH_NO_CHILD) {
-        if (!(count == 1 && side == 1)) fail(node, "missing child");
+        unusedSeen = true;
+        if (slot == 0 || (slot == 1 && count > 1)) fail(visit.node, "fewer than two children");
+      } else if (unusedSeen) {
+        fail(visit.node, "a used slot after an unused one");
       } else if (child & f32::BVH_LEAF_BIT) {
         const uint32_t segment = child & ~f32::BVH_LEAF_BIT;
         if (segment >= count) {
-          fail(node, "leaf names segment " + std::to_string(segment) + " of " + std::to_string(count));
+          fail(visit.node, "leaf names segment " + std::to_string(segment) + " of " + std::to_string(count));
         } else if (++leafSeen[segment] > 1) {
-          fail(node, "segment " + std::to_string(segment) + " in two leaves");
-        } else if (bvh.segmentParent[segment] != node) {
-          fail(node, "segment " + std::to_string(segment) + " has the wrong parent");
-        } else if (!boxHoldsPrimitive(box, curves, segment)) {
-          fail(node, "box does not contain segment " + std::to_string(segment));
+          fail(visit.node, "segment " + std::to_string(segment) + " in two leaves");
         }
       } else if (child >= bvh.nodes.size() || reached[child]) {
-        fail(node, "child " + std::to_string(child) + " out of range or reached twice");
-      } else if (bvh.nodes[child].parent != node) {
-        fail(node, "child " + std::to_string(child) + " has the wrong parent");
-      } else if (!f32::aabbContains(box, childBox(bvh.nodes, {}, child))) {
-        fail(node, "box does not contain child node " + std::to_string(child));
+        fail(visit.node, "child " + std::to_string(child) + " out of range or reached twice");
       } else {
         reached[child] = true;
-        nodeDepth[child] = nodeDepth[node] + 1;
-        stack.push_back(child);
+        pending.push_back({child, visit.depth + 1, visit.stackNeed + internalChildren - 1});
       }
     }
+    check.maxDepth = std::max(check.maxDepth, visit.depth);
+    check.maxStackNeed = std::max(check.maxStackNeed, visit.stackNeed);
   }
-  if (check.error.empty() && visited != bvh.nodes.size()) {
-    check.error = std::to_string(bvh.nodes.size() - visited) + " nodes unreachable from the root";
+  if (check.error.empty() && preorder.size() != bvh.nodes.size()) {
+    check.error = std::to_string(bvh.nodes.size() - preorder.size()) + " nodes unreachable from the root";
   }
   if (check.error.empty()) {
     const auto missing = std::find(leafSeen.begin(), leafSeen.end(), 0u);
     if (missing != leafSeen.end()) check.error = "segment " + std::to_string(missing - leafSeen.begin()) + " in no leaf";
   }
-  if (check.error.empty() && check.maxDepth >= f32::BVH_STACK_SIZE) {
-    check.error = "depth " + std::to_string(check.maxDepth) + " exceeds the traversal stack";
+  // Boxes, children before parents: each slot's decoded box must hold the
+  // primitives below it.
+  std::vector<Aabb> subtreeBounds(bvh.nodes.size(), f32::aabbEmpty());
+  for (auto node = preorder.rbegin(); node != preorder.rend() && check.error.empty(); ++node) {
+    const f32::BvhWideNode nodeFloat = f32::bvhNodeAt(view, *node);
+    const f64::BvhWideNode nodeDouble = f64::bvhNodeAt(view, *node);
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH && check.error.empty(); ++slot) {
+      const uint32_t child = nodeFloat.child[slot];
+      if (child == f32::BVH_NO_CHILD) continue;
+      const f32::Aabb boxFloat = f32::bvhWideChildBox(nodeFloat, slot);
+      const f64::Aabb boxDouble = f64::bvhWideChildBox(nodeDouble, slot);
+      const bool leaf = child & f32::BVH_LEAF_BIT;
+      const Aabb below = leaf ? f32::bvhPrimitiveBounds(curves, child & ~f32::BVH_LEAF_BIT) : subtreeBounds[child];
+      if (!boxesHold(boxFloat, boxDouble, below) ||
+          (leaf && !boxHoldsPrimitive(boxFloat, curves, child & ~f32::BVH_LEAF_BIT))) {
+        fail(*node, "box of slot " + std::to_string(slot) + " does not contain what lies below it");
+      }
+      subtreeBounds[*node] = f32::aabbUnion(subtreeBounds[*node], below);
+    }
+  }
+  if (check.error.empty() && check.maxStackNeed > f32::BVH_STACK_SIZE) {
+    check.error = "a traversal may need " + std::to_string(check.maxStackNeed) + " stack entries, more than " +
+                  std::to_string(f32::BVH_STACK_SIZE);
   }
   return check;
 }

@@ -16,9 +16,9 @@
 
 namespace hairvk {
 
-// One node as the GPU reads it (std430, 64 bytes; layout described in
-// shaders/bvh_node.glsl). child* carry BVH_LEAF_BIT for a segment.
-struct BvhNodeRecord {
+// The build's binary node (std430, 64 bytes; shaders/bvh_node.glsl).
+// child* carry BVH_LEAF_BIT for a segment.
+struct BvhBinaryNodeRecord {
   glm::vec3 lo0;
   uint32_t child0;
   glm::vec3 hi0;
@@ -28,11 +28,31 @@ struct BvhNodeRecord {
   glm::vec3 hi1;
   uint32_t reserved;  // keeps the record 64 bytes
 };
+static_assert(sizeof(BvhBinaryNodeRecord) == 64, "BvhBinaryNodeRecord must match the std430 node");
+
+// The traversal's wide node with quantised child boxes, as the GPU reads
+// it (std430, 64 bytes; layout in shaders/bvh_node.glsl).
+struct BvhNodeRecord {
+  glm::vec3 origin;
+  uint32_t scaleExponents;
+  glm::uvec3 quantLo;
+  uint32_t reserved0;
+  glm::uvec3 quantHi;
+  uint32_t reserved1;
+  glm::uvec4 child;  // BVH_LEAF_BIT | segment, a node, or BVH_NO_CHILD
+};
 static_assert(sizeof(BvhNodeRecord) == 64, "BvhNodeRecord must match the std430 node");
 
+// The binary Karras tree the build makes first (passes 1-5).
+struct BinaryBvh {
+  std::vector<BvhBinaryNodeRecord> nodes;  // root = nodes[0]; empty without segments
+  std::vector<uint32_t> segmentParent;     // node whose child is segment i
+};
+
+// The tree the traversal reads: wide nodes, root = nodes[0]; empty
+// without segments.
 struct Bvh {
-  std::vector<BvhNodeRecord> nodes;     // root = nodes[0]; empty without segments
-  std::vector<uint32_t> segmentParent;  // node whose child is segment i
+  std::vector<BvhNodeRecord> nodes;
 };
 
 // How finely the traversal flattens cubic curves (shaders/curve_cubic.glsl
@@ -72,9 +92,11 @@ BvhView makeBvhView(const Bvh& bvh, const BvhView& curves);
 BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
 
 // Over the curves of `curves` (a view without nodes: curveView), boxed by
-// bvhPrimitiveBounds of its curve mode.
+// bvhPrimitiveBounds of its curve mode: the binary tree, then collapsed.
 Bvh buildLbvh(const BvhView& curves);
 Bvh buildLbvh(const SegmentBuffers& segments);  // linear segments
+BinaryBvh buildBinaryLbvh(const BvhView& curves);
+Bvh collapseBvh(const BinaryBvh& binary);
 
 // Stable LSD radix sort of (key, value) pairs by keys of MORTON_KEY_BITS
 // bits, as per-block histogram, prefix-sum and scatter passes.
@@ -82,22 +104,31 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values);
 
 struct BvhCheck {
   std::string error;  // empty when the tree is valid
-  uint32_t maxDepth = 0;  // internal levels on the longest root-to-leaf path
+  uint32_t maxDepth = 0;  // wide levels on the longest root-to-leaf path
+  // The most stack entries a traversal can need (shaders/bvh_traverse.glsl
+  // "Stack"): over root-to-leaf paths, one plus the sum of each node's
+  // internal children less one.
+  uint32_t maxStackNeed = 0;
 };
 
-// Checks the structure: every segment in exactly one leaf, every internal
-// node but the root the child of exactly one node, parents consistent,
-// every child box inside its parent's box, leaf boxes containing their
-// segment's solid (linear: both end balls; cubic: every control point's
-// ball of the largest control radius, which hold the curve by the convex
-// hull property), and a depth the traversal stack holds.
+// Checks the structure: every segment in exactly one leaf slot, every node
+// but the root in exactly one slot, used slots before unused ones, every
+// slot's decoded box (in the precision of either traversal) holding the
+// boxes of the primitives below it (bvhPrimitiveBounds) and, for a leaf,
+// its segment's solid (linear: both end balls; cubic: every control
+// point's ball of the largest control radius, which hold the curve by the
+// convex hull property), and a stack need the traversal's stack holds.
 BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves);
 
-// What the shared build reads sorted keys through (bvh_build.glsl).
-// Non-owning, like a bound descriptor.
+// What the shared build reads sorted keys and binary nodes through
+// (bvh_build.glsl). Non-owning, like a bound descriptor.
 struct SortedKeysView {
   uint32_t count;
   const uint32_t* keys;
+};
+struct BinaryBvhView {
+  uint32_t nodeCount;
+  const BvhBinaryNodeRecord* nodes;
 };
 
 }  // namespace hairvk

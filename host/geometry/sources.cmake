@@ -19,5 +19,7 @@ set(HAIRVK_GEOMETRY_KERNELS
   shaders/lbvh_hierarchy.comp
   shaders/lbvh_node_levels.comp
   shaders/lbvh_node_boxes.comp
+  shaders/lbvh_wide_marks.comp
+  shaders/lbvh_wide_nodes.comp
   shaders/trace_rays.comp
 )

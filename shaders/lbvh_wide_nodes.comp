@@ -1,0 +1,37 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// LBVH pass 6c (shaders/bvh_build.glsl): writes each wide node, one
+// invocation per binary node. wideIndex is the exclusive scan of the marks
+// of pass 6a over the binary nodes plus one: node n is a wide node iff
+// wideIndex[n + 1] > wideIndex[n], and then wide node wideIndex[n].
+layout(local_size_x_id = 0) in;
+
+#include "glsl_prelude.glsl"
+#include "bvh_kernel_view.glsl"
+#include "shared_geometry.glsl"
+#include "bvh_kernel_buffers.glsl"
+
+layout(std430, binding = 0) readonly buffer BinaryNodes { BvhBinaryNodeRecord binaryNodes[]; };
+layout(std430, binding = 1) readonly buffer WideIndex { uint wideIndex[]; };
+layout(std430, binding = 2) writeonly buffer WideNodes { BvhNodeRecord wideNodes[]; };
+layout(push_constant) uniform Push { uint binaryNodeCount; };
+
+BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
+  return bvhBinaryNodeFromRecord(binaryNodes[nodeIndex]);
+}
+
+void main() {
+  uint node = gl_GlobalInvocationID.x;
+  if (node >= binaryNodeCount || wideIndex[node + 1u] == wideIndex[node]) {
+    return;
+  }
+  BinaryBvhView view;
+  view.nodeCount = binaryNodeCount;
+  BvhWideChildren children = bvhWideChildren(view, node);
+  for (uint slot = 0u; slot < children.count; ++slot) {
+    if ((children.child[slot] & BVH_LEAF_BIT) == 0u) {
+      children.child[slot] = wideIndex[children.child[slot]];
+    }
+  }
+  wideNodes[wideIndex[node]] = bvhNodeRecordFrom(bvhEncodeWideNode(children));
+}
