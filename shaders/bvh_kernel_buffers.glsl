@@ -91,17 +91,22 @@ float floatFromOrderedUint(uint ordered) {
 }
 
 #ifdef BVH_NODES_BINDING
-layout(std430, binding = BVH_NODES_BINDING) readonly buffer Nodes { BvhNodeRecord nodes[]; };
+// Read as four uvec4 words (BvhNodeRecord's layout): vector loads, much
+// faster than the member-by-member loads of the struct on lavapipe.
+layout(std430, binding = BVH_NODES_BINDING) readonly buffer Nodes { uvec4 nodeWords[]; };
 
 BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  BvhNodeRecord record = nodes[nodeIndex];
+  uvec4 header = nodeWords[4u * nodeIndex];
+  uvec4 quantLo = nodeWords[4u * nodeIndex + 1u];
+  uvec4 quantHi = nodeWords[4u * nodeIndex + 2u];
+  uvec4 child = nodeWords[4u * nodeIndex + 3u];
   BvhWideNode node;
-  node.origin = record.origin;
-  node.scaleExponents = record.scaleExponents;
-  node.quantLo = record.quantLo;
-  node.quantHi = record.quantHi;
+  node.origin = uintBitsToFloat(header.xyz);
+  node.scaleExponents = header.w;
+  node.quantLo = quantLo.xyz;
+  node.quantHi = quantHi.xyz;
   for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
-    node.child[slot] = record.child[slot];
+    node.child[slot] = child[slot];
   }
   return node;
 }

@@ -87,12 +87,11 @@ SHARED_FN Aabb curveSegmentBounds(CurveSegment seg) {
 // Quantisation (encoding runs in float, as the GPU build does, so both
 // builds write the same bytes). An axis' step is the least power of two
 // 2^s with 253 steps covering the node's extent, but no finer than 2^-21 of
-// its largest coordinate magnitude (4 ulps), so that decoding origin +
-// q * step (exact product, one rounded sum) errs by under an eighth of a
-// step. Each corner is rounded outwards and then widened by one more step,
-// so the decoded box holds the child's despite that rounding and the
-// rounding of lo - origin; the 2 spare steps keep the high corner's byte
-// within 255.
+// its largest coordinate magnitude (4 ulps), so decoding origin + q * step
+// (exact product, one rounded sum) errs by under an eighth of a step. Each
+// corner is rounded outwards, then moved out a step at a time while its
+// decoded value (bvhWideChildBox in float) does not hold the child's; the
+// 2 spare steps keep the high corner's byte within 255.
 const uint BVH_QUANT_BIAS = 127u;
 
 SHARED_FN float bvhPowerOfTwo(int exponent) {
@@ -134,10 +133,19 @@ SHARED_FN BvhWideNode bvhEncodeWideNode(BvhWideChildren children) {
     node.scaleExponents |= biased << (8u * axis);
     float inverseStep = bvhPowerOfTwo(int(BVH_QUANT_BIAS) - int(biased));
     for (uint slot = 0u; slot < children.count; ++slot) {
-      float lo = floor((float(children.box[slot].lo[axis]) - origin[axis]) * inverseStep) - float(1);
-      float hi = ceil((float(children.box[slot].hi[axis]) - origin[axis]) * inverseStep) + float(1);
-      node.quantLo[axis] |= uint(clamp(lo, float(0), float(255))) << (8u * slot);
-      node.quantHi[axis] |= uint(clamp(hi, float(0), float(255))) << (8u * slot);
+      float step = bvhPowerOfTwo(int(biased) - int(BVH_QUANT_BIAS));
+      float lo = float(children.box[slot].lo[axis]);
+      float hi = float(children.box[slot].hi[axis]);
+      float qLo = clamp(floor((lo - origin[axis]) * inverseStep), float(0), float(255));
+      float qHi = clamp(ceil((hi - origin[axis]) * inverseStep), float(0), float(255));
+      while (qLo > float(0) && origin[axis] + qLo * step > lo) {
+        qLo -= float(1);
+      }
+      while (qHi < float(255) && origin[axis] + qHi * step < hi) {
+        qHi += float(1);
+      }
+      node.quantLo[axis] |= uint(qLo) << (8u * slot);
+      node.quantHi[axis] |= uint(qHi) << (8u * slot);
     }
   }
   for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {

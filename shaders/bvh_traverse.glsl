@@ -190,6 +190,25 @@ SHARED_FN CurveHit bvhIntersectPrimitive(BvhView view, uint segment, CurveRay ra
   return intersectCurveSegment(bvhSegmentAt(view, segment), segment, ray, tMin, tMax);
 }
 
+// Internal children to visit, by entry distance (REAL_MAX: none).
+struct BvhVisitOrder {
+  Real entry[BVH_WIDTH];
+  uint node[BVH_WIDTH];
+};
+
+// The order with entries a and b (and their nodes) swapped if b's is nearer.
+SHARED_FN BvhVisitOrder bvhSortPair(BvhVisitOrder order, uint a, uint b) {
+  if (order.entry[b] < order.entry[a]) {
+    Real entry = order.entry[a];
+    order.entry[a] = order.entry[b];
+    order.entry[b] = entry;
+    uint node = order.node[a];
+    order.node[a] = order.node[b];
+    order.node[b] = node;
+  }
+  return order;
+}
+
 SHARED_FN CurveHit bvhTraverse(BvhView view, CurveRay ray, Real tMin, Real tMax, uint ignoreSegment, bool anyHit) {
   CurveHit best = curveMiss();
   if (view.nodeCount == 0u) {
@@ -207,16 +226,21 @@ SHARED_FN CurveHit bvhTraverse(BvhView view, CurveRay ray, Real tMin, Real tMax,
   while (!done) {
     BvhWideNode current = bvhNodeAt(view, node);
     BvhWideEntries entries = bvhWideNodeEntries(current, ray.origin, invDir, tStart, tEnd);
-    // Leaves first: a hit shortens tEnd for the internal children.
+    // Leaves first: a hit shortens tEnd for the internal children. One
+    // loop over a mask of the leaves entered, so that lanes of a SIMD group
+    // test their leaves together whatever slots they are in.
+    uint leafMask = 0u;
     for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
       uint child = current.child[slot];
-      if (!entries.hit[slot] || (child & BVH_LEAF_BIT) == 0u) {
-        continue;
+      bool ignored = child == (BVH_LEAF_BIT | ignoreSegment) && view.curveMode == BVH_CURVE_LINEAR;
+      if (entries.hit[slot] && (child & BVH_LEAF_BIT) != 0u && !ignored) {
+        leafMask |= 1u << slot;
       }
-      uint segment = child & ~BVH_LEAF_BIT;
-      if (segment == ignoreSegment && view.curveMode == BVH_CURVE_LINEAR) {
-        continue;
-      }
+    }
+    while (leafMask != 0u && !(anyHit && best.hit)) {
+      uint slot = uint(findLSB(leafMask));
+      leafMask &= leafMask - 1u;
+      uint segment = current.child[slot] & ~BVH_LEAF_BIT;
       CurveHit hit = bvhIntersectPrimitive(view, segment, ray, tStart, tEnd, flattening, anyHit);
       if (hit.hit) {
         best = hit;
@@ -226,24 +250,30 @@ SHARED_FN CurveHit bvhTraverse(BvhView view, CurveRay ray, Real tMin, Real tMax,
     if (anyHit && best.hit) {
       break;
     }
-    // The internal children the ray enters before tEnd go on the stack,
-    // the node's own entries sorted so the nearest is on top.
-    uint nodeBase = stackSize;
+    // The internal children the ray enters before tEnd, nearest first (a
+    // sorting network over fixed slots, so it stays in registers): the
+    // nearest is visited next, the others pushed, farthest deepest.
+    BvhVisitOrder order;
     for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
-      uint child = current.child[slot];
-      if (!entries.hit[slot] || (child & BVH_LEAF_BIT) != 0u || entries.t[slot] > tEnd ||
-          stackSize == BVH_STACK_SIZE) {
-        continue;
+      bool visit = entries.hit[slot] && (current.child[slot] & BVH_LEAF_BIT) == 0u && entries.t[slot] <= tEnd;
+      order.entry[slot] = visit ? entries.t[slot] : REAL_MAX;
+      order.node[slot] = current.child[slot];
+    }
+    order = bvhSortPair(order, 0u, 1u);
+    order = bvhSortPair(order, 2u, 3u);
+    order = bvhSortPair(order, 0u, 2u);
+    order = bvhSortPair(order, 1u, 3u);
+    order = bvhSortPair(order, 1u, 2u);
+    for (uint slot = BVH_WIDTH - 1u; slot > 0u; --slot) {
+      if (order.entry[slot] < REAL_MAX && stackSize < BVH_STACK_SIZE) {
+        stackNode[stackSize] = order.node[slot];
+        stackEntry[stackSize] = order.entry[slot];
+        ++stackSize;
       }
-      uint position = stackSize;
-      while (position > nodeBase && stackEntry[position - 1u] < entries.t[slot]) {
-        stackNode[position] = stackNode[position - 1u];
-        stackEntry[position] = stackEntry[position - 1u];
-        --position;
-      }
-      stackNode[position] = child;
-      stackEntry[position] = entries.t[slot];
-      ++stackSize;
+    }
+    if (order.entry[0] < REAL_MAX) {
+      node = order.node[0];
+      continue;
     }
     done = true;
     while (stackSize > 0u) {

@@ -218,11 +218,23 @@ Bvh collapseBvh(const BinaryBvh& binary) {
 
 namespace {
 
-// Whether a slot's box, as each traversal precision decodes it, holds
-// `inner`.
-bool boxesHold(const f32::Aabb& outerFloat, const f64::Aabb& outerDouble, const f32::Aabb& inner) {
-  const f64::Aabb innerDouble{glm::dvec3(inner.lo), glm::dvec3(inner.hi)};
-  return f32::aabbContains(outerFloat, inner) && f64::aabbContains(outerDouble, innerDouble);
+// The box of primitive i's solid in double (the balls boxHoldsPrimitive
+// tests), without bvhPrimitiveBounds' rounding pad.
+f64::Aabb primitiveSolidBox(const BvhView& curves, uint32_t i) {
+  f64::Aabb box = f64::aabbEmpty();
+  auto addBall = [&](glm::dvec3 centre, double r) {
+    box.lo = glm::min(box.lo, centre - r);
+    box.hi = glm::max(box.hi, centre + r);
+  };
+  if (curves.curveMode == f32::BVH_CURVE_CUBIC) {
+    const f64::CubicCurve curve = f64::bvhCubicCurveAt(curves, i);
+    for (const glm::dvec4& c : curve.control) addBall(glm::dvec3(c), f64::cubicMaxRadius(curve));
+  } else {
+    const f64::CurveSegment s = f64::bvhSegmentAt(curves, i);
+    addBall(s.p0, s.r0);
+    addBall(s.p1, s.r1);
+  }
+  return box;
 }
 
 }  // namespace
@@ -290,24 +302,33 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
     const auto missing = std::find(leafSeen.begin(), leafSeen.end(), 0u);
     if (missing != leafSeen.end()) check.error = "segment " + std::to_string(missing - leafSeen.begin()) + " in no leaf";
   }
-  // Boxes, children before parents: each slot's decoded box must hold the
-  // primitives below it.
-  std::vector<Aabb> subtreeBounds(bvh.nodes.size(), f32::aabbEmpty());
+  // Boxes, children before parents. The float traversal's decoded boxes
+  // must hold the padded primitive boxes below them (as the build rounds
+  // them to); the double traversal's, exact sums of the same values, may
+  // differ from those by the float rounding, so they must hold the solids.
+  struct Below {
+    Aabb padded = f32::aabbEmpty();
+    f64::Aabb solid = f64::aabbEmpty();
+  };
+  std::vector<Below> subtree(bvh.nodes.size());
   for (auto node = preorder.rbegin(); node != preorder.rend() && check.error.empty(); ++node) {
     const f32::BvhWideNode nodeFloat = f32::bvhNodeAt(view, *node);
     const f64::BvhWideNode nodeDouble = f64::bvhNodeAt(view, *node);
     for (uint32_t slot = 0; slot < f32::BVH_WIDTH && check.error.empty(); ++slot) {
       const uint32_t child = nodeFloat.child[slot];
       if (child == f32::BVH_NO_CHILD) continue;
-      const f32::Aabb boxFloat = f32::bvhWideChildBox(nodeFloat, slot);
-      const f64::Aabb boxDouble = f64::bvhWideChildBox(nodeDouble, slot);
       const bool leaf = child & f32::BVH_LEAF_BIT;
-      const Aabb below = leaf ? f32::bvhPrimitiveBounds(curves, child & ~f32::BVH_LEAF_BIT) : subtreeBounds[child];
-      if (!boxesHold(boxFloat, boxDouble, below) ||
-          (leaf && !boxHoldsPrimitive(boxFloat, curves, child & ~f32::BVH_LEAF_BIT))) {
+      const uint32_t segment = child & ~f32::BVH_LEAF_BIT;
+      const Below below = leaf ? Below{f32::bvhPrimitiveBounds(curves, segment), primitiveSolidBox(curves, segment)}
+                               : subtree[child];
+      const f32::Aabb boxFloat = f32::bvhWideChildBox(nodeFloat, slot);
+      if (!f32::aabbContains(boxFloat, below.padded) ||
+          !f64::aabbContains(f64::bvhWideChildBox(nodeDouble, slot), below.solid) ||
+          (leaf && !boxHoldsPrimitive(boxFloat, curves, segment))) {
         fail(*node, "box of slot " + std::to_string(slot) + " does not contain what lies below it");
       }
-      subtreeBounds[*node] = f32::aabbUnion(subtreeBounds[*node], below);
+      subtree[*node].padded = f32::aabbUnion(subtree[*node].padded, below.padded);
+      subtree[*node].solid = f64::aabbUnion(subtree[*node].solid, below.solid);
     }
   }
   if (check.error.empty() && check.maxStackNeed > f32::BVH_STACK_SIZE) {
