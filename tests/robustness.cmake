@@ -8,3 +8,7 @@ target_compile_definitions(test_loader_regressions PRIVATE
 # Bad input to `hairvk render`, one test per row of docs/robustness.md's
 # table: exit 2, a message naming the file and field, no output written.
 hairvk_add_gtest(test_bad_input test_bad_input.cpp)
+
+# Vulkan failures part way through a render (HAIRVK_INJECT_VK_ERROR): exit 3
+# naming the error, the finished passes written, else nothing.
+hairvk_add_gtest(test_device_faults test_device_faults.cpp)

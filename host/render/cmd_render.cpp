@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "cli.h"
 #include "commands.h"
@@ -35,7 +36,8 @@ const char* kRenderHelp =
     "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
     "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
     "--spp. --stats adds the GPU's time per kernel and peak memory. Ctrl-C or SIGTERM finishes the\n"
-    "current pass and writes the image with the samples done.\n";
+    "current pass and writes the image with the samples done; a Vulkan failure part way (device\n"
+    "lost, out of device memory) writes the passes finished before it and exits 3.\n";
 
 const char* kMergeHelp =
     "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
@@ -136,6 +138,7 @@ int runRenderCommand(const Args& allArgs) {
   vk::StageTimings kernelMilliseconds;
   uint64_t peakDeviceBytes = 0;
   double longestDispatchMs = 0;
+  std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
   {
     StopOnSignal stopOnSignal;
     if (device == "cpu") {
@@ -157,7 +160,13 @@ int runRenderCommand(const Args& allArgs) {
       renderOptions.settings.poolSize = poolSize;
       renderOptions.stop = &gStopRequested;
       renderOptions.onPass = onPass;
-      GpuRender render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
+      GpuRender render;
+      try {
+        render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
+      } catch (const GpuRenderFailure& failure) {
+        render = failure.finished;
+        deviceFailure = failure.what();
+      }
       film = std::move(render.film);
       stats = render.stats;
       kernelMilliseconds = std::move(render.kernelMilliseconds);
@@ -166,7 +175,9 @@ int runRenderCommand(const Args& allArgs) {
     }
   }
   if (tty) std::fputc('\n', stderr);
-  if (film.samplesPerPixel < scene.film.spp)
+  if (deviceFailure && film.samplesPerPixel == 0)
+    throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
+  if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
     std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", film.samplesPerPixel,
                  scene.film.spp);
   if (film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
@@ -180,6 +191,9 @@ int runRenderCommand(const Args& allArgs) {
   metadata.renderSeconds = stats.seconds;
   metadata.scene = scenePath;
   writeImage(output, film.mean(), metadata);
+  if (deviceFailure)
+    throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +
+                          std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
 
   if (options.has("--stats")) {
     std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");

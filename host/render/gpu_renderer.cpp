@@ -296,10 +296,15 @@ struct GpuRenderer::State {
     for (const auto& [label, ms] : run) longestDispatchMs = std::max(longestDispatchMs, ms);
   }
 
-  // One chunk: paths from generation to their end, then into the film. The
-  // chunk's sum S and squared deviations M2 over its k samples add
-  // M2 + S^2 / k to the film's sum of squares, in double.
-  void traceChunk(RenderPush push) {
+  // One chunk's samples, downloaded: per pixel of the chunk, the sum S
+  // and the squared deviations M2 of its k samples.
+  struct ChunkSums {
+    RenderPush push;
+    std::vector<glm::vec4> sums, squaredDeviations;
+  };
+
+  // One chunk: paths from generation to their end, then their sums.
+  ChunkSums traceChunk(RenderPush push) {
     const uint32_t paths = push.pixelCount * push.sampleCount;
     std::vector<RenderQueueRecord> initial(rounds + 1, RenderQueueRecord{0, 1, 1, 0, 0, 1, 1, 0});
     initial[0].pathGroupsX = vk::groupCountFor(paths, kRenderLocalSize);
@@ -332,20 +337,26 @@ struct GpuRenderer::State {
       cmd.dispatch(accumulate, bindings, vk::pushConstants(push), vk::groupCountFor(push.pixelCount, kRenderLocalSize));
       cmd.timestamp("accumulate");
     }));
-    const std::vector<glm::vec4> sums = chunkSums.download<glm::vec4>(push.pixelCount);
-    const std::vector<glm::vec4> squaredDeviations = chunkSquaredDeviations.download<glm::vec4>(push.pixelCount);
-    for (uint32_t i = 0; i < push.pixelCount; ++i) {
-      const glm::dvec3 sum = glm::dvec3(glm::vec3(sums[i]));
-      film.sum[push.firstPixel + i] += sum;
-      film.sumSquares[push.firstPixel + i] +=
-          glm::dvec3(glm::vec3(squaredDeviations[i])) + sum * sum / double(push.sampleCount);
-    }
+    ChunkSums chunk{push, chunkSums.download<glm::vec4>(push.pixelCount),
+                    chunkSquaredDeviations.download<glm::vec4>(push.pixelCount)};
     for (const RenderQueueRecord& q : queues.download<RenderQueueRecord>(rounds + 1)) {
       stats.rays += q.pathCount;
       stats.shadowRays += q.shadowCount;
     }
     stats.paths += paths;
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return chunk;
+  }
+
+  // Host arithmetic only, so it cannot fail part way. M2 + S^2 / k goes
+  // into the film's sum of squares, in double.
+  void addToFilm(const ChunkSums& chunk) {
+    for (uint32_t i = 0; i < chunk.push.pixelCount; ++i) {
+      const glm::dvec3 sum = glm::dvec3(glm::vec3(chunk.sums[i]));
+      film.sum[chunk.push.firstPixel + i] += sum;
+      film.sumSquares[chunk.push.firstPixel + i] +=
+          glm::dvec3(glm::vec3(chunk.squaredDeviations[i])) + sum * sum / double(chunk.push.sampleCount);
+    }
   }
 
   vk::Context& ctx;
@@ -419,9 +430,13 @@ void GpuRenderer::addSamples(uint32_t samples) {
   const uint32_t pixelsPerChunk = s.pixelsPerChunk();
   for (uint32_t done = 0; done < samples;) {
     const uint32_t batch = std::min(s.samplesPerChunk(), samples - done);
+    // The film takes a pass only once all its chunks are done, so a failure
+    // part way leaves it holding whole samples.
+    std::vector<State::ChunkSums> pass;
     for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
-      s.traceChunk(
-          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.film.samplesPerPixel, batch, 0});
+      pass.push_back(s.traceChunk(
+          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.film.samplesPerPixel, batch, 0}));
+    for (const State::ChunkSums& chunk : pass) s.addToFilm(chunk);
     s.film.samplesPerPixel += batch;
     done += batch;
   }
@@ -436,13 +451,13 @@ void GpuRenderer::advance(uint64_t pathBudget) {
       // The whole image fits a chunk: as many whole samples as the budget allows.
       const uint64_t affordable = std::max<uint64_t>(1, (pathBudget - traced) / pixels);
       const uint32_t batch = uint32_t(std::min<uint64_t>(s.samplesPerChunk(), affordable));
-      s.traceChunk(RenderPush{0, pixels, s.film.samplesPerPixel, batch, 0});
+      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.film.samplesPerPixel, batch, 0}));
       s.film.samplesPerPixel += batch;
       traced += uint64_t(pixels) * batch;
       continue;
     }
     const uint32_t count = std::min(s.pixelsPerChunk(), pixels - s.passPixelsDone);
-    s.traceChunk(RenderPush{s.passPixelsDone, count, s.film.samplesPerPixel, 1, 0});
+    s.addToFilm(s.traceChunk(RenderPush{s.passPixelsDone, count, s.film.samplesPerPixel, 1, 0}));
     traced += count;
     s.passPixelsDone += count;
     if (s.passPixelsDone == pixels) {
@@ -476,13 +491,20 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
                     const IntegratorDesc& integrator, const GpuRenderOptions& options) {
   ctx.resetPeakDeviceBytes();
   GpuRenderer renderer(ctx, scene, camera, integrator, options.settings);
+  const auto result = [&] {
+    return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
+                     renderer.longestDispatchMs()};
+  };
   while (renderer.film().samplesPerPixel < options.spp) {
     if (options.stop && options.stop->load()) break;
-    renderer.addSamples(std::min(renderer.samplesPerChunk(), options.spp - renderer.film().samplesPerPixel));
+    try {
+      renderer.addSamples(std::min(renderer.samplesPerChunk(), options.spp - renderer.film().samplesPerPixel));
+    } catch (const vk::VulkanError& error) {
+      throw GpuRenderFailure(error, result());
+    }
     if (options.onPass) options.onPass(renderer.film().samplesPerPixel, renderer.stats());
   }
-  return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
-                   renderer.longestDispatchMs()};
+  return result();
 }
 
 double timeSampling(GpuRenderer& renderer, uint32_t samples) {

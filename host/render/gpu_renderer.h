@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "render/cpu_renderer.h"
@@ -59,7 +60,8 @@ class GpuRenderer {
   void updateShading(const RenderScene& scene);
   void restart();
 
-  // Adds `samples` samples to every pixel.
+  // Adds `samples` samples to every pixel. When it throws, the film holds
+  // the whole samples (passes) finished before the failure.
   void addSamples(uint32_t samples);
   // Traces the next chunk of the current pass, then more while fewer than
   // `pathBudget` paths were traced; a pass is one sample of every pixel.
@@ -109,6 +111,17 @@ struct GpuRender {
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
 };
 
+// A Vulkan failure (device lost, out of memory, ...) that ended renderGpu
+// after the renderer was made: the error's message, and the render of the
+// passes finished before it (0 samples per pixel when none had).
+struct GpuRenderFailure : vk::VulkanError {
+  GpuRenderFailure(const vk::VulkanError& cause, GpuRender finishedPasses)
+      : vk::VulkanError(cause), finished(std::move(finishedPasses)) {}
+  GpuRender finished;
+};
+
+// Throws GpuRenderFailure when a pass fails, vk::VulkanError when the
+// renderer cannot be made.
 GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
                     const IntegratorDesc& integrator, const GpuRenderOptions& options);
 

@@ -229,7 +229,8 @@ StageTimings CommandList::submit(std::chrono::milliseconds timeout) {
   submitInfo.commandBufferCount = 1;
   submitInfo.pCommandBuffers = &commands_;
   const char* call = "vkQueueSubmit";
-  VkResult result = vkQueueSubmit(ctx_.queue(), 1, &submitInfo, fence);
+  VkResult result = ctx_.injectedSubmitResult();
+  if (result == VK_SUCCESS) result = vkQueueSubmit(ctx_.queue(), 1, &submitInfo, fence);
   if (result == VK_SUCCESS) {
     call = "vkWaitForFences";
     const auto nanoseconds = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout);

@@ -7,7 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <optional>
+#include <tuple>
+#include <utility>
 
+#include "errors.h"
 #include "vk/loader.h"
 
 namespace hairvk::vk {
@@ -296,6 +299,29 @@ std::string lowercase(std::string text) {
   return text;
 }
 
+constexpr const char* kInjectVariable = "HAIRVK_INJECT_VK_ERROR";
+
+// HAIRVK_INJECT_VK_ERROR's "<n>:<result>", strictly: a typo must not pass
+// as a test that injected nothing.
+std::pair<uint64_t, VkResult> injectedFaultFromEnvironment() {
+  const char* value = std::getenv(kInjectVariable);
+  if (!value) return {0, VK_SUCCESS};
+  const std::string text = value;
+  const size_t colon = text.find(':');
+  uint64_t submission = 0;
+  const char* digitsEnd = text.data() + (colon == std::string::npos ? text.size() : colon);
+  const auto parsed = std::from_chars(text.data(), digitsEnd, submission);
+  const std::string kind = colon == std::string::npos ? "" : text.substr(colon + 1);
+  const VkResult result = kind == "device-lost"            ? VK_ERROR_DEVICE_LOST
+                          : kind == "out-of-device-memory" ? VK_ERROR_OUT_OF_DEVICE_MEMORY
+                                                           : VK_SUCCESS;
+  if (parsed.ec != std::errc() || parsed.ptr != digitsEnd || submission == 0 || result == VK_SUCCESS) {
+    throw InputError(std::string(kInjectVariable) + "='" + text +
+                     "': expected <n>:device-lost or <n>:out-of-device-memory, n >= 1 the queue submission to fail");
+  }
+  return {submission, result};
+}
+
 const DeviceInfo& select(const std::vector<DeviceInfo>& infos, const std::string& selector) {
   const DeviceInfo* chosen = nullptr;
   if (selector.empty()) {
@@ -355,6 +381,7 @@ Context::~Context() {
 }
 
 void Context::create(const ContextOptions& options) {
+  std::tie(faultySubmission_, injectedResult_) = injectedFaultFromEnvironment();
   const bool validation = options.validation || validationFromEnvironment();
   instance_ = createInstance(validation, options.instanceExtensions);
 
@@ -448,6 +475,10 @@ void Context::destroy() {
     if (destroyMessenger) destroyMessenger(instance_, messenger_, nullptr);
   }
   if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+VkResult Context::injectedSubmitResult() {
+  return ++submissions_ == faultySubmission_ ? injectedResult_ : VK_SUCCESS;
 }
 
 void Context::setObjectName(VkObjectType type, uint64_t handle, const std::string& name) const {

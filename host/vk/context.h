@@ -108,6 +108,13 @@ class Context {
   // stderr prefixed "hairvk: validation: ".
   size_t validationMessageCount() const { return validationMessages_; }
 
+  // Test hook (docs/robustness.md): with HAIRVK_INJECT_VK_ERROR=<n>:device-lost
+  // or <n>:out-of-device-memory in the environment, the n-th queue submission
+  // of this context (counting from 1) reports that VkResult instead of
+  // running. Called once per submission: the result to report, VK_SUCCESS
+  // to submit for real.
+  VkResult injectedSubmitResult();
+
   // True after a run timed out or lost the device. The device may still be
   // busy, so objects of a broken context are leaked rather than destroyed
   // (destroying them could hang or crash); further runs throw.
@@ -158,6 +165,9 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<size_t> validationMessages_{0};
   bool broken_ = false;
+  uint64_t submissions_ = 0;
+  uint64_t faultySubmission_ = 0;  // 0: none
+  VkResult injectedResult_ = VK_SUCCESS;
   uint64_t deviceBytesInUse_ = 0;
   uint64_t peakDeviceBytes_ = 0;
 };
