@@ -12,3 +12,9 @@ hairvk_add_gtest(test_bad_input test_bad_input.cpp)
 # Vulkan failures part way through a render (HAIRVK_INJECT_VK_ERROR): exit 3
 # naming the error, the finished passes written, else nothing.
 hairvk_add_gtest(test_device_faults test_device_faults.cpp)
+
+# The device memory plan: the renderer's planned peak against the measured
+# one for every scene, and buffers over the device's limits refused before
+# anything is allocated.
+hairvk_add_gtest(test_device_memory test_device_memory.cpp)
+target_compile_definitions(test_device_memory PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

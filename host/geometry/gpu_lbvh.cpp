@@ -1,5 +1,6 @@
 #include "geometry/gpu_lbvh.h"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <stdexcept>
@@ -67,8 +68,36 @@ uint32_t groupsFor(const vk::Context& ctx, uint64_t items, uint32_t localSize, c
   return uint32_t(groups);
 }
 
-vk::Buffer deviceBuffer(vk::Context& ctx, std::string name, uint64_t bytes) {
-  return vk::Buffer(ctx, std::move(name), bytes, vk::MemoryKind::DeviceLocal);
+vk::Buffer deviceBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned) {
+  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal);
+}
+
+uint64_t nodeCountFor(uint64_t segments) { return segments == 0 ? 0 : std::max<uint64_t>(segments - 1, 1); }
+
+// The radix sort's scratch for `count` pairs.
+struct RadixScratch {
+  vk::PlannedBuffer keys, values, digitOffsets;
+};
+
+RadixScratch radixScratch(uint64_t count) {
+  const uint64_t blocks = (count + kRadixBlockSize - 1) / kRadixBlockSize;
+  return {{"radix sort keys (scratch)", count * 4},
+          {"radix sort values (scratch)", count * 4},
+          {"radix sort digit offsets", blocks * f32::RADIX_BUCKETS * 4}};
+}
+
+// The build's own scratch, besides the sort's.
+struct BuildScratch {
+  vk::PlannedBuffer segmentBoxes, centroidBounds, mortonKeys, sortedSegments, levels, levelNodes;
+};
+
+BuildScratch buildScratch(uint64_t segments) {
+  return {{"segment boxes", segments * sizeof(SegmentBoxRecord)},
+          {"centroid bounds", 6 * sizeof(uint32_t)},
+          {"morton keys", segments * 4},
+          {"sorted segments", segments * 4},
+          {"bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord)},
+          {"bvh nodes by level", nodeCountFor(segments) * 4}};
 }
 
 vk::Kernel elementKernel(vk::Context& ctx, const char* stem, uint32_t bufferCount,
@@ -91,9 +120,9 @@ class RadixSorter {
         scan_(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t)),
         scatter_(ctx, "lbvh_radix_scatter", embeddedShader("lbvh_radix_scatter"), 5, sizeof(RadixPassPush),
                  {{0, kRadixItemsPerInvocation}}),
-        keysScratch_(deviceBuffer(ctx, "radix sort keys (scratch)", uint64_t(count) * 4)),
-        valuesScratch_(deviceBuffer(ctx, "radix sort values (scratch)", uint64_t(count) * 4)),
-        digitOffsets_(deviceBuffer(ctx, "radix sort digit offsets", uint64_t(blocks_) * f32::RADIX_BUCKETS * 4)) {}
+        keysScratch_(deviceBuffer(ctx, radixScratch(count).keys)),
+        valuesScratch_(deviceBuffer(ctx, radixScratch(count).values)),
+        digitOffsets_(deviceBuffer(ctx, radixScratch(count).digitOffsets)) {}
 
   // Records the sort of keys/values (count_ each); the result is in them.
   void record(vk::CommandList& cmd, const vk::Buffer& keys, const vk::Buffer& values) const {
@@ -138,6 +167,21 @@ void uploadTinyTree(GpuBvh& gpu, const HairCurves& curves) {
 
 }  // namespace
 
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount) {
+  LbvhBuildBuffers buffers{{"bvh nodes", nodeCountFor(segmentCount) * sizeof(BvhNodeRecord)},
+                           {"segment points", pointCount * sizeof(glm::vec4)},
+                           {"segment first points", segmentCount * 4},
+                           {"segment parents", segmentCount * 4},
+                           {}};
+  if (segmentCount < 2) return buffers;
+  const RadixScratch sort = radixScratch(segmentCount);
+  const BuildScratch build = buildScratch(segmentCount);
+  buffers.scratch = {sort.keys,           sort.values,          sort.digitOffsets, build.segmentBoxes,
+                     build.centroidBounds, build.mortonKeys,     build.sortedSegments, build.levels,
+                     build.levelNodes};
+  return buffers;
+}
+
 Bvh GpuBvh::download() const {
   Bvh bvh;
   bvh.nodes = nodes.download<BvhNodeRecord>(nodeCount);
@@ -151,15 +195,16 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
                           " segments do not fit 31-bit leaf indices");
   }
   const uint32_t count = uint32_t(curves.segmentCount());
-  const uint32_t nodeCount = count == 0 ? 0 : std::max(count - 1, 1u);
+  const uint32_t nodeCount = uint32_t(nodeCountFor(count));
+  const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size());
   GpuBvh gpu{count,
              nodeCount,
              curves.bvhCurveMode(),
              CurveFlattening{},
-             deviceBuffer(ctx, "bvh nodes", uint64_t(nodeCount) * sizeof(BvhNodeRecord)),
-             deviceBuffer(ctx, "segment points", uint64_t(curves.pointRadius.size()) * sizeof(glm::vec4)),
-             deviceBuffer(ctx, "segment first points", uint64_t(count) * 4),
-             deviceBuffer(ctx, "segment parents", uint64_t(count) * 4)};
+             deviceBuffer(ctx, planned.nodes),
+             deviceBuffer(ctx, planned.pointRadius),
+             deviceBuffer(ctx, planned.segmentFirstPoint),
+             deviceBuffer(ctx, planned.segmentParent)};
   gpu.pointRadius.upload(curves.pointRadius);
   gpu.segmentFirstPoint.upload(curves.segmentFirstPoint);
   if (stages) stages->clear();
@@ -177,13 +222,14 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4);
   const RadixSorter sorter(ctx, count);
 
-  vk::Buffer segmentBoxes = deviceBuffer(ctx, "segment boxes", uint64_t(count) * sizeof(SegmentBoxRecord));
-  vk::Buffer centroidBounds = deviceBuffer(ctx, "centroid bounds", 6 * sizeof(uint32_t));
-  vk::Buffer keys = deviceBuffer(ctx, "morton keys", uint64_t(count) * 4);
-  vk::Buffer sortedSegments = deviceBuffer(ctx, "sorted segments", uint64_t(count) * 4);
-  vk::Buffer levels(ctx, "bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord), vk::MemoryKind::DeviceLocal,
+  const BuildScratch scratch = buildScratch(count);
+  vk::Buffer segmentBoxes = deviceBuffer(ctx, scratch.segmentBoxes);
+  vk::Buffer centroidBounds = deviceBuffer(ctx, scratch.centroidBounds);
+  vk::Buffer keys = deviceBuffer(ctx, scratch.mortonKeys);
+  vk::Buffer sortedSegments = deviceBuffer(ctx, scratch.sortedSegments);
+  vk::Buffer levels(ctx, scratch.levels.name, scratch.levels.bytes, vk::MemoryKind::DeviceLocal,
                     vk::BufferUsage::StorageAndIndirectArgs);
-  vk::Buffer levelNodes = deviceBuffer(ctx, "bvh nodes by level", uint64_t(nodeCount) * 4);
+  vk::Buffer levelNodes = deviceBuffer(ctx, scratch.levelNodes);
   // The identities of min (lo) and max (hi) as order-preserving uints.
   const std::array<uint32_t, 6> emptyBounds{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0u, 0u};
   centroidBounds.upload(emptyBounds);
@@ -234,8 +280,8 @@ void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vec
   }
   if (keys.empty()) return;
   const uint32_t count = uint32_t(keys.size());
-  vk::Buffer keyBuffer = deviceBuffer(ctx, "radix sort keys", uint64_t(count) * 4);
-  vk::Buffer valueBuffer = deviceBuffer(ctx, "radix sort values", uint64_t(count) * 4);
+  vk::Buffer keyBuffer = deviceBuffer(ctx, {"radix sort keys", uint64_t(count) * 4});
+  vk::Buffer valueBuffer = deviceBuffer(ctx, {"radix sort values", uint64_t(count) * 4});
   keyBuffer.upload(keys);
   valueBuffer.upload(values);
   requireSubgroupArithmetic(ctx);

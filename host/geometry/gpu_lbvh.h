@@ -10,6 +10,7 @@
 #include "geometry/lbvh.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
+#include "vk/memory_plan.h"
 
 namespace hairvk {
 
@@ -34,6 +35,18 @@ struct GpuBvh {
   // The tree as buildLbvh returns it, for checkBvh and comparisons.
   Bvh download() const;
 };
+
+// The device buffers buildLbvhOnGpu makes for `segmentCount` segments over
+// `pointCount` points, with the sizes it makes them with, so that a caller
+// can check the memory before the build (vk::checkMemoryPlan): the GpuBvh's,
+// alive as long as it is, and the build's scratch, freed before it returns
+// (none for fewer than two segments).
+struct LbvhBuildBuffers {
+  vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint, segmentParent;
+  std::vector<vk::PlannedBuffer> scratch;
+  std::vector<vk::PlannedBuffer> bvh() const { return {nodes, pointRadius, segmentFirstPoint, segmentParent}; }
+};
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount);
 
 // Runs the five passes of shaders/bvh_build.glsl in one submission; the
 // result is node-for-node what buildLbvh(curveView(curves)) builds. `stages` gets

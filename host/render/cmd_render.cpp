@@ -35,9 +35,9 @@ const char* kRenderHelp =
     "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
     "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
     "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
-    "--spp. --stats adds the GPU's time per kernel and peak memory. Ctrl-C or SIGTERM finishes the\n"
-    "current pass and writes the image with the samples done; a Vulkan failure part way (device\n"
-    "lost, out of device memory) writes the passes finished before it and exits 3.\n";
+    "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
+    "SIGTERM finishes the current pass and writes the image with the samples done; a Vulkan failure\n"
+    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
 
 const char* kMergeHelp =
     "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
@@ -136,7 +136,7 @@ int runRenderCommand(const Args& allArgs) {
   Film film;
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
-  uint64_t peakDeviceBytes = 0;
+  uint64_t peakDeviceBytes = 0, plannedPeakDeviceBytes = 0;
   double longestDispatchMs = 0;
   std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
   {
@@ -171,6 +171,7 @@ int runRenderCommand(const Args& allArgs) {
       stats = render.stats;
       kernelMilliseconds = std::move(render.kernelMilliseconds);
       peakDeviceBytes = render.peakDeviceBytes;
+      plannedPeakDeviceBytes = render.plannedPeakDeviceBytes;
       longestDispatchMs = render.longestDispatchMs;
     }
   }
@@ -208,7 +209,8 @@ int runRenderCommand(const Args& allArgs) {
     std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
     for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
     if (context) {
-      std::printf("peak device memory %s\n", vk::formatBytes(peakDeviceBytes).c_str());
+      std::printf("peak device memory %s (%llu bytes; planned %llu bytes)\n", vk::formatBytes(peakDeviceBytes).c_str(),
+                  (unsigned long long)peakDeviceBytes, (unsigned long long)plannedPeakDeviceBytes);
       std::printf("longest dispatch %.3f ms\n", longestDispatchMs);
     }
   }

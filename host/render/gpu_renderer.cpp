@@ -88,15 +88,89 @@ enum Binding : uint32_t {
   kShadowContribution, kPathQueues, kShadowQueue, kQueues, kChunkSums, kChunkSquaredDeviations, kBindingCount
 };
 
+// Bounce rounds of a chunk: shadePath ends every path at depth maxDepth.
+uint32_t roundsFor(const IntegratorDesc& integrator) { return integrator.maxDepth + 1; }
+
 template <class T>
-vk::Buffer uploadedBuffer(vk::Context& ctx, std::string name, const std::vector<T>& values) {
-  vk::Buffer buffer(ctx, std::move(name), values.size() * sizeof(T), vk::MemoryKind::DeviceLocal);
+vk::PlannedBuffer recordsBuffer(std::string name, const std::vector<T>& records) {
+  return {std::move(name), records.size() * sizeof(T)};
+}
+
+// The buffers of the scene's records, which updateShading replaces.
+struct SceneRecordBuffers {
+  vk::PlannedBuffer hairShading, spheres, triangles, lights, materials;
+  vk::PlannedBuffer environmentTexels, environmentRowCdf, environmentColumnCdf;
+};
+
+SceneRecordBuffers sceneRecordBuffers(const RenderScene& scene) {
+  return {recordsBuffer("hair shading", scene.hairShading),
+          recordsBuffer("spheres", scene.spheres),
+          recordsBuffer("triangles", scene.triangles),
+          recordsBuffer("lights", scene.lights),
+          recordsBuffer("materials", scene.materials),
+          recordsBuffer("environment texels", scene.environment.texels),
+          recordsBuffer("environment row cdf", scene.environment.rowCdf),
+          recordsBuffer("environment column cdf", scene.environment.columnCdf)};
+}
+
+// Every device buffer a GpuRenderer makes, with the size it makes it with.
+struct RendererBuffers {
+  LbvhBuildBuffers bvh;
+  vk::PlannedBuffer constants;
+  SceneRecordBuffers records;
+  // The path pool, and a chunk's queues and sums.
+  vk::PlannedBuffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
+  vk::PlannedBuffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue, queues;
+  vk::PlannedBuffer chunkSums, chunkSquaredDeviations;
+
+  // The BVH build's scratch is freed before the rest is made.
+  std::vector<vk::MemoryPhase> phases() const {
+    std::vector<vk::PlannedBuffer> building = bvh.bvh(), rendering = bvh.bvh();
+    building.insert(building.end(), bvh.scratch.begin(), bvh.scratch.end());
+    rendering.insert(rendering.end(),
+                     {constants, records.hairShading, records.spheres, records.triangles, records.lights,
+                      records.materials, records.environmentTexels, records.environmentRowCdf,
+                      records.environmentColumnCdf, pathOriginDepth, pathDirectionPdf, pathThroughputFlags,
+                      pathRadianceIgnore, pathPixelSample, hits, shadowOriginTMax, shadowDirectionIgnore,
+                      shadowContribution, pathQueues, shadowQueue, queues, chunkSums, chunkSquaredDeviations});
+    return {{"device memory while building the BVH", building}, {"device memory while rendering", rendering}};
+  }
+};
+
+RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& integrator,
+                                const GpuRendererSettings& settings) {
+  const uint64_t pool = settings.poolSize;
+  return {lbvhBuildBuffers(scene.hairCurves.segmentCount(), scene.hairCurves.pointRadius.size()),
+          {"render constants", sizeof(RenderConstantsRecord)},
+          sceneRecordBuffers(scene),
+          {"path origins", pool * 16},
+          {"path directions", pool * 16},
+          {"path throughputs", pool * 16},
+          {"path radiances", pool * 16},
+          {"path pixels", pool * 8},
+          {"path hits", pool * 64},
+          {"shadow origins", pool * 16},
+          {"shadow directions", pool * 16},
+          {"shadow contributions", pool * 16},
+          {"path queues", pool * 2 * 4},
+          {"shadow queue", pool * 4},
+          {"render queues", uint64_t(roundsFor(integrator) + 1) * sizeof(RenderQueueRecord)},
+          // A chunk holds at most the pool's paths, so at most that many
+          // pixels whatever the camera becomes.
+          {"chunk sums", pool * 16},
+          {"chunk squared deviations", pool * 16}};
+}
+
+template <class T>
+vk::Buffer uploadedBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned, const std::vector<T>& values) {
+  vk::Buffer buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal);
   buffer.upload(values);
   return buffer;
 }
 
-vk::Buffer poolBuffer(vk::Context& ctx, std::string name, uint64_t bytes) {
-  return vk::Buffer(ctx, std::move(name), bytes, vk::MemoryKind::DeviceLocal);
+vk::Buffer deviceBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned,
+                        vk::BufferUsage usage = vk::BufferUsage::Storage) {
+  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal, usage);
 }
 
 void addTimings(vk::StageTimings& total, const vk::StageTimings& run) {
@@ -185,6 +259,15 @@ const GpuRendererSettings& checkedSettings(const vk::Context& ctx, const GpuRend
   return settings;
 }
 
+// Before anything is allocated: a scene too large for the device fails
+// naming the limit, not part way through the allocations.
+RendererBuffers checkedBuffers(const vk::Context& ctx, const RenderScene& scene, const IntegratorDesc& integrator,
+                               const GpuRendererSettings& settings) {
+  RendererBuffers buffers = rendererBuffers(scene, integrator, settings);
+  vk::checkMemoryPlan(buffers.phases(), vk::memoryLimitsOf(ctx));
+  return buffers;
+}
+
 }  // namespace
 
 struct GpuRenderer::State {
@@ -192,38 +275,37 @@ struct GpuRenderer::State {
         const IntegratorDesc& integratorDesc, const GpuRendererSettings& rendererSettings)
       : ctx(context),
         settings(checkedSettings(context, rendererSettings)),
+        buffers(checkedBuffers(context, scene, integratorDesc, settings)),
         camera(cameraDesc),
         integrator(integratorDesc),
-        rounds(integratorDesc.maxDepth + 1),  // shadePath ends every path at depth maxDepth
+        rounds(roundsFor(integratorDesc)),
         start(std::chrono::steady_clock::now()),
         bvh(sceneBvhOnGpu(context, scene)),
         features(settings.specialize ? sceneFeaturesOf(scene) : SceneFeatures{}),
-        constants(context, "render constants", sizeof(RenderConstantsRecord), vk::MemoryKind::DeviceLocal),
-        hairShading(uploadedBuffer(context, "hair shading", scene.hairShading)),
-        spheres(uploadedBuffer(context, "spheres", scene.spheres)),
-        triangles(uploadedBuffer(context, "triangles", scene.triangles)),
-        lights(uploadedBuffer(context, "lights", scene.lights)),
-        materials(uploadedBuffer(context, "materials", scene.materials)),
-        environmentTexels(uploadedBuffer(context, "environment texels", scene.environment.texels)),
-        environmentRowCdf(uploadedBuffer(context, "environment row cdf", scene.environment.rowCdf)),
-        environmentColumnCdf(uploadedBuffer(context, "environment column cdf", scene.environment.columnCdf)),
-        pathOriginDepth(poolBuffer(context, "path origins", uint64_t(settings.poolSize) * 16)),
-        pathDirectionPdf(poolBuffer(context, "path directions", uint64_t(settings.poolSize) * 16)),
-        pathThroughputFlags(poolBuffer(context, "path throughputs", uint64_t(settings.poolSize) * 16)),
-        pathRadianceIgnore(poolBuffer(context, "path radiances", uint64_t(settings.poolSize) * 16)),
-        pathPixelSample(poolBuffer(context, "path pixels", uint64_t(settings.poolSize) * 8)),
-        hits(poolBuffer(context, "path hits", uint64_t(settings.poolSize) * 64)),
-        shadowOriginTMax(poolBuffer(context, "shadow origins", uint64_t(settings.poolSize) * 16)),
-        shadowDirectionIgnore(poolBuffer(context, "shadow directions", uint64_t(settings.poolSize) * 16)),
-        shadowContribution(poolBuffer(context, "shadow contributions", uint64_t(settings.poolSize) * 16)),
-        pathQueues(poolBuffer(context, "path queues", uint64_t(settings.poolSize) * 2 * 4)),
-        shadowQueue(poolBuffer(context, "shadow queue", uint64_t(settings.poolSize) * 4)),
-        queues(context, "render queues", uint64_t(rounds + 1) * sizeof(RenderQueueRecord), vk::MemoryKind::DeviceLocal,
-               vk::BufferUsage::StorageAndIndirectArgs),
-        // A chunk holds at most the pool's paths, so at most that many pixels
-        // whatever the camera becomes.
-        chunkSums(poolBuffer(context, "chunk sums", uint64_t(settings.poolSize) * 16)),
-        chunkSquaredDeviations(poolBuffer(context, "chunk squared deviations", uint64_t(settings.poolSize) * 16)),
+        constants(deviceBuffer(context, buffers.constants)),
+        hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.hairShading)),
+        spheres(uploadedBuffer(context, buffers.records.spheres, scene.spheres)),
+        triangles(uploadedBuffer(context, buffers.records.triangles, scene.triangles)),
+        lights(uploadedBuffer(context, buffers.records.lights, scene.lights)),
+        materials(uploadedBuffer(context, buffers.records.materials, scene.materials)),
+        environmentTexels(uploadedBuffer(context, buffers.records.environmentTexels, scene.environment.texels)),
+        environmentRowCdf(uploadedBuffer(context, buffers.records.environmentRowCdf, scene.environment.rowCdf)),
+        environmentColumnCdf(
+            uploadedBuffer(context, buffers.records.environmentColumnCdf, scene.environment.columnCdf)),
+        pathOriginDepth(deviceBuffer(context, buffers.pathOriginDepth)),
+        pathDirectionPdf(deviceBuffer(context, buffers.pathDirectionPdf)),
+        pathThroughputFlags(deviceBuffer(context, buffers.pathThroughputFlags)),
+        pathRadianceIgnore(deviceBuffer(context, buffers.pathRadianceIgnore)),
+        pathPixelSample(deviceBuffer(context, buffers.pathPixelSample)),
+        hits(deviceBuffer(context, buffers.hits)),
+        shadowOriginTMax(deviceBuffer(context, buffers.shadowOriginTMax)),
+        shadowDirectionIgnore(deviceBuffer(context, buffers.shadowDirectionIgnore)),
+        shadowContribution(deviceBuffer(context, buffers.shadowContribution)),
+        pathQueues(deviceBuffer(context, buffers.pathQueues)),
+        shadowQueue(deviceBuffer(context, buffers.shadowQueue)),
+        queues(deviceBuffer(context, buffers.queues, vk::BufferUsage::StorageAndIndirectArgs)),
+        chunkSums(deviceBuffer(context, buffers.chunkSums)),
+        chunkSquaredDeviations(deviceBuffer(context, buffers.chunkSquaredDeviations)),
         generate(kernel("render_generate")),
         extend(kernel("render_extend")),
         shade(kernel("render_shade")),
@@ -361,6 +443,7 @@ struct GpuRenderer::State {
 
   vk::Context& ctx;
   const GpuRendererSettings settings;
+  const RendererBuffers buffers;  // what the members below are made with
   CameraDesc camera;
   const IntegratorDesc integrator;
   const uint32_t rounds;
@@ -403,14 +486,15 @@ void GpuRenderer::updateShading(const RenderScene& scene) {
   State& s = *state_;
   if (scene.hairShading.size() != s.bvh.segmentCount || scene.triangles.size() != s.constantsRecord.triangleCount)
     throw std::invalid_argument("GpuRenderer::updateShading: the scene's geometry is not the renderer's");
-  s.hairShading = uploadedBuffer(s.ctx, "hair shading", scene.hairShading);
-  s.spheres = uploadedBuffer(s.ctx, "spheres", scene.spheres);
-  s.triangles = uploadedBuffer(s.ctx, "triangles", scene.triangles);
-  s.lights = uploadedBuffer(s.ctx, "lights", scene.lights);
-  s.materials = uploadedBuffer(s.ctx, "materials", scene.materials);
-  s.environmentTexels = uploadedBuffer(s.ctx, "environment texels", scene.environment.texels);
-  s.environmentRowCdf = uploadedBuffer(s.ctx, "environment row cdf", scene.environment.rowCdf);
-  s.environmentColumnCdf = uploadedBuffer(s.ctx, "environment column cdf", scene.environment.columnCdf);
+  const SceneRecordBuffers records = sceneRecordBuffers(scene);
+  s.hairShading = uploadedBuffer(s.ctx, records.hairShading, scene.hairShading);
+  s.spheres = uploadedBuffer(s.ctx, records.spheres, scene.spheres);
+  s.triangles = uploadedBuffer(s.ctx, records.triangles, scene.triangles);
+  s.lights = uploadedBuffer(s.ctx, records.lights, scene.lights);
+  s.materials = uploadedBuffer(s.ctx, records.materials, scene.materials);
+  s.environmentTexels = uploadedBuffer(s.ctx, records.environmentTexels, scene.environment.texels);
+  s.environmentRowCdf = uploadedBuffer(s.ctx, records.environmentRowCdf, scene.environment.rowCdf);
+  s.environmentColumnCdf = uploadedBuffer(s.ctx, records.environmentColumnCdf, scene.environment.columnCdf);
   setSceneConstants(s.constantsRecord, scene, s.bvh, s.integrator, s.settings);
   s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
   if (s.settings.specialize && sceneFeaturesOf(scene) != s.features) {
@@ -473,6 +557,12 @@ const RenderStats& GpuRenderer::stats() const { return state_->stats; }
 const vk::StageTimings& GpuRenderer::kernelMilliseconds() const { return state_->kernelMilliseconds; }
 double GpuRenderer::longestDispatchMs() const { return state_->longestDispatchMs; }
 uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk(); }
+uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
+
+std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
+                                                   const GpuRendererSettings& settings) {
+  return rendererBuffers(scene, integrator, settings).phases();
+}
 
 RgbImage GpuRenderer::meanImage() const {
   const State& s = *state_;
@@ -492,8 +582,9 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
   ctx.resetPeakDeviceBytes();
   GpuRenderer renderer(ctx, scene, camera, integrator, options.settings);
   const auto result = [&] {
-    return GpuRender{renderer.film(), renderer.stats(), renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
-                     renderer.longestDispatchMs()};
+    return GpuRender{renderer.film(),           renderer.stats(),
+                     renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
+                     renderer.plannedPeakDeviceBytes(), renderer.longestDispatchMs()};
   };
   while (renderer.film().samplesPerPixel < options.spp) {
     if (options.stop && options.stop->load()) break;

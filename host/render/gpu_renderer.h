@@ -22,6 +22,7 @@
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "vk/context.h"
+#include "vk/memory_plan.h"
 
 namespace hairvk {
 
@@ -84,6 +85,9 @@ class GpuRenderer {
   // Samples of every pixel one chunk holds: several when the whole image
   // fits the pool, else 1 (the image takes several chunks per sample).
   uint32_t samplesPerChunk() const;
+  // The most device memory its buffers take at once, by its plan
+  // (gpuRendererMemoryPlan).
+  uint64_t plannedPeakDeviceBytes() const;
 
  private:
   struct State;
@@ -108,8 +112,19 @@ struct GpuRender {
   // The most device memory held at once during the render (BVH build,
   // scene, pool, staging), from the context's buffer accounting.
   uint64_t peakDeviceBytes = 0;
+  uint64_t plannedPeakDeviceBytes = 0;  // as GpuRenderer::plannedPeakDeviceBytes
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
 };
+
+// The device buffers a GpuRenderer makes for `scene`, by the phases in which
+// they are alive together: building the BVH (the BVH and the build's
+// scratch, lbvhBuildBuffers), then rendering (the BVH, the scene's records,
+// the path pool). The sizes are those the renderer allocates with, and it
+// checks them against the device (vk::checkMemoryPlan) before allocating
+// any. Not in it: the staging buffers of uploads and downloads, which only
+// devices whose device-local memory is not mappable use, one at a time.
+std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
+                                                   const GpuRendererSettings& settings);
 
 // A Vulkan failure (device lost, out of memory, ...) that ended renderGpu
 // after the renderer was made: the error's message, and the render of the

@@ -42,7 +42,7 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
 
   VkBufferCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-  info.size = std::max<VkDeviceSize>(bytes, 16);  // Vulkan has no empty buffers
+  info.size = std::max(bytes, kSmallestBufferBytes);
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   if (indirectArgs()) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;

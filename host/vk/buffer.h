@@ -22,9 +22,12 @@ enum class BufferUsage {
   StorageAndIndirectArgs,  // ... and vkCmdDispatchIndirect arguments
 };
 
+// Vulkan has no empty buffers: a zero-size Buffer is made this size.
+inline constexpr VkDeviceSize kSmallestBufferBytes = 16;
+
 // A storage buffer bound whole. A zero-size buffer is still bindable (it
-// binds a 16-byte dummy range), so kernels should take element counts from
-// push constants rather than from .length().
+// binds a kSmallestBufferBytes dummy range), so kernels should take element
+// counts from push constants rather than from .length().
 class Buffer {
  public:
   // Throws VulkanError naming the buffer when `bytes` exceeds the device's

@@ -6,6 +6,7 @@ set(HAIRVK_VULKAN_SOURCES
   host/vk/buffer.cpp
   host/vk/kernel.cpp
   host/vk/commands.cpp
+  host/vk/memory_plan.cpp
   host/cmd_devices.cpp
 )
 set(HAIRVK_TEST_KERNELS
