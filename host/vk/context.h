@@ -108,13 +108,6 @@ class Context {
   // stderr prefixed "hairvk: validation: ".
   size_t validationMessageCount() const { return validationMessages_; }
 
-  // Test hook (docs/robustness.md): with HAIRVK_INJECT_VK_ERROR=<n>:device-lost
-  // or <n>:out-of-device-memory in the environment, the n-th queue submission
-  // of this context (counting from 1) reports that VkResult instead of
-  // running. Called once per submission: the result to report, VK_SUCCESS
-  // to submit for real.
-  VkResult injectedSubmitResult();
-
   // True after a run timed out or lost the device. The device may still be
   // busy, so objects of a broken context are leaked rather than destroyed
   // (destroying them could hang or crash); further runs throw.
@@ -142,10 +135,16 @@ class Context {
   void setObjectName(VkObjectType type, uint64_t handle, const std::string& name) const;
 
  private:
-  friend class CommandList;  // allocates from the command pool, marks broken
+  friend class CommandList;  // allocates from the command pool, marks broken, counts submissions
 
   void create(const ContextOptions& options);
   void destroy();
+  // Test hook (docs/robustness.md): with HAIRVK_INJECT_VK_ERROR=<n>:device-lost
+  // or <n>:out-of-device-memory in the environment, the n-th queue submission
+  // of this context (counting from 1) reports that VkResult instead of
+  // running. Called once per submission: the result to report, VK_SUCCESS
+  // to submit for real.
+  VkResult injectedSubmitResult();
   static VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(
       VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
       const VkDebugUtilsMessengerCallbackDataEXT* data, void* self);
