@@ -1,5 +1,6 @@
 #include "geometry/gpu_lbvh.h"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <stdexcept>
@@ -67,8 +68,39 @@ uint32_t groupsFor(const vk::Context& ctx, uint64_t items, uint32_t localSize, c
   return uint32_t(groups);
 }
 
-vk::Buffer deviceBuffer(vk::Context& ctx, std::string name, uint64_t bytes) {
-  return vk::Buffer(ctx, std::move(name), bytes, vk::MemoryKind::DeviceLocal);
+vk::Buffer deviceBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned,
+                        vk::BufferUsage usage = vk::BufferUsage::Storage) {
+  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal, usage);
+}
+
+// The radix sort's scratch for `count` pairs.
+struct RadixScratch {
+  vk::PlannedBuffer keys, values, digitOffsets;
+};
+
+RadixScratch radixScratch(uint64_t count) {
+  const uint64_t blocks = (count + kRadixBlockSize - 1) / kRadixBlockSize;
+  return {{"radix sort keys (scratch)", count * 4},
+          {"radix sort values (scratch)", count * 4},
+          {"radix sort digit offsets", blocks * f32::RADIX_BUCKETS * 4}};
+}
+
+// The build's own scratch, besides the sort's.
+struct BuildScratch {
+  vk::PlannedBuffer binaryNodes, segmentBoxes, centroidBounds, mortonKeys, sortedSegments, levels, levelNodes,
+      wideIndex;
+};
+
+BuildScratch buildScratch(uint64_t segments) {
+  const uint64_t binaryNodes = segments - 1;
+  return {{"bvh binary nodes (build scratch)", binaryNodes * sizeof(BvhBinaryNodeRecord)},
+          {"segment boxes", segments * sizeof(SegmentBoxRecord)},
+          {"centroid bounds", 6 * sizeof(uint32_t)},
+          {"morton keys", segments * 4},
+          {"sorted segments", segments * 4},
+          {"bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord)},
+          {"bvh nodes by level", binaryNodes * 4},
+          {"bvh wide-node index", (binaryNodes + 1) * 4}};
 }
 
 vk::Kernel elementKernel(vk::Context& ctx, const char* stem, uint32_t bufferCount,
@@ -91,9 +123,9 @@ class RadixSorter {
         scan_(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t)),
         scatter_(ctx, "lbvh_radix_scatter", embeddedShader("lbvh_radix_scatter"), 5, sizeof(RadixPassPush),
                  {{0, kRadixItemsPerInvocation}}),
-        keysScratch_(deviceBuffer(ctx, "radix sort keys (scratch)", uint64_t(count) * 4)),
-        valuesScratch_(deviceBuffer(ctx, "radix sort values (scratch)", uint64_t(count) * 4)),
-        digitOffsets_(deviceBuffer(ctx, "radix sort digit offsets", uint64_t(blocks_) * f32::RADIX_BUCKETS * 4)) {}
+        keysScratch_(deviceBuffer(ctx, radixScratch(count).keys)),
+        valuesScratch_(deviceBuffer(ctx, radixScratch(count).values)),
+        digitOffsets_(deviceBuffer(ctx, radixScratch(count).digitOffsets)) {}
 
   // Records the sort of keys/values (count_ each); the result is in them.
   void record(vk::CommandList& cmd, const vk::Buffer& keys, const vk::Buffer& values) const {
@@ -133,12 +165,27 @@ std::vector<LevelRecord> rootLevelRecords() {
 vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, uint32_t* nodeCount) {
   const Bvh bvh = buildLbvh(curveView(curves));
   *nodeCount = uint32_t(bvh.nodes.size());
-  vk::Buffer nodes = deviceBuffer(ctx, "bvh nodes", bvh.nodes.size() * sizeof(BvhNodeRecord));
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size()).nodes);
   nodes.upload(bvh.nodes);
   return nodes;
 }
 
 }  // namespace
+
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount) {
+  if (wideNodeCount == kMostWideNodes) wideNodeCount = segmentCount < 2 ? segmentCount : segmentCount - 1;
+  LbvhBuildBuffers buffers{{"bvh nodes", wideNodeCount * sizeof(BvhNodeRecord)},
+                           {"segment points", pointCount * sizeof(glm::vec4)},
+                           {"segment first points", segmentCount * 4},
+                           {}};
+  if (segmentCount < 2) return buffers;
+  const RadixScratch sort = radixScratch(segmentCount);
+  const BuildScratch build = buildScratch(segmentCount);
+  buffers.scratch = {sort.keys,          sort.values,          sort.digitOffsets, build.binaryNodes,
+                     build.segmentBoxes, build.centroidBounds, build.mortonKeys,  build.sortedSegments,
+                     build.levels,       build.levelNodes,     build.wideIndex};
+  return buffers;
+}
 
 Bvh GpuBvh::download() const {
   Bvh bvh;
@@ -153,8 +200,9 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   }
   const uint32_t count = uint32_t(curves.segmentCount());
   const uint32_t curveMode = curves.bvhCurveMode();
-  vk::Buffer points = deviceBuffer(ctx, "segment points", uint64_t(curves.pointRadius.size()) * sizeof(glm::vec4));
-  vk::Buffer firstPoints = deviceBuffer(ctx, "segment first points", uint64_t(count) * 4);
+  const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size());
+  vk::Buffer points = deviceBuffer(ctx, planned.pointRadius);
+  vk::Buffer firstPoints = deviceBuffer(ctx, planned.segmentFirstPoint);
   points.upload(curves.pointRadius);
   firstPoints.upload(curves.segmentFirstPoint);
   if (stages) stages->clear();
@@ -181,16 +229,15 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t));
   const RadixSorter sorter(ctx, count);
 
-  vk::Buffer binaryNodes = deviceBuffer(ctx, "bvh binary nodes (build scratch)",
-                                        uint64_t(binaryNodeCount) * sizeof(BvhBinaryNodeRecord));
-  vk::Buffer segmentBoxes = deviceBuffer(ctx, "segment boxes", uint64_t(count) * sizeof(SegmentBoxRecord));
-  vk::Buffer centroidBounds = deviceBuffer(ctx, "centroid bounds", 6 * sizeof(uint32_t));
-  vk::Buffer keys = deviceBuffer(ctx, "morton keys", uint64_t(count) * 4);
-  vk::Buffer sortedSegments = deviceBuffer(ctx, "sorted segments", uint64_t(count) * 4);
-  vk::Buffer levels(ctx, "bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord), vk::MemoryKind::DeviceLocal,
-                    vk::BufferUsage::StorageAndIndirectArgs);
-  vk::Buffer levelNodes = deviceBuffer(ctx, "bvh nodes by level", uint64_t(binaryNodeCount) * 4);
-  vk::Buffer wideIndex = deviceBuffer(ctx, "bvh wide-node index", uint64_t(binaryNodeCount + 1) * 4);
+  const BuildScratch scratch = buildScratch(count);
+  vk::Buffer binaryNodes = deviceBuffer(ctx, scratch.binaryNodes);
+  vk::Buffer segmentBoxes = deviceBuffer(ctx, scratch.segmentBoxes);
+  vk::Buffer centroidBounds = deviceBuffer(ctx, scratch.centroidBounds);
+  vk::Buffer keys = deviceBuffer(ctx, scratch.mortonKeys);
+  vk::Buffer sortedSegments = deviceBuffer(ctx, scratch.sortedSegments);
+  vk::Buffer levels = deviceBuffer(ctx, scratch.levels, vk::BufferUsage::StorageAndIndirectArgs);
+  vk::Buffer levelNodes = deviceBuffer(ctx, scratch.levelNodes);
+  vk::Buffer wideIndex = deviceBuffer(ctx, scratch.wideIndex);
   // The identities of min (lo) and max (hi) as order-preserving uints.
   const std::array<uint32_t, 6> emptyBounds{0xFFFFFFFFu, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0u, 0u};
   centroidBounds.upload(emptyBounds);
@@ -239,7 +286,7 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   uint32_t wideCount = 0;
   wideIndex.download(&wideCount, sizeof(wideCount), uint64_t(binaryNodeCount) * 4);
-  vk::Buffer nodes = deviceBuffer(ctx, "bvh nodes", uint64_t(wideCount) * sizeof(BvhNodeRecord));
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount).nodes);
   const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
     cmd.dispatch(wideNodes, {&binaryNodes, &wideIndex, &nodes}, vk::pushConstants(binaryNodeCount),
                  groupsFor(ctx, binaryNodeCount, kElementLocalSize, "wide nodes"));
@@ -259,8 +306,8 @@ void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vec
   }
   if (keys.empty()) return;
   const uint32_t count = uint32_t(keys.size());
-  vk::Buffer keyBuffer = deviceBuffer(ctx, "radix sort keys", uint64_t(count) * 4);
-  vk::Buffer valueBuffer = deviceBuffer(ctx, "radix sort values", uint64_t(count) * 4);
+  vk::Buffer keyBuffer = deviceBuffer(ctx, {"radix sort keys", uint64_t(count) * 4});
+  vk::Buffer valueBuffer = deviceBuffer(ctx, {"radix sort values", uint64_t(count) * 4});
   keyBuffer.upload(keys);
   valueBuffer.upload(values);
   requireSubgroupArithmetic(ctx);

@@ -10,6 +10,7 @@
 #include "geometry/lbvh.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
+#include "vk/memory_plan.h"
 
 namespace hairvk {
 
@@ -33,6 +34,23 @@ struct GpuBvh {
   // The tree as buildLbvh returns it, for checkBvh and comparisons.
   Bvh download() const;
 };
+
+// The device buffers buildLbvhOnGpu makes for `segmentCount` segments over
+// `pointCount` points, with the sizes it makes them with, so that a caller
+// can check the memory before the build (vk::checkMemoryPlan): the GpuBvh's,
+// alive as long as it is, and the build's scratch, alive until it returns
+// (none for fewer than two segments). The wide nodes are all alive at the
+// build's end. How many wide nodes the collapse makes is known only after
+// it: by default the plan takes the most it can make, one per binary node
+// (about twice the usual count), so a plan made before the build is an upper
+// bound by at most that; GpuBvh::nodeCount makes it exact.
+inline constexpr uint64_t kMostWideNodes = ~uint64_t(0);
+struct LbvhBuildBuffers {
+  vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint;
+  std::vector<vk::PlannedBuffer> scratch;
+  std::vector<vk::PlannedBuffer> bvh() const { return {nodes, pointRadius, segmentFirstPoint}; }
+};
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount = kMostWideNodes);
 
 // Runs the six passes of shaders/bvh_build.glsl in two submissions (the
 // wide-node count is read back between them to size the node buffer); the

@@ -15,12 +15,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "render/cpu_renderer.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "vk/context.h"
+#include "vk/memory_plan.h"
 
 namespace hairvk {
 
@@ -59,7 +61,8 @@ class GpuRenderer {
   void updateShading(const RenderScene& scene);
   void restart();
 
-  // Adds `samples` samples to every pixel.
+  // Adds `samples` samples to every pixel. When it throws, the film holds
+  // the whole samples (passes) finished before the failure.
   void addSamples(uint32_t samples);
   // Traces the next chunk of the current pass, then more while fewer than
   // `pathBudget` paths were traced; a pass is one sample of every pixel.
@@ -82,6 +85,9 @@ class GpuRenderer {
   // Samples of every pixel one chunk holds: several when the whole image
   // fits the pool, else 1 (the image takes several chunks per sample).
   uint32_t samplesPerChunk() const;
+  // The most device memory its buffers take at once, by its plan
+  // (gpuRendererMemoryPlan) made exact by the built BVH's wide-node count.
+  uint64_t plannedPeakDeviceBytes() const;
 
  private:
   struct State;
@@ -106,9 +112,33 @@ struct GpuRender {
   // The most device memory held at once during the render (BVH build,
   // scene, pool, staging), from the context's buffer accounting.
   uint64_t peakDeviceBytes = 0;
+  uint64_t plannedPeakDeviceBytes = 0;  // as GpuRenderer::plannedPeakDeviceBytes
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
 };
 
+// The device buffers a GpuRenderer makes for `scene`, by the phases in which
+// they are alive together: building the BVH (the BVH and the build's
+// scratch, lbvhBuildBuffers), then rendering (the BVH, the scene's records,
+// the path pool). The sizes are those the renderer allocates with, and it
+// checks them against the device (vk::checkMemoryPlan) before allocating
+// any. Made before the BVH is built, it counts the most wide nodes the build
+// could make (lbvhBuildBuffers), an upper bound. Not in it: the staging
+// buffers of uploads and downloads, which only devices whose device-local
+// memory is not mappable use, one at a time.
+std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
+                                                   const GpuRendererSettings& settings);
+
+// A Vulkan failure (device lost, out of memory, ...) that ended renderGpu
+// after the renderer was made: the error's message, and the render of the
+// passes finished before it (0 samples per pixel when none had).
+struct GpuRenderFailure : vk::VulkanError {
+  GpuRenderFailure(const vk::VulkanError& cause, GpuRender finishedPasses)
+      : vk::VulkanError(cause), finished(std::move(finishedPasses)) {}
+  GpuRender finished;
+};
+
+// Throws GpuRenderFailure when a pass fails, vk::VulkanError when the
+// renderer cannot be made.
 GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
                     const IntegratorDesc& integrator, const GpuRenderOptions& options);
 

@@ -135,10 +135,16 @@ class Context {
   void setObjectName(VkObjectType type, uint64_t handle, const std::string& name) const;
 
  private:
-  friend class CommandList;  // allocates from the command pool, marks broken
+  friend class CommandList;  // allocates from the command pool, marks broken, counts submissions
 
   void create(const ContextOptions& options);
   void destroy();
+  // Test hook (docs/robustness.md): with HAIRVK_INJECT_VK_ERROR=<n>:device-lost
+  // or <n>:out-of-device-memory in the environment, the n-th queue submission
+  // of this context (counting from 1) reports that VkResult instead of
+  // running. Called once per submission: the result to report, VK_SUCCESS
+  // to submit for real.
+  VkResult injectedSubmitResult();
   static VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(
       VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
       const VkDebugUtilsMessengerCallbackDataEXT* data, void* self);
@@ -158,6 +164,9 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<size_t> validationMessages_{0};
   bool broken_ = false;
+  uint64_t submissions_ = 0;
+  uint64_t faultySubmission_ = 0;  // 0: none
+  VkResult injectedResult_ = VK_SUCCESS;
   uint64_t deviceBytesInUse_ = 0;
   uint64_t peakDeviceBytes_ = 0;
 };
