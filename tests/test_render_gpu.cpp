@@ -161,24 +161,29 @@ TEST_F(GpuRendererTest, EveryShippedSceneIsFinite) {
 // same pool at 8x8 x 1 spp and 48x48 x 4 spp peaks alike (up to the
 // staging copies of one chunk's sums, which devices without mappable device
 // memory make; none on lavapipe), a 4x pool higher by at least the pool's
-// own growth.
+// own growth. The pools are large enough that rendering, not the BVH
+// build, is the peak (checked on the plan).
 TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
+  constexpr uint32_t kPool = 16384, kBiggerPool = 4 * kPool;
   auto peak = [&](uint32_t size, uint32_t spp, uint32_t pool) {
     const Scene scene = smallScene("furball", size);
     GpuRenderOptions options;
     options.spp = spp;
     options.settings.poolSize = pool;
-    return renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).peakDeviceBytes;
+    const RenderScene renderScene = buildRenderScene(scene);
+    const std::vector<vk::MemoryPhase> phases = gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings);
+    EXPECT_GT(phases[1].bytes(), phases[0].bytes()) << "the BVH build peaks at pool " << pool;
+    return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).peakDeviceBytes;
   };
-  const uint64_t small = peak(8, 1, 4096);
-  const uint64_t large = peak(48, 4, 4096);
-  const uint64_t biggerPool = peak(8, 1, 16384);
+  const uint64_t small = peak(8, 1, kPool);
+  const uint64_t large = peak(48, 4, kPool);
+  const uint64_t biggerPool = peak(8, 1, kBiggerPool);
   EXPECT_GT(small, 0u);
   // The film's pixels never reach the device: only the chunk (<= pool) does.
   EXPECT_GE(large, small);
-  EXPECT_LE(large - small, uint64_t(4096) * 2 * 16);
+  EXPECT_LE(large - small, uint64_t(kPool) * 2 * 16);
   // About 250 bytes a path (the pool's buffers and the chunk sums).
-  EXPECT_GE(biggerPool - small, uint64_t(16384 - 4096) * 200);
+  EXPECT_GE(biggerPool - small, uint64_t(kBiggerPool - kPool) * 200);
 }
 
 // The preview's bounded steps (advance) trace the same chunks as whole
