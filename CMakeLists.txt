@@ -48,6 +48,29 @@ target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
 target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
                       ${CMAKE_DL_LIBS})
 
+# Embree 3: an optional benchmark dependency. With it `hairvk bench trace`
+# measures Embree on the same curves and rays side by side, the yardstick the
+# performance targets are stated in (docs/performance.md); nothing else uses it.
+set(HAIRVK_BENCH_EMBREE AUTO CACHE STRING "Embree 3 comparison in hairvk bench trace: AUTO (when found), ON, OFF")
+set_property(CACHE HAIRVK_BENCH_EMBREE PROPERTY STRINGS AUTO ON OFF)
+if(HAIRVK_BENCH_EMBREE STREQUAL "ON")
+  find_package(embree 3 REQUIRED)
+elseif(HAIRVK_BENCH_EMBREE STREQUAL "AUTO")
+  find_package(embree 3 QUIET)
+elseif(NOT HAIRVK_BENCH_EMBREE STREQUAL "OFF")
+  message(FATAL_ERROR "HAIRVK_BENCH_EMBREE is '${HAIRVK_BENCH_EMBREE}'; expected AUTO, ON or OFF")
+endif()
+if(embree_FOUND AND NOT HAIRVK_BENCH_EMBREE STREQUAL "OFF")
+  set(HAIRVK_WITH_EMBREE ON)
+  target_sources(hairvk_core PRIVATE host/geometry/embree_trace.cpp)
+  target_link_libraries(hairvk_core PUBLIC embree)
+  target_compile_definitions(hairvk_core PUBLIC HAIRVK_WITH_EMBREE)
+  message(STATUS "hairvk: bench trace compares with Embree ${embree_VERSION}")
+else()
+  set(HAIRVK_WITH_EMBREE OFF)
+  message(STATUS "hairvk: bench trace without Embree (Debian: libembree-dev; HAIRVK_BENCH_EMBREE=${HAIRVK_BENCH_EMBREE})")
+endif()
+
 include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
 
 add_executable(hairvk host/main.cpp)

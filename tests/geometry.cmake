@@ -16,3 +16,9 @@ hairvk_add_gtest(test_geometry_cubic test_geometry_cubic.cpp)
 
 # `hairvk bench trace`'s flags, on a tiny model (needs the Vulkan device).
 hairvk_add_gtest(test_cli_bench test_cli_bench.cpp)
+
+# Embree's hits against ours on the same curves and rays, so bench trace's
+# side-by-side rays/s compare the same work (only with HAIRVK_WITH_EMBREE).
+if(HAIRVK_WITH_EMBREE)
+  hairvk_add_gtest(test_embree_agreement test_embree_agreement.cpp)
+endif()

@@ -1,5 +1,7 @@
 // hairvk bench trace: LBVH build time, BVH memory and ray throughput on a
-// Vulkan device and on the CPU reference, per hair model and curve mode.
+// Vulkan device and on the CPU reference, per hair model and curve mode;
+// built with Embree (HAIRVK_WITH_EMBREE), Embree's build time and rays/s on
+// the same curves and rays beside them (docs/performance.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -7,6 +9,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli.h"
@@ -18,6 +21,11 @@
 #include "geometry/hair_file.h"
 #include "geometry/trace.h"
 #include "vk/context.h"
+#ifdef HAIRVK_WITH_EMBREE
+#include <embree3/rtcore_config.h>
+
+#include "geometry/embree_trace.h"
+#endif
 
 namespace hairvk {
 namespace {
@@ -36,6 +44,13 @@ BenchModel generatedModel(const std::string& generator, uint32_t strands, uint32
   HairGeneratorParams params;
   params.strandCount = strands;
   params.pointsPerStrand = segmentsPerStrand + 1;
+  if (generator == "furball") {
+    // The fur ball the peers' Embree and Cycles figures were measured on
+    // (docs/performance.md; scenes/bench/furball_peer.json renders it).
+    params.length = 0.3f;
+    params.rootRadius = 0.003f;
+    params.tipRadius = 0.0015f;
+  }
   const std::string name = generator + " " + std::to_string(strands) + "x" + std::to_string(segmentsPerStrand);
   if (generator == "furball") return {name, generateFurBall(params)};
   if (generator == "straight") return {name, generateStraightHair(params)};
@@ -60,6 +75,7 @@ bool sameTree(const Bvh& a, const Bvh& b) {
 struct ThroughputRow {
   double deviceRaysPerSecond;
   double cpuRaysPerSecond;
+  double embreeRaysPerSecond = 0;  // HAIRVK_WITH_EMBREE only
 };
 
 // Device rays/s from the kernel's timestamps (wall clock without them).
@@ -76,6 +92,15 @@ ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhVi
   return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuSeconds};
 }
 
+#ifdef HAIRVK_WITH_EMBREE
+// Wall clock on all threads, as the CPU's.
+double embreeRaysPerSecond(const EmbreeCurves& embree, const std::vector<TraceRay>& rays) {
+  const auto start = std::chrono::steady_clock::now();
+  embree.trace(rays);
+  return double(rays.size()) / secondsSince(start);
+}
+#endif
+
 struct ModelResult {
   std::string name;
   CurveMode mode;
@@ -86,6 +111,8 @@ struct ModelResult {
   bool identical;
   size_t cameraRays, secondaryRays;
   ThroughputRow camera, secondary;
+  double embreeBuildMs = 0;  // HAIRVK_WITH_EMBREE only
+  glm::vec3 eye;             // the camera's
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
@@ -109,6 +136,7 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 
   const BvhView view = makeBvhView(cpuBvh, curvesOnly);
   const BoundingSphere sphere = boundingSphere(curves);
+  result.eye = framingEye(sphere.centre, sphere.radius, kFovDegrees);
   const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
   std::vector<TraceHit> cameraHits;
   result.cameraRays = camera.size();
@@ -116,8 +144,34 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   const std::vector<TraceRay> bounces = randomBounceRays(camera, cameraHits, seed);
   result.secondaryRays = bounces.size();
   result.secondary = measureThroughput(ctx, gpuBvh, view, bounces, nullptr);
+#ifdef HAIRVK_WITH_EMBREE
+  const EmbreeCurves embree(curves);
+  result.embreeBuildMs = embree.buildSeconds() * 1e3;
+  result.camera.embreeRaysPerSecond = embreeRaysPerSecond(embree, camera);
+  result.secondary.embreeRaysPerSecond = embreeRaysPerSecond(embree, bounces);
+#endif
   return result;
 }
+
+#ifdef HAIRVK_WITH_EMBREE
+// The same curves and rays in Embree 3 (embree_trace.h), and the device's
+// rays/s over Embree's: the figure the performance targets are stated in.
+void printEmbreeTable(const std::vector<ModelResult>& results, int nameWidth) {
+  std::printf("\nEmbree %d.%d.%d side by side: round linear / round Bezier curves, rtcIntersect1 on %u threads, wall "
+              "clock; ours = the device's rays/s above\n\n",
+              RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s |\n", nameWidth, "model", "curve", "Embree build",
+              "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E");
+  std::printf("|%s|-------------|--------------|-----------------|----------------|-----------------|----------------|\n",
+              std::string(nameWidth + 2, '-').c_str());
+  for (const ModelResult& r : results) {
+    std::printf("| %-*s | %-11s | %9.1f ms | %8.3f Mray/s | %13.3fx | %8.3f Mray/s | %13.3fx |\n", nameWidth,
+                r.name.c_str(), curveModeName(r.mode), r.embreeBuildMs, r.camera.embreeRaysPerSecond * 1e-6,
+                r.camera.deviceRaysPerSecond / r.camera.embreeRaysPerSecond, r.secondary.embreeRaysPerSecond * 1e-6,
+                r.secondary.deviceRaysPerSecond / r.secondary.embreeRaysPerSecond);
+  }
+}
+#endif
 
 void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, CurveFlattening flattening,
                 bool stats) {
@@ -149,9 +203,13 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               deviceName.c_str(), kImageSize, kImageSize,
               double(kFovDegrees));
   for (const ModelResult& r : results) {
-    std::printf("%s, %s: %zu camera rays, %zu bounce rays\n", r.name.c_str(), curveModeName(r.mode), r.cameraRays,
+    std::printf("%s, %s: %zu camera rays (eye at %.6g, %.6g, %.6g), %zu bounce rays\n", r.name.c_str(),
+                curveModeName(r.mode), r.cameraRays, double(r.eye.x), double(r.eye.y), double(r.eye.z),
                 r.secondaryRays);
   }
+#ifdef HAIRVK_WITH_EMBREE
+  printEmbreeTable(results, nameWidth);
+#endif
   if (!stats) return;
   std::printf("\ndevice build stages (ms):\n");
   for (const ModelResult& r : results) {
@@ -169,7 +227,7 @@ int runBenchTraceCommand(const Args& args) {
                         {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance"},
                         {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
-  const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 8, 1, 10000));
+  const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
   const uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xFFFFFFFFu));
   CurveFlattening flattening;
   flattening.maxDepth =
@@ -186,7 +244,7 @@ int runBenchTraceCommand(const Args& args) {
 
   std::vector<BenchModel> models;
   if (!hasModel) {
-    models.push_back(generatedModel("furball", 20000, 8));
+    models.push_back(generatedModel("furball", 20000, 7));
     models.push_back(generatedModel("furball", 62500, 16));  // 1,000,000 segments
   } else if (kGenerators.count(args[0])) {
     models.push_back(generatedModel(args[0], strands, segmentsPerStrand));

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <thread>
 
 #include "embedded_shaders.h"
 #include "shader_math.h"
@@ -63,33 +62,26 @@ std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<
 
 std::vector<TraceHit> traceOnCpu(const BvhView& view, std::span<const TraceRay> rays, TraceMode mode) {
   std::vector<TraceHit> hits(rays.size());
-  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
-  // Interleaved chunks, so that costly regions of the image are shared out.
-  constexpr size_t kChunk = 256;
-  std::vector<std::thread> workers;
-  for (size_t worker = 0; worker < threads; ++worker) {
-    workers.emplace_back([&, worker] {
-      for (size_t begin = worker * kChunk; begin < rays.size(); begin += threads * kChunk) {
-        for (size_t i = begin; i < std::min(begin + kChunk, rays.size()); ++i) {
-          const TraceRay& r = rays[i];
-          f32::CurveRay ray;
-          ray.origin = r.origin;
-          ray.dir = r.dir;
-          hits[i] = toTraceHit(f32::bvhTraverse(view, ray, r.tMin, r.tMax, r.ignoreSegment, mode == TraceMode::AnyHit));
-        }
-      }
-    });
-  }
-  for (std::thread& w : workers) w.join();
+  parallelOverRays(rays.size(), [&](size_t i) {
+    const TraceRay& r = rays[i];
+    f32::CurveRay ray;
+    ray.origin = r.origin;
+    ray.dir = r.dir;
+    hits[i] = toTraceHit(f32::bvhTraverse(view, ray, r.tMin, r.tMax, r.ignoreSegment, mode == TraceMode::AnyHit));
+  });
   return hits;
+}
+
+glm::vec3 framingEye(glm::vec3 sphereCentre, float sphereRadius, float verticalFovDegrees) {
+  // The distance at which the sphere touches the top and bottom of the view.
+  const float distance = sphereRadius / std::sin(glm::radians(verticalFovDegrees) * 0.5f);
+  return sphereCentre - glm::vec3(0.0f, distance, 0.0f);
 }
 
 std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uint32_t width, uint32_t height,
                                  float verticalFovDegrees) {
   const float tanHalfFov = std::tan(glm::radians(verticalFovDegrees) * 0.5f);
-  // Distance at which the sphere touches the top and bottom of the view.
-  const float distance = sphereRadius / std::sin(glm::radians(verticalFovDegrees) * 0.5f);
-  const glm::vec3 eye = sphereCentre - glm::vec3(0.0f, distance, 0.0f);
+  const glm::vec3 eye = framingEye(sphereCentre, sphereRadius, verticalFovDegrees);
   const glm::vec3 forward(0.0f, 1.0f, 0.0f), right(1.0f, 0.0f, 0.0f), up(0.0f, 0.0f, 1.0f);
   const float aspect = float(width) / float(height);
   std::vector<TraceRay> rays(size_t(width) * height);

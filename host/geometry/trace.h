@@ -5,9 +5,11 @@
 // ::flattening on the device, the BvhView's fields on the CPU).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <thread>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -55,9 +57,31 @@ std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<
 
 std::vector<TraceHit> traceOnCpu(const BvhView& view, std::span<const TraceRay> rays, TraceMode mode);
 
+// traceRay(i) for i in [0, count) on one thread per hardware thread, in
+// interleaved chunks so that costly regions of an image are shared out:
+// how traceOnCpu and the Embree comparison (embree_trace.h) spread rays.
+template <class TraceOneRay>
+void parallelOverRays(size_t count, TraceOneRay traceRay) {
+  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
+  constexpr size_t kChunk = 256;
+  std::vector<std::thread> workers;
+  for (size_t worker = 0; worker < threads; ++worker) {
+    workers.emplace_back([&, worker] {
+      for (size_t begin = worker * kChunk; begin < count; begin += threads * kChunk)
+        for (size_t i = begin; i < std::min(begin + kChunk, count); ++i) traceRay(i);
+    });
+  }
+  for (std::thread& w : workers) w.join();
+}
+
+// Where a pinhole camera looking along +y at a sphere's centre stands so
+// that the sphere just fills its vertical field of view: centre -
+// (0, radius / sin(fov / 2), 0). cameraRays' eye; the benchmark scenes
+// (scenes/bench/) put their eye here.
+glm::vec3 framingEye(glm::vec3 sphereCentre, float sphereRadius, float verticalFovDegrees);
+
 // A pinhole camera's primary rays, row-major from the top left: looking
-// along +y from the -y side at the centre of a sphere, which it frames
-// (the sphere fills the vertical field of view), z up.
+// along +y from framingEye at the centre of a sphere, z up.
 std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uint32_t width, uint32_t height,
                                  float verticalFovDegrees);
 
