@@ -16,3 +16,7 @@ target_compile_definitions(test_cli_bench_render PRIVATE HAIRVK_SCENES_DIR="${PR
 # falls like 1/sqrt(spp).
 hairvk_add_gtest(test_render_faults test_render_faults.cpp)
 target_compile_definitions(test_render_faults PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# bench render --time-to-error's measures and the benchmark scenes' cameras
+# (scenes/bench/straight_peer.json reads ../shared/data/straight.hair).
+hairvk_add_gtest(test_render_measure test_render_measure.cpp)
+target_compile_definitions(test_render_measure PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

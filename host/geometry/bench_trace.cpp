@@ -112,7 +112,7 @@ struct ModelResult {
   size_t cameraRays, secondaryRays;
   ThroughputRow camera, secondary;
   double embreeBuildMs = 0;  // HAIRVK_WITH_EMBREE only
-  glm::vec3 eye;             // the camera's
+  BoundingSphere framed;     // what the camera frames
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
@@ -136,7 +136,7 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 
   const BvhView view = makeBvhView(cpuBvh, curvesOnly);
   const BoundingSphere sphere = boundingSphere(curves);
-  result.eye = framingEye(sphere.centre, sphere.radius, kFovDegrees);
+  result.framed = sphere;
   const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
   std::vector<TraceHit> cameraHits;
   result.cameraRays = camera.size();
@@ -203,9 +203,12 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               deviceName.c_str(), kImageSize, kImageSize,
               double(kFovDegrees));
   for (const ModelResult& r : results) {
-    std::printf("%s, %s: %zu camera rays (eye at %.6g, %.6g, %.6g), %zu bounce rays\n", r.name.c_str(),
-                curveModeName(r.mode), r.cameraRays, double(r.eye.x), double(r.eye.y), double(r.eye.z),
-                r.secondaryRays);
+    const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);
+    std::printf("%s, %s: %zu camera rays (eye [%.6g, %.6g, %.6g], target the bounding sphere's centre [%.6g, %.6g, "
+                "%.6g], radius %.6g), %zu bounce rays\n",
+                r.name.c_str(), curveModeName(r.mode), r.cameraRays, double(eye.x), double(eye.y), double(eye.z),
+                double(r.framed.centre.x), double(r.framed.centre.y), double(r.framed.centre.z),
+                double(r.framed.radius), r.secondaryRays);
   }
 #ifdef HAIRVK_WITH_EMBREE
   printEmbreeTable(results, nameWidth);

@@ -1,9 +1,14 @@
 // hairvk bench render: each scene rendered on a Vulkan device by the GPU
 // wavefront renderer and on the CPU reference, as one table of paths and
-// rays per second and the device's time per kernel.
+// rays per second and the device's time per kernel; with --time-to-error,
+// instead, each renderer's error over the hair pixels against a high-spp
+// reference times the square root of its sampling time, beside Cycles'
+// figures (docs/performance.md).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +17,8 @@
 #include "errors.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
+#include "render/image_io.h"
+#include "render/render_measure.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "vk/context.h"
@@ -118,13 +125,134 @@ void printSpecializationTable(const std::vector<SpecializationRow>& rows) {
                 r.generalSeconds / r.specializedSeconds);
 }
 
+// Blender 3.4 Cycles on the CPU (Principled Hair, Chiang; 32 bounces,
+// 256x256) on the scenes of scenes/bench, as the performance issue reports
+// them for this machine kind: camera samples per second, and RMSE over the
+// hair pixels x sqrt(render seconds) against its own 1024-spp image.
+struct PeerFigures {
+  double samplesPerSecond;
+  double timeToError;
+};
+const std::map<std::string, PeerFigures> kCyclesFigures{
+    {"furball_peer", {0.22e6, 0.22}},
+    {"straight_peer", {0.24e6, 0.24}},
+};
+
+struct TimeToErrorRow {
+  std::string scene;
+  Engine engine;
+  uint32_t spp;
+  Measured measured;
+  double rmse;
+  size_t hairPixels;
+};
+
+// The CPU double reference at `referenceSpp` (seed 0x5EF0, as tradeoff's),
+// read from `cacheDir` when an earlier run left it there (the file name
+// holds the scene, resolution and spp), else rendered and, with a
+// `cacheDir`, written there.
+RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
+                              const std::string& cacheDir) {
+  const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
+                                                        "x" + std::to_string(scene.camera.height) + "_" +
+                                                        std::to_string(referenceSpp) + "spp.exr";
+  if (!cached.empty() && fs::exists(cached)) {
+    ExrFile file = readExr(cached);
+    if (file.image.width != scene.camera.width || file.image.height != scene.camera.height ||
+        file.metadata.spp != referenceSpp)
+      throw InputError("bench render: cached reference " + cached + " is not " + std::to_string(scene.camera.width) +
+                       "x" + std::to_string(scene.camera.height) + " at " + std::to_string(referenceSpp) +
+                       " spp; delete it to render it again");
+    std::fprintf(stderr, "bench render: %s: reference from %s\n", name.c_str(), cached.c_str());
+    return file.image;
+  }
+  std::fprintf(stderr, "bench render: %s: reference, CPU double, %u spp\n", name.c_str(), referenceSpp);
+  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
+  RgbImage image = reference.film.mean();
+  if (!cached.empty()) writeImage(cached, image, {referenceSpp, 0x5EF0u, reference.seconds, scene.path});
+  return image;
+}
+
+void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, Resolution resolution, uint32_t referenceSpp) {
+  std::printf("time to error, %ux%u, reference CPU double at %u spp\n\n", resolution.width, resolution.height,
+              referenceSpp);
+  std::printf("| %-14s | %-9s | %5s | %10s | %7s | %16s | %9s | %11s | %11s | %10s | %14s | %9s | %11s |\n", "scene",
+              "renderer", "spp", "sampling s", "setup s", "camera samples/s", "Cycles", "ours/Cycles", "hair pixels",
+              "RMSE hair", "RMSE x sqrt(s)", "Cycles", "ours/Cycles");
+  std::printf("|----------------|-----------|-------|------------|---------|------------------|-----------|"
+              "-------------|-------------|------------|----------------|-----------|-------------|\n");
+  for (const TimeToErrorRow& r : rows) {
+    const double pixels = double(r.measured.film.width) * r.measured.film.height;
+    const double samplesPerSecond = pixels * r.spp / r.measured.seconds;
+    const double timeToError = r.rmse * std::sqrt(r.measured.seconds);
+    const auto peer = kCyclesFigures.find(r.scene);
+    char cycles[4][32] = {"-", "-", "-", "-"};
+    if (peer != kCyclesFigures.end()) {
+      std::snprintf(cycles[0], 32, "%.3f M", peer->second.samplesPerSecond * 1e-6);
+      std::snprintf(cycles[1], 32, "%.3fx", samplesPerSecond / peer->second.samplesPerSecond);
+      std::snprintf(cycles[2], 32, "%.3f", peer->second.timeToError);
+      std::snprintf(cycles[3], 32, "%.3fx", timeToError / peer->second.timeToError);
+    }
+    std::printf("| %-14s | %-9s | %5u | %10.3f | %7.2f | %14.3f M | %9s | %11s | %11zu | %10.4f | %14.4f | %9s | %11s |\n",
+                r.scene.c_str(), engineName(r.engine), r.spp, r.measured.seconds, r.measured.setupSeconds,
+                samplesPerSecond * 1e-6, cycles[0], cycles[1], r.hairPixels, r.rmse, timeToError, cycles[2], cycles[3]);
+  }
+  std::printf("\nsampling s: sampling alone, wall clock (GPU: timeSampling, after a warm-up sample); setup s: records, "
+              "BVH and on the GPU its upload and pipelines, not counted.\ncamera samples/s: width x height x spp over "
+              "sampling s (ours/Cycles >= 1 is faster).\nhair pixels: those whose camera ray through the pixel centre "
+              "meets hair first. RMSE hair: over their RGB channels, against the reference.\nRMSE x sqrt(s): "
+              "time to error, the same at any spp for an unbiased renderer (ours/Cycles <= 1 meets the target); "
+              "one seed, so a few percent of noise.\nCycles: Blender 3.4 on this machine kind (the performance "
+              "issue), for the scenes of scenes/bench.\n");
+}
+
+int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths) {
+  const Resolution resolution = options.resolution("--res", {256, 256});
+  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
+  const uint32_t referenceSpp = uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24));
+  const std::string cacheDir = options.get("--reference-dir", "");
+  if (!cacheDir.empty()) {
+    std::error_code error;
+    fs::create_directories(cacheDir, error);
+    if (!fs::is_directory(cacheDir))
+      throw InputError("bench render: --reference-dir: " + cacheDir + " is not a directory that can be made" +
+                       (error ? " (" + error.message() + ")" : ""));
+  }
+  vk::ContextOptions contextOptions;
+  contextOptions.deviceSelector = options.get("--device", "");
+  vk::Context context(contextOptions);
+  std::vector<TimeToErrorRow> rows;
+  for (const fs::path& path : scenePaths) {
+    Scene scene = loadScene(path.string());
+    scene.camera.width = resolution.width;
+    scene.camera.height = resolution.height;
+    const std::string name = path.stem().string();
+    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir);
+    const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
+    const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
+    for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
+      std::fprintf(stderr, "bench render: %s: %s, %u spp\n", name.c_str(), engineName(engine), spp);
+      Measured measured = measureRender(scene, engine, spp, scene.film.seed, &context);
+      const double rmse = rmseOver(measured.film.mean(), reference, hair);
+      rows.push_back({name, engine, spp, std::move(measured), rmse, hairPixels});
+    }
+  }
+  printTimeToErrorTable(rows, resolution, referenceSpp);
+  return exitStatusAfterValidation(context, 0);
+}
+
 }  // namespace
 
 int runBenchRenderCommand(const Args& args) {
-  const Options options("bench render", args, {"--res", "--spp", "--device", "--scene", "--scenes"});
+  const Options options("bench render", args,
+                        {"--res", "--spp", "--device", "--scene", "--scenes", "--reference-spp", "--reference-dir"},
+                        {"--time-to-error"});
+  if (!options.has("--time-to-error") && (options.has("--reference-spp") || options.has("--reference-dir")))
+    throw InputError("bench render: --reference-spp and --reference-dir go with --time-to-error");
+  const std::vector<fs::path> scenePaths = benchScenes(options);
+  if (options.has("--time-to-error")) return runTimeToError(options, scenePaths);
   const Resolution resolution = options.resolution("--res", {128, 128});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 8, 1, 1u << 24));
-  const std::vector<fs::path> scenePaths = benchScenes(options);
 
   vk::ContextOptions contextOptions;
   contextOptions.deviceSelector = options.get("--device", "");

@@ -5,8 +5,6 @@
 // the reference as CSV (tools/plot_tradeoff.py draws error against time
 // with the Pareto front). docs/tradeoff.md reads the results.
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -19,10 +17,8 @@
 #include "commands.h"
 #include "errors.h"
 #include "output_file.h"
-#include "render/cpu_renderer.h"
-#include "render/gpu_renderer.h"
 #include "render/image_io.h"
-#include "render/render_scene.h"
+#include "render/render_measure.h"
 #include "render/scene.h"
 #include "vk/context.h"
 
@@ -46,47 +42,6 @@ const char* kTradeoffHelp =
     "reference as EXR (DIR/reference.exr, the row's file in the CSV's image column) for perceptual\n"
     "metrics (tools/flip_tradeoff.py).\n";
 
-// Relative MSE (x - r)^2 / (r^2 + kRelMseEpsilon) over pixel channels: the
-// epsilon keeps dark pixels from dominating (as in the denoising
-// literature's relMSE).
-constexpr double kRelMseEpsilon = 1e-2;
-
-double relativeMse(const Film& image, const Film& reference) {
-  double sum = 0;
-  for (size_t i = 0; i < reference.sum.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double r = reference.sum[i][c] / reference.samplesPerPixel;
-      const double x = image.sum[i][c] / image.samplesPerPixel;
-      sum += (x - r) * (x - r) / (r * r + kRelMseEpsilon);
-    }
-  return sum / double(3 * reference.sum.size());
-}
-
-// The reference's own expected relative MSE: its per-pixel variance of the
-// mean in the same measure, the floor under every error measured here.
-double referenceNoise(const Film& reference) {
-  const double n = reference.samplesPerPixel;
-  double sum = 0;
-  for (size_t i = 0; i < reference.sum.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double mean = reference.sum[i][c] / n;
-      const double variance = std::max(0.0, reference.sumSquares[i][c] / n - mean * mean) * n / (n - 1);
-      sum += variance / n / (mean * mean + kRelMseEpsilon);
-    }
-  return sum / double(3 * reference.sum.size());
-}
-
-enum class Engine { Gpu, CpuFloat, CpuDouble };
-
-const char* engineName(Engine engine) {
-  switch (engine) {
-    case Engine::Gpu: return "gpu";
-    case Engine::CpuFloat: return "cpu-float";
-    case Engine::CpuDouble: return "cpu-double";
-  }
-  return "";
-}
-
 struct Setting {
   std::string knob;
   std::string value;
@@ -94,40 +49,6 @@ struct Setting {
   uint32_t spp;
   std::function<void(Scene&)> apply = [](Scene&) {};
 };
-
-// seconds: sampling alone (timeSampling); setupSeconds: the scene's records
-// and BVH, and on the GPU its upload, BVH build and pipelines. Compiling
-// takes seconds per set of specialization constants on lavapipe and would
-// hide what the knobs cost per sample at trade-off sizes.
-struct Measured {
-  Film film;
-  double seconds;
-  double setupSeconds;
-};
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-Measured render(const Scene& scene, Engine engine, uint32_t spp, uint32_t seed, vk::Context* context) {
-  const auto start = std::chrono::steady_clock::now();
-  const RenderScene renderScene = buildRenderScene(scene);
-  if (engine == Engine::Gpu) {
-    GpuRendererSettings settings;
-    settings.seed = seed;
-    GpuRenderer renderer(*context, renderScene, scene.camera, scene.integrator, settings);
-    const double setup = secondsSince(start);
-    const double sampling = timeSampling(renderer, spp);
-    return {renderer.film(), sampling, setup};
-  }
-  const double setup = secondsSince(start);
-  CpuRenderOptions options;
-  options.spp = spp;
-  options.seed = seed;
-  options.precision = engine == Engine::CpuDouble ? Precision::Double : Precision::Float;
-  CpuRender cpu = renderCpu(renderScene, scene.camera, scene.integrator, options);
-  return {std::move(cpu.film), cpu.stats.seconds, setup};
-}
 
 void setCurveMode(Scene& scene, CurveMode mode) {
   for (ObjectDesc& o : scene.objects)
@@ -222,7 +143,7 @@ int runTradeoffCommand(const Args& allArgs) {
   vk::Context context(contextOptions);
 
   std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
-  const Measured reference = render(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
+  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   const double floor = referenceNoise(reference.film);
   if (!imageDir.empty()) writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
 
@@ -233,7 +154,7 @@ int runTradeoffCommand(const Args& allArgs) {
   for (const Setting& setting : settings) {
     Scene variant = scene;
     setting.apply(variant);
-    const Measured m = render(variant, setting.engine, setting.spp, 1, &context);
+    const Measured m = measureRender(variant, setting.engine, setting.spp, 1, &context);
     const double error = relativeMse(m.film, reference.film);
     std::fprintf(stderr, "tradeoff: %-15s %-12s %-10s %5u spp %8.3f s  relMSE %.3g\n", setting.knob.c_str(),
                  setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds, error);

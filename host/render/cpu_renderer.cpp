@@ -110,4 +110,18 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
   return render;
 }
 
+std::vector<bool> pixelsSeeingHairFirst(const RenderScene& scene, const CameraDesc& camera) {
+  const RenderSceneView view = scene.view();
+  const f32::PinholeCamera pinhole = f32::cameraFor(camera);
+  std::vector<bool> hair(size_t(camera.width) * camera.height);
+  for (uint32_t y = 0; y < camera.height; ++y)
+    for (uint32_t x = 0; x < camera.width; ++x) {
+      const glm::vec2 film((float(x) + 0.5f) / float(camera.width), (float(y) + 0.5f) / float(camera.height));
+      const f32::SurfaceHit hit = f32::sceneClosestHit(view, pinhole.eye, f32::pinholeCameraRay(pinhole, film),
+                                                       f32::REAL_MAX, f32::PRIMITIVE_NONE);
+      hair[size_t(y) * camera.width + x] = hit.kind == f32::SURFACE_HAIR;
+    }
+  return hair;
+}
+
 }  // namespace hairvk

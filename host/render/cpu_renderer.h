@@ -58,4 +58,10 @@ struct CpuRender {
 CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const IntegratorDesc& integrator,
                     const CpuRenderOptions& options);
 
+// Per pixel (row-major, top row first): whether the camera ray through the
+// pixel's centre meets hair first (float, the renderers' own camera and
+// intersection). The "hair pixels" whose error bench render --time-to-error
+// reports: defined by the geometry, not by a rendered image.
+std::vector<bool> pixelsSeeingHairFirst(const RenderScene& scene, const CameraDesc& camera);
+
 }  // namespace hairvk

@@ -14,6 +14,7 @@ set(HAIRVK_RENDER_SOURCES
   host/render/gpu_renderer.cpp
   host/render/cmd_render.cpp
   host/render/bench_render.cpp
+  host/render/render_measure.cpp
   host/render/cmd_tradeoff.cpp
 )
 set(HAIRVK_RENDER_KERNELS

@@ -1,0 +1,72 @@
+// What bench render --time-to-error measures: the RMSE over a pixel mask,
+// the hair pixels (camera ray through the pixel centre meets hair first),
+// and the benchmark scenes' cameras, which must be the framing their
+// comments derive (fitted to the bounding sphere, 30 degrees, -y, z up).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "geometry/trace.h"
+#include "render/cpu_renderer.h"
+#include "render/render_measure.h"
+#include "render/render_scene.h"
+#include "render/scene.h"
+
+namespace hairvk {
+namespace {
+
+RgbImage image(std::vector<glm::vec3> pixels) {
+  return RgbImage{uint32_t(pixels.size()), 1, std::move(pixels)};
+}
+
+TEST(RmseOver, AveragesSquaredChannelErrorsOfTheMaskedPixelsOnly) {
+  const RgbImage reference = image({glm::vec3(1), glm::vec3(0), glm::vec3(5)});
+  const RgbImage rendered = image({glm::vec3(1, 2, 3), glm::vec3(0), glm::vec3(-100)});
+  // Pixel 0: errors 0, 1, 2; pixel 1: none; pixel 2 is masked out.
+  EXPECT_DOUBLE_EQ(rmseOver(rendered, reference, {true, true, false}), std::sqrt(5.0 / 6.0));
+  EXPECT_DOUBLE_EQ(rmseOver(rendered, reference, {false, false, false}), 0.0);
+}
+
+TEST(HairPixels, AreThoseWhoseCentreRayMeetsHairBeforeAnythingElse) {
+  // A dense fur ball with an opaque sphere in front of its centre.
+  const Scene scene = parseScene(R"({
+    "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 40,
+               "resolution": [33, 33]},
+    "materials": {"hair": {"type": "hair", "sigma_a": [0.5, 0.5, 0.5]}, "grey": {"type": "diffuse"}},
+    "objects": [
+      {"type": "hair", "generator": {"type": "furball", "strands": 20000, "points_per_strand": 4, "length": 0.3},
+       "material": "hair"},
+      {"type": "sphere", "center": [0, 0, 2], "radius": 0.3, "material": "grey"}
+    ]})",
+                                 "inline.json");
+  const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
+  ASSERT_EQ(hair.size(), 33u * 33u);
+  EXPECT_FALSE(hair[16 * 33 + 16]) << "the sphere hides the centre";
+  EXPECT_FALSE(hair[0]) << "the corner sees nothing";
+  const size_t count = size_t(std::count(hair.begin(), hair.end(), true));
+  EXPECT_GT(count, 33u * 33u / 8) << "the fur ball fills much of the view";
+}
+
+// scenes/bench/*.json: eye and target as framingEye puts them for the
+// bounding sphere of the hair as linear segments (the numbers `hairvk bench
+// trace MODEL --curve linear` prints), 30 degrees, z up.
+TEST(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
+  for (const char* name : {"furball_peer.json", "straight_peer.json"}) {
+    SCOPED_TRACE(name);
+    Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/bench/") + name);
+    for (ObjectDesc& object : scene.objects) object.curveMode = CurveMode::Linear;
+    const BoundingSphere sphere = boundingSphere(buildRenderScene(scene).hairCurves);
+    const glm::dvec3 eye(framingEye(sphere.centre, sphere.radius, 30.0f));
+    const double tolerance = 1e-5 * sphere.radius;
+    EXPECT_LT(glm::length(scene.camera.eye - eye), tolerance);
+    EXPECT_LT(glm::length(scene.camera.target - glm::dvec3(sphere.centre)), tolerance);
+    EXPECT_EQ(scene.camera.up, glm::dvec3(0, 0, 1));
+    EXPECT_EQ(scene.camera.vfovDeg, 30.0);
+    EXPECT_EQ(scene.camera.width, 256u);
+    EXPECT_EQ(scene.camera.height, 256u);
+  }
+}
+
+}  // namespace
+}  // namespace hairvk
