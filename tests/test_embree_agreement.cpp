@@ -9,7 +9,7 @@
 // - Hit or miss may differ only for rays that graze a silhouette, where the
 //   two surfaces part by rounding (linear) or by the flattening (cubic): at
 //   most 1% of the rays (measured: 0 of 25600 camera rays and 10 of 5772
-//   bounces linear; 32 and 38 cubic).
+//   bounces linear; 15 and 38 cubic).
 // - t, where both hit: the hit points lie on two surfaces at most d apart
 //   along the normal, and t moves by d / sin(a) at incidence a; we bound it
 //   for a > 10 degrees. Linear: both are the convex hull of the end balls
@@ -19,7 +19,7 @@
 //   exceed it (grazing bounces; measured 0.7%). Cubic: d = sqrt(2) x
 //   tolerance x r, the flattening bound (curve_cubic.glsl; 0.0625 x 0.003 x
 //   1.42 = 2.7e-4, so t within 1.5e-3), with 4% allowed beyond (measured
-//   2.1% camera, 2.5% bounces, nearly all by more than 0.02, i.e. another
+//   2.4% camera, 2.5% bounces, nearly all by more than 0.02, i.e. another
 //   fibre): Embree sweeps a circle normal to the Bezier curve, so its
 //   strands end flat and its joints have no ball, where the flattening
 //   keeps ours; rays at tips and bends then meet a different fibre.

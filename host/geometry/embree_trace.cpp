@@ -12,7 +12,7 @@ namespace hairvk {
 namespace {
 
 // Continuing rays carry their ignored segment in RTCRay::id (free for the
-// application), so the filter needs no context of its own.
+// application), so the filter needs no data beyond the ray.
 void dropContinuingRaySelfHits(const RTCFilterFunctionNArguments* args) {
   RTCRayN* ray = args->ray;
   RTCHitN* hit = args->hit;
@@ -49,11 +49,12 @@ EmbreeCurves::EmbreeCurves(const HairCurves& curves) : device_(rtcNewDevice(null
   // points start at 4 i (HairCurves).
   for (size_t i = 0; i < curves.segmentCount(); ++i)
     firstPoints[i] = linear ? curves.segmentFirstPoint[i] : uint32_t(4 * i);
-  rtcSetGeometryIntersectFilterFunction(geometry, dropContinuingRaySelfHits);
   rtcCommitGeometry(geometry);
 
   const auto start = std::chrono::steady_clock::now();
   scene_ = rtcNewScene(device_);
+  // The filter runs per ray from its context, so camera rays run none.
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);
   rtcCommitScene(scene_);
@@ -72,6 +73,7 @@ std::vector<TraceHit> EmbreeCurves::trace(std::span<const TraceRay> rays) const 
     const TraceRay& r = rays[i];
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    if (r.ignoreSegment != kNoSegment) context.filter = dropContinuingRaySelfHits;
     RTCRayHit rayHit{};
     rayHit.ray.org_x = r.origin.x;
     rayHit.ray.org_y = r.origin.y;

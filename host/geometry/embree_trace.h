@@ -29,8 +29,8 @@ class EmbreeCurves {
   double buildSeconds() const { return buildSeconds_; }
 
   // Closest hits by rtcIntersect1 on all hardware threads (parallelOverRays,
-  // as traceOnCpu). A ray with an ignoreSegment is a continuing ray: an
-  // intersection filter drops hits on that segment and every exit (a
+  // as traceOnCpu). A ray with an ignoreSegment is a continuing ray: a
+  // filter in its context drops hits on that segment and every exit (a
   // geometric normal along the ray), Embree's nearest to this renderer's
   // "entries only, from where the ray leaves its fibre" (bvh_traverse.glsl).
   // TraceHit::h is 0: Embree reports no offset across the fibre.
