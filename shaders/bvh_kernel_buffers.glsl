@@ -35,17 +35,6 @@ struct BvhNodeRecord {
   uvec4 child;
 };
 
-BvhBinaryNode bvhBinaryNodeFromRecord(BvhBinaryNodeRecord record) {
-  BvhBinaryNode node;
-  node.box[0].lo = record.lo0;
-  node.box[0].hi = record.hi0;
-  node.box[1].lo = record.lo1;
-  node.box[1].hi = record.hi1;
-  node.child[0] = record.child0;
-  node.child[1] = record.child1;
-  return node;
-}
-
 BvhNodeRecord bvhNodeRecordFrom(BvhWideNode node) {
   BvhNodeRecord record;
   record.origin = node.origin;
@@ -89,6 +78,27 @@ uint orderedUintFromFloat(float value) {
 float floatFromOrderedUint(uint ordered) {
   return uintBitsToFloat((ordered & 0x80000000u) != 0u ? ordered & 0x7FFFFFFFu : ~ordered);
 }
+
+#ifdef BVH_BINARY_NODES_BINDING
+// The build's binary nodes read as four uvec4 words each (vector loads, as
+// for the wide nodes below), for the collapse's bvhBinaryNodeAt.
+layout(std430, binding = BVH_BINARY_NODES_BINDING) readonly buffer BinaryNodeWords { uvec4 binaryNodeWords[]; };
+
+BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
+  uvec4 lo0 = binaryNodeWords[4u * nodeIndex];
+  uvec4 hi0 = binaryNodeWords[4u * nodeIndex + 1u];
+  uvec4 lo1 = binaryNodeWords[4u * nodeIndex + 2u];
+  uvec4 hi1 = binaryNodeWords[4u * nodeIndex + 3u];
+  BvhBinaryNode node;
+  node.box[0].lo = uintBitsToFloat(lo0.xyz);
+  node.box[0].hi = uintBitsToFloat(hi0.xyz);
+  node.box[1].lo = uintBitsToFloat(lo1.xyz);
+  node.box[1].hi = uintBitsToFloat(hi1.xyz);
+  node.child[0] = lo0.w;
+  node.child[1] = hi0.w;
+  return node;
+}
+#endif
 
 #ifdef BVH_NODES_BINDING
 // Read as four uvec4 words (BvhNodeRecord's layout): vector loads, much

@@ -10,18 +10,14 @@ layout(local_size_x_id = 0) in;
 #include "glsl_prelude.glsl"
 #include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
+#define BVH_BINARY_NODES_BINDING 0
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer BinaryNodes { BvhBinaryNodeRecord binaryNodes[]; };
 layout(std430, binding = 1) readonly buffer Levels { BvhLevelRecord levels[]; };
 layout(std430, binding = 2) readonly buffer LevelNodes { uint levelNodes[]; };
 // 1 for a wide node, by binary node; 0 before the pass.
 layout(std430, binding = 3) buffer WideMarks { uint wideMarks[]; };
 layout(push_constant) uniform Push { uint level; };
-
-BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
-  return bvhBinaryNodeFromRecord(binaryNodes[nodeIndex]);
-}
 
 void main() {
   uint index = gl_GlobalInvocationID.x;

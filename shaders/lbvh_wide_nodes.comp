@@ -9,16 +9,12 @@ layout(local_size_x_id = 0) in;
 #include "glsl_prelude.glsl"
 #include "bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
+#define BVH_BINARY_NODES_BINDING 0
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer BinaryNodes { BvhBinaryNodeRecord binaryNodes[]; };
 layout(std430, binding = 1) readonly buffer WideIndex { uint wideIndex[]; };
 layout(std430, binding = 2) writeonly buffer WideNodes { BvhNodeRecord wideNodes[]; };
 layout(push_constant) uniform Push { uint binaryNodeCount; };
-
-BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
-  return bvhBinaryNodeFromRecord(binaryNodes[nodeIndex]);
-}
 
 void main() {
   uint node = gl_GlobalInvocationID.x;
