@@ -111,8 +111,9 @@ TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
 }
 
 // A model whose binary build nodes are just over maxStorageBufferRange
-// (128 MiB on lavapipe: about 2.1M segments) fails with an error naming the
-// node buffer, its size and the limit.
+// (128 MiB on lavapipe: about 2.1M segments) fails before the build
+// allocates anything, with the memory plan's error naming the node buffer,
+// its size, the limit and the excess.
 TEST_F(GpuGeometryTest, BuildRejectsNodesBeyondStorageBufferRange) {
   const uint64_t limit = ctx().limits().maxStorageBufferRange;
   const uint64_t nodeCount = limit / sizeof(BvhBinaryNodeRecord) + 1;
@@ -123,16 +124,17 @@ TEST_F(GpuGeometryTest, BuildRejectsNodesBeyondStorageBufferRange) {
   const HairCurves curves = makeHairCurves(generateStraightHair(params), CurveMode::Linear);
   ASSERT_GT(curves.segmentCount() - 1, limit / sizeof(BvhBinaryNodeRecord));
   const uint64_t nodeBytes = uint64_t(curves.segmentCount() - 1) * sizeof(BvhBinaryNodeRecord);
+  ctx().resetPeakDeviceBytes();
+  const uint64_t inUse = ctx().deviceBytesInUse();
   try {
     buildLbvhOnGpu(ctx(), curves);
     FAIL() << "no error for " << nodeBytes << " bytes of nodes";
   } catch (const vk::VulkanError& error) {
-    const std::string message = error.what();
-    EXPECT_NE(message.find("'bvh binary nodes (build scratch)'"), std::string::npos) << message;
-    EXPECT_NE(message.find(std::to_string(nodeBytes) + " bytes"), std::string::npos) << message;
-    EXPECT_NE(message.find("maxStorageBufferRange"), std::string::npos) << message;
-    EXPECT_NE(message.find(std::to_string(limit) + " bytes"), std::string::npos) << message;
+    EXPECT_EQ(std::string(error.what()), "bvh binary nodes (build scratch): " + vk::formatBytes(nodeBytes) +
+                                             " exceeds maxStorageBufferRange " + vk::formatBytes(limit) + " by " +
+                                             vk::formatBytes(nodeBytes - limit));
   }
+  EXPECT_EQ(ctx().peakDeviceBytes(), inUse) << "the build allocated before it refused";
 }
 
 // 150,000 segments, linear and Catmull-Rom.

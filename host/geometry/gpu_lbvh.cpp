@@ -172,6 +172,13 @@ vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, uint32_t* 
 
 }  // namespace
 
+std::vector<vk::PlannedBuffer> LbvhBuildBuffers::building() const {
+  std::vector<vk::PlannedBuffer> all = scratch;
+  const std::vector<vk::PlannedBuffer> kept = bvh();
+  all.insert(all.end(), kept.begin(), kept.end());
+  return all;
+}
+
 LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount) {
   if (wideNodeCount == kMostWideNodes) wideNodeCount = segmentCount < 2 ? segmentCount : segmentCount - 1;
   LbvhBuildBuffers buffers{{"bvh nodes", wideNodeCount * sizeof(BvhNodeRecord)},
@@ -201,6 +208,7 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const uint32_t count = uint32_t(curves.segmentCount());
   const uint32_t curveMode = curves.bvhCurveMode();
   const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size());
+  vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, vk::memoryLimitsOf(ctx));
   vk::Buffer points = deviceBuffer(ctx, planned.pointRadius);
   vk::Buffer firstPoints = deviceBuffer(ctx, planned.segmentFirstPoint);
   points.upload(curves.pointRadius);

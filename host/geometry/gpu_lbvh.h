@@ -49,10 +49,16 @@ struct LbvhBuildBuffers {
   vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint;
   std::vector<vk::PlannedBuffer> scratch;
   std::vector<vk::PlannedBuffer> bvh() const { return {nodes, pointRadius, segmentFirstPoint}; }
+  // All of them, alive at the build's end: the scratch first, so that a
+  // limit the build's binary nodes exceed is reported for them, not for the
+  // wide nodes' upper bound of the same size.
+  std::vector<vk::PlannedBuffer> building() const;
 };
 LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount = kMostWideNodes);
 
-// Runs the six passes of shaders/bvh_build.glsl in two submissions (the
+// Checks lbvhBuildBuffers against the device's limits (vk::checkMemoryPlan)
+// before it allocates anything, then runs the six passes of
+// shaders/bvh_build.glsl in two submissions (the
 // wide-node count is read back between them to size the node buffer); the
 // result is node-for-node what buildLbvh(curveView(curves)) builds.
 // `stages` gets each pass's device time (timestamps; empty without them).

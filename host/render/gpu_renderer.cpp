@@ -125,8 +125,7 @@ struct RendererBuffers {
 
   // The BVH build's scratch is freed before the rest is made.
   std::vector<vk::MemoryPhase> phases() const {
-    std::vector<vk::PlannedBuffer> building = bvh.bvh(), rendering = bvh.bvh();
-    building.insert(building.end(), bvh.scratch.begin(), bvh.scratch.end());
+    std::vector<vk::PlannedBuffer> building = bvh.building(), rendering = bvh.bvh();
     rendering.insert(rendering.end(),
                      {constants, records.hairShading, records.spheres, records.triangles, records.lights,
                       records.materials, records.environmentTexels, records.environmentRowCdf,
