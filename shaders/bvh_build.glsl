@@ -153,19 +153,18 @@ SHARED_FN BvhWideChildren bvhWideChildren(BinaryBvhView view, uint nodeIndex) {
     children.child[slot] = BVH_NO_CHILD;
     children.box[slot] = aabbEmpty();
   }
+  // Only a one-segment tree's root lacks a second child.
   for (uint side = 0u; side < 2u; ++side) {
-    if (root.child[side] != BVH_NO_CHILD) {
-      children.child[children.count] = root.child[side];
-      children.box[children.count] = root.box[side];
-      ++children.count;
-    }
+    children.child[side] = root.child[side];
+    children.box[side] = root.child[side] != BVH_NO_CHILD ? root.box[side] : aabbEmpty();
   }
+  children.count = root.child[1] != BVH_NO_CHILD ? 2u : 1u;
   while (children.count < BVH_WIDTH) {
     uint opened = BVH_WIDTH;
     Real largestArea = Real(-1);
-    for (uint slot = 0u; slot < children.count; ++slot) {
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
       Real area = aabbHalfArea(children.box[slot]);
-      if ((children.child[slot] & BVH_LEAF_BIT) == 0u && area > largestArea) {
+      if (slot < children.count && (children.child[slot] & BVH_LEAF_BIT) == 0u && area > largestArea) {
         opened = slot;
         largestArea = area;
       }
@@ -173,11 +172,19 @@ SHARED_FN BvhWideChildren bvhWideChildren(BinaryBvhView view, uint nodeIndex) {
     if (opened == BVH_WIDTH) {
       break;
     }
-    BvhBinaryNode inner = bvhBinaryNodeAt(view, children.child[opened]);
-    children.child[opened] = inner.child[0];
-    children.box[opened] = inner.box[0];
-    children.child[children.count] = inner.child[1];
-    children.box[children.count] = inner.box[1];
+    // Slots by constant indices (selects, not indexed stores), so the
+    // arrays stay in registers.
+    uint openedChild = BVH_NO_CHILD;
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+      openedChild = slot == opened ? children.child[slot] : openedChild;
+    }
+    BvhBinaryNode inner = bvhBinaryNodeAt(view, openedChild);
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+      bool first = slot == opened;
+      bool second = slot == children.count;
+      children.child[slot] = first ? inner.child[0] : second ? inner.child[1] : children.child[slot];
+      children.box[slot] = first ? inner.box[0] : second ? inner.box[1] : children.box[slot];
+    }
     ++children.count;
   }
   return children;

@@ -115,10 +115,15 @@ SHARED_FN uint bvhQuantByte(uvec3 word, uint axis, uint slot) {
   return (word[axis] >> (8u * slot)) & 0xFFu;
 }
 
+// Loops run over all BVH_WIDTH slots (unused ones as empty boxes, which
+// encode as lo 255, hi 0), so that they unroll and the slot arrays stay in
+// registers rather than in per-invocation memory.
 SHARED_FN BvhWideNode bvhEncodeWideNode(BvhWideChildren children) {
+  Aabb box[BVH_WIDTH];
   Aabb bounds = aabbEmpty();
-  for (uint slot = 0u; slot < children.count; ++slot) {
-    bounds = aabbUnion(bounds, children.box[slot]);
+  for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+    box[slot] = slot < children.count ? children.box[slot] : aabbEmpty();
+    bounds = aabbUnion(bounds, box[slot]);
   }
   vec3 origin = vec3(bounds.lo);
   vec3 extent = vec3(bounds.hi) - origin;
@@ -132,10 +137,10 @@ SHARED_FN BvhWideNode bvhEncodeWideNode(BvhWideChildren children) {
     uint biased = bvhQuantExponent(extent[axis], magnitude[axis]);
     node.scaleExponents |= biased << (8u * axis);
     float inverseStep = bvhPowerOfTwo(int(BVH_QUANT_BIAS) - int(biased));
-    for (uint slot = 0u; slot < children.count; ++slot) {
-      float step = bvhPowerOfTwo(int(biased) - int(BVH_QUANT_BIAS));
-      float lo = float(children.box[slot].lo[axis]);
-      float hi = float(children.box[slot].hi[axis]);
+    float step = bvhPowerOfTwo(int(biased) - int(BVH_QUANT_BIAS));
+    for (uint slot = 0u; slot < BVH_WIDTH; ++slot) {
+      float lo = float(box[slot].lo[axis]);
+      float hi = float(box[slot].hi[axis]);
       float qLo = clamp(floor((lo - origin[axis]) * inverseStep), float(0), float(255));
       float qHi = clamp(ceil((hi - origin[axis]) * inverseStep), float(0), float(255));
       while (qLo > float(0) && origin[axis] + qLo * step > lo) {
