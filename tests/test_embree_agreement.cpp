@@ -69,12 +69,7 @@ void expectAgreement(const Agreement& a, double tShareBeyond, const char* what) 
 class EmbreeAgreement : public testing::TestWithParam<CurveMode> {};
 
 TEST_P(EmbreeAgreement, SameHitsAndDistancesAsOurTraversal) {
-  HairGeneratorParams params;
-  params.strandCount = 20000;
-  params.pointsPerStrand = 8;
-  params.length = 0.3f;
-  params.rootRadius = 0.003f;
-  params.tipRadius = 0.0015f;
+  const HairGeneratorParams params = peerFurBallParams();
   const HairCurves curves = makeHairCurves(generateFurBall(params), GetParam());
   const CurveFlattening flattening;
   const BvhView shape = curveView(curves, flattening);

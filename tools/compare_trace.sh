@@ -30,6 +30,9 @@ for line in sys.stdin:
     cells = [c.strip() for c in row.split("|")]
     rates = [float(re.match(r"[0-9.]+", c).group()) for c in cells[9:13]]
     best[tag] = [max(a, b) for a, b in zip(best.get(tag, [0.0] * 4), rates)]
+missing = [tag for tag in ("old", "new") if tag not in best]
+if missing:
+    sys.exit("compare_trace.sh: no result rows from the %s build (see its error above)" % " and ".join(missing))
 for tag in ("old", "new"):
     print("%s: camera device %.3f, CPU %.3f | bounce device %.3f, CPU %.3f M rays/s (best of runs)" % ((tag,) + tuple(best[tag])))
 '

@@ -41,16 +41,11 @@ struct BenchModel {
 const std::set<std::string> kGenerators{"furball", "straight", "curly"};
 
 BenchModel generatedModel(const std::string& generator, uint32_t strands, uint32_t segmentsPerStrand) {
-  HairGeneratorParams params;
+  // The fur ball's strands are the peers' (scenes/bench/furball_peer.json
+  // renders it), in the requested number.
+  HairGeneratorParams params = generator == "furball" ? peerFurBallParams() : HairGeneratorParams{};
   params.strandCount = strands;
   params.pointsPerStrand = segmentsPerStrand + 1;
-  if (generator == "furball") {
-    // The fur ball the peers' Embree and Cycles figures were measured on
-    // (docs/performance.md; scenes/bench/furball_peer.json renders it).
-    params.length = 0.3f;
-    params.rootRadius = 0.003f;
-    params.tipRadius = 0.0015f;
-  }
   const std::string name = generator + " " + std::to_string(strands) + "x" + std::to_string(segmentsPerStrand);
   if (generator == "furball") return {name, generateFurBall(params)};
   if (generator == "straight") return {name, generateStraightHair(params)};

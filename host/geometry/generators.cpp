@@ -82,6 +82,16 @@ HairModel generate(const HairGeneratorParams& p, Shape shape) {
 
 }  // namespace
 
+HairGeneratorParams peerFurBallParams() {
+  HairGeneratorParams params;
+  params.strandCount = 20000;
+  params.pointsPerStrand = 8;
+  params.length = 0.3f;
+  params.rootRadius = 0.003f;
+  params.tipRadius = 0.0015f;
+  return params;
+}
+
 HairModel generateFurBall(const HairGeneratorParams& p) {
   const float segmentLength = p.length / float(p.pointsPerStrand - 1);
   return generate(p, [&](StrandRandom& random, glm::vec3* points) {

@@ -19,6 +19,10 @@ struct HairGeneratorParams {
 
 // Strands growing out of the unit sphere along its normal, curling about it.
 HairModel generateFurBall(const HairGeneratorParams& params);
+// The fur ball the performance issue's Embree and Cycles figures were
+// measured on (docs/performance.md): 20,000 strands of 7 segments, length
+// 0.3, radius 0.003 at the root to 0.0015 at the tip (other fields default).
+HairGeneratorParams peerFurBallParams();
 // A hanging sheet: roots on a line along x (in [-0.5, 0.5]), strands falling
 // along -y, swaying in z.
 HairModel generateStraightHair(const HairGeneratorParams& params);
