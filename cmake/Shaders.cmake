@@ -3,6 +3,9 @@
 # and embeds the words in the STATIC library TARGET, which exposes
 # embedded_shaders.h:
 #   std::span<const uint32_t> hairvk::embeddedShader(std::string_view stem);
+# An entry kernel.comp+MACRO is a variant of the kernel compiled with MACRO
+# defined, embedded as stem__macro (lower case), e.g.
+# shaders/trace_rays.comp+MODEL_ARRAYS_BY_ADDRESS is "trace_rays__model_arrays_by_address".
 # The binary never reads shaders from disk.
 #
 # This file is also the embedding step itself, run as
@@ -41,8 +44,18 @@ function(hairvk_add_shaders target)
   set(out_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}")
   set(sources "")
   set(stems "")
-  foreach(kernel IN LISTS ARGN)
+  foreach(entry IN LISTS ARGN)
+    set(kernel "${entry}")
+    set(defines "")
+    if(entry MATCHES "^(.+)\\+([A-Z_][A-Z0-9_]*)$")
+      set(kernel "${CMAKE_MATCH_1}")
+      set(defines "-D${CMAKE_MATCH_2}")
+      string(TOLOWER "${CMAKE_MATCH_2}" variant)
+    endif()
     get_filename_component(stem "${kernel}" NAME_WE)
+    if(defines)
+      set(stem "${stem}__${variant}")
+    endif()
     if(NOT stem MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
       message(FATAL_ERROR "hairvk_add_shaders: kernel name '${stem}' (${kernel}) must be a C identifier")
     endif()
@@ -57,7 +70,7 @@ function(hairvk_add_shaders target)
     add_custom_command(
       OUTPUT "${spv}"
       COMMAND "${GLSLANG_VALIDATOR}" -V --target-env vulkan1.1
-              "-I${PROJECT_SOURCE_DIR}/shaders"
+              "-I${PROJECT_SOURCE_DIR}/shaders" ${defines}
               --depfile "${spv}.d" -o "${spv}" "${source}"
       DEPENDS "${source}"
       DEPFILE "${spv}.d"

@@ -8,9 +8,12 @@
 // bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
 // buffer holds what the view's curve mode reads: for linear segments one
 // vec4 per strand point, for cubic curves four Bezier control points per
-// curve (host/geometry/cubic_curves.h HairCurves).
+// curve (host/geometry/cubic_curves.h HairCurves). The node and point
+// arrays are model arrays (model_arrays.glsl).
 #ifndef BVH_KERNEL_BUFFERS_GLSL
 #define BVH_KERNEL_BUFFERS_GLSL
+
+#include "model_arrays.glsl"
 
 // std430 nodes, 64 bytes each: the build's binary node and the
 // traversal's wide node (layouts in bvh_node.glsl).
@@ -82,13 +85,13 @@ float floatFromOrderedUint(uint ordered) {
 #ifdef BVH_BINARY_NODES_BINDING
 // The build's binary nodes read as four uvec4 words each (vector loads, as
 // for the wide nodes below), for the collapse's bvhBinaryNodeAt.
-layout(std430, binding = BVH_BINARY_NODES_BINDING) readonly buffer BinaryNodeWords { uvec4 binaryNodeWords[]; };
+MODEL_ARRAY(BVH_BINARY_NODES_BINDING, readonly, uvec4, binaryNodeWords)
 
 BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
-  uvec4 lo0 = binaryNodeWords[4u * nodeIndex];
-  uvec4 hi0 = binaryNodeWords[4u * nodeIndex + 1u];
-  uvec4 lo1 = binaryNodeWords[4u * nodeIndex + 2u];
-  uvec4 hi1 = binaryNodeWords[4u * nodeIndex + 3u];
+  uvec4 lo0 = binaryNodeWords.at[4u * nodeIndex];
+  uvec4 hi0 = binaryNodeWords.at[4u * nodeIndex + 1u];
+  uvec4 lo1 = binaryNodeWords.at[4u * nodeIndex + 2u];
+  uvec4 hi1 = binaryNodeWords.at[4u * nodeIndex + 3u];
   BvhBinaryNode node;
   node.box[0].lo = uintBitsToFloat(lo0.xyz);
   node.box[0].hi = uintBitsToFloat(hi0.xyz);
@@ -103,13 +106,13 @@ BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
 #ifdef BVH_NODES_BINDING
 // Read as four uvec4 words (BvhNodeRecord's layout): vector loads, much
 // faster than the member-by-member loads of the struct on lavapipe.
-layout(std430, binding = BVH_NODES_BINDING) readonly buffer Nodes { uvec4 nodeWords[]; };
+MODEL_ARRAY(BVH_NODES_BINDING, readonly, uvec4, nodeWords)
 
 BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  uvec4 header = nodeWords[4u * nodeIndex];
-  uvec4 quantLo = nodeWords[4u * nodeIndex + 1u];
-  uvec4 quantHi = nodeWords[4u * nodeIndex + 2u];
-  uvec4 child = nodeWords[4u * nodeIndex + 3u];
+  uvec4 header = nodeWords.at[4u * nodeIndex];
+  uvec4 quantLo = nodeWords.at[4u * nodeIndex + 1u];
+  uvec4 quantHi = nodeWords.at[4u * nodeIndex + 2u];
+  uvec4 child = nodeWords.at[4u * nodeIndex + 3u];
   BvhWideNode node;
   node.origin = uintBitsToFloat(header.xyz);
   node.scaleExponents = header.w;
@@ -123,17 +126,16 @@ BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
 #endif
 
 #ifdef SEGMENT_POINTS_BINDING
-layout(std430, binding = SEGMENT_POINTS_BINDING) readonly buffer SegmentPoints {
-  vec4 pointRadius[];  // xyz = point (or control point), w = radius
-};
+// xyz = point (or control point), w = radius
+MODEL_ARRAY(SEGMENT_POINTS_BINDING, readonly, vec4, pointRadius)
 layout(std430, binding = SEGMENT_FIRST_POINT_BINDING) readonly buffer SegmentFirstPoints {
   uint segmentFirstPoint[];
 };
 
 CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
   uint first = segmentFirstPoint[segmentIndex];
-  vec4 a = pointRadius[first];
-  vec4 b = pointRadius[first + 1u];
+  vec4 a = pointRadius.at[first];
+  vec4 b = pointRadius.at[first + 1u];
   CurveSegment segment;
   segment.p0 = a.xyz;
   segment.r0 = a.w;
@@ -146,7 +148,7 @@ CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
 CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
   CubicCurve curve;
   for (uint i = 0u; i < 4u; ++i) {
-    curve.control[i] = pointRadius[4u * segmentIndex + i];
+    curve.control[i] = pointRadius.at[4u * segmentIndex + i];
   }
   return curve;
 }

@@ -12,7 +12,7 @@ layout(local_size_x_id = 0) in;
 
 layout(std430, binding = 0) readonly buffer SortedKeys { uint sortedKeys[]; };
 layout(std430, binding = 1) readonly buffer SortedSegments { uint sortedSegments[]; };
-layout(std430, binding = 2) buffer Nodes { BvhBinaryNodeRecord nodes[]; };
+MODEL_ARRAY(2, , BvhBinaryNodeRecord, nodes)
 layout(push_constant) uniform Push { uint segmentCount; };
 
 uint sortedKeyAt(SortedKeysView keys, uint index) {
@@ -23,7 +23,7 @@ uint sortedKeyAt(SortedKeysView keys, uint index) {
 // its parent.
 uint linkChild(uint child, uint node) {
   if ((child & BVH_LEAF_BIT) == 0u) {
-    nodes[child].parent = node;
+    nodes.at[child].parent = node;
     return child;
   }
   return BVH_LEAF_BIT | sortedSegments[child & ~BVH_LEAF_BIT];
@@ -37,9 +37,9 @@ void main() {
   SortedKeysView keys;
   keys.count = segmentCount;
   KarrasNode karras = karrasInternalNode(keys, node);
-  nodes[node].child0 = linkChild(karras.child[0], node);
-  nodes[node].child1 = linkChild(karras.child[1], node);
+  nodes.at[node].child0 = linkChild(karras.child[0], node);
+  nodes.at[node].child1 = linkChild(karras.child[1], node);
   if (node == 0u) {
-    nodes[0].parent = BVH_NO_PARENT;
+    nodes.at[0].parent = BVH_NO_PARENT;
   }
 }

@@ -9,7 +9,7 @@ layout(local_size_x_id = 0) in;
 #include "shared_geometry.glsl"
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer SegmentBoxes { SegmentBoxRecord segmentBoxes[]; };
+MODEL_ARRAY(0, readonly, SegmentBoxRecord, segmentBoxes)
 layout(std430, binding = 1) readonly buffer CentroidBounds { uint centroidBounds[6]; };
 layout(std430, binding = 2) writeonly buffer Keys { uint keys[]; };
 layout(std430, binding = 3) writeonly buffer Values { uint values[]; };
@@ -26,8 +26,8 @@ void main() {
   centroids.hi = vec3(floatFromOrderedUint(centroidBounds[3]), floatFromOrderedUint(centroidBounds[4]),
                       floatFromOrderedUint(centroidBounds[5]));
   Aabb box;
-  box.lo = segmentBoxes[segment].lo.xyz;
-  box.hi = segmentBoxes[segment].hi.xyz;
+  box.lo = segmentBoxes.at[segment].lo.xyz;
+  box.hi = segmentBoxes.at[segment].hi.xyz;
   keys[segment] = mortonCodeOfBox(box, centroids);
   values[segment] = segment;
 }

@@ -13,8 +13,8 @@ layout(local_size_x_id = 0) in;
 #include "shared_geometry.glsl"
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer SegmentBoxes { SegmentBoxRecord segmentBoxes[]; };
-layout(std430, binding = 1) buffer Nodes { BvhBinaryNodeRecord nodes[]; };
+MODEL_ARRAY(0, readonly, SegmentBoxRecord, segmentBoxes)
+MODEL_ARRAY(1, , BvhBinaryNodeRecord, nodes)
 layout(std430, binding = 2) readonly buffer Levels { BvhLevelRecord levels[]; };
 layout(std430, binding = 3) readonly buffer LevelNodes { uint levelNodes[]; };
 layout(push_constant) uniform Push { uint level; };
@@ -23,15 +23,15 @@ layout(push_constant) uniform Push { uint level; };
 Aabb childBox(uint child) {
   Aabb box;
   if ((child & BVH_LEAF_BIT) != 0u) {
-    box.lo = segmentBoxes[child & ~BVH_LEAF_BIT].lo.xyz;
-    box.hi = segmentBoxes[child & ~BVH_LEAF_BIT].hi.xyz;
+    box.lo = segmentBoxes.at[child & ~BVH_LEAF_BIT].lo.xyz;
+    box.hi = segmentBoxes.at[child & ~BVH_LEAF_BIT].hi.xyz;
     return box;
   }
   Aabb second;
-  box.lo = nodes[child].lo0;
-  box.hi = nodes[child].hi0;
-  second.lo = nodes[child].lo1;
-  second.hi = nodes[child].hi1;
+  box.lo = nodes.at[child].lo0;
+  box.hi = nodes.at[child].hi0;
+  second.lo = nodes.at[child].lo1;
+  second.hi = nodes.at[child].hi1;
   return aabbUnion(box, second);
 }
 
@@ -41,10 +41,10 @@ void main() {
     return;
   }
   uint node = levelNodes[levels[level].firstSlot + index];
-  Aabb box0 = childBox(nodes[node].child0);
-  Aabb box1 = childBox(nodes[node].child1);
-  nodes[node].lo0 = box0.lo;
-  nodes[node].hi0 = box0.hi;
-  nodes[node].lo1 = box1.lo;
-  nodes[node].hi1 = box1.hi;
+  Aabb box0 = childBox(nodes.at[node].child0);
+  Aabb box1 = childBox(nodes.at[node].child1);
+  nodes.at[node].lo0 = box0.lo;
+  nodes.at[node].hi0 = box0.hi;
+  nodes.at[node].lo1 = box1.lo;
+  nodes.at[node].hi1 = box1.hi;
 }

@@ -14,7 +14,7 @@ layout(local_size_x_id = 0) in;
 #include "shared_geometry.glsl"
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer Nodes { BvhBinaryNodeRecord nodes[]; };
+MODEL_ARRAY(0, readonly, BvhBinaryNodeRecord, nodes)
 // Level 0 holds the root; the others start with no nodes and no groups.
 layout(std430, binding = 1) buffer Levels { BvhLevelRecord levels[]; };
 layout(std430, binding = 2) buffer LevelNodes { uint levelNodes[]; };
@@ -40,6 +40,6 @@ void main() {
     return;
   }
   uint node = levelNodes[firstSlot + index];
-  appendChild(nodes[node].child0, firstSlot + nodeCount);
-  appendChild(nodes[node].child1, firstSlot + nodeCount);
+  appendChild(nodes.at[node].child0, firstSlot + nodeCount);
+  appendChild(nodes.at[node].child1, firstSlot + nodeCount);
 }

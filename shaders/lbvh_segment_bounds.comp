@@ -16,7 +16,7 @@ layout(constant_id = 1) const uint CURVE_MODE = 0u;  // BVH_CURVE_LINEAR / BVH_C
 #define SEGMENT_FIRST_POINT_BINDING 1
 #include "bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 2) writeonly buffer SegmentBoxes { SegmentBoxRecord segmentBoxes[]; };
+MODEL_ARRAY(2, writeonly, SegmentBoxRecord, segmentBoxes)
 // Ordered uints (bvh_kernel_buffers.glsl): lo.xyz then hi.xyz; the host
 // sets them to the identities of min and max.
 layout(std430, binding = 3) buffer CentroidBounds { uint centroidBounds[6]; };
@@ -40,8 +40,8 @@ void main() {
     view.cubicMaxDepth = 0u;  // no flattening: a curve's box holds every flattening
     view.cubicTolerance = 0.0;
     Aabb box = bvhPrimitiveBounds(view, segment);
-    segmentBoxes[segment].lo = vec4(box.lo, 0.0);
-    segmentBoxes[segment].hi = vec4(box.hi, 0.0);
+    segmentBoxes.at[segment].lo = vec4(box.lo, 0.0);
+    segmentBoxes.at[segment].hi = vec4(box.hi, 0.0);
     centreLo = Real(0.5) * (box.lo + box.hi);
     centreHi = centreLo;
   }

@@ -13,7 +13,7 @@ layout(local_size_x_id = 0) in;
 #include "bvh_kernel_buffers.glsl"
 
 layout(std430, binding = 1) readonly buffer WideIndex { uint wideIndex[]; };
-layout(std430, binding = 2) writeonly buffer WideNodes { BvhNodeRecord wideNodes[]; };
+MODEL_ARRAY(2, writeonly, BvhNodeRecord, wideNodes)
 layout(push_constant) uniform Push { uint binaryNodeCount; };
 
 void main() {
@@ -29,5 +29,5 @@ void main() {
       children.child[slot] = wideIndex[children.child[slot]];
     }
   }
-  wideNodes[wideIndex[node]] = bvhNodeRecordFrom(bvhEncodeWideNode(children));
+  wideNodes.at[wideIndex[node]] = bvhNodeRecordFrom(bvhEncodeWideNode(children));
 }

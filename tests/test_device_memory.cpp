@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -36,24 +37,30 @@ bool deviceLocalMemoryIsMappable(const vk::Context& ctx) {
 
 // Every scene of scenes/ at 8x8, with a pool small enough that the BVH
 // build is the peak for the hair scenes and one large enough that rendering
-// is: the planned peak is the measured one to the byte (lavapipe rounds no
-// buffer up).
+// is, and with the small pool again with the model arrays read by address
+// (their address records planned too): the planned peak is the measured one
+// to the byte (lavapipe rounds no buffer up).
 TEST_F(DeviceMemoryPlan, PlannedPeakIsTheMeasuredPeakForEveryScene) {
   if (!deviceLocalMemoryIsMappable(ctx())) GTEST_SKIP() << "uploads here use staging buffers, which the plan omits";
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
   bool buildPhasePeaked = false, renderPhasePeaked = false;
   for (const fs::directory_entry& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
     if (entry.path().extension() != ".json") continue;
     Scene scene = loadScene(entry.path().string());
     scene.camera.width = scene.camera.height = 8;
     const RenderScene renderScene = buildRenderScene(scene);
-    for (uint32_t pool : {64u, 16384u}) {
+    for (const auto& [pool, arrays] : {std::pair{64u, vk::ModelArrays::Bound}, std::pair{16384u, vk::ModelArrays::Bound},
+                                       std::pair{64u, vk::ModelArrays::ByAddress}}) {
       ASSERT_EQ(ctx().deviceBytesInUse(), 0u);
       GpuRenderOptions options;
       options.settings.poolSize = pool;
+      options.settings.modelArrays = arrays;
       const GpuRender render = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options);
-      EXPECT_EQ(render.plannedPeakDeviceBytes, render.peakDeviceBytes) << entry.path() << ", pool " << pool;
+      EXPECT_EQ(render.plannedPeakDeviceBytes, render.peakDeviceBytes)
+          << entry.path() << ", pool " << pool << (arrays == vk::ModelArrays::ByAddress ? ", by address" : "");
       // Before the build the plan counts one wide node per binary node.
-      const std::vector<vk::MemoryPhase> phases = gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings);
+      const std::vector<vk::MemoryPhase> phases =
+          gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings, vk::memoryLimitsOf(ctx()));
       ASSERT_EQ(phases.size(), 2u);
       const uint64_t segments = renderScene.hairCurves.segmentCount();
       const uint64_t builtNodes = buildLbvh(curveView(renderScene.hairCurves)).nodes.size();
@@ -104,25 +111,141 @@ TEST_F(DeviceMemoryPlan, PoolOverStorageBufferRangeIsRefusedBeforeAnyAllocation)
   EXPECT_FALSE(fs::exists(output));
 }
 
-// The BVH of a model whose planned nodes (before the build, at most one
-// 64-byte wide node per segment) are 1.25x the real
-// device's maxStorageBufferRange: planned without the model, refused naming
-// the node buffer.
-TEST_F(DeviceMemoryPlan, BvhNodesOverStorageBufferRangeAreRefused) {
+// A model whose planned nodes (before the build, at most one 64-byte wide
+// node per segment) are 1.25x the device's maxStorageBufferRange (planned
+// without the model, never allocated) has its model arrays read by address:
+// they pass the buffer limits where the device has bufferDeviceAddress, and
+// are refused naming the node buffer and the missing feature where it has
+// not; a maxMemoryAllocationSize under them is named. One whose nodes are
+// 1.25x maxMemoryAllocationSize is refused naming the first limit it meets.
+TEST_F(DeviceMemoryPlan, BvhNodesBeyondStorageBufferRangeAreReadByAddress) {
   const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx());
-  const uint64_t nodeBytes = (limits.maxStorageBufferRange + limits.maxStorageBufferRange / 4) / 64 * 64;
-  const LbvhBuildBuffers build = lbvhBuildBuffers(nodeBytes / 64 + 1, nodeBytes / 64 + 2);
-  ASSERT_EQ(build.nodes.bytes, nodeBytes);
-  std::vector<vk::PlannedBuffer> buffers = build.bvh();
-  buffers.insert(buffers.end(), build.scratch.begin(), build.scratch.end());
+  vk::MemoryLimits roomyHeap = limits;
+  roomyHeap.deviceLocalHeapBytes = ~uint64_t(0);
+  roomyHeap.bufferDeviceAddress = true;
+  const auto buildPhase = [&](uint64_t nodeBytes) {
+    const uint64_t segments = nodeBytes / 64 + 1, points = nodeBytes / 64 + 2;
+    const vk::ModelArrays arrays = lbvhModelArrays(limits, segments, points);
+    EXPECT_EQ(arrays, vk::ModelArrays::ByAddress);
+    const LbvhBuildBuffers build = lbvhBuildBuffers(segments, points, kMostWideNodes, arrays);
+    EXPECT_EQ(build.nodes.bytes, nodeBytes);
+    EXPECT_TRUE(build.nodes.byAddress);
+    EXPECT_FALSE(build.segmentFirstPoint.byAddress);
+    return std::vector<vk::MemoryPhase>{{"device memory while building the BVH", build.building()}};
+  };
+  const uint64_t range = limits.maxStorageBufferRange;
+  const uint64_t overRange = (range + range / 4) / 64 * 64;
+  if (overRange < limits.maxMemoryAllocationSize) {
+    EXPECT_NO_THROW(vk::checkMemoryPlan(buildPhase(overRange), roomyHeap));
+    vk::MemoryLimits withoutAddresses = roomyHeap;
+    withoutAddresses.bufferDeviceAddress = false;
+    // The scratch's binary nodes, listed first, are as large as the nodes.
+    const uint64_t binaryNodeBytes = overRange;
+    try {
+      vk::checkMemoryPlan(buildPhase(overRange), withoutAddresses);
+      FAIL() << "no error without bufferDeviceAddress";
+    } catch (const vk::VulkanError& error) {
+      EXPECT_EQ(std::string(error.what()),
+                "bvh binary nodes (build scratch): " + vk::formatBytes(binaryNodeBytes) +
+                    " exceeds maxStorageBufferRange " + vk::formatBytes(range) + " by " +
+                    vk::formatBytes(binaryNodeBytes - range) +
+                    ", and the device lacks the Vulkan 1.2 feature bufferDeviceAddress through which larger arrays "
+                    "are read");
+    }
+  }
+
+  // With a maxMemoryAllocationSize 64 bytes under those nodes (made up).
+  vk::MemoryLimits smallAllocations = roomyHeap;
+  smallAllocations.maxMemoryAllocationSize = overRange - 64;
   try {
-    vk::checkMemoryPlan({{"device memory while building the BVH", buffers}}, limits);
+    vk::checkMemoryPlan(buildPhase(overRange), smallAllocations);
+    FAIL() << "no error for " << overRange << " bytes of nodes";
+  } catch (const vk::VulkanError& error) {
+    EXPECT_EQ(std::string(error.what()), "bvh binary nodes (build scratch): " + vk::formatBytes(overRange) +
+                                             " exceeds maxMemoryAllocationSize " +
+                                             vk::formatBytes(overRange - 64) + " by 64 B");
+  }
+
+  // Nodes of 1.25x maxMemoryAllocationSize (2 GiB on lavapipe: 42M segments)
+  // on the real device: the first limit such a model meets is that of the
+  // arrays of uints, still bound (the sort's 4-byte keys over
+  // maxStorageBufferRange past 33.5M segments on lavapipe).
+  const uint64_t nodeBytes = (limits.maxMemoryAllocationSize + limits.maxMemoryAllocationSize / 4) / 64 * 64;
+  const uint64_t keyBytes = (nodeBytes / 64 + 1) * 4;
+  ASSERT_GT(keyBytes, range);
+  try {
+    vk::checkMemoryPlan(buildPhase(nodeBytes), roomyHeap);
     FAIL() << "no error for " << nodeBytes << " bytes of nodes";
   } catch (const vk::VulkanError& error) {
-    EXPECT_EQ(std::string(error.what()), "bvh nodes: " + vk::formatBytes(nodeBytes) + " exceeds maxStorageBufferRange " +
-                                             vk::formatBytes(limits.maxStorageBufferRange) + " by " +
-                                             vk::formatBytes(nodeBytes - limits.maxStorageBufferRange));
+    EXPECT_EQ(std::string(error.what()), "radix sort keys (scratch): " + vk::formatBytes(keyBytes) +
+                                             " exceeds maxStorageBufferRange " + vk::formatBytes(range) + " by " +
+                                             vk::formatBytes(keyBytes - range));
   }
+}
+
+// The model arrays of a model that fits stay bound: descriptors are faster.
+TEST_F(DeviceMemoryPlan, ModelArraysOfAModelThatFitsAreBound) {
+  const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx());
+  // Binary nodes of 64 bytes a segment are the first to reach the range.
+  const uint64_t fitting = limits.maxStorageBufferRange / 64;
+  EXPECT_EQ(lbvhModelArrays(limits, fitting, fitting + 1), vk::ModelArrays::Bound);
+  EXPECT_EQ(lbvhModelArrays(limits, fitting + 2, fitting + 3), vk::ModelArrays::ByAddress);
+  const LbvhBuildBuffers build =
+      lbvhBuildBuffers(fitting, fitting + 1, kMostWideNodes, lbvhModelArrays(limits, fitting, fitting + 1));
+  for (const vk::PlannedBuffer& buffer : build.building()) EXPECT_FALSE(buffer.byAddress) << buffer.name;
+}
+
+// `hairvk render --device gpu` of a scene whose hair (32,769 straight
+// strands of 65 points, 2.1M segments: the model of
+// GpuGeometryTest.BuildAndTraceBeyondStorageBufferRange) has BVH build
+// buffers over lavapipe's 128 MiB maxStorageBufferRange, at 8x8 and 1 spp:
+// it renders (exit 0, the image written) with its model arrays read by
+// address, and its peak device memory is the planned one.
+TEST_F(DeviceMemoryPlan, RendersAModelBeyondStorageBufferRange) {
+  if (!deviceLocalMemoryIsMappable(ctx())) GTEST_SKIP() << "uploads here use staging buffers, which the plan omits";
+  if (ctx().limits().maxStorageBufferRange != 128u << 20)
+    GTEST_SKIP() << "the model is sized for a 128 MiB maxStorageBufferRange";
+  test::TemporaryDirectory directory;
+  const fs::path scenePath = directory.path() / "big.json";
+  std::ofstream(scenePath) << R"({
+    "camera": {"look_at": {"eye": [0, -0.3, 2.4], "target": [0, -0.55, 0], "up": [0, 1, 0]}, "vfov_deg": 40,
+               "resolution": [8, 8]},
+    "film": {"output": "big.exr", "spp": 1, "seed": 1},
+    "integrator": {"max_depth": 4, "rr_start": 2},
+    "lights": [{"type": "directional", "direction": [0.4, 0.8, 0.6], "irradiance": [3, 2.9, 2.7]}],
+    "materials": {"blond": {"type": "hair", "eta": 1.55, "beta_m": 0.25, "beta_n": 0.3, "alpha_deg": 2,
+                            "melanin": {"eumelanin": 0.3, "pheomelanin": 0.15}}},
+    "objects": [{"type": "hair", "material": "blond",
+                 "generator": {"type": "straight", "strands": 32769, "points_per_strand": 65, "length": 1.0,
+                               "root_radius": 0.004, "tip_radius": 0.002, "randomness": 0.3, "seed": 5}}]
+  })";
+  const Scene scene = loadScene(scenePath.string());
+  const std::vector<vk::MemoryPhase> phases =
+      gpuRendererMemoryPlan(buildRenderScene(scene), scene.integrator, GpuRendererSettings{}, vk::memoryLimitsOf(ctx()));
+  uint64_t largest = 0;
+  bool byAddress = false;
+  for (const vk::MemoryPhase& phase : phases) {
+    for (const vk::PlannedBuffer& buffer : phase.buffers) {
+      largest = std::max<uint64_t>(largest, buffer.bytes);
+      byAddress = byAddress || buffer.byAddress;
+    }
+  }
+  ASSERT_GT(largest, ctx().limits().maxStorageBufferRange);
+  EXPECT_TRUE(byAddress);
+
+  const fs::path output = directory.path() / "out.exr";
+  const test::RunResult run = test::runCommand(
+      HAIRVK_BINARY, {"render", scenePath.string(), "-o", output.string(), "--device", "gpu", "--stats"}, {}, directory);
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_TRUE(fs::exists(output));
+  const std::string stats = run.out + run.err;
+  const size_t line = stats.find("peak device memory ");
+  ASSERT_NE(line, std::string::npos) << stats;
+  const std::string peak = stats.substr(line, stats.find('\n', line) - line);
+  const size_t open = peak.find('('), semicolon = peak.find(" bytes; planned ");
+  ASSERT_NE(semicolon, std::string::npos) << peak;
+  EXPECT_EQ(peak.substr(open + 1, semicolon - open - 1),
+            peak.substr(semicolon + 16, peak.find(" bytes)") - semicolon - 16)) << peak;
 }
 
 // The other two limits, on a real scene's plan with made-up limits: a buffer
@@ -134,7 +257,8 @@ TEST(DeviceMemoryLimits, AllocationSizeAndHeapAreChecked) {
   const RenderScene renderScene = buildRenderScene(scene);
   GpuRendererSettings settings;
   settings.poolSize = 1u << 16;
-  const std::vector<vk::MemoryPhase> phases = gpuRendererMemoryPlan(renderScene, scene.integrator, settings);
+  const vk::MemoryLimits unbounded{1ull << 40, 1ull << 40, 1ull << 40};
+  const std::vector<vk::MemoryPhase> phases = gpuRendererMemoryPlan(renderScene, scene.integrator, settings, unbounded);
   const uint64_t peak = vk::peakBytes(phases);
   ASSERT_EQ(peak, std::max(phases[0].bytes(), phases[1].bytes()));
   const vk::MemoryLimits roomy{1ull << 40, 1ull << 40, peak};

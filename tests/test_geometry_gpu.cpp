@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -57,10 +58,15 @@ class GpuGeometryTest : public test::VulkanTest {
   // The device tree is valid and the same bytes as the CPU tree: both run
   // the same float operations, none of which rounds differently (no FMA
   // contraction: the CPU build is ISO C++, lavapipe does not fuse).
-  void expectSameAsCpuBuild(const HairCurves& curves) {
+  // `arrays` overrides how the build's kernels reach the model arrays;
+  // `keep` gets the device tree for a caller that traces it.
+  void expectSameAsCpuBuild(const HairCurves& curves, std::optional<vk::ModelArrays> arrays = std::nullopt,
+                            std::optional<GpuBvh>* keep = nullptr) {
     const Bvh cpu = buildLbvh(curveView(curves));
-    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves);
+    GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, arrays);
+    if (arrays) EXPECT_EQ(gpuBvh.modelArrays, *arrays);
     const Bvh gpu = gpuBvh.download();
+    if (keep) keep->emplace(std::move(gpuBvh));
     EXPECT_EQ(checkBvh(gpu, curveView(curves)).error, "");
     ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
     for (size_t i = 0; i < cpu.nodes.size(); ++i) {
@@ -103,38 +109,23 @@ TEST_F(GpuGeometryTest, BuildMatchesCpuForGeneratedModels) {
   expectSameAsCpuBuild(makeHairCurves(generateCurlyHair(p), CurveMode::BSpline));
 }
 
+// The build's kernels that read the model arrays by address build the same
+// tree as those that bind them (and as the CPU), tiny trees included.
+TEST_F(GpuGeometryTest, BuildByAddressMatchesCpu) {
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
+  const HairModel model = generateFurBall(test::testModelParams(2000, 9));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    expectSameAsCpuBuild(makeHairCurves(model, mode), vk::ModelArrays::ByAddress);
+    for (uint32_t points : {1u, 2u, 3u})
+      expectSameAsCpuBuild(makeHairCurves(lineModel(points), mode), vk::ModelArrays::ByAddress);
+  }
+}
+
 TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
   for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
     expectSameAsCpuBuild(makeHairCurves(identicalSegmentsModel(), mode));
     for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeHairCurves(lineModel(points), mode));
   }
-}
-
-// A model whose binary build nodes are just over maxStorageBufferRange
-// (128 MiB on lavapipe: about 2.1M segments) fails before the build
-// allocates anything, with the memory plan's error naming the node buffer,
-// its size, the limit and the excess.
-TEST_F(GpuGeometryTest, BuildRejectsNodesBeyondStorageBufferRange) {
-  const uint64_t limit = ctx().limits().maxStorageBufferRange;
-  const uint64_t nodeCount = limit / sizeof(BvhBinaryNodeRecord) + 1;
-  if (nodeCount > 4'000'000) GTEST_SKIP() << "maxStorageBufferRange " << limit << " needs too large a model";
-  HairGeneratorParams params;
-  params.pointsPerStrand = 65;  // 64 segments
-  params.strandCount = uint32_t((nodeCount + 1 + 63) / 64);  // segments = nodes + 1
-  const HairCurves curves = makeHairCurves(generateStraightHair(params), CurveMode::Linear);
-  ASSERT_GT(curves.segmentCount() - 1, limit / sizeof(BvhBinaryNodeRecord));
-  const uint64_t nodeBytes = uint64_t(curves.segmentCount() - 1) * sizeof(BvhBinaryNodeRecord);
-  ctx().resetPeakDeviceBytes();
-  const uint64_t inUse = ctx().deviceBytesInUse();
-  try {
-    buildLbvhOnGpu(ctx(), curves);
-    FAIL() << "no error for " << nodeBytes << " bytes of nodes";
-  } catch (const vk::VulkanError& error) {
-    EXPECT_EQ(std::string(error.what()), "bvh binary nodes (build scratch): " + vk::formatBytes(nodeBytes) +
-                                             " exceeds maxStorageBufferRange " + vk::formatBytes(limit) + " by " +
-                                             vk::formatBytes(nodeBytes - limit));
-  }
-  EXPECT_EQ(ctx().peakDeviceBytes(), inUse) << "the build allocated before it refused";
 }
 
 // 150,000 segments, linear and Catmull-Rom.
@@ -309,6 +300,62 @@ TEST_F(GpuGeometryTest, TraceRealModelMatchesCpuAndBruteForce) {
 TEST_F(GpuGeometryTest, TraceCatmullRomRealModelMatchesCpuAndBruteForce) {
   if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
   traceRealModel(ctx(), CurveMode::CatmullRom, 49);
+}
+
+// A model whose binary build nodes are just over maxStorageBufferRange
+// (128 MiB on lavapipe: about 2.1M segments; the planned wide nodes, one per
+// binary node before the build, too): its model arrays are read by address,
+// bounded by maxMemoryAllocationSize, so it builds, byte-identical to the
+// CPU build, and 20,000 rays (4,096 camera, the rest from inside the
+// volume) and their random bounces traced on the device hit what the CPU
+// traversal hits.
+TEST_F(GpuGeometryTest, BuildAndTraceBeyondStorageBufferRange) {
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
+  const uint64_t limit = ctx().limits().maxStorageBufferRange;
+  const uint64_t nodeCount = limit / sizeof(BvhBinaryNodeRecord) + 1;
+  if (nodeCount > 4'000'000) GTEST_SKIP() << "maxStorageBufferRange " << limit << " needs too large a model";
+  HairGeneratorParams params;
+  params.pointsPerStrand = 65;  // 64 segments
+  params.strandCount = uint32_t((nodeCount + 1 + 63) / 64);  // segments = nodes + 1
+  const HairCurves curves = makeHairCurves(generateStraightHair(params), CurveMode::Linear);
+  ASSERT_GT(uint64_t(curves.segmentCount() - 1) * sizeof(BvhBinaryNodeRecord), limit);
+
+  std::optional<GpuBvh> gpuBvh;
+  expectSameAsCpuBuild(curves, std::nullopt, &gpuBvh);
+  ASSERT_TRUE(gpuBvh.has_value());
+  EXPECT_EQ(gpuBvh->modelArrays, vk::ModelArrays::ByAddress);
+  const Bvh cpuBvh = buildLbvh(curveView(curves));
+  const BvhView view = makeBvhView(cpuBvh, curveView(curves));
+  const std::vector<TraceRay> rays = testRays(curves, 64, 20000, 50);
+  const std::vector<TraceHit> cpuHits = traceOnCpu(view, rays, TraceMode::ClosestHit);
+  expectSameHits(traceOnGpu(ctx(), *gpuBvh, rays, TraceMode::ClosestHit), cpuHits, "closest");
+  EXPECT_GT(std::count_if(cpuHits.begin(), cpuHits.end(), [](const TraceHit& hit) { return hit.hit(); }), 1000);
+  const std::vector<TraceRay> bounces = randomBounceRays(rays, cpuHits, 50);
+  expectSameHits(traceOnGpu(ctx(), *gpuBvh, bounces, TraceMode::ClosestHit),
+                 traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
+  ::testing::Test::RecordProperty("segments", std::to_string(curves.segmentCount()));
+}
+
+// Traversal by address (trace_rays' MODEL_ARRAYS_BY_ADDRESS variant) hits
+// what the CPU hits, closest and any hit, linear and cubic: 20,000 rays
+// and their bounces on a 16,000-segment fur ball.
+TEST_F(GpuGeometryTest, TraceByAddressMatchesCpu) {
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
+  const HairModel model = generateFurBall(test::testModelParams(2000, 9));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    const HairCurves curves = makeHairCurves(model, mode);
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, vk::ModelArrays::ByAddress);
+    const Bvh cpuBvh = buildLbvh(curveView(curves));
+    const BvhView view = makeBvhView(cpuBvh, curveView(curves));
+    const std::vector<TraceRay> rays = testRays(curves, 64, 20000, 51);
+    const std::vector<TraceHit> cpuHits = traceOnCpu(view, rays, TraceMode::ClosestHit);
+    expectSameHits(traceOnGpu(ctx(), gpuBvh, rays, TraceMode::ClosestHit), cpuHits, "closest");
+    EXPECT_GT(std::count_if(cpuHits.begin(), cpuHits.end(), [](const TraceHit& hit) { return hit.hit(); }), 1000);
+    expectAnyHitsAgree(curves, rays, traceOnGpu(ctx(), gpuBvh, rays, TraceMode::AnyHit), cpuHits);
+    const std::vector<TraceRay> bounces = randomBounceRays(rays, cpuHits, 51);
+    expectSameHits(traceOnGpu(ctx(), gpuBvh, bounces, TraceMode::ClosestHit),
+                   traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
+  }
 }
 
 TEST_F(GpuGeometryTest, TraceEmptyAndTinyTrees) {

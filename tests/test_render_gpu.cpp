@@ -171,7 +171,8 @@ TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
     options.spp = spp;
     options.settings.poolSize = pool;
     const RenderScene renderScene = buildRenderScene(scene);
-    const std::vector<vk::MemoryPhase> phases = gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings);
+    const std::vector<vk::MemoryPhase> phases =
+        gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings, vk::memoryLimitsOf(ctx()));
     EXPECT_GT(phases[1].bytes(), phases[0].bytes()) << "the BVH build peaks at pool " << pool;
     return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).peakDeviceBytes;
   };
@@ -184,6 +185,33 @@ TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
   EXPECT_LE(large - small, uint64_t(kPool) * 2 * 16);
   // About 250 bytes a path (the pool's buffers and the chunk sums).
   EXPECT_GE(biggerPool - small, uint64_t(kBiggerPool - kPool) * 200);
+}
+
+// The kernels built to read the model arrays by address
+// (shaders/model_arrays.glsl) run the same math on the same data as those
+// that bind them: the films are bit for bit the same, for linear (furball)
+// and cubic (curly_dark) hair, a BVH built each way.
+TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
+  for (const char* name : {"furball", "curly_dark"}) {
+    const Scene scene = smallScene(name, 24);
+    const RenderScene renderScene = buildRenderScene(scene);
+    auto film = [&](vk::ModelArrays arrays) {
+      GpuRenderOptions options;
+      options.spp = 2;
+      options.settings.modelArrays = arrays;
+      return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).film;
+    };
+    const Film bound = film(vk::ModelArrays::Bound), byAddress = film(vk::ModelArrays::ByAddress);
+    ASSERT_EQ(bound.sum.size(), byAddress.sum.size());
+    size_t differing = 0, lit = 0;
+    for (size_t i = 0; i < bound.sum.size(); ++i) {
+      differing += bound.sum[i] != byAddress.sum[i] || bound.sumSquares[i] != byAddress.sumSquares[i];
+      lit += bound.sum[i] != glm::dvec3(0);
+    }
+    EXPECT_EQ(differing, 0u) << name;
+    EXPECT_GT(lit, bound.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+  }
 }
 
 // The preview's bounded steps (advance) trace the same chunks as whole

@@ -70,7 +70,8 @@ uint32_t groupsFor(const vk::Context& ctx, uint64_t items, uint32_t localSize, c
 
 vk::Buffer deviceBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned,
                         vk::BufferUsage usage = vk::BufferUsage::Storage) {
-  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal, usage);
+  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal,
+                    planned.byAddress ? vk::BufferUsage::Addressed : usage);
 }
 
 // The radix sort's scratch for `count` pairs.
@@ -91,10 +92,11 @@ struct BuildScratch {
       wideIndex;
 };
 
-BuildScratch buildScratch(uint64_t segments) {
+BuildScratch buildScratch(uint64_t segments, vk::ModelArrays arrays) {
   const uint64_t binaryNodes = segments - 1;
-  return {{"bvh binary nodes (build scratch)", binaryNodes * sizeof(BvhBinaryNodeRecord)},
-          {"segment boxes", segments * sizeof(SegmentBoxRecord)},
+  const bool byAddress = arrays == vk::ModelArrays::ByAddress;
+  return {{"bvh binary nodes (build scratch)", binaryNodes * sizeof(BvhBinaryNodeRecord), byAddress},
+          {"segment boxes", segments * sizeof(SegmentBoxRecord), byAddress},
           {"centroid bounds", 6 * sizeof(uint32_t)},
           {"morton keys", segments * 4},
           {"sorted segments", segments * 4},
@@ -103,11 +105,13 @@ BuildScratch buildScratch(uint64_t segments) {
           {"bvh wide-node index", (binaryNodes + 1) * 4}};
 }
 
-vk::Kernel elementKernel(vk::Context& ctx, const char* stem, uint32_t bufferCount,
+// A pass over model arrays, built for `arrays`.
+vk::Kernel elementKernel(vk::Context& ctx, const char* stem, vk::ModelArrays arrays, uint32_t bufferCount,
                          const vk::Specialization& more = {}) {
   vk::Specialization specialization{{0, kElementLocalSize}};
   specialization.insert(specialization.end(), more.begin(), more.end());
-  return vk::Kernel(ctx, stem, embeddedShader(stem), bufferCount, sizeof(uint32_t), specialization);
+  return vk::Kernel(ctx, stem, embeddedShader(vk::kernelVariant(stem, arrays)), bufferCount, sizeof(uint32_t),
+                    specialization, arrays);
 }
 
 // The sort's kernels and its scratch: keys and values ping-pong between the
@@ -162,10 +166,10 @@ std::vector<LevelRecord> rootLevelRecords() {
 
 // The nodes of trees of fewer than two segments, which have no internal
 // node for the Karras pass to compute: buildLbvh's, uploaded as they are.
-vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, uint32_t* nodeCount) {
+vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, vk::ModelArrays arrays, uint32_t* nodeCount) {
   const Bvh bvh = buildLbvh(curveView(curves));
   *nodeCount = uint32_t(bvh.nodes.size());
-  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size()).nodes);
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size(), arrays).nodes);
   nodes.upload(bvh.nodes);
   return nodes;
 }
@@ -179,19 +183,29 @@ std::vector<vk::PlannedBuffer> LbvhBuildBuffers::building() const {
   return all;
 }
 
-LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount) {
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount,
+                                  vk::ModelArrays arrays) {
   if (wideNodeCount == kMostWideNodes) wideNodeCount = segmentCount < 2 ? segmentCount : segmentCount - 1;
-  LbvhBuildBuffers buffers{{"bvh nodes", wideNodeCount * sizeof(BvhNodeRecord)},
-                           {"segment points", pointCount * sizeof(glm::vec4)},
+  const bool byAddress = arrays == vk::ModelArrays::ByAddress;
+  LbvhBuildBuffers buffers{{"bvh nodes", wideNodeCount * sizeof(BvhNodeRecord), byAddress},
+                           {"segment points", pointCount * sizeof(glm::vec4), byAddress},
                            {"segment first points", segmentCount * 4},
                            {}};
   if (segmentCount < 2) return buffers;
   const RadixScratch sort = radixScratch(segmentCount);
-  const BuildScratch build = buildScratch(segmentCount);
+  const BuildScratch build = buildScratch(segmentCount, arrays);
   buffers.scratch = {sort.keys,          sort.values,          sort.digitOffsets, build.binaryNodes,
                      build.segmentBoxes, build.centroidBounds, build.mortonKeys,  build.sortedSegments,
                      build.levels,       build.levelNodes,     build.wideIndex};
   return buffers;
+}
+
+vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount) {
+  for (const vk::PlannedBuffer& buffer :
+       lbvhBuildBuffers(segmentCount, pointCount, kMostWideNodes, vk::ModelArrays::ByAddress).building()) {
+    if (buffer.byAddress && buffer.bytes > limits.maxStorageBufferRange) return vk::ModelArrays::ByAddress;
+  }
+  return vk::ModelArrays::Bound;
 }
 
 Bvh GpuBvh::download() const {
@@ -200,15 +214,19 @@ Bvh GpuBvh::download() const {
   return bvh;
 }
 
-GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages) {
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages,
+                      std::optional<vk::ModelArrays> requestedArrays) {
   if (curves.segmentCount() > std::numeric_limits<uint32_t>::max() / 2) {
     throw vk::VulkanError("GPU BVH build: " + std::to_string(curves.segmentCount()) +
                           " segments do not fit 31-bit leaf indices");
   }
   const uint32_t count = uint32_t(curves.segmentCount());
   const uint32_t curveMode = curves.bvhCurveMode();
-  const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size());
-  vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, vk::memoryLimitsOf(ctx));
+  const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx);
+  const vk::ModelArrays arrays =
+      requestedArrays.value_or(lbvhModelArrays(limits, count, curves.pointRadius.size()));
+  const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size(), kMostWideNodes, arrays);
+  vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, limits);
   vk::Buffer points = deviceBuffer(ctx, planned.pointRadius);
   vk::Buffer firstPoints = deviceBuffer(ctx, planned.segmentFirstPoint);
   points.upload(curves.pointRadius);
@@ -216,28 +234,28 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   if (stages) stages->clear();
   if (count < 2) {
     uint32_t nodeCount = 0;
-    vk::Buffer nodes = uploadTinyTree(ctx, curves, &nodeCount);
-    return GpuBvh{count, nodeCount, curveMode, CurveFlattening{}, std::move(nodes), std::move(points),
+    vk::Buffer nodes = uploadTinyTree(ctx, curves, arrays, &nodeCount);
+    return GpuBvh{count, nodeCount, curveMode, arrays, CurveFlattening{}, std::move(nodes), std::move(points),
                   std::move(firstPoints)};
   }
   requireSubgroupArithmetic(ctx);
 
   const uint32_t binaryNodeCount = count - 1;
   const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
-  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", 4, {{1, curveMode}});
-  const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", 4);
-  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", 3);
-  const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", 3);
-  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", 4);
-  const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", 4);
-  const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", 3);
+  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", arrays, 4, {{1, curveMode}});
+  const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", arrays, 4);
+  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", arrays, 3);
+  const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", arrays, 3);
+  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", arrays, 4);
+  const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", arrays, 4);
+  const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", arrays, 3);
   // The marks' exclusive scan; the sort's one-workgroup scan serves, as
   // its chunks stay short enough (a few thousand entries per invocation
   // for 4M segments).
   const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t));
   const RadixSorter sorter(ctx, count);
 
-  const BuildScratch scratch = buildScratch(count);
+  const BuildScratch scratch = buildScratch(count, arrays);
   vk::Buffer binaryNodes = deviceBuffer(ctx, scratch.binaryNodes);
   vk::Buffer segmentBoxes = deviceBuffer(ctx, scratch.segmentBoxes);
   vk::Buffer centroidBounds = deviceBuffer(ctx, scratch.centroidBounds);
@@ -294,7 +312,7 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   uint32_t wideCount = 0;
   wideIndex.download(&wideCount, sizeof(wideCount), uint64_t(binaryNodeCount) * 4);
-  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount).nodes);
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount, arrays).nodes);
   const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
     cmd.dispatch(wideNodes, {&binaryNodes, &wideIndex, &nodes}, vk::pushConstants(binaryNodeCount),
                  groupsFor(ctx, binaryNodeCount, kElementLocalSize, "wide nodes"));
@@ -303,7 +321,7 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   timings.insert(timings.end(), encodeTimings.begin(), encodeTimings.end());
   if (stages) *stages = timings;
-  return GpuBvh{count, wideCount, curveMode, CurveFlattening{}, std::move(nodes), std::move(points),
+  return GpuBvh{count, wideCount, curveMode, arrays, CurveFlattening{}, std::move(nodes), std::move(points),
                 std::move(firstPoints)};
 }
 

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "geometry/cubic_curves.h"
 #include "geometry/lbvh.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
+#include "vk/kernel.h"
 #include "vk/memory_plan.h"
 
 namespace hairvk {
@@ -20,6 +22,9 @@ struct GpuBvh {
   uint32_t segmentCount;
   uint32_t nodeCount;  // wide nodes
   uint32_t curveMode;  // BVH_CURVE_LINEAR or BVH_CURVE_CUBIC
+  // How kernels reach nodes and points: the variant of every kernel that
+  // reads them must match (vk::kernelVariant).
+  vk::ModelArrays modelArrays;
   // How traversals flatten cubic curves; a traversal setting, free to
   // change after the build (boxes hold every flattening).
   CurveFlattening flattening;
@@ -43,7 +48,9 @@ struct GpuBvh {
 // build's end. How many wide nodes the collapse makes is known only after
 // it: by default the plan takes the most it can make, one per binary node
 // (about twice the usual count), so a plan made before the build is an upper
-// bound by at most that; GpuBvh::nodeCount makes it exact.
+// bound by at most that; GpuBvh::nodeCount makes it exact. With
+// ModelArrays::ByAddress the model arrays (wide nodes, points, binary nodes,
+// segment boxes; shaders/model_arrays.glsl) are planned byAddress.
 inline constexpr uint64_t kMostWideNodes = ~uint64_t(0);
 struct LbvhBuildBuffers {
   vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint;
@@ -54,7 +61,13 @@ struct LbvhBuildBuffers {
   // wide nodes' upper bound of the same size.
   std::vector<vk::PlannedBuffer> building() const;
 };
-LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount = kMostWideNodes);
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount = kMostWideNodes,
+                                  vk::ModelArrays arrays = vk::ModelArrays::Bound);
+
+// How a model of `segmentCount` segments over `pointCount` points is built
+// and traversed: ByAddress when one of its model arrays would exceed
+// maxStorageBufferRange, else Bound (descriptors are faster on lavapipe).
+vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount);
 
 // Checks lbvhBuildBuffers against the device's limits (vk::checkMemoryPlan)
 // before it allocates anything, then runs the six passes of
@@ -62,11 +75,13 @@ LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, ui
 // wide-node count is read back between them to size the node buffer); the
 // result is node-for-node what buildLbvh(curveView(curves)) builds.
 // `stages` gets each pass's device time (timestamps; empty without them).
-// Throws vk::VulkanError naming the buffer when one would exceed the
-// device's maxStorageBufferRange (the binary tree takes 64 bytes per
-// segment while it is built), and when the device lacks the subgroup
-// operations the sort uses.
-GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr);
+// `arrays` overrides lbvhModelArrays (tests compare the two ways). Throws
+// vk::VulkanError naming the buffer when one would exceed a device limit
+// (maxMemoryAllocationSize; maxStorageBufferRange for the arrays still
+// bound, and for all on a device without bufferDeviceAddress), and when the
+// device lacks the subgroup operations the sort uses.
+GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr,
+                      std::optional<vk::ModelArrays> arrays = std::nullopt);
 
 // The build's sort pass on its own: a stable LSD radix sort of (key, value)
 // pairs, the same passes as radixSortPairs on the CPU.

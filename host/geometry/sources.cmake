@@ -10,12 +10,11 @@ set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/trace.cpp
   host/geometry/bench_trace.cpp
 )
-set(HAIRVK_GEOMETRY_KERNELS
+# Kernels that read model arrays (shaders/model_arrays.glsl), each also
+# built to read them by address.
+set(HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS
   shaders/lbvh_segment_bounds.comp
   shaders/lbvh_morton_codes.comp
-  shaders/lbvh_radix_histogram.comp
-  shaders/lbvh_radix_scan.comp
-  shaders/lbvh_radix_scatter.comp
   shaders/lbvh_hierarchy.comp
   shaders/lbvh_node_levels.comp
   shaders/lbvh_node_boxes.comp
@@ -23,3 +22,11 @@ set(HAIRVK_GEOMETRY_KERNELS
   shaders/lbvh_wide_nodes.comp
   shaders/trace_rays.comp
 )
+set(HAIRVK_GEOMETRY_KERNELS
+  shaders/lbvh_radix_histogram.comp
+  shaders/lbvh_radix_scan.comp
+  shaders/lbvh_radix_scatter.comp
+  ${HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS}
+)
+list(TRANSFORM HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS APPEND "+MODEL_ARRAYS_BY_ADDRESS")
+list(APPEND HAIRVK_GEOMETRY_KERNELS ${HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS})

@@ -115,6 +115,7 @@ SceneRecordBuffers sceneRecordBuffers(const RenderScene& scene) {
 
 // Every device buffer a GpuRenderer makes, with the size it makes it with.
 struct RendererBuffers {
+  vk::ModelArrays modelArrays;  // as the BVH is built with
   LbvhBuildBuffers bvh;
   vk::PlannedBuffer constants;
   SceneRecordBuffers records;
@@ -137,9 +138,12 @@ struct RendererBuffers {
 };
 
 RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& integrator,
-                                const GpuRendererSettings& settings) {
+                                const GpuRendererSettings& settings, const vk::MemoryLimits& limits) {
   const uint64_t pool = settings.poolSize;
-  return {lbvhBuildBuffers(scene.hairCurves.segmentCount(), scene.hairCurves.pointRadius.size()),
+  const uint64_t segments = scene.hairCurves.segmentCount(), points = scene.hairCurves.pointRadius.size();
+  const vk::ModelArrays arrays = settings.modelArrays.value_or(lbvhModelArrays(limits, segments, points));
+  return {arrays,
+          lbvhBuildBuffers(segments, points, kMostWideNodes, arrays),
           {"render constants", sizeof(RenderConstantsRecord)},
           sceneRecordBuffers(scene),
           {"path origins", pool * 16},
@@ -243,8 +247,8 @@ SceneFeatures sceneFeaturesOf(const RenderScene& scene) {
   return f;
 }
 
-GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene) {
-  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves);
+GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, vk::ModelArrays arrays) {
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves, nullptr, arrays);
   bvh.flattening = scene.curveFlattening;
   return bvh;
 }
@@ -262,8 +266,9 @@ const GpuRendererSettings& checkedSettings(const vk::Context& ctx, const GpuRend
 // naming the limit, not part way through the allocations.
 RendererBuffers checkedBuffers(const vk::Context& ctx, const RenderScene& scene, const IntegratorDesc& integrator,
                                const GpuRendererSettings& settings) {
-  RendererBuffers buffers = rendererBuffers(scene, integrator, settings);
-  vk::checkMemoryPlan(buffers.phases(), vk::memoryLimitsOf(ctx));
+  const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx);
+  RendererBuffers buffers = rendererBuffers(scene, integrator, settings, limits);
+  vk::checkMemoryPlan(buffers.phases(), limits);
   return buffers;
 }
 
@@ -279,7 +284,7 @@ struct GpuRenderer::State {
         integrator(integratorDesc),
         rounds(roundsFor(integratorDesc)),
         start(std::chrono::steady_clock::now()),
-        bvh(sceneBvhOnGpu(context, scene)),
+        bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays)),
         features(settings.specialize ? sceneFeaturesOf(scene) : SceneFeatures{}),
         constants(deviceBuffer(context, buffers.constants)),
         hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.hairShading)),
@@ -318,7 +323,8 @@ struct GpuRenderer::State {
                 &chunkSums, &chunkSquaredDeviations};
     static_assert(kBindingCount == 26);
     // Planned with the most wide nodes the build could make; now exact.
-    buffers.bvh = lbvhBuildBuffers(bvh.segmentCount, scene.hairCurves.pointRadius.size(), bvh.nodeCount);
+    buffers.bvh =
+        lbvhBuildBuffers(bvh.segmentCount, scene.hairCurves.pointRadius.size(), bvh.nodeCount, bvh.modelArrays);
     setCameraConstants(constantsRecord, camera);
     setSceneConstants(constantsRecord, scene, bvh, integrator, settings);
     constants.upload(&constantsRecord, sizeof(constantsRecord));
@@ -347,7 +353,8 @@ struct GpuRenderer::State {
                                             {7, features.mask},
                                             {8, uint32_t(features.soleMaterialType)},
                                             {9, uint32_t(features.soleLightType)}};
-    return vk::Kernel(ctx, name, embeddedShader(name), kBindingCount, sizeof(RenderPush), specialization);
+    return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays)), kBindingCount,
+                      sizeof(RenderPush), specialization, bvh.modelArrays);
   }
 
   uint32_t pixelCount() const { return camera.width * camera.height; }
@@ -561,8 +568,9 @@ uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk()
 uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
 
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
-                                                   const GpuRendererSettings& settings) {
-  return rendererBuffers(scene, integrator, settings).phases();
+                                                   const GpuRendererSettings& settings,
+                                                   const vk::MemoryLimits& limits) {
+  return rendererBuffers(scene, integrator, settings, limits).phases();
 }
 
 RgbImage GpuRenderer::meanImage() const {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "vk/context.h"
+#include "vk/kernel.h"
 #include "vk/memory_plan.h"
 
 namespace hairvk {
@@ -39,6 +41,9 @@ struct GpuRendererSettings {
   // material or light type, tilt, absorption); false runs the general
   // kernels, which handle any scene (for the tests and the benchmark).
   bool specialize = true;
+  // How the kernels reach the model arrays (shaders/model_arrays.glsl);
+  // empty: as the model needs (lbvhModelArrays). Tests compare the two.
+  std::optional<vk::ModelArrays> modelArrays;
 };
 
 // A scene held on the device (BVH, records, kernels, path pool) rendering
@@ -122,11 +127,13 @@ struct GpuRender {
 // the path pool). The sizes are those the renderer allocates with, and it
 // checks them against the device (vk::checkMemoryPlan) before allocating
 // any. Made before the BVH is built, it counts the most wide nodes the build
-// could make (lbvhBuildBuffers), an upper bound. Not in it: the staging
+// could make (lbvhBuildBuffers), an upper bound; `limits` decide whether
+// the model arrays are read by address (lbvhModelArrays). Not in it: the staging
 // buffers of uploads and downloads, which only devices whose device-local
 // memory is not mappable use, one at a time.
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
-                                                   const GpuRendererSettings& settings);
+                                                   const GpuRendererSettings& settings,
+                                                   const vk::MemoryLimits& limits);
 
 // A Vulkan failure (device lost, out of memory, ...) that ended renderGpu
 // after the renderer was made: the error's message, and the render of the

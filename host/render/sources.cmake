@@ -24,6 +24,10 @@ set(HAIRVK_RENDER_KERNELS
   shaders/render_connect.comp
   shaders/render_accumulate.comp
 )
+# Each also built to read the model arrays by address (shaders/model_arrays.glsl).
+set(HAIRVK_RENDER_KERNELS_BY_ADDRESS ${HAIRVK_RENDER_KERNELS})
+list(TRANSFORM HAIRVK_RENDER_KERNELS_BY_ADDRESS APPEND "+MODEL_ARRAYS_BY_ADDRESS")
+list(APPEND HAIRVK_RENDER_KERNELS ${HAIRVK_RENDER_KERNELS_BY_ADDRESS})
 # hairvk_core is created after this file is included (its source list names
 # HAIRVK_RENDER_SOURCES); link the libraries once it exists.
 cmake_language(DEFER CALL target_link_libraries hairvk_core PUBLIC

@@ -1,10 +1,12 @@
 #include "vk/buffer.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 #include "vk/commands.h"
 #include "vk/loader.h"
+#include "vk/memory_plan.h"
 
 namespace hairvk::vk {
 
@@ -33,10 +35,17 @@ uint32_t findMemoryType(const VkPhysicalDeviceMemoryProperties& memory, uint32_t
 Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind memory,
                BufferUsage usage)
     : ctx_(&ctx), name_(std::move(name)), size_(bytes), usage_(usage) {
-  const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
+  if (addressed() && !ctx.hasBufferDeviceAddress()) {
+    throw VulkanError("buffer '" + name_ + "' is read through its device address, which needs the " +
+                      "Vulkan 1.2 feature bufferDeviceAddress; '" + ctx.deviceInfo().name +
+                      "' does not support it");
+  }
+  const VkDeviceSize limit =
+      addressed() ? memoryLimitsOf(ctx).maxMemoryAllocationSize : ctx.limits().maxStorageBufferRange;
   if (bytes > limit) {
     throw VulkanError("buffer '" + name_ + "' needs " + formatBytes(bytes) + " (" +
-                      std::to_string(bytes) + " bytes) but the device's maxStorageBufferRange is " +
+                      std::to_string(bytes) + " bytes) but the device's " +
+                      (addressed() ? "maxMemoryAllocationSize" : "maxStorageBufferRange") + " is " +
                       formatBytes(limit) + " (" + std::to_string(limit) + " bytes)");
   }
 
@@ -46,6 +55,10 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   if (indirectArgs()) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+  if (addressed()) {
+    info.usage = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                 VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  }
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   VkBuffer buffer = VK_NULL_HANDLE;
   check(vkCreateBuffer(ctx.device(), &info, nullptr, &buffer), "vkCreateBuffer", name_);
@@ -66,6 +79,10 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
   allocation.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
   allocation.allocationSize = requirements.size;
   allocation.memoryTypeIndex = type;
+  VkMemoryAllocateFlagsInfo allocationFlags{};
+  allocationFlags.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO;
+  allocationFlags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+  if (addressed()) allocation.pNext = &allocationFlags;
   VkDeviceMemory deviceMemory = VK_NULL_HANDLE;
   check(vkAllocateMemory(ctx.device(), &allocation, nullptr, &deviceMemory), "vkAllocateMemory",
         "allocating " + formatBytes(requirements.size) + " for '" + name_ + "'");
@@ -79,6 +96,23 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
           name_);
     mapped_ = static_cast<std::byte*>(mapped);
   }
+
+  if (addressed()) {
+    VkBufferDeviceAddressInfo addressInfo{};
+    addressInfo.sType = VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO;
+    addressInfo.buffer = buffer;
+    const std::array<VkDeviceAddress, kAddressRecordBytes / sizeof(VkDeviceAddress)> record{
+        vkGetBufferDeviceAddress(ctx.device(), &addressInfo)};
+    addressRecord_ = std::make_unique<Buffer>(ctx, name_ + " (address)", sizeof(record));
+    addressRecord_->upload(record);
+  }
+}
+
+const Buffer& Buffer::addressRecord() const {
+  if (!addressed()) {
+    throw std::logic_error("buffer '" + name_ + "' was not made with BufferUsage::Addressed");
+  }
+  return *addressRecord_;
 }
 
 void Buffer::checkRange(const char* operation, VkDeviceSize bytes, VkDeviceSize offset) const {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <ranges>
 #include <string>
 #include <type_traits>
@@ -20,10 +21,19 @@ enum class MemoryKind {
 enum class BufferUsage {
   Storage,                 // storage buffer, transfer source and destination
   StorageAndIndirectArgs,  // ... and vkCmdDispatchIndirect arguments
+  // A model array (shaders/model_arrays.glsl) that kernels built with
+  // MODEL_ARRAYS_BY_ADDRESS read through its device address: bounded by
+  // maxMemoryAllocationSize, not by maxStorageBufferRange. It comes with a
+  // 16-byte storage buffer holding that address (addressRecord()), which
+  // CommandList::bind binds in its place; transfer source and destination
+  // too. Needs Context::hasBufferDeviceAddress().
+  Addressed,
 };
 
 // Vulkan has no empty buffers: a zero-size Buffer is made this size.
 inline constexpr VkDeviceSize kSmallestBufferBytes = 16;
+// An Addressed buffer's address record (Buffer::addressRecord).
+inline constexpr VkDeviceSize kAddressRecordBytes = 16;
 
 // A storage buffer bound whole. A zero-size buffer is still bindable (it
 // binds a kSmallestBufferBytes dummy range), so kernels should take element
@@ -31,7 +41,9 @@ inline constexpr VkDeviceSize kSmallestBufferBytes = 16;
 class Buffer {
  public:
   // Throws VulkanError naming the buffer when `bytes` exceeds the device's
-  // maxStorageBufferRange or the allocation fails.
+  // maxStorageBufferRange (BufferUsage::Addressed: maxMemoryAllocationSize),
+  // when the allocation fails, or when an Addressed buffer's device lacks
+  // bufferDeviceAddress.
   Buffer(Context& ctx, std::string name, VkDeviceSize bytes,
          MemoryKind memory = MemoryKind::HostVisible, BufferUsage usage = BufferUsage::Storage);
 
@@ -61,6 +73,10 @@ class Buffer {
   VkBuffer handle() const { return buffer_.get(); }
   const std::string& name() const { return name_; }
   bool indirectArgs() const { return usage_ == BufferUsage::StorageAndIndirectArgs; }
+  bool addressed() const { return usage_ == BufferUsage::Addressed; }
+  // An Addressed buffer's address record, the buffer kernels bind for it;
+  // std::logic_error for other buffers.
+  const Buffer& addressRecord() const;
 
  private:
   void checkRange(const char* operation, VkDeviceSize bytes, VkDeviceSize offset) const;
@@ -96,6 +112,7 @@ class Buffer {
   std::string name_;
   VkDeviceSize size_;
   BufferUsage usage_;
+  std::unique_ptr<Buffer> addressRecord_;
   DeviceHandle<VkDeviceMemory, vkFreeMemory> memory_;  // outlives buffer_
   DeviceHandle<VkBuffer, vkDestroyBuffer> buffer_;
   MemoryAccount account_;

@@ -118,6 +118,10 @@ void CommandList::bind(const Kernel& kernel, const std::vector<const Buffer*>& b
       throw std::invalid_argument("kernel '" + kernel.name() + "': buffer " + std::to_string(i) +
                                   " is null");
     }
+    if (buffers[i]->addressed() && kernel.modelArrays() != ModelArrays::ByAddress) {
+      throw std::invalid_argument("kernel '" + kernel.name() + "' binds buffer '" + buffers[i]->name() +
+                                  "', which is read by address, but reads its model arrays bound");
+    }
   }
   vkCmdBindPipeline(commands_, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.pipeline());
   if (!buffers.empty()) {
@@ -126,7 +130,8 @@ void CommandList::bind(const Kernel& kernel, const std::vector<const Buffer*>& b
     std::vector<VkWriteDescriptorSet> writes;
     infos.reserve(buffers.size());  // writes point into it
     for (uint32_t i = 0; i < buffers.size(); ++i) {
-      infos.push_back({buffers[i]->handle(), 0, VK_WHOLE_SIZE});
+      const Buffer& bound = buffers[i]->addressed() ? buffers[i]->addressRecord() : *buffers[i];
+      infos.push_back({bound.handle(), 0, VK_WHOLE_SIZE});
       VkWriteDescriptorSet write{};
       write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
       write.dstSet = set;

@@ -254,6 +254,13 @@ DeviceInfo describe(VkPhysicalDevice device, uint32_t index) {
   info.subgroupSize = subgroup.subgroupSize;
   if (properties.apiVersion >= VK_API_VERSION_1_2) {
     info.driver = std::string(driver.driverName) + " " + driver.driverInfo;
+    VkPhysicalDeviceBufferDeviceAddressFeatures address{};
+    address.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_BUFFER_DEVICE_ADDRESS_FEATURES;
+    VkPhysicalDeviceFeatures2 features2{};
+    features2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2;
+    features2.pNext = &address;
+    vkGetPhysicalDeviceFeatures2(device, &features2);
+    info.bufferDeviceAddress = address.bufferDeviceAddress == VK_TRUE && vkGetBufferDeviceAddress != nullptr;
   }
   if (!computeQueueFamily(queueFamilies(device))) info.unusableReason = "has no compute queue";
   return info;
@@ -446,6 +453,10 @@ void Context::create(const ContextOptions& options) {
   deviceInfo.queueCreateInfoCount = 1;
   deviceInfo.pQueueCreateInfos = &queueInfo;
   deviceInfo.pEnabledFeatures = &features;
+  VkPhysicalDeviceBufferDeviceAddressFeatures address{};
+  address.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_BUFFER_DEVICE_ADDRESS_FEATURES;
+  address.bufferDeviceAddress = VK_TRUE;
+  if (info_.bufferDeviceAddress) deviceInfo.pNext = &address;
   check(vkCreateDevice(physicalDevice_, &deviceInfo, nullptr, &device_), "vkCreateDevice",
         info_.name);
   vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);

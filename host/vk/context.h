@@ -39,6 +39,7 @@ struct DeviceInfo {
   uint32_t subgroupSize = 0;
   bool float64 = false;  // shaderFloat64
   bool int64 = false;    // shaderInt64
+  bool bufferDeviceAddress = false;  // Vulkan 1.2 bufferDeviceAddress
   std::string unusableReason;    // empty when a Context can run on it
   bool automaticChoice = false;  // what an empty deviceSelector picks
 };
@@ -100,6 +101,9 @@ class Context {
   uint32_t subgroupSize() const { return info_.subgroupSize; }
   bool hasFloat64() const { return info_.float64; }  // enabled when supported
   bool hasInt64() const { return info_.int64; }      // enabled when supported
+  // Buffers read through their device address (vk::BufferUsage::Addressed);
+  // enabled when supported.
+  bool hasBufferDeviceAddress() const { return info_.bufferDeviceAddress; }
   bool hasTimestamps() const { return timestampValidBits_ != 0; }
   uint32_t timestampValidBits() const { return timestampValidBits_; }
 

@@ -9,10 +9,15 @@ uint32_t groupCountFor(uint32_t items, uint32_t localSize) {
   return items / localSize + (items % localSize != 0);
 }
 
+std::string kernelVariant(std::string_view stem, ModelArrays arrays) {
+  return std::string(stem) + (arrays == ModelArrays::ByAddress ? "__model_arrays_by_address" : "");
+}
+
 Kernel::Kernel(Context& ctx, std::string name, std::span<const uint32_t> spirv,
                uint32_t bufferCount, uint32_t pushConstantBytes,
-               const Specialization& specialization)
-    : name_(std::move(name)), bufferCount_(bufferCount), pushConstantBytes_(pushConstantBytes) {
+               const Specialization& specialization, ModelArrays arrays)
+    : name_(std::move(name)), bufferCount_(bufferCount), pushConstantBytes_(pushConstantBytes),
+      modelArrays_(arrays) {
   if (spirv.empty()) throw std::invalid_argument("kernel '" + name_ + "': no SPIR-V");
   if (pushConstantBytes % 4 != 0 || pushConstantBytes > 128) {
     throw std::invalid_argument("kernel '" + name_ + "': " + std::to_string(pushConstantBytes) +

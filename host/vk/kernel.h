@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,17 +20,31 @@ using Specialization = std::vector<std::pair<uint32_t, uint32_t>>;
 // Workgroups needed to cover `items` with `localSize` invocations each.
 uint32_t groupCountFor(uint32_t items, uint32_t localSize);
 
+// How a kernel reaches the model arrays (shaders/model_arrays.glsl): through
+// descriptors of the buffers, or, in its variant built with
+// MODEL_ARRAYS_BY_ADDRESS, through their device addresses
+// (vk::BufferUsage::Addressed buffers).
+enum class ModelArrays { Bound, ByAddress };
+
+// The embedded kernel built for `arrays`: `stem`, or its
+// MODEL_ARRAYS_BY_ADDRESS variant (cmake/Shaders.cmake names it).
+std::string kernelVariant(std::string_view stem, ModelArrays arrays);
+
 // A compute pipeline whose storage buffers are set 0, bindings
 // 0..bufferCount-1, with pushConstantBytes (a multiple of 4, at most 128) of
 // push constants.
 class Kernel {
  public:
+  // `arrays`: how the SPIR-V reads model arrays; CommandList::bind binds
+  // Addressed buffers only to a ModelArrays::ByAddress kernel.
   Kernel(Context& ctx, std::string name, std::span<const uint32_t> spirv, uint32_t bufferCount,
-         uint32_t pushConstantBytes = 0, const Specialization& specialization = {});
+         uint32_t pushConstantBytes = 0, const Specialization& specialization = {},
+         ModelArrays arrays = ModelArrays::Bound);
 
   const std::string& name() const { return name_; }
   uint32_t bufferCount() const { return bufferCount_; }
   uint32_t pushConstantBytes() const { return pushConstantBytes_; }
+  ModelArrays modelArrays() const { return modelArrays_; }
   VkPipeline pipeline() const { return pipeline_.get(); }
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout setLayout() const { return setLayout_.get(); }
@@ -38,6 +53,7 @@ class Kernel {
   std::string name_;
   uint32_t bufferCount_;
   uint32_t pushConstantBytes_;
+  ModelArrays modelArrays_;
   DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> setLayout_;
   DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout> layout_;
   DeviceHandle<VkPipeline, vkDestroyPipeline> pipeline_;

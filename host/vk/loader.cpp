@@ -11,6 +11,7 @@
 #define HAIRVK_VK_DEFINE_FUNCTION(name) PFN_##name name = nullptr;
 PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr = nullptr;
 PFN_vkEnumerateInstanceVersion vkEnumerateInstanceVersion = nullptr;
+PFN_vkGetBufferDeviceAddress vkGetBufferDeviceAddress = nullptr;
 HAIRVK_VK_GLOBAL_FUNCTIONS(HAIRVK_VK_DEFINE_FUNCTION)
 HAIRVK_VK_INSTANCE_FUNCTIONS(HAIRVK_VK_DEFINE_FUNCTION)
 HAIRVK_VK_DEVICE_FUNCTIONS(HAIRVK_VK_DEFINE_FUNCTION)
@@ -90,6 +91,8 @@ void loadInstanceFunctions(VkInstance instance) {
   HAIRVK_VK_INSTANCE_FUNCTIONS(HAIRVK_VK_LOAD_FUNCTION)
   HAIRVK_VK_DEVICE_FUNCTIONS(HAIRVK_VK_LOAD_FUNCTION)
 #undef HAIRVK_VK_LOAD_FUNCTION
+  vkGetBufferDeviceAddress = reinterpret_cast<PFN_vkGetBufferDeviceAddress>(
+      vkGetInstanceProcAddr(instance, "vkGetBufferDeviceAddress"));
   instanceFunctionsLoaded = true;
 }
 

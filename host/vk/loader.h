@@ -25,6 +25,7 @@
   X(vkDestroyInstance)                        \
   X(vkEnumeratePhysicalDevices)               \
   X(vkGetPhysicalDeviceFeatures)              \
+  X(vkGetPhysicalDeviceFeatures2)             \
   X(vkGetPhysicalDeviceMemoryProperties)      \
   X(vkGetPhysicalDeviceProperties)            \
   X(vkGetPhysicalDeviceProperties2)           \
@@ -85,6 +86,9 @@
 extern PFN_vkGetInstanceProcAddr vkGetInstanceProcAddr;  // from the library itself
 // Null on a Vulkan 1.0 loader, which has no such function.
 extern PFN_vkEnumerateInstanceVersion vkEnumerateInstanceVersion;
+// Null on a loader older than Vulkan 1.2 (core since 1.2; buffers read
+// through their device address need it, vk::Context::hasBufferDeviceAddress).
+extern PFN_vkGetBufferDeviceAddress vkGetBufferDeviceAddress;
 HAIRVK_VK_GLOBAL_FUNCTIONS(HAIRVK_VK_DECLARE_FUNCTION)
 HAIRVK_VK_INSTANCE_FUNCTIONS(HAIRVK_VK_DECLARE_FUNCTION)
 HAIRVK_VK_DEVICE_FUNCTIONS(HAIRVK_VK_DECLARE_FUNCTION)

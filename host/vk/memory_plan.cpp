@@ -9,17 +9,21 @@ namespace hairvk::vk {
 
 namespace {
 
-void checkLimit(const std::string& what, uint64_t bytes, const char* limitName, uint64_t limit) {
+void checkLimit(const std::string& what, uint64_t bytes, const char* limitName, uint64_t limit,
+                const char* why = "") {
   if (bytes <= limit) return;
   throw VulkanError(what + ": " + formatBytes(bytes) + " exceeds " + limitName + " " + formatBytes(limit) + " by " +
-                    formatBytes(bytes - limit));
+                    formatBytes(bytes - limit) + why);
 }
 
 }  // namespace
 
 uint64_t MemoryPhase::bytes() const {
   uint64_t total = 0;
-  for (const PlannedBuffer& buffer : buffers) total += std::max(buffer.bytes, kSmallestBufferBytes);
+  for (const PlannedBuffer& buffer : buffers) {
+    total += std::max(buffer.bytes, kSmallestBufferBytes);
+    if (buffer.byAddress) total += kAddressRecordBytes;
+  }
   return total;
 }
 
@@ -39,6 +43,7 @@ MemoryLimits memoryLimitsOf(const Context& ctx) {
   MemoryLimits limits;
   limits.maxStorageBufferRange = ctx.limits().maxStorageBufferRange;
   limits.maxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
+  limits.bufferDeviceAddress = ctx.hasBufferDeviceAddress();
   const VkPhysicalDeviceMemoryProperties& memory = ctx.memoryProperties();
   for (uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
     if (memory.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) {
@@ -52,7 +57,13 @@ MemoryLimits memoryLimitsOf(const Context& ctx) {
 void checkMemoryPlan(const std::vector<MemoryPhase>& phases, const MemoryLimits& limits) {
   for (const MemoryPhase& phase : phases) {
     for (const PlannedBuffer& buffer : phase.buffers) {
-      checkLimit(buffer.name, buffer.bytes, "maxStorageBufferRange", limits.maxStorageBufferRange);
+      if (!buffer.byAddress) {
+        checkLimit(buffer.name, buffer.bytes, "maxStorageBufferRange", limits.maxStorageBufferRange);
+      } else if (!limits.bufferDeviceAddress) {
+        checkLimit(buffer.name, buffer.bytes, "maxStorageBufferRange", limits.maxStorageBufferRange,
+                   ", and the device lacks the Vulkan 1.2 feature bufferDeviceAddress through which larger "
+                   "arrays are read");
+      }
       checkLimit(buffer.name, buffer.bytes, "maxMemoryAllocationSize", limits.maxMemoryAllocationSize);
     }
   }
