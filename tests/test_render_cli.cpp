@@ -140,16 +140,23 @@ TEST(RenderCommand, GpuWritesAnExrWithKernelTimes) {
   const std::string stats = test::readText(dir / "stdout.txt");
   for (const char* line : {"shadow rays", "kernel extend", "kernel shade", "kernel connect", "peak device memory"})
     EXPECT_NE(stats.find(line), std::string::npos) << line << " in\n" << stats;
-  // The longest dispatch lies between 0 and the summed kernel times.
+  // The longest dispatch lies between 0 and the summed kernel times; the
+  // 48 pixels' 3 samples fit one chunk of the default pool.
   double kernelSum = 0, longest = -1;
+  int chunkPaths = -1;
   std::istringstream lines(stats);
   for (std::string line; std::getline(lines, line);) {
     std::smatch m;
     if (std::regex_match(line, m, std::regex(R"(kernel \S+ +([0-9.]+) ms)"))) kernelSum += std::stod(m[1]);
-    if (std::regex_match(line, m, std::regex(R"(longest dispatch ([0-9.]+) ms)"))) longest = std::stod(m[1]);
+    if (std::regex_match(line, m,
+                         std::regex(R"(longest dispatch ([0-9.]+) ms \(at most ([0-9]+) paths a dispatch; --pool bounds it\))"))) {
+      longest = std::stod(m[1]);
+      chunkPaths = std::stoi(m[2]);
+    }
   }
   EXPECT_GT(longest, 0) << stats;
   EXPECT_LE(longest, kernelSum) << stats;
+  EXPECT_EQ(chunkPaths, 8 * 6 * 3) << stats;
   const ExrFile exr = readExr((dir / "out.exr").string());
   EXPECT_EQ(exr.image.width, 8u);
   EXPECT_EQ(exr.image.height, 6u);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
@@ -211,6 +212,27 @@ TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {
     }
     EXPECT_EQ(differing, 0u) << name;
     EXPECT_GT(lit, bound.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+  }
+}
+
+// A frame larger than the pool is split into chunks, so no dispatch covers
+// more than the pool's paths (the bound real GPUs' watchdogs need; its time
+// is measured in docs/renderer.md), while a chunk fills at least half the
+// pool when the frame's samples can; every pixel still gets every sample.
+TEST_F(GpuRendererTest, LargeFramesAreSplitIntoDispatchesOfAtMostThePool) {
+  for (const auto& [size, spp, pool] : {std::tuple{48u, 3u, 100u}, std::tuple{48u, 3u, 1000u},
+                                         std::tuple{16u, 5u, 300u}, std::tuple{16u, 2u, 1u << 18}}) {
+    const Scene scene = smallScene("furnace", size);
+    GpuRenderOptions options;
+    options.spp = spp;
+    options.settings.poolSize = pool;
+    const GpuRender render = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options);
+    const uint32_t framePaths = size * size * spp;
+    EXPECT_LE(render.largestChunkPaths, pool) << size << "x" << size << " x " << spp << " spp, pool " << pool;
+    EXPECT_GE(render.largestChunkPaths, std::min(framePaths, pool / 2))
+        << size << "x" << size << " x " << spp << " spp, pool " << pool;
+    EXPECT_EQ(render.film.samplesPerPixel, spp);
+    EXPECT_EQ(render.stats.paths, framePaths);
   }
 }
 

@@ -138,6 +138,7 @@ int runRenderCommand(const Args& allArgs) {
   vk::StageTimings kernelMilliseconds;
   uint64_t peakDeviceBytes = 0, plannedPeakDeviceBytes = 0;
   double longestDispatchMs = 0;
+  uint32_t largestChunkPaths = 0;
   std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
   {
     StopOnSignal stopOnSignal;
@@ -173,6 +174,7 @@ int runRenderCommand(const Args& allArgs) {
       peakDeviceBytes = render.peakDeviceBytes;
       plannedPeakDeviceBytes = render.plannedPeakDeviceBytes;
       longestDispatchMs = render.longestDispatchMs;
+      largestChunkPaths = render.largestChunkPaths;
     }
   }
   if (tty) std::fputc('\n', stderr);
@@ -211,7 +213,8 @@ int runRenderCommand(const Args& allArgs) {
     if (context) {
       std::printf("peak device memory %s (%llu bytes; planned %llu bytes)\n", vk::formatBytes(peakDeviceBytes).c_str(),
                   (unsigned long long)peakDeviceBytes, (unsigned long long)plannedPeakDeviceBytes);
-      std::printf("longest dispatch %.3f ms\n", longestDispatchMs);
+      std::printf("longest dispatch %.3f ms (at most %u paths a dispatch; --pool bounds it)\n", longestDispatchMs,
+                  largestChunkPaths);
     }
   }
   return 0;

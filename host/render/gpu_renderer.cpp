@@ -378,6 +378,7 @@ struct GpuRenderer::State {
     stats = RenderStats{};
     kernelMilliseconds.clear();
     longestDispatchMs = 0;
+    largestChunkPaths = 0;
   }
 
   // Each timed stage is one dispatch (and its barrier).
@@ -396,6 +397,7 @@ struct GpuRenderer::State {
   // One chunk: paths from generation to their end, then their sums.
   ChunkSums traceChunk(RenderPush push) {
     const uint32_t paths = push.pixelCount * push.sampleCount;
+    largestChunkPaths = std::max(largestChunkPaths, paths);
     std::vector<RenderQueueRecord> initial(rounds + 1, RenderQueueRecord{0, 1, 1, 0, 0, 1, 1, 0});
     initial[0].pathGroupsX = vk::groupCountFor(paths, kRenderLocalSize);
     initial[0].pathCount = paths;
@@ -474,6 +476,7 @@ struct GpuRenderer::State {
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
   double longestDispatchMs = 0;
+  uint32_t largestChunkPaths = 0;
 };
 
 GpuRenderer::GpuRenderer(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
@@ -564,6 +567,7 @@ uint32_t GpuRenderer::passPixelsDone() const { return state_->passPixelsDone; }
 const RenderStats& GpuRenderer::stats() const { return state_->stats; }
 const vk::StageTimings& GpuRenderer::kernelMilliseconds() const { return state_->kernelMilliseconds; }
 double GpuRenderer::longestDispatchMs() const { return state_->longestDispatchMs; }
+uint32_t GpuRenderer::largestChunkPaths() const { return state_->largestChunkPaths; }
 uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk(); }
 uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
 
@@ -593,7 +597,8 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
   const auto result = [&] {
     return GpuRender{renderer.film(),           renderer.stats(),
                      renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
-                     renderer.plannedPeakDeviceBytes(), renderer.longestDispatchMs()};
+                     renderer.plannedPeakDeviceBytes(), renderer.longestDispatchMs(),
+                     renderer.largestChunkPaths()};
   };
   while (renderer.film().samplesPerPixel < options.spp) {
     if (options.stop && options.stop->load()) break;

@@ -87,6 +87,9 @@ class GpuRenderer {
   // timestamps). A dispatch covers at most one chunk, the pool's paths, so
   // the pool size bounds it (real GPUs reset work that runs too long).
   double longestDispatchMs() const;
+  // The most paths one chunk, so one dispatch, has covered since the last
+  // restart: at most the pool, however large the frame and spp.
+  uint32_t largestChunkPaths() const;
   // Samples of every pixel one chunk holds: several when the whole image
   // fits the pool, else 1 (the image takes several chunks per sample).
   uint32_t samplesPerChunk() const;
@@ -119,6 +122,7 @@ struct GpuRender {
   uint64_t peakDeviceBytes = 0;
   uint64_t plannedPeakDeviceBytes = 0;  // as GpuRenderer::plannedPeakDeviceBytes
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
+  uint32_t largestChunkPaths = 0;  // as GpuRenderer::largestChunkPaths
 };
 
 // The device buffers a GpuRenderer makes for `scene`, by the phases in which
