@@ -4,6 +4,7 @@ hairvk_add_gtest(test_geometry
   test_geometry_generators.cpp
   test_geometry_intersect.cpp
   test_geometry_bvh.cpp
+  test_traversal_counts.cpp
 )
 
 # The GPU LBVH build and traversal against the CPU (needs the Vulkan device).

@@ -2,7 +2,9 @@
 // guard: host/host/shader_math.h includes this once per precision,
 // after shared_geometry.glsl, inside hairvk::f32 / hairvk::f64. A kernel
 // defines the same functions over its bound buffers
-// (shaders/bvh_kernel_buffers.glsl).
+// (shaders/bvh_kernel_buffers.glsl). Where HAIRVK_COUNTING_TRAVERSAL is
+// defined (host/geometry/traversal_counts.cpp) the node and primitive reads
+// also call countNodeVisit and countPrimitiveRead.
 
 SHARED_FN uint sortedKeyAt(SortedKeysView keys, uint index) {
   return keys.keys[index];
@@ -21,6 +23,9 @@ SHARED_FN BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
 }
 
 SHARED_FN BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
+#ifdef HAIRVK_COUNTING_TRAVERSAL
+  countNodeVisit();
+#endif
   const ::hairvk::BvhNodeRecord& record = view.nodes[nodeIndex];
   BvhWideNode node;
   node.origin = Real3(record.origin);
@@ -32,6 +37,9 @@ SHARED_FN BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
 }
 
 SHARED_FN CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
+#ifdef HAIRVK_COUNTING_TRAVERSAL
+  countPrimitiveRead();
+#endif
   const uint first = view.segmentFirstPoint[segmentIndex];
   const glm::vec4 a = view.pointRadius[first];
   const glm::vec4 b = view.pointRadius[first + 1];
@@ -45,6 +53,9 @@ SHARED_FN CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex) {
 
 // Curve i's record: pointRadius[4 i .. 4 i + 3].
 SHARED_FN CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
+#ifdef HAIRVK_COUNTING_TRAVERSAL
+  countPrimitiveRead();
+#endif
   CubicCurve curve;
   for (uint i = 0; i < 4; ++i) curve.control[i] = Real4(view.pointRadius[4 * std::size_t(segmentIndex) + i]);
   return curve;

@@ -8,6 +8,7 @@ set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/cubic_curves.cpp
   host/geometry/gpu_lbvh.cpp
   host/geometry/trace.cpp
+  host/geometry/traversal_counts.cpp
   host/geometry/bench_trace.cpp
 )
 # Kernels that read model arrays (shaders/model_arrays.glsl), each also
