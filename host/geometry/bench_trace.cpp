@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "cli.h"
 #include "commands.h"
 #include "errors.h"
@@ -67,10 +69,38 @@ bool sameTree(const Bvh& a, const Bvh& b) {
          std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNodeRecord)) == 0;
 }
 
+// A wall-clock measurement on all threads and the cores the process got
+// meanwhile (its CPU time over the wall clock). This 2-core machine is
+// shared: a run reading low with fewer cores than the machine has was
+// loaded from outside, not slowed by the code (no thread of ours, Embree's
+// included, runs while another measurement is timed).
+struct WallClock {
+  double seconds;
+  double cores;
+};
+
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](timeval t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+template <class Work>
+WallClock timeOnAllThreads(Work&& work) {
+  const double cpuStart = processCpuSeconds();
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  const double seconds = secondsSince(start);
+  return {seconds, (processCpuSeconds() - cpuStart) / seconds};
+}
+
 struct ThroughputRow {
   double deviceRaysPerSecond;
   double cpuRaysPerSecond;
+  double cpuCores;
   double embreeRaysPerSecond = 0;  // HAIRVK_WITH_EMBREE only
+  double embreeCores = 0;
 };
 
 // Device rays/s from the kernel's timestamps (wall clock without them).
@@ -80,19 +110,18 @@ ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhVi
   const auto deviceStart = std::chrono::steady_clock::now();
   traceOnGpu(ctx, gpu, rays, TraceMode::ClosestHit, &kernelMs);
   const double deviceSeconds = ctx.hasTimestamps() ? kernelMs * 1e-3 : secondsSince(deviceStart);
-  const auto cpuStart = std::chrono::steady_clock::now();
-  std::vector<TraceHit> hits = traceOnCpu(cpu, rays, TraceMode::ClosestHit);
-  const double cpuSeconds = secondsSince(cpuStart);
+  std::vector<TraceHit> hits;
+  const WallClock cpuTime = timeOnAllThreads([&] { hits = traceOnCpu(cpu, rays, TraceMode::ClosestHit); });
   if (cpuHits) *cpuHits = std::move(hits);
-  return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuSeconds};
+  return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuTime.seconds, cpuTime.cores};
 }
 
 #ifdef HAIRVK_WITH_EMBREE
 // Wall clock on all threads, as the CPU's.
-double embreeRaysPerSecond(const EmbreeCurves& embree, const std::vector<TraceRay>& rays) {
-  const auto start = std::chrono::steady_clock::now();
-  embree.trace(rays);
-  return double(rays.size()) / secondsSince(start);
+void measureEmbree(const EmbreeCurves& embree, const std::vector<TraceRay>& rays, ThroughputRow& row) {
+  const WallClock time = timeOnAllThreads([&] { embree.trace(rays); });
+  row.embreeRaysPerSecond = double(rays.size()) / time.seconds;
+  row.embreeCores = time.cores;
 }
 #endif
 
@@ -142,8 +171,8 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 #ifdef HAIRVK_WITH_EMBREE
   const EmbreeCurves embree(curves);
   result.embreeBuildMs = embree.buildSeconds() * 1e3;
-  result.camera.embreeRaysPerSecond = embreeRaysPerSecond(embree, camera);
-  result.secondary.embreeRaysPerSecond = embreeRaysPerSecond(embree, bounces);
+  measureEmbree(embree, camera, result.camera);
+  measureEmbree(embree, bounces, result.secondary);
 #endif
   return result;
 }
@@ -155,15 +184,17 @@ void printEmbreeTable(const std::vector<ModelResult>& results, int nameWidth) {
   std::printf("\nEmbree %d.%d.%d side by side: round linear / round Bezier curves, rtcIntersect1 on %u threads, wall "
               "clock; ours = the device's rays/s above\n\n",
               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s |\n", nameWidth, "model", "curve", "Embree build",
-              "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E");
-  std::printf("|%s|-------------|--------------|-----------------|----------------|-----------------|----------------|\n",
+  std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s | %12s |\n", nameWidth, "model", "curve",
+              "Embree build", "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E", "Embree cores");
+  std::printf("|%s|-------------|--------------|-----------------|----------------|-----------------|----------------|"
+              "--------------|\n",
               std::string(nameWidth + 2, '-').c_str());
   for (const ModelResult& r : results) {
-    std::printf("| %-*s | %-11s | %9.1f ms | %8.3f Mray/s | %13.3fx | %8.3f Mray/s | %13.3fx |\n", nameWidth,
-                r.name.c_str(), curveModeName(r.mode), r.embreeBuildMs, r.camera.embreeRaysPerSecond * 1e-6,
+    std::printf("| %-*s | %-11s | %9.1f ms | %8.3f Mray/s | %13.3fx | %8.3f Mray/s | %13.3fx | %5.2f / %4.2f |\n",
+                nameWidth, r.name.c_str(), curveModeName(r.mode), r.embreeBuildMs, r.camera.embreeRaysPerSecond * 1e-6,
                 r.camera.deviceRaysPerSecond / r.camera.embreeRaysPerSecond, r.secondary.embreeRaysPerSecond * 1e-6,
-                r.secondary.deviceRaysPerSecond / r.secondary.embreeRaysPerSecond);
+                r.secondary.deviceRaysPerSecond / r.secondary.embreeRaysPerSecond, r.camera.embreeCores,
+                r.secondary.embreeCores);
   }
 }
 #endif
@@ -175,28 +206,31 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               flattening.maxDepth, double(flattening.tolerance), flattening.maxDepth, double(flattening.tolerance));
   int nameWidth = 24;  // wide enough for the generated models' names; .hair paths widen it
   for (const ModelResult& r : results) nameWidth = std::max(nameWidth, int(r.name.size()));
-  std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", nameWidth,
-              "model", "curve", "primitives", "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree",
-              "camera dev", "camera CPU", "bounce dev", "bounce CPU");
+  std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s | %11s |\n",
+              nameWidth, "model", "curve", "primitives", "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree",
+              "camera dev", "camera CPU", "bounce dev", "bounce CPU", "CPU cores");
   std::printf("|%s|-------------|------------|--------------|-----------|---------|---------|"
-              "-----------|-----------------|-----------------|-----------------|-----------------|\n",
+              "-----------|-----------------|-----------------|-----------------|-----------------|-------------|\n",
               std::string(nameWidth + 2, '-').c_str());
   for (const ModelResult& r : results) {
     std::printf("| %-*s | %-11s | %10zu | %9.1f ms | %6.1f ms | %7.2f | %7.2f | %9s | %8.3f Mray/s | %8.3f Mray/s | "
-                "%8.3f Mray/s | %8.3f Mray/s |\n",
+                "%8.3f Mray/s | %8.3f Mray/s | %4.2f / %4.2f |\n",
                 nameWidth, r.name.c_str(), curveModeName(r.mode), r.segments, r.deviceBuildMs, r.cpuBuildMs,
                 double(r.bvhBytes) / (1 << 20), double(r.bvhBytes) / double(r.geometryBytes),
                 r.identical ? "yes" : "NO", r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
-                r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6);
+                r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6, r.camera.cpuCores,
+                r.secondary.cpuCores);
   }
   std::printf("\ndevice: %s (build and rays/s from timestamps); CPU: float traversal on all threads, single-threaded "
               "build, wall clock.\nprimitives: linear segments or cubic Bezier curves (one per strand segment)."
               "\nsame tree: the device's BVH is byte for "
               "byte the CPU's. BVH/geo: node bytes over point (control point) and segment-index bytes.\ncamera: "
               "%ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, z up; bounce: one uniform random "
-              "direction from each camera hit.\n",
-              deviceName.c_str(), kImageSize, kImageSize,
-              double(kFovDegrees));
+              "direction from each camera hit.\nCPU cores, Embree cores: camera / bounce, the process's CPU time over the "
+              "wall clock while timed; under the %u hardware threads, other work held cores and the rays/s read "
+              "low.\n",
+              deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees),
+              std::max(1u, std::thread::hardware_concurrency()));
   for (const ModelResult& r : results) {
     const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);
     std::printf("%s, %s: %zu camera rays (eye [%.6g, %.6g, %.6g], target the bounding sphere's centre [%.6g, %.6g, "
