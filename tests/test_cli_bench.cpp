@@ -1,6 +1,6 @@
 // `hairvk bench trace` run as a subprocess (HAIRVK_BINARY) with
-// HAIRVK_VALIDATION=1: the cubic flattening flags reach the run and its
-// table, and bad values are rejected with exit 2 and a message naming the
+// HAIRVK_VALIDATION=1: the cubic flattening flags and --tree reach the run
+// and its table, and bad values are rejected with exit 2 and a message naming the
 // flag. Runs use a tiny generated model; the default models take minutes.
 #include <gtest/gtest.h>
 
@@ -33,6 +33,19 @@ TEST(BenchTraceCommand, DefaultCubicFlatteningIsDepth5Tolerance1Over16) {
   const RunResult r = benchTrace({});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("(--cubic-depth 5, --cubic-tolerance 0.0625)"), std::string::npos) << r.out;
+}
+
+// --tree sah traces through the binned-SAH tree (uploaded in place of the
+// device's LBVH nodes: validation stays quiet) and says so; --stats prints
+// both trees' SAH costs.
+TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
+  const RunResult r = benchTrace({"--tree", "sah", "--stats"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("tree: sah (--tree)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", catmull-rom: LBVH "), std::string::npos) << r.out;
+  const RunResult bad = benchTrace({"--tree", "binned"});
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--tree"), std::string::npos) << bad.err;
 }
 
 TEST(BenchTraceCommand, BadCubicDepthExits2NamingTheFlag) {

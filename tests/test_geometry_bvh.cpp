@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -16,6 +17,7 @@
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/hair_file.h"
+#include "geometry/sah_bvh.h"
 #include "shader_math.h"
 
 namespace hairvk {
@@ -392,6 +394,116 @@ TEST(CubicBvh, ContinuingRaysHaveNoAcne) {
       EXPECT_GT(naiveAcne, 1000) << curveModeName(mode) << (bent ? " bent" : " straight");
     }
   }
+}
+
+// ------------------------------------------------- the binned-SAH tree
+
+// The same closest hit through two trees: the same segment at the same t
+// (the same leaf test on the same ray), or, where two segments tie (the
+// joint ball neighbours share, touching strands), t equal within 1e-5
+// relative, as against brute force.
+void expectSameHit(const f32::CurveHit& got, const f32::CurveHit& expected, int& ties) {
+  ASSERT_EQ(got.hit, expected.hit);
+  if (!got.hit) return;
+  if (got.segment == expected.segment) {
+    ASSERT_EQ(got.t, expected.t) << "segment " << got.segment;
+  } else {
+    ++ties;
+    ASSERT_NEAR(got.t, expected.t, 1e-5f * std::max(1.0f, expected.t)) << got.segment << " vs " << expected.segment;
+  }
+}
+
+// The SAH tree of bench trace --tree sah over a model's curves passes
+// checkBvh, and the traversal through it hits what it hits through the
+// LBVH: `rayCount` rays of testRays, and from each hit one continuing ray
+// in a random direction, leaving the hit segment (a bounce).
+void expectSahTreeHitsAsLbvh(const HairModel& model, CurveMode mode, int rayCount, unsigned seed) {
+  const auto lbvh = makeScene(model, mode);
+  const Scene sah{lbvh->curves, buildSahBvh(lbvh->curvesOnly())};
+  ASSERT_EQ(checkBvh(sah.bvh, sah.curvesOnly()).error, "");
+  const BvhView lbvhView = lbvh->view(), sahView = sah.view();
+  std::mt19937 rng(seed);
+  int hits = 0, ties = 0;
+  for (const f32::CurveRay& ray : testRays(*lbvh, rayCount, seed)) {
+    const f32::CurveHit expected = f32::bvhClosestHit(lbvhView, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT);
+    ASSERT_NO_FATAL_FAILURE(expectSameHit(f32::bvhClosestHit(sahView, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT),
+                                          expected, ties))
+        << "ray from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
+    if (!expected.hit) continue;
+    ++hits;
+    f32::CurveRay onward;
+    onward.origin = ray.origin + expected.t * ray.dir;
+    onward.dir = randomDirection(rng);
+    ASSERT_NO_FATAL_FAILURE(expectSameHit(f32::bvhClosestHit(sahView, onward, 0.0f, 3e38f, expected.segment),
+                                          f32::bvhClosestHit(lbvhView, onward, 0.0f, 3e38f, expected.segment), ties))
+        << "onward from the hit of the ray from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
+  }
+  EXPECT_GT(hits, rayCount / 20) << "too few hits to mean anything";
+  ::testing::Test::RecordProperty("hits", hits);
+  ::testing::Test::RecordProperty("ties", ties);
+}
+
+// The generated models (1,600 segments each), linear and Catmull-Rom, and
+// the one where every segment sits at one of three places (no plane
+// separates most centres: the halving fallback). 4,000 rays each, seeds
+// 61-67.
+TEST(SahBvh, ValidAndHitsWhatTheLbvhHits) {
+  HairModel identical;
+  for (uint32_t s = 0; s < 300; ++s) {
+    identical.strandFirstPoint.push_back(uint32_t(identical.points.size()));
+    for (int k = 0; k < 4; ++k) {
+      identical.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
+      identical.radii.push_back(0.02f);
+    }
+  }
+  identical.strandFirstPoint.push_back(uint32_t(identical.points.size()));
+  const HairModel models[] = {generateFurBall(test::testModelParams(200, 9)),
+                              generateStraightHair(test::testModelParams(100, 17)),
+                              generateCurlyHair(test::testModelParams(100, 17)), identical};
+  unsigned seed = 61;
+  for (const HairModel& model : models) {
+    for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+      if (&model == &models[3] && mode != CurveMode::Linear) continue;
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << curveModeName(mode));
+      expectSahTreeHitsAsLbvh(model, mode, 4000, seed++);
+    }
+  }
+}
+
+// Trees of 0, 1 and 2 segments: the LBVH's.
+TEST(SahBvh, TinyTreesAreTheLbvhs) {
+  for (uint32_t points : {1u, 2u, 3u}) {
+    HairModel model;
+    for (uint32_t k = 0; k < points; ++k) {
+      model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
+      model.radii.push_back(0.1f);
+    }
+    model.strandFirstPoint = {0u, points};
+    const auto scene = makeScene(model);
+    const Bvh sah = buildSahBvh(scene->curvesOnly());
+    ASSERT_EQ(sah.nodes.size(), scene->bvh.nodes.size()) << points;
+    EXPECT_EQ(std::memcmp(sah.nodes.data(), scene->bvh.nodes.data(), sah.nodes.size() * sizeof(BvhNodeRecord)), 0);
+  }
+}
+
+// sahCost of a root with two leaves: 1 node; the leaves' areas over the
+// root's, within 10%: it weighs the quantised boxes, whose sides round
+// outwards by up to a step of the root's extent (here 6% more area).
+TEST(SahBvh, CostOfTwoLeaves) {
+  HairModel model;
+  for (glm::vec3 p : {glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(3.0f, 2.0f, 0.0f),
+                      glm::vec3(3.0f, 2.0f, 1.0f)}) {
+    model.points.push_back(p);
+    model.radii.push_back(0.1f);
+  }
+  model.strandFirstPoint = {0u, 2u, 4u};
+  const auto scene = makeScene(model);
+  const SahCost cost = sahCost(scene->bvh, scene->curvesOnly());
+  // Boxes of the solids: 1.2 x 0.2 x 0.2 and 0.2 x 0.2 x 1.2; the root's 3.2 x 2.2 x 1.2.
+  auto halfArea = [](glm::vec3 d) { return double(d.x * d.y + d.y * d.z + d.z * d.x); };
+  const double leaves = 2 * halfArea({1.2f, 0.2f, 0.2f}) / halfArea({3.2f, 2.2f, 1.2f});
+  EXPECT_EQ(cost.nodes, 1.0);
+  EXPECT_NEAR(cost.leaves, leaves, 0.1 * leaves);
 }
 
 }  // namespace

@@ -3,23 +3,26 @@
 # runs `hairvk bench trace MODEL --curve CURVE` of each alternately N times
 # and prints the best device and CPU rays/s of each, camera and bounce (the
 # best of N runs is the least disturbed one). docs/performance.md's log.
+# Options after N go to the new build's runs only, so one build can be
+# compared with itself under another option (e.g. --tree sah).
 #
-#   tools/compare_trace.sh OLD_HAIRVK NEW_HAIRVK MODEL CURVE [N=5]
+#   tools/compare_trace.sh OLD_HAIRVK NEW_HAIRVK MODEL CURVE [N=5] [NEW_OPTIONS...]
 set -euo pipefail
 if [ $# -lt 4 ]; then
-  echo "usage: $0 OLD_HAIRVK NEW_HAIRVK MODEL linear|catmull-rom|bspline [N]" >&2
+  echo "usage: $0 OLD_HAIRVK NEW_HAIRVK MODEL linear|catmull-rom|bspline [N] [NEW_OPTIONS...]" >&2
   exit 2
 fi
 old=$1 new=$2 model=$3 curve=$4 runs=${5:-5}
+shift $(($# < 5 ? $# : 5))
 for binary in "$old" "$new"; do
   [ -x "$binary" ] || { echo "$0: $binary is not an executable" >&2; exit 2; }
 done
 for _ in $(seq "$runs"); do
   for tag in old new; do
-    binary=$old
-    [ $tag = new ] && binary=$new
+    binary=$old options=()
+    [ $tag = new ] && binary=$new options=("$@")
     # The result row of the first table: "| MODEL | CURVE | ..." without the header.
-    "$binary" bench trace "$model" --curve "$curve" | awk -v tag=$tag -F'|' \
+    "$binary" bench trace "$model" --curve "$curve" "${options[@]}" | awk -v tag=$tag -F'|' \
       '$3 ~ /^ *(linear|catmull-rom|bspline) *$/ && !done { print tag "|" $0; done = 1 }'
   done
 done | python3 -c '

@@ -21,6 +21,7 @@
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
 #include "geometry/hair_file.h"
+#include "geometry/sah_bvh.h"
 #include "geometry/trace.h"
 #include "vk/context.h"
 #ifdef HAIRVK_WITH_EMBREE
@@ -62,6 +63,30 @@ double sumMs(const vk::StageTimings& stages) {
   double total = 0;
   for (const auto& stage : stages) total += stage.second;
   return total;
+}
+
+// The tree the rays are traced through: the LBVH the renderer builds, or
+// the binned-SAH tree that bounds what tree quality can buy (sah_bvh.h).
+enum class TreeKind { Lbvh, Sah };
+
+struct TimedTree {
+  Bvh bvh;
+  double buildMs;
+};
+
+TimedTree buildTree(TreeKind tree, const BvhView& curves) {
+  const auto start = std::chrono::steady_clock::now();
+  Bvh bvh = tree == TreeKind::Sah ? buildSahBvh(curves) : buildLbvh(curves);
+  return {std::move(bvh), secondsSince(start) * 1e3};
+}
+
+// The device's LBVH with its wide nodes replaced by another tree's over the
+// same curves.
+GpuBvh withNodes(vk::Context& ctx, GpuBvh lbvh, const Bvh& tree) {
+  vk::Buffer nodes(ctx, "bvh nodes", tree.nodes.size() * sizeof(BvhNodeRecord), vk::MemoryKind::DeviceLocal);
+  nodes.upload(tree.nodes);
+  return GpuBvh{lbvh.segmentCount,  uint32_t(tree.nodes.size()), lbvh.curveMode, lbvh.flattening,
+                std::move(nodes), std::move(lbvh.pointRadius), std::move(lbvh.segmentFirstPoint)};
 }
 
 bool sameTree(const Bvh& a, const Bvh& b) {
@@ -137,10 +162,12 @@ struct ModelResult {
   ThroughputRow camera, secondary;
   double embreeBuildMs = 0;  // HAIRVK_WITH_EMBREE only
   BoundingSphere framed;     // what the camera frames
+  SahCost lbvhCost, sahTreeCost;  // --stats only
+  double sahBuildMs = 0;          // --stats only
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
-                       uint32_t seed) {
+                       uint32_t seed, TreeKind tree, bool stats) {
   ModelResult result;
   result.name = model.name;
   result.mode = mode;
@@ -148,17 +175,25 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   const BvhView curvesOnly = curveView(curves, flattening);
   result.segments = curves.segmentCount();
 
-  const auto cpuStart = std::chrono::steady_clock::now();
-  const Bvh cpuBvh = buildLbvh(curvesOnly);
-  result.cpuBuildMs = secondsSince(cpuStart) * 1e3;
-  GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, &result.stages);
-  gpuBvh.flattening = flattening;
+  const TimedTree lbvh = buildTree(TreeKind::Lbvh, curvesOnly);
+  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages);
+  lbvhOnDevice.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
-  result.identical = sameTree(gpuBvh.download(), cpuBvh);
+  result.identical = sameTree(lbvhOnDevice.download(), lbvh.bvh);
+  const TimedTree sah = tree == TreeKind::Sah || stats ? buildTree(TreeKind::Sah, curvesOnly) : TimedTree{};
+  if (stats) {
+    result.lbvhCost = sahCost(lbvh.bvh, curvesOnly);
+    result.sahTreeCost = sahCost(sah.bvh, curvesOnly);
+    result.sahBuildMs = sah.buildMs;
+  }
+  const TimedTree& traced = tree == TreeKind::Sah ? sah : lbvh;
+  const GpuBvh gpuBvh =
+      tree == TreeKind::Sah ? withNodes(ctx, std::move(lbvhOnDevice), traced.bvh) : std::move(lbvhOnDevice);
+  result.cpuBuildMs = traced.buildMs;
   result.bvhBytes = gpuBvh.nodeBytes();
   result.geometryBytes = gpuBvh.geometryBytes();
 
-  const BvhView view = makeBvhView(cpuBvh, curvesOnly);
+  const BvhView view = makeBvhView(traced.bvh, curvesOnly);
   const BoundingSphere sphere = boundingSphere(curves);
   result.framed = sphere;
   const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
@@ -200,7 +235,7 @@ void printEmbreeTable(const std::vector<ModelResult>& results, int nameWidth) {
 #endif
 
 void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, CurveFlattening flattening,
-                bool stats) {
+                TreeKind tree, bool stats) {
   std::printf("cubic curves flattened to at most 2^%u pieces within %g radii (--cubic-depth %u, "
               "--cubic-tolerance %g)\n\n",
               flattening.maxDepth, double(flattening.tolerance), flattening.maxDepth, double(flattening.tolerance));
@@ -231,6 +266,12 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               "low.\n",
               deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees),
               std::max(1u, std::thread::hardware_concurrency()));
+  if (tree == TreeKind::Sah) {
+    std::printf("tree: sah (--tree): rays/s, CPU build and BVH size are the binned-SAH tree's (built on the CPU, "
+                "collapsed as the LBVH, uploaded); device build and same tree are the LBVH's.\n");
+  } else {
+    std::printf("tree: lbvh (--tree lbvh|sah), the renderer's.\n");
+  }
   for (const ModelResult& r : results) {
     const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);
     std::printf("%s, %s: %zu camera rays (eye [%.6g, %.6g, %.6g], target the bounding sphere's centre [%.6g, %.6g, "
@@ -249,6 +290,13 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
     for (const auto& [label, ms] : r.stages) std::printf("  %s %.2f", label.c_str(), ms);
     std::printf("\n");
   }
+  std::printf("\nSAH cost of the wide trees: expected nodes visited / leaves tested by a ray through the root box "
+              "(sahCost):\n");
+  for (const ModelResult& r : results) {
+    std::printf("  %s, %s: LBVH %.1f / %.1f, SAH tree %.1f / %.1f (CPU build %.0f ms)\n", r.name.c_str(),
+                curveModeName(r.mode), r.lbvhCost.nodes, r.lbvhCost.leaves, r.sahTreeCost.nodes,
+                r.sahTreeCost.leaves, r.sahBuildMs);
+  }
 }
 
 }  // namespace
@@ -256,7 +304,8 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
 int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
-                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance"},
+                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance",
+                         "--tree"},
                         {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
@@ -273,6 +322,8 @@ int runBenchTraceCommand(const Args& args) {
     const bool chosen = curve.empty() ? mode != CurveMode::BSpline : curve == "all" || curve == curveModeName(mode);
     if (chosen) modes.push_back(mode);
   }
+
+  const TreeKind tree = options.choice("--tree", "lbvh", {"lbvh", "sah"}) == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
 
   std::vector<BenchModel> models;
   if (!hasModel) {
@@ -291,9 +342,11 @@ int runBenchTraceCommand(const Args& args) {
   vk::Context context(contextOptions);
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
-    for (CurveMode mode : modes) results.push_back(benchModel(context, model, mode, flattening, seed));
+    for (CurveMode mode : modes) {
+      results.push_back(benchModel(context, model, mode, flattening, seed, tree, options.has("--stats")));
+    }
   }
-  printTable(results, context.deviceInfo().name, flattening, options.has("--stats"));
+  printTable(results, context.deviceInfo().name, flattening, tree, options.has("--stats"));
   return exitStatusAfterValidation(context, 0);
 }
 

@@ -338,6 +338,25 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
   return check;
 }
 
+SahCost sahCost(const Bvh& bvh, const BvhView& curves) {
+  if (bvh.nodes.empty()) return {};
+  const BvhView view = makeBvhView(bvh, curves);
+  double internalArea = 0, leafArea = 0, rootArea = 0;
+  for (uint32_t node = 0; node < bvh.nodes.size(); ++node) {
+    const f32::BvhWideNode wide = f32::bvhNodeAt(view, node);
+    Aabb nodeBox = f32::aabbEmpty();
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH; ++slot) {
+      if (wide.child[slot] == f32::BVH_NO_CHILD) continue;
+      const Aabb box = f32::bvhWideChildBox(wide, slot);
+      nodeBox = f32::aabbUnion(nodeBox, box);
+      (wide.child[slot] & f32::BVH_LEAF_BIT ? leafArea : internalArea) += f32::aabbHalfArea(box);
+    }
+    if (node == 0) rootArea = f32::aabbHalfArea(nodeBox);
+  }
+  if (rootArea == 0) return {1, 0};  // no ray crosses a box without area
+  return {1 + internalArea / rootArea, leafArea / rootArea};
+}
+
 BvhView curveView(const SegmentBuffers& segments) {
   return BvhView{0, uint32_t(segments.segmentFirstPoint.size()), nullptr, segments.pointRadius.data(),
                  segments.segmentFirstPoint.data(), f32::BVH_CURVE_LINEAR};

@@ -111,6 +111,18 @@ struct BvhCheck {
   uint32_t maxStackNeed = 0;
 };
 
+// The surface area heuristic's cost of a tree as the traversal reads it
+// (the wide nodes' decoded child boxes), over the root's area: the
+// expected wide nodes visited and leaves tested by a ray through the root's
+// box in a uniformly random direction and place, if it visited everything
+// it crosses. nodes = 1 (the root) + the internal slots' areas; leaves =
+// the leaf slots' areas (one segment each).
+struct SahCost {
+  double nodes = 0;
+  double leaves = 0;
+};
+SahCost sahCost(const Bvh& bvh, const BvhView& curves);
+
 // Checks the structure: every segment in exactly one leaf slot, every node
 // but the root in exactly one slot, used slots before unused ones, every
 // slot's decoded box (in the precision of either traversal) holding the

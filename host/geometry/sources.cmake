@@ -5,6 +5,7 @@ set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/hair_file.cpp
   host/geometry/generators.cpp
   host/geometry/lbvh.cpp
+  host/geometry/sah_bvh.cpp
   host/geometry/cubic_curves.cpp
   host/geometry/gpu_lbvh.cpp
   host/geometry/trace.cpp
