@@ -217,7 +217,7 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 // rays/s over Embree's: the figure the performance targets are stated in.
 void printEmbreeTable(const std::vector<ModelResult>& results, int nameWidth) {
   std::printf("\nEmbree %d.%d.%d side by side: round linear / round Bezier curves, rtcIntersect1 on %u threads, wall "
-              "clock; ours = the device's rays/s above\n\n",
+              "clock; ours = the device's rays/s above; Embree cores as CPU cores above\n\n",
               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, std::max(1u, std::thread::hardware_concurrency()));
   std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s | %12s |\n", nameWidth, "model", "curve",
               "Embree build", "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E", "Embree cores");
@@ -261,9 +261,9 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               "\nsame tree: the device's BVH is byte for "
               "byte the CPU's. BVH/geo: node bytes over point (control point) and segment-index bytes.\ncamera: "
               "%ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, z up; bounce: one uniform random "
-              "direction from each camera hit.\nCPU cores, Embree cores: camera / bounce, the process's CPU time over the "
-              "wall clock while timed; under the %u hardware threads, other work held cores and the rays/s read "
-              "low.\n",
+              "direction from each camera hit.\nCPU cores: camera / bounce, the process's CPU time over the wall clock "
+              "while the CPU traversal was timed; under the %u hardware threads, other work held cores and its rays/s "
+              "read low.\n",
               deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees),
               std::max(1u, std::thread::hardware_concurrency()));
   if (tree == TreeKind::Sah) {
