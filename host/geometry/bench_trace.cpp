@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "cli.h"
 #include "commands.h"
 #include "errors.h"
@@ -19,6 +21,7 @@
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
 #include "geometry/hair_file.h"
+#include "geometry/sah_bvh.h"
 #include "geometry/trace.h"
 #include "vk/context.h"
 #ifdef HAIRVK_WITH_EMBREE
@@ -62,15 +65,70 @@ double sumMs(const vk::StageTimings& stages) {
   return total;
 }
 
+// The tree the rays are traced through: the LBVH the renderer builds, or
+// the binned-SAH tree that bounds what tree quality can buy (sah_bvh.h).
+enum class TreeKind { Lbvh, Sah };
+
+struct TimedTree {
+  Bvh bvh;
+  double buildMs;
+};
+
+TimedTree buildTree(TreeKind tree, const BvhView& curves) {
+  const auto start = std::chrono::steady_clock::now();
+  Bvh bvh = tree == TreeKind::Sah ? buildSahBvh(curves) : buildLbvh(curves);
+  return {std::move(bvh), secondsSince(start) * 1e3};
+}
+
+// The device's LBVH with its wide nodes replaced by another tree's over the
+// same curves.
+GpuBvh withNodes(vk::Context& ctx, GpuBvh lbvh, const Bvh& tree) {
+  vk::Buffer nodes(ctx, "bvh nodes", tree.nodes.size() * sizeof(BvhNodeRecord), vk::MemoryKind::DeviceLocal,
+                   lbvh.modelArrays == vk::ModelArrays::ByAddress ? vk::BufferUsage::Addressed
+                                                                  : vk::BufferUsage::Storage);
+  nodes.upload(tree.nodes);
+  return GpuBvh{lbvh.segmentCount, uint32_t(tree.nodes.size()), lbvh.curveMode, lbvh.modelArrays,
+                lbvh.flattening,   std::move(nodes),            std::move(lbvh.pointRadius),
+                std::move(lbvh.segmentFirstPoint)};
+}
+
 bool sameTree(const Bvh& a, const Bvh& b) {
   return a.nodes.size() == b.nodes.size() &&
          std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNodeRecord)) == 0;
 }
 
+// A wall-clock measurement on all threads and the cores the process got
+// meanwhile (its CPU time over the wall clock). This 2-core machine is
+// shared: a run reading low with fewer cores than the machine has was
+// loaded from outside, not slowed by the code (no thread of ours, Embree's
+// included, runs while another measurement is timed).
+struct WallClock {
+  double seconds;
+  double cores;
+};
+
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](timeval t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+template <class Work>
+WallClock timeOnAllThreads(Work&& work) {
+  const double cpuStart = processCpuSeconds();
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  const double seconds = secondsSince(start);
+  return {seconds, (processCpuSeconds() - cpuStart) / seconds};
+}
+
 struct ThroughputRow {
   double deviceRaysPerSecond;
   double cpuRaysPerSecond;
+  double cpuCores;
   double embreeRaysPerSecond = 0;  // HAIRVK_WITH_EMBREE only
+  double embreeCores = 0;
 };
 
 // Device rays/s from the kernel's timestamps (wall clock without them).
@@ -80,19 +138,18 @@ ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhVi
   const auto deviceStart = std::chrono::steady_clock::now();
   traceOnGpu(ctx, gpu, rays, TraceMode::ClosestHit, &kernelMs);
   const double deviceSeconds = ctx.hasTimestamps() ? kernelMs * 1e-3 : secondsSince(deviceStart);
-  const auto cpuStart = std::chrono::steady_clock::now();
-  std::vector<TraceHit> hits = traceOnCpu(cpu, rays, TraceMode::ClosestHit);
-  const double cpuSeconds = secondsSince(cpuStart);
+  std::vector<TraceHit> hits;
+  const WallClock cpuTime = timeOnAllThreads([&] { hits = traceOnCpu(cpu, rays, TraceMode::ClosestHit); });
   if (cpuHits) *cpuHits = std::move(hits);
-  return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuSeconds};
+  return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuTime.seconds, cpuTime.cores};
 }
 
 #ifdef HAIRVK_WITH_EMBREE
 // Wall clock on all threads, as the CPU's.
-double embreeRaysPerSecond(const EmbreeCurves& embree, const std::vector<TraceRay>& rays) {
-  const auto start = std::chrono::steady_clock::now();
-  embree.trace(rays);
-  return double(rays.size()) / secondsSince(start);
+void measureEmbree(const EmbreeCurves& embree, const std::vector<TraceRay>& rays, ThroughputRow& row) {
+  const WallClock time = timeOnAllThreads([&] { embree.trace(rays); });
+  row.embreeRaysPerSecond = double(rays.size()) / time.seconds;
+  row.embreeCores = time.cores;
 }
 #endif
 
@@ -108,10 +165,12 @@ struct ModelResult {
   ThroughputRow camera, secondary;
   double embreeBuildMs = 0;  // HAIRVK_WITH_EMBREE only
   BoundingSphere framed;     // what the camera frames
+  SahCost lbvhCost, sahTreeCost;  // --stats only
+  double sahBuildMs = 0;          // --stats only
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
-                       uint32_t seed) {
+                       uint32_t seed, TreeKind tree, bool stats) {
   ModelResult result;
   result.name = model.name;
   result.mode = mode;
@@ -119,17 +178,25 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   const BvhView curvesOnly = curveView(curves, flattening);
   result.segments = curves.segmentCount();
 
-  const auto cpuStart = std::chrono::steady_clock::now();
-  const Bvh cpuBvh = buildLbvh(curvesOnly);
-  result.cpuBuildMs = secondsSince(cpuStart) * 1e3;
-  GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, &result.stages);
-  gpuBvh.flattening = flattening;
+  const TimedTree lbvh = buildTree(TreeKind::Lbvh, curvesOnly);
+  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages);
+  lbvhOnDevice.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
-  result.identical = sameTree(gpuBvh.download(), cpuBvh);
+  result.identical = sameTree(lbvhOnDevice.download(), lbvh.bvh);
+  const TimedTree sah = tree == TreeKind::Sah || stats ? buildTree(TreeKind::Sah, curvesOnly) : TimedTree{};
+  if (stats) {
+    result.lbvhCost = sahCost(lbvh.bvh, curvesOnly);
+    result.sahTreeCost = sahCost(sah.bvh, curvesOnly);
+    result.sahBuildMs = sah.buildMs;
+  }
+  const TimedTree& traced = tree == TreeKind::Sah ? sah : lbvh;
+  const GpuBvh gpuBvh =
+      tree == TreeKind::Sah ? withNodes(ctx, std::move(lbvhOnDevice), traced.bvh) : std::move(lbvhOnDevice);
+  result.cpuBuildMs = traced.buildMs;
   result.bvhBytes = gpuBvh.nodeBytes();
   result.geometryBytes = gpuBvh.geometryBytes();
 
-  const BvhView view = makeBvhView(cpuBvh, curvesOnly);
+  const BvhView view = makeBvhView(traced.bvh, curvesOnly);
   const BoundingSphere sphere = boundingSphere(curves);
   result.framed = sphere;
   const std::vector<TraceRay> camera = cameraRays(sphere.centre, sphere.radius, kImageSize, kImageSize, kFovDegrees);
@@ -142,8 +209,8 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 #ifdef HAIRVK_WITH_EMBREE
   const EmbreeCurves embree(curves);
   result.embreeBuildMs = embree.buildSeconds() * 1e3;
-  result.camera.embreeRaysPerSecond = embreeRaysPerSecond(embree, camera);
-  result.secondary.embreeRaysPerSecond = embreeRaysPerSecond(embree, bounces);
+  measureEmbree(embree, camera, result.camera);
+  measureEmbree(embree, bounces, result.secondary);
 #endif
   return result;
 }
@@ -153,50 +220,61 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
 // rays/s over Embree's: the figure the performance targets are stated in.
 void printEmbreeTable(const std::vector<ModelResult>& results, int nameWidth) {
   std::printf("\nEmbree %d.%d.%d side by side: round linear / round Bezier curves, rtcIntersect1 on %u threads, wall "
-              "clock; ours = the device's rays/s above\n\n",
+              "clock; ours = the device's rays/s above; Embree cores as CPU cores above\n\n",
               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH, std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s |\n", nameWidth, "model", "curve", "Embree build",
-              "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E");
-  std::printf("|%s|-------------|--------------|-----------------|----------------|-----------------|----------------|\n",
+  std::printf("| %-*s | %-11s | %12s | %15s | %14s | %15s | %14s | %12s |\n", nameWidth, "model", "curve",
+              "Embree build", "camera Embree", "camera ours/E", "bounce Embree", "bounce ours/E", "Embree cores");
+  std::printf("|%s|-------------|--------------|-----------------|----------------|-----------------|----------------|"
+              "--------------|\n",
               std::string(nameWidth + 2, '-').c_str());
   for (const ModelResult& r : results) {
-    std::printf("| %-*s | %-11s | %9.1f ms | %8.3f Mray/s | %13.3fx | %8.3f Mray/s | %13.3fx |\n", nameWidth,
-                r.name.c_str(), curveModeName(r.mode), r.embreeBuildMs, r.camera.embreeRaysPerSecond * 1e-6,
+    std::printf("| %-*s | %-11s | %9.1f ms | %8.3f Mray/s | %13.3fx | %8.3f Mray/s | %13.3fx | %5.2f / %4.2f |\n",
+                nameWidth, r.name.c_str(), curveModeName(r.mode), r.embreeBuildMs, r.camera.embreeRaysPerSecond * 1e-6,
                 r.camera.deviceRaysPerSecond / r.camera.embreeRaysPerSecond, r.secondary.embreeRaysPerSecond * 1e-6,
-                r.secondary.deviceRaysPerSecond / r.secondary.embreeRaysPerSecond);
+                r.secondary.deviceRaysPerSecond / r.secondary.embreeRaysPerSecond, r.camera.embreeCores,
+                r.secondary.embreeCores);
   }
 }
 #endif
 
 void printTable(const std::vector<ModelResult>& results, const std::string& deviceName, CurveFlattening flattening,
-                bool stats) {
+                TreeKind tree, bool stats) {
   std::printf("cubic curves flattened to at most 2^%u pieces within %g radii (--cubic-depth %u, "
               "--cubic-tolerance %g)\n\n",
               flattening.maxDepth, double(flattening.tolerance), flattening.maxDepth, double(flattening.tolerance));
   int nameWidth = 24;  // wide enough for the generated models' names; .hair paths widen it
   for (const ModelResult& r : results) nameWidth = std::max(nameWidth, int(r.name.size()));
-  std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s |\n", nameWidth,
-              "model", "curve", "primitives", "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree",
-              "camera dev", "camera CPU", "bounce dev", "bounce CPU");
+  std::printf("| %-*s | %-11s | %10s | %12s | %9s | %7s | %7s | %9s | %15s | %15s | %15s | %15s | %11s |\n",
+              nameWidth, "model", "curve", "primitives", "device build", "CPU build", "BVH MiB", "BVH/geo", "same tree",
+              "camera dev", "camera CPU", "bounce dev", "bounce CPU", "CPU cores");
   std::printf("|%s|-------------|------------|--------------|-----------|---------|---------|"
-              "-----------|-----------------|-----------------|-----------------|-----------------|\n",
+              "-----------|-----------------|-----------------|-----------------|-----------------|-------------|\n",
               std::string(nameWidth + 2, '-').c_str());
   for (const ModelResult& r : results) {
     std::printf("| %-*s | %-11s | %10zu | %9.1f ms | %6.1f ms | %7.2f | %7.2f | %9s | %8.3f Mray/s | %8.3f Mray/s | "
-                "%8.3f Mray/s | %8.3f Mray/s |\n",
+                "%8.3f Mray/s | %8.3f Mray/s | %4.2f / %4.2f |\n",
                 nameWidth, r.name.c_str(), curveModeName(r.mode), r.segments, r.deviceBuildMs, r.cpuBuildMs,
                 double(r.bvhBytes) / (1 << 20), double(r.bvhBytes) / double(r.geometryBytes),
                 r.identical ? "yes" : "NO", r.camera.deviceRaysPerSecond * 1e-6, r.camera.cpuRaysPerSecond * 1e-6,
-                r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6);
+                r.secondary.deviceRaysPerSecond * 1e-6, r.secondary.cpuRaysPerSecond * 1e-6, r.camera.cpuCores,
+                r.secondary.cpuCores);
   }
   std::printf("\ndevice: %s (build and rays/s from timestamps); CPU: float traversal on all threads, single-threaded "
               "build, wall clock.\nprimitives: linear segments or cubic Bezier curves (one per strand segment)."
               "\nsame tree: the device's BVH is byte for "
               "byte the CPU's. BVH/geo: node bytes over point (control point) and segment-index bytes.\ncamera: "
               "%ux%u pinhole from -y framing the bounding sphere, %.0f deg fov, z up; bounce: one uniform random "
-              "direction from each camera hit.\n",
-              deviceName.c_str(), kImageSize, kImageSize,
-              double(kFovDegrees));
+              "direction from each camera hit.\nCPU cores: camera / bounce, the process's CPU time over the wall clock "
+              "while the CPU traversal was timed; under the %u hardware threads, other work held cores and its rays/s "
+              "read low.\n",
+              deviceName.c_str(), kImageSize, kImageSize, double(kFovDegrees),
+              std::max(1u, std::thread::hardware_concurrency()));
+  if (tree == TreeKind::Sah) {
+    std::printf("tree: sah (--tree): rays/s, CPU build and BVH size are the binned-SAH tree's (built on the CPU, "
+                "collapsed as the LBVH, uploaded); device build and same tree are the LBVH's.\n");
+  } else {
+    std::printf("tree: lbvh (--tree lbvh|sah), the renderer's.\n");
+  }
   for (const ModelResult& r : results) {
     const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);
     std::printf("%s, %s: %zu camera rays (eye [%.6g, %.6g, %.6g], target the bounding sphere's centre [%.6g, %.6g, "
@@ -215,6 +293,13 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
     for (const auto& [label, ms] : r.stages) std::printf("  %s %.2f", label.c_str(), ms);
     std::printf("\n");
   }
+  std::printf("\nSAH cost of the wide trees: expected nodes visited / leaves tested by a ray through the root box "
+              "(sahCost):\n");
+  for (const ModelResult& r : results) {
+    std::printf("  %s, %s: LBVH %.1f / %.1f, SAH tree %.1f / %.1f (CPU build %.0f ms)\n", r.name.c_str(),
+                curveModeName(r.mode), r.lbvhCost.nodes, r.lbvhCost.leaves, r.sahTreeCost.nodes,
+                r.sahTreeCost.leaves, r.sahBuildMs);
+  }
 }
 
 }  // namespace
@@ -222,7 +307,8 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
 int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
-                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance"},
+                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance",
+                         "--tree"},
                         {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
@@ -239,6 +325,8 @@ int runBenchTraceCommand(const Args& args) {
     const bool chosen = curve.empty() ? mode != CurveMode::BSpline : curve == "all" || curve == curveModeName(mode);
     if (chosen) modes.push_back(mode);
   }
+
+  const TreeKind tree = options.choice("--tree", "lbvh", {"lbvh", "sah"}) == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
 
   std::vector<BenchModel> models;
   if (!hasModel) {
@@ -257,9 +345,11 @@ int runBenchTraceCommand(const Args& args) {
   vk::Context context(contextOptions);
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
-    for (CurveMode mode : modes) results.push_back(benchModel(context, model, mode, flattening, seed));
+    for (CurveMode mode : modes) {
+      results.push_back(benchModel(context, model, mode, flattening, seed, tree, options.has("--stats")));
+    }
   }
-  printTable(results, context.deviceInfo().name, flattening, options.has("--stats"));
+  printTable(results, context.deviceInfo().name, flattening, tree, options.has("--stats"));
   return exitStatusAfterValidation(context, 0);
 }
 
