@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <thread>
@@ -23,6 +24,7 @@
 #include "geometry/hair_file.h"
 #include "geometry/sah_bvh.h"
 #include "geometry/trace.h"
+#include "geometry/traversal_counts.h"
 #include "vk/context.h"
 #ifdef HAIRVK_WITH_EMBREE
 #include <embree3/rtcore_config.h>
@@ -144,6 +146,51 @@ ThroughputRow measureThroughput(vk::Context& ctx, const GpuBvh& gpu, const BvhVi
   return {double(rays.size()) / deviceSeconds, double(rays.size()) / cpuTime.seconds, cpuTime.cores};
 }
 
+// Where the traversal's time goes (--stats): per ray, the nodes visited and
+// primitives read; how many lock-step iterations of a SIMD group find work;
+// and the device's rays/s when the same rays are regrouped so each group's
+// rays visit about as many nodes (sorted by that count, the groups then
+// shuffled, seed 5, so the contiguous range of workgroups each lavapipe
+// thread takes stays balanced): what removing the divergence within groups
+// could buy, an upper bound for ray reordering.
+struct DivergenceRow {
+  TraversalProfile profile;
+  double deviceRaysPerSecond = 0, regroupedRaysPerSecond = 0;
+};
+
+std::vector<TraceRay> regroupedByCost(const std::vector<TraceRay>& rays, const std::vector<TraversalCounts>& counts,
+                                      uint32_t lanes) {
+  std::vector<size_t> byCost(rays.size());
+  for (size_t i = 0; i < byCost.size(); ++i) byCost[i] = i;
+  std::stable_sort(byCost.begin(), byCost.end(), [&](size_t a, size_t b) { return counts[a].nodes < counts[b].nodes; });
+  std::vector<size_t> groups((rays.size() + lanes - 1) / lanes);
+  for (size_t g = 0; g < groups.size(); ++g) groups[g] = g;
+  std::mt19937 rng(5);
+  std::shuffle(groups.begin(), groups.end(), rng);
+  std::vector<TraceRay> regrouped;
+  regrouped.reserve(rays.size());
+  for (size_t g : groups)
+    for (size_t i = g * lanes; i < std::min(rays.size(), (g + 1) * lanes); ++i) regrouped.push_back(rays[byCost[i]]);
+  return regrouped;
+}
+
+double deviceRaysPerSecond(vk::Context& ctx, const GpuBvh& gpu, const std::vector<TraceRay>& rays) {
+  double kernelMs = 0;
+  const auto start = std::chrono::steady_clock::now();
+  traceOnGpu(ctx, gpu, rays, TraceMode::ClosestHit, &kernelMs);
+  return double(rays.size()) / (ctx.hasTimestamps() ? kernelMs * 1e-3 : secondsSince(start));
+}
+
+DivergenceRow measureDivergence(vk::Context& ctx, const GpuBvh& gpu, const BvhView& cpu,
+                                const std::vector<TraceRay>& rays) {
+  const std::vector<TraversalCounts> counts = countTraversal(cpu, rays, TraceMode::ClosestHit);
+  DivergenceRow row;
+  row.profile = traversalProfile(counts, ctx.subgroupSize());
+  row.deviceRaysPerSecond = deviceRaysPerSecond(ctx, gpu, rays);
+  row.regroupedRaysPerSecond = deviceRaysPerSecond(ctx, gpu, regroupedByCost(rays, counts, ctx.subgroupSize()));
+  return row;
+}
+
 #ifdef HAIRVK_WITH_EMBREE
 // Wall clock on all threads, as the CPU's.
 void measureEmbree(const EmbreeCurves& embree, const std::vector<TraceRay>& rays, ThroughputRow& row) {
@@ -167,6 +214,7 @@ struct ModelResult {
   BoundingSphere framed;     // what the camera frames
   SahCost lbvhCost, sahTreeCost;  // --stats only
   double sahBuildMs = 0;          // --stats only
+  DivergenceRow cameraDivergence, bounceDivergence;  // --stats only
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
@@ -206,6 +254,10 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   const std::vector<TraceRay> bounces = randomBounceRays(camera, cameraHits, seed);
   result.secondaryRays = bounces.size();
   result.secondary = measureThroughput(ctx, gpuBvh, view, bounces, nullptr);
+  if (stats) {
+    result.cameraDivergence = measureDivergence(ctx, gpuBvh, view, camera);
+    result.bounceDivergence = measureDivergence(ctx, gpuBvh, view, bounces);
+  }
 #ifdef HAIRVK_WITH_EMBREE
   const EmbreeCurves embree(curves);
   result.embreeBuildMs = embree.buildSeconds() * 1e3;
@@ -299,6 +351,17 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
     std::printf("  %s, %s: LBVH %.1f / %.1f, SAH tree %.1f / %.1f (CPU build %.0f ms)\n", r.name.c_str(),
                 curveModeName(r.mode), r.lbvhCost.nodes, r.lbvhCost.leaves, r.sahTreeCost.nodes,
                 r.sahTreeCost.leaves, r.sahBuildMs);
+  }
+  std::printf("\ntraversal profile (counted on the CPU over the traced tree): nodes visited and primitives read per "
+              "ray; lane use, the share of a SIMD group's lock-step iterations in which a lane has a node to visit; "
+              "device rays/s as traced and with the rays regrouped so each group's rays visit about as many nodes:\n");
+  for (const ModelResult& r : results) {
+    for (const auto& [kind, d] : {std::pair{"camera", &r.cameraDivergence}, std::pair{"bounce", &r.bounceDivergence}}) {
+      std::printf("  %s, %s, %s: %.1f nodes, %.1f primitives, lane use %.2f; %.3f -> %.3f Mray/s regrouped (%.2fx)\n",
+                  r.name.c_str(), curveModeName(r.mode), kind, d->profile.nodesPerRay, d->profile.primitivesPerRay,
+                  d->profile.laneUtilization, d->deviceRaysPerSecond * 1e-6, d->regroupedRaysPerSecond * 1e-6,
+                  d->regroupedRaysPerSecond / d->deviceRaysPerSecond);
+    }
   }
 }
 
