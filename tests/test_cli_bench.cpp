@@ -4,6 +4,8 @@
 // flag. Runs use a tiny generated model; the default models take minutes.
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -37,12 +39,16 @@ TEST(BenchTraceCommand, DefaultCubicFlatteningIsDepth5Tolerance1Over16) {
 
 // --tree sah traces through the binned-SAH tree (uploaded in place of the
 // device's LBVH nodes: validation stays quiet) and says so; --stats prints
-// both trees' SAH costs.
+// both trees' SAH costs and the traversal profile of both ray kinds.
 TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
   const RunResult r = benchTrace({"--tree", "sah", "--stats"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("tree: sah (--tree)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", catmull-rom: LBVH "), std::string::npos) << r.out;
+  const std::regex profile(R"(, (linear|catmull-rom), (camera|bounce): [0-9.]+ nodes, [0-9.]+ primitives, lane use [01]\.[0-9]+; )"
+                           R"([0-9.]+ -> [0-9.]+ Mray/s regrouped \([0-9.]+x\))");
+  EXPECT_EQ(std::distance(std::sregex_iterator(r.out.begin(), r.out.end(), profile), std::sregex_iterator()), 2)
+      << r.out;
   const RunResult bad = benchTrace({"--tree", "binned"});
   EXPECT_EQ(bad.status, 2) << bad.err;
   EXPECT_NE(bad.err.find("--tree"), std::string::npos) << bad.err;
