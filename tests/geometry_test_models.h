@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "geometry/generators.h"
+#include "geometry/hair_model.h"
 
 namespace hairvk::test {
 
@@ -19,6 +20,33 @@ inline HairGeneratorParams testModelParams(uint32_t strands, uint32_t pointsPerS
   p.randomness = 0.5f;
   p.seed = 42;
   return p;
+}
+
+// 900 segments at one place (300 strands of 3 along x): every Morton key
+// equal, so a tree comes from tie-breaks alone.
+inline HairModel identicalSegmentsModel() {
+  HairModel model;
+  for (uint32_t s = 0; s < 300; ++s) {
+    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+    for (int k = 0; k < 4; ++k) {
+      model.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
+      model.radii.push_back(0.02f);
+    }
+  }
+  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+  return model;
+}
+
+// One straight strand of `points` points along x, 1 apart, radius 0.1:
+// 0, 1, 2... segments for the tiny trees.
+inline HairModel lineModel(uint32_t points) {
+  HairModel model;
+  for (uint32_t k = 0; k < points; ++k) {
+    model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
+    model.radii.push_back(0.1f);
+  }
+  model.strandFirstPoint = {0u, points};
+  return model;
 }
 
 }  // namespace hairvk::test

@@ -172,29 +172,14 @@ TEST(Bvh, MillionSegmentsValid) {
 // Every segment at one place: all Morton keys equal, the tree comes from
 // the index tie-break alone. 900 segments, 5,000 rays.
 TEST(Bvh, IdenticalSegmentsValidAndMatchBruteForce) {
-  HairModel model;
-  for (uint32_t s = 0; s < 300; ++s) {
-    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
-    for (int k = 0; k < 4; ++k) {
-      model.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
-      model.radii.push_back(0.02f);
-    }
-  }
-  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
-  const auto scene = makeScene(model);
+  const auto scene = makeScene(test::identicalSegmentsModel());
   expectValid(*scene);
   expectTraversalMatchesBruteForce(*scene, 5000, 24);
 }
 
 TEST(Bvh, TinyTrees) {
   for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
-    HairModel model;
-    for (uint32_t k = 0; k < points; ++k) {
-      model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
-      model.radii.push_back(0.1f);
-    }
-    model.strandFirstPoint = {0u, points};
-    const auto scene = makeScene(model);
+    const auto scene = makeScene(test::lineModel(points));
     expectValid(*scene);
     f32::CurveRay ray;
     ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
@@ -448,18 +433,9 @@ void expectSahTreeHitsAsLbvh(const HairModel& model, CurveMode mode, int rayCoun
 // separates most centres: the halving fallback). 4,000 rays each, seeds
 // 61-67.
 TEST(SahBvh, ValidAndHitsWhatTheLbvhHits) {
-  HairModel identical;
-  for (uint32_t s = 0; s < 300; ++s) {
-    identical.strandFirstPoint.push_back(uint32_t(identical.points.size()));
-    for (int k = 0; k < 4; ++k) {
-      identical.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
-      identical.radii.push_back(0.02f);
-    }
-  }
-  identical.strandFirstPoint.push_back(uint32_t(identical.points.size()));
   const HairModel models[] = {generateFurBall(test::testModelParams(200, 9)),
                               generateStraightHair(test::testModelParams(100, 17)),
-                              generateCurlyHair(test::testModelParams(100, 17)), identical};
+                              generateCurlyHair(test::testModelParams(100, 17)), test::identicalSegmentsModel()};
   unsigned seed = 61;
   for (const HairModel& model : models) {
     for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
@@ -473,13 +449,7 @@ TEST(SahBvh, ValidAndHitsWhatTheLbvhHits) {
 // Trees of 0, 1 and 2 segments: the LBVH's.
 TEST(SahBvh, TinyTreesAreTheLbvhs) {
   for (uint32_t points : {1u, 2u, 3u}) {
-    HairModel model;
-    for (uint32_t k = 0; k < points; ++k) {
-      model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
-      model.radii.push_back(0.1f);
-    }
-    model.strandFirstPoint = {0u, points};
-    const auto scene = makeScene(model);
+    const auto scene = makeScene(test::lineModel(points));
     const Bvh sah = buildSahBvh(scene->curvesOnly());
     ASSERT_EQ(sah.nodes.size(), scene->bvh.nodes.size()) << points;
     EXPECT_EQ(std::memcmp(sah.nodes.data(), scene->bvh.nodes.data(), sah.nodes.size() * sizeof(BvhNodeRecord)), 0);

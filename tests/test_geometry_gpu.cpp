@@ -27,32 +27,6 @@ namespace {
 
 const std::string kRealModel = std::string(HAIRVK_SHARED_DIR) + "/data/straight.hair";
 
-
-// 0, 1, 2 and 3 segments on one strand.
-HairModel lineModel(uint32_t points) {
-  HairModel model;
-  for (uint32_t k = 0; k < points; ++k) {
-    model.points.push_back(glm::vec3(float(k), 0.0f, 0.0f));
-    model.radii.push_back(0.1f);
-  }
-  model.strandFirstPoint = {0u, points};
-  return model;
-}
-
-// 900 segments at one place: every Morton key equal.
-HairModel identicalSegmentsModel() {
-  HairModel model;
-  for (uint32_t s = 0; s < 300; ++s) {
-    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
-    for (int k = 0; k < 4; ++k) {
-      model.points.push_back(glm::vec3(0.1f * float(k), 0.0f, 0.0f));
-      model.radii.push_back(0.02f);
-    }
-  }
-  model.strandFirstPoint.push_back(uint32_t(model.points.size()));
-  return model;
-}
-
 class GpuGeometryTest : public test::VulkanTest {
  protected:
   // The device tree is valid and the same bytes as the CPU tree: both run
@@ -117,14 +91,14 @@ TEST_F(GpuGeometryTest, BuildByAddressMatchesCpu) {
   for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
     expectSameAsCpuBuild(makeHairCurves(model, mode), vk::ModelArrays::ByAddress);
     for (uint32_t points : {1u, 2u, 3u})
-      expectSameAsCpuBuild(makeHairCurves(lineModel(points), mode), vk::ModelArrays::ByAddress);
+      expectSameAsCpuBuild(makeHairCurves(test::lineModel(points), mode), vk::ModelArrays::ByAddress);
   }
 }
 
 TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
   for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
-    expectSameAsCpuBuild(makeHairCurves(identicalSegmentsModel(), mode));
-    for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeHairCurves(lineModel(points), mode));
+    expectSameAsCpuBuild(makeHairCurves(test::identicalSegmentsModel(), mode));
+    for (uint32_t points : {1u, 2u, 3u, 4u}) expectSameAsCpuBuild(makeHairCurves(test::lineModel(points), mode));
   }
 }
 
@@ -360,7 +334,7 @@ TEST_F(GpuGeometryTest, TraceByAddressMatchesCpu) {
 
 TEST_F(GpuGeometryTest, TraceEmptyAndTinyTrees) {
   for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
-    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), makeHairCurves(lineModel(points), CurveMode::Linear));
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), makeHairCurves(test::lineModel(points), CurveMode::Linear));
     TraceRay ray;
     ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
     ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);
