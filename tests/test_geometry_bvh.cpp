@@ -3,9 +3,9 @@
 // linear segments and cubic curves.
 // Random rays use std::mt19937 with the seed in each test.
 #include <algorithm>
+#include <cstddef>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -452,7 +452,10 @@ TEST(SahBvh, TinyTreesAreTheLbvhs) {
     const auto scene = makeScene(test::lineModel(points));
     const Bvh sah = buildSahBvh(scene->curvesOnly());
     ASSERT_EQ(sah.nodes.size(), scene->bvh.nodes.size()) << points;
-    EXPECT_EQ(std::memcmp(sah.nodes.data(), scene->bvh.nodes.data(), sah.nodes.size() * sizeof(BvhNodeRecord)), 0);
+    // Bytes compared by std::equal, which an empty tree's null data() does not trouble (memcmp's would be UB).
+    const auto bytes = [](const Bvh& bvh) { return reinterpret_cast<const std::byte*>(bvh.nodes.data()); };
+    EXPECT_TRUE(std::equal(bytes(sah), bytes(sah) + sah.nodes.size() * sizeof(BvhNodeRecord), bytes(scene->bvh)))
+        << points;
   }
 }
 

@@ -3,9 +3,9 @@
 // built with Embree (HAIRVK_WITH_EMBREE), Embree's build time and rays/s on
 // the same curves and rays beside them (docs/performance.md).
 #include <algorithm>
+#include <cstddef>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <map>
 #include <random>
 #include <set>
@@ -95,8 +95,10 @@ GpuBvh withNodes(vk::Context& ctx, GpuBvh lbvh, const Bvh& tree) {
 }
 
 bool sameTree(const Bvh& a, const Bvh& b) {
+  // std::equal: an empty tree's null data() is no undefined behaviour, as it would be for memcmp.
+  const auto bytes = [](const Bvh& bvh) { return reinterpret_cast<const std::byte*>(bvh.nodes.data()); };
   return a.nodes.size() == b.nodes.size() &&
-         std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNodeRecord)) == 0;
+         std::equal(bytes(a), bytes(a) + a.nodes.size() * sizeof(BvhNodeRecord), bytes(b));
 }
 
 // A wall-clock measurement on all threads and the cores the process got
