@@ -238,6 +238,28 @@ TEST_F(VulkanTest, MisuseIsReportedBeforeSubmission) {
   EXPECT_NE(message.find("'no_such_kernel'"), std::string::npos) << message;
 }
 
+// An Addressed buffer (a model array read by address) is bound only to a
+// kernel built for that (vk::ModelArrays::ByAddress), which gets the
+// buffer's address record in its place; a bound-array kernel refuses it
+// by name before anything is submitted. Its contents round-trip as any
+// buffer's.
+TEST_F(VulkanTest, AddressedBuffersBindOnlyToKernelsReadingByAddress) {
+  if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
+  Kernel saxpy = makeSaxpy(ctx());
+  Buffer x(ctx(), "addressed x", 16, MemoryKind::DeviceLocal, BufferUsage::Addressed), y(ctx(), "y", 16);
+  const std::vector<float> values{1, 2, 3, 4};
+  x.upload(values);
+  EXPECT_EQ(x.download<float>(4), values);
+  EXPECT_EQ(x.addressRecord().size(), kAddressRecordBytes);
+  EXPECT_THROW(y.addressRecord(), std::logic_error);
+  const SaxpyPush push{1.0f, 4};
+  const std::string message = errorMessage([&] {
+    ctx().run([&](CommandList& cmd) { cmd.dispatch(saxpy, {&x, &y}, pushConstants(push), 1); });
+  });
+  EXPECT_EQ(message, "kernel 'selftest_saxpy' binds buffer 'addressed x', which is read by address, but reads its model "
+                     "arrays bound");
+}
+
 TEST(VulkanCore, GroupCountRoundsUp) {
   EXPECT_EQ(groupCountFor(0, 64), 0u);
   EXPECT_EQ(groupCountFor(64, 64), 1u);
