@@ -21,6 +21,7 @@ const char* kUsage =
     "                          BSDF evaluations and samples per second, CPU and GPU\n"
     "  bench trace [MODEL] [--curve linear|catmull-rom|bspline|all] [--device NAME] [--stats]\n"
     "              [--cubic-depth 1..10] [--cubic-tolerance X] [--tree lbvh|sah]\n"
+    "              [--model-arrays auto|bound|address]\n"
     "                          BVH build time and memory, rays per second, CPU and GPU\n"
     "  render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S] [--device cpu|gpu|NAME]\n"
     "         [--precision float|double] [--threads N] [--pool N] [--stats]\n"

@@ -8,8 +8,9 @@
 //     device address instead (GL_EXT_buffer_reference), so the array is
 //     bounded by maxMemoryAllocationSize and the heap only.
 // The host takes the second only for a model that needs it
-// (vk::ModelArrays, host/vk/kernel.h): on lavapipe, loads through an
-// address are 30-50% slower than through a descriptor (docs/renderer.md).
+// (vk::ModelArrays, host/vk/kernel.h): on lavapipe the address build
+// traces about 30% fewer rays a second and builds a quarter slower
+// (`hairvk bench trace --model-arrays bound|address`, docs/renderer.md).
 // Both read the same: MODEL_ARRAY(binding, qualifier, Element, name) at
 // global scope, then name.at[i]. Arrays of uints (indices, keys) stay
 // descriptors: at 4 bytes an element they reach the limit only at 33.5M

@@ -1,5 +1,5 @@
 // `hairvk bench trace` run as a subprocess (HAIRVK_BINARY) with
-// HAIRVK_VALIDATION=1: the cubic flattening flags and --tree reach the run
+// HAIRVK_VALIDATION=1: the cubic flattening flags, --tree and --model-arrays reach the run
 // and its table, and bad values are rejected with exit 2 and a message naming the
 // flag. Runs use a tiny generated model; the default models take minutes.
 #include <gtest/gtest.h>
@@ -52,6 +52,22 @@ TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
   const RunResult bad = benchTrace({"--tree", "binned"});
   EXPECT_EQ(bad.status, 2) << bad.err;
   EXPECT_NE(bad.err.find("--tree"), std::string::npos) << bad.err;
+}
+
+// --model-arrays picks the kernel build that reads nodes and points
+// (shaders/model_arrays.glsl) and the table's footer names it; auto, for a
+// model this small, binds them; validation stays quiet either way.
+TEST(BenchTraceCommand, ModelArraysChoiceRunsAndIsNamed) {
+  for (const auto& [value, named] : {std::pair{"address", "model arrays read by address"},
+                                     std::pair{"bound", "model arrays bound"}, std::pair{"auto", "model arrays bound"}}) {
+    const RunResult r = benchTrace({"--model-arrays", value});
+    ASSERT_EQ(r.status, 0) << value << ": " << r.err;
+    EXPECT_NE(r.out.find(std::string(", catmull-rom: ") + named + " (--model-arrays"), std::string::npos)
+        << value << ":\n" << r.out;
+  }
+  const RunResult bad = benchTrace({"--model-arrays", "descriptors"});
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--model-arrays"), std::string::npos) << bad.err;
 }
 
 TEST(BenchTraceCommand, BadCubicDepthExits2NamingTheFlag) {

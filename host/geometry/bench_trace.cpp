@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -217,10 +218,11 @@ struct ModelResult {
   SahCost lbvhCost, sahTreeCost;  // --stats only
   double sahBuildMs = 0;          // --stats only
   DivergenceRow cameraDivergence, bounceDivergence;  // --stats only
+  vk::ModelArrays modelArrays;  // how the device's kernels read nodes and points
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
-                       uint32_t seed, TreeKind tree, bool stats) {
+                       uint32_t seed, TreeKind tree, bool stats, std::optional<vk::ModelArrays> arrays) {
   ModelResult result;
   result.name = model.name;
   result.mode = mode;
@@ -229,7 +231,8 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   result.segments = curves.segmentCount();
 
   const TimedTree lbvh = buildTree(TreeKind::Lbvh, curvesOnly);
-  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages);
+  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages, arrays);
+  result.modelArrays = lbvhOnDevice.modelArrays;
   lbvhOnDevice.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
   result.identical = sameTree(lbvhOnDevice.download(), lbvh.bvh);
@@ -337,6 +340,11 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
                 double(r.framed.centre.x), double(r.framed.centre.y), double(r.framed.centre.z),
                 double(r.framed.radius), r.secondaryRays);
   }
+  for (const ModelResult& r : results) {
+    std::printf("%s, %s: model arrays %s (--model-arrays auto|bound|address; device build and rays/s are theirs)\n",
+                r.name.c_str(), curveModeName(r.mode),
+                r.modelArrays == vk::ModelArrays::ByAddress ? "read by address" : "bound");
+  }
 #ifdef HAIRVK_WITH_EMBREE
   printEmbreeTable(results, nameWidth);
 #endif
@@ -373,7 +381,7 @@ int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
                         {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance",
-                         "--tree"},
+                         "--tree", "--model-arrays"},
                         {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
@@ -392,6 +400,13 @@ int runBenchTraceCommand(const Args& args) {
   }
 
   const TreeKind tree = options.choice("--tree", "lbvh", {"lbvh", "sah"}) == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
+  // auto: as the renderer, by address only for a model too large to bind;
+  // the others measure the two kernel builds (shaders/model_arrays.glsl).
+  const std::string arraysChoice = options.choice("--model-arrays", "auto", {"auto", "bound", "address"});
+  const std::optional<vk::ModelArrays> arrays =
+      arraysChoice == "auto"    ? std::nullopt
+      : arraysChoice == "bound" ? std::optional(vk::ModelArrays::Bound)
+                                : std::optional(vk::ModelArrays::ByAddress);
 
   std::vector<BenchModel> models;
   if (!hasModel) {
@@ -411,7 +426,7 @@ int runBenchTraceCommand(const Args& args) {
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
     for (CurveMode mode : modes) {
-      results.push_back(benchModel(context, model, mode, flattening, seed, tree, options.has("--stats")));
+      results.push_back(benchModel(context, model, mode, flattening, seed, tree, options.has("--stats"), arrays));
     }
   }
   printTable(results, context.deviceInfo().name, flattening, tree, options.has("--stats"));
