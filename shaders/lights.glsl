@@ -23,6 +23,11 @@ struct Light {
     Real oneMinusCosMax;   // directional: 1 - cos(half the angular diameter); 0 = delta
     Real3 center;          // sphere
     Real radius;           // sphere
+    // Next-event estimation picks this light with selectionProbability: its
+    // interval of [0, 1) starts at selectionCdf (the sum over the lights
+    // before it); the host sets both (buildRenderScene).
+    Real selectionProbability;
+    Real selectionCdf;
 };
 
 struct LightSample {

@@ -15,8 +15,15 @@
 // light sampling alone is unbiased too, BSDF sampling alone never reaches a
 // delta light (biased by their light; the trade-off measures it).
 //
-// Random numbers: uniform4(pixel, sample, depth * RNG_DIMENSIONS_PER_BOUNCE
-// + dimension, seed), so every draw is fixed by where it is used.
+// Random numbers: sample4 (rng.glsl) of the settings' sampler for (pixel,
+// sample, depth * RNG_DIMENSIONS_PER_BOUNCE + dimension, seed), so every
+// draw is fixed by where it is used. Each draw is four numbers whose pairs
+// (y, z) and (x, w) are each stratified (with the Sobol sampler), and the
+// uses are laid out so that what is sampled in 2D takes a pair: the pixel
+// filter (y, z); the light's direction (y, z) with x choosing the light;
+// the hair BSDF's lobe and azimuth (x, w) and longitude (y, z), a diffuse
+// direction (y, z). Camera rays and the first bounce's light and BSDF
+// samples are dimensions 0..2, the best stratified of every sampler.
 
 const uint RNG_CAMERA = 0u;
 const uint RNG_LIGHT = 1u;
@@ -38,6 +45,9 @@ struct RenderSettings {
     uint seed;
     int hairExplicitLobes;   // pMax of hair_bsdf.glsl
     uint lightStrategy;      // LIGHT_STRATEGY_*
+    uint samplerKind;        // SAMPLER_* of rng.glsl
+    uint pixelFilter;        // PIXEL_FILTER_* of camera.glsl
+    Real pixelFilterWidth;   // in pixels
 };
 
 struct PathState {
@@ -68,10 +78,11 @@ struct ShadeResult {
 };
 
 SHARED_FN Real4 pathRandom(RenderSettings settings, PathState s, uint dimension) {
-    return uniform4(uvec4(s.pixel, s.sampleIndex, s.depth * RNG_DIMENSIONS_PER_BOUNCE + dimension, settings.seed));
+    return sample4(settings.samplerKind, s.pixel, s.sampleIndex, s.depth * RNG_DIMENSIONS_PER_BOUNCE + dimension,
+                   settings.seed);
 }
 
-// The camera ray of one sample, jittered uniformly over the pixel (box filter).
+// The camera ray of one sample, through a point drawn from the pixel filter.
 SHARED_FN PathState pathStart(PinholeCamera camera, uvec2 pixel, uvec2 resolution, uint sampleIndex,
                               RenderSettings settings) {
     PathState s;
@@ -79,7 +90,8 @@ SHARED_FN PathState pathStart(PinholeCamera camera, uvec2 pixel, uvec2 resolutio
     s.sampleIndex = sampleIndex;
     s.depth = 0u;
     Real4 u = pathRandom(settings, s, RNG_CAMERA);
-    Real2 film = (Real2(Real(pixel.x), Real(pixel.y)) + Real2(u.x, u.y)) /
+    Real2 offset = samplePixelFilter(settings.pixelFilter, settings.pixelFilterWidth, Real2(u.y, u.z));
+    Real2 film = (Real2(Real(pixel.x), Real(pixel.y)) + Real2(Real(0.5)) + offset) /
                  Real2(Real(resolution.x), Real(resolution.y));
     s.origin = camera.eye;
     s.dir = pinholeCameraRay(camera, film);
@@ -100,8 +112,7 @@ SHARED_FN Real emitterWeight(RenderSceneView view, RenderSettings settings, Path
     if ((s.flags & PATH_FROM_CAMERA) != 0u) return Real(1);
     if (settings.lightStrategy == LIGHT_STRATEGY_LIGHT_ONLY) return Real(0);
     if (settings.lightStrategy == LIGHT_STRATEGY_BSDF_ONLY) return Real(1);
-    Real selectPdf = Real(1) / Real(sceneLightCount(view));
-    return powerHeuristic(s.bsdfPdf, selectPdf * sceneLightPdf(view, light, s.origin, s.dir));
+    return powerHeuristic(s.bsdfPdf, light.selectionProbability * sceneLightPdf(view, light, s.origin, s.dir));
 }
 
 // A BSDF at a hit, in its local frame.
@@ -166,7 +177,7 @@ SHARED_FN BsdfDraw surfaceBsdfSample(SurfaceBsdf b, Real3 woLocal, Real4 u) {
         d.weight = s.weight;
         d.pdf = s.pdf;
     } else {
-        DiffuseSample s = diffuseSample(b.reflectance, Real2(u.x, u.y));
+        DiffuseSample s = diffuseSample(b.reflectance, Real2(u.y, u.z));
         d.wiLocal = s.wi;
         d.weight = s.weight;
         d.pdf = s.pdf;
@@ -185,16 +196,30 @@ SHARED_FN ShadowRequest noShadowRay() {
     return r;
 }
 
-// Next-event estimation: one light chosen uniformly, one point on it.
+// The light whose selection interval [selectionCdf, selectionCdf +
+// selectionProbability) holds u (lights are few: a linear search). Lights
+// of probability 0 are never chosen, so rounding in the sums cannot pick one.
+SHARED_FN uint selectLight(RenderSceneView view, Real u) {
+    uint chosen = 0u;
+    uint lightCount = sceneLightCount(view);
+    for (uint i = 1u; i < lightCount; ++i) {
+        Light light = sceneLightAt(view, i);
+        if (light.selectionProbability > Real(0) && u >= light.selectionCdf) chosen = i;
+    }
+    return chosen;
+}
+
+// Next-event estimation: one light chosen by its share of the power the
+// scene receives (the host's selectionProbability), one point on it.
 SHARED_FN ShadowRequest sampleDirectLight(RenderSceneView view, RenderSettings settings, PathState s,
                                           SurfaceHit hit, SurfaceBsdf bsdf, Real3 woLocal) {
     ShadowRequest r = noShadowRay();
     uint lightCount = sceneLightCount(view);
     if (lightCount == 0u || settings.lightStrategy == LIGHT_STRATEGY_BSDF_ONLY) return r;
     Real4 u = pathRandom(settings, s, RNG_LIGHT);
-    uint index = min(uint(u.x * Real(lightCount)), lightCount - 1u);
-    Real selectPdf = Real(1) / Real(lightCount);
-    Light light = sceneLightAt(view, index);
+    Light light = sceneLightAt(view, selectLight(view, u.x));
+    Real selectPdf = light.selectionProbability;
+    if (!(selectPdf > Real(0))) return r;
     LightSample ls = sceneSampleLight(view, light, hit.position, u);
     if (ls.pdf <= Real(0)) return r;
     BsdfValue f = surfaceBsdfEvaluate(bsdf, woLocal, frameToLocal(bsdf.frame, ls.wi));

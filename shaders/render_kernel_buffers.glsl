@@ -71,8 +71,12 @@ struct RenderConstantsRecord {
   uint rouletteStartDepth;
   uint seed;
   float clampRadiance;
+  uint samplerKind;
+  uint pixelFilter;
+  float pixelFilterWidth;
   uint reserved0;
   uint reserved1;
+  uint reserved2;
 };
 
 struct HairShadingRecord {
@@ -104,6 +108,10 @@ struct LightRecord {
   float oneMinusCosMax;
   vec3 center;
   float radius;
+  float selectionProbability;
+  float selectionCdf;
+  float reserved0;
+  float reserved1;
 };
 
 struct MaterialRecord {
@@ -202,6 +210,9 @@ RenderSettings renderSettings() {
   s.seed = constants.seed;
   s.hairExplicitLobes = HAIR_EXPLICIT_LOBES;
   s.lightStrategy = LIGHT_STRATEGY;
+  s.samplerKind = constants.samplerKind;
+  s.pixelFilter = constants.pixelFilter;
+  s.pixelFilterWidth = constants.pixelFilterWidth;
   return s;
 }
 
@@ -258,6 +269,8 @@ Light sceneLightAt(RenderSceneView view, uint index) {
   l.oneMinusCosMax = r.oneMinusCosMax;
   l.center = r.center;
   l.radius = r.radius;
+  l.selectionProbability = r.selectionProbability;
+  l.selectionCdf = r.selectionCdf;
   return l;
 }
 

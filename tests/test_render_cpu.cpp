@@ -24,14 +24,16 @@ struct FurnaceCase {
   Precision precision;
   uint32_t spp;
   bool environmentMap;  // the white environment as a constant 8x4 EXR map
+  PixelSampling sampling = {};
 };
 
 // The white furnace (test::expectFurnaceConverges) in each precision.
 class WhiteFurnace : public ::testing::TestWithParam<FurnaceCase> {};
 
 TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
-  const Scene scene =
+  Scene scene =
       test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam().environmentMap, test::freshTestDirectory());
+  scene.camera.sampling = GetParam().sampling;
   const RenderScene renderScene = buildRenderScene(scene);
   CpuRenderOptions options;
   options.spp = GetParam().spp;
@@ -45,7 +47,13 @@ TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
 INSTANTIATE_TEST_SUITE_P(Precisions, WhiteFurnace,
                          ::testing::Values(FurnaceCase{"Float", Precision::Float, 256, false},
                                            FurnaceCase{"Double", Precision::Double, 96, false},
-                                           FurnaceCase{"FloatEnvironmentMap", Precision::Float, 96, true}),
+                                           FurnaceCase{"FloatEnvironmentMap", Precision::Float, 96, true},
+                                           FurnaceCase{"FloatBoxFilter", Precision::Float, 96, false,
+                                                       {SamplerKind::Sobol, PixelFilterKind::Box, 1.0}},
+                                           FurnaceCase{"FloatGaussianFilter", Precision::Float, 96, false,
+                                                       {SamplerKind::Sobol, PixelFilterKind::Gaussian, 3.0}},
+                                           FurnaceCase{"FloatIndependentSampler", Precision::Float, 96, false,
+                                                       {SamplerKind::Independent, PixelFilterKind::BlackmanHarris, 1.5}}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
@@ -244,7 +252,7 @@ RgbImage gradientImage() {
 TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
   const fs::path dir = test::freshTestDirectory();
   const RgbImage image = gradientImage();
-  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json"};
+  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json", "sobol", "gaussian 2"};
   writeImage((dir / "a.exr").string(), image, metadata);
   const ExrFile back = readExr((dir / "a.exr").string());
   EXPECT_EQ(back.image.width, image.width);
@@ -254,6 +262,8 @@ TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
   EXPECT_EQ(back.metadata.seed, 42u);
   EXPECT_EQ(back.metadata.renderSeconds, 1.25);
   EXPECT_EQ(back.metadata.scene, "scenes/x.json");
+  EXPECT_EQ(back.metadata.sampler, "sobol");
+  EXPECT_EQ(back.metadata.pixelFilter, "gaussian 2");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
 }
 

@@ -76,13 +76,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
                          [](const auto& info) { return std::string(info.param); });
 
 // The integrator's knobs reach the kernels (as specialization constants)
-// as they reach the CPU: GPU and CPU images agree for each light strategy
-// and for pMax at both ends. straight_blond has a sun (delta: BSDF sampling
+// as they reach the CPU: GPU and CPU images agree for each light strategy,
+// for pMax at both ends, and for each sampler and pixel filter. straight_blond has a sun (delta: BSDF sampling
 // alone loses it on both sides alike) and a sky.
 struct IntegratorKnobs {
   const char* name;
   LightStrategy strategy;
   uint32_t hairLobes;
+  PixelSampling sampling = {};
 };
 
 class GpuMatchesCpuPerKnob : public test::VulkanTest, public ::testing::WithParamInterface<IntegratorKnobs> {};
@@ -92,6 +93,7 @@ TEST_P(GpuMatchesCpuPerKnob, ImageAgreesWithinTheNoise) {
   scene.camera.width = scene.camera.height = 16;
   scene.integrator.lightStrategy = GetParam().strategy;
   scene.integrator.hairExplicitLobes = GetParam().hairLobes;
+  scene.camera.sampling = GetParam().sampling;
   expectGpuMatchesCpu(ctx(), scene, 128, 17, 18);
 }
 
@@ -99,7 +101,13 @@ INSTANTIATE_TEST_SUITE_P(Knobs, GpuMatchesCpuPerKnob,
                          ::testing::Values(IntegratorKnobs{"LightOnly", LightStrategy::LightOnly, 3},
                                            IntegratorKnobs{"BsdfOnly", LightStrategy::BsdfOnly, 3},
                                            IntegratorKnobs{"OneLobe", LightStrategy::Mis, 1},
-                                           IntegratorKnobs{"FourLobes", LightStrategy::Mis, 4}),
+                                           IntegratorKnobs{"FourLobes", LightStrategy::Mis, 4},
+                                           IntegratorKnobs{"IndependentSampler", LightStrategy::Mis, 3,
+                                                           {SamplerKind::Independent, PixelFilterKind::BlackmanHarris, 1.5}},
+                                           IntegratorKnobs{"BoxFilter", LightStrategy::Mis, 3,
+                                                           {SamplerKind::Sobol, PixelFilterKind::Box, 1.0}},
+                                           IntegratorKnobs{"GaussianFilter", LightStrategy::Mis, 3,
+                                                           {SamplerKind::Sobol, PixelFilterKind::Gaussian, 2.5}}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Kernels specialised to each scene (GpuRendererSettings::specialize: no

@@ -23,7 +23,7 @@ json fullScene() {
     "comment": "every field",
     "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 30,
                "resolution": [32, 16]},
-    "film": {"output": "out.png", "spp": 4, "seed": 9},
+    "film": {"output": "out.png", "spp": 4, "seed": 9, "sampler": "independent", "filter": {"type": "gaussian", "width": 2}},
     "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10, "hair_lobes": 2, "light_sampling": "light"},
     "lights": [
       {"type": "environment", "radiance": [0.1, 0.2, 0.3]},
@@ -88,6 +88,9 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_EQ(scene.film.output, "out.png");
   EXPECT_EQ(scene.film.spp, 4u);
   EXPECT_EQ(scene.film.seed, 9u);
+  EXPECT_EQ(scene.camera.sampling.sampler, SamplerKind::Independent);
+  EXPECT_EQ(scene.camera.sampling.filter, PixelFilterKind::Gaussian);
+  EXPECT_EQ(scene.camera.sampling.filterWidth, 2);
   EXPECT_EQ(scene.integrator.maxDepth, 12u);
   EXPECT_EQ(scene.integrator.rouletteStartDepth, 3u);
   EXPECT_DOUBLE_EQ(scene.integrator.clamp, 10);
@@ -136,6 +139,9 @@ TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
   EXPECT_DOUBLE_EQ(scene.camera.vfovDeg, 40);
   EXPECT_EQ(scene.film.output, "render.exr");
   EXPECT_EQ(scene.film.spp, 16u);
+  EXPECT_EQ(scene.camera.sampling.sampler, SamplerKind::Sobol);
+  EXPECT_EQ(scene.camera.sampling.filter, PixelFilterKind::BlackmanHarris);
+  EXPECT_EQ(scene.camera.sampling.filterWidth, 1.5);
   EXPECT_EQ(scene.integrator.maxDepth, 64u);
   EXPECT_EQ(scene.integrator.rouletteStartDepth, 8u);
   EXPECT_EQ(scene.integrator.clamp, 0);
@@ -203,6 +209,9 @@ const BadField kBadFields[] = {
     {"missing_camera", "/camera", nullptr, "missing field \"camera\""},
     {"spp_zero", "/film/spp", "0", "film.spp: expected an integer in [1, 16777216], got 0"},
     {"seed_negative", "/film/seed", "-1", "film.seed: expected an integer in [0, 4294967295], got -1"},
+    {"sampler_name", "/film/sampler", "\"halton\"", "film.sampler: expected one of \"sobol\", \"independent\", got \"halton\""},
+    {"filter_name", "/film/filter", "\"mitchell\"", "film.filter: expected one of \"box\", \"gaussian\", \"blackman-harris\", got \"mitchell\""},
+    {"filter_width", "/film/filter", "{\"type\": \"box\", \"width\": 0}", "film.filter.width: expected a number in (0, 16] pixels, got 0"},
     {"output_extension", "/film/output", "\"out.jpg\"", "film.output: expected a file name ending in .exr or .png, got \"out.jpg\""},
     {"max_depth_type", "/integrator/max_depth", "true", "integrator.max_depth: expected an integer in [0, 1024], got a boolean"},
     {"clamp_negative", "/integrator/clamp", "-1", "integrator.clamp: expected a number in [0, inf), got -1"},

@@ -193,6 +193,8 @@ int runRenderCommand(const Args& allArgs) {
   metadata.seed = scene.film.seed;
   metadata.renderSeconds = stats.seconds;
   metadata.scene = scenePath;
+  metadata.sampler = samplerName(scene.camera.sampling.sampler);
+  metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
   writeImage(output, film.mean(), metadata);
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +

@@ -74,8 +74,10 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
   const RenderSceneView view = scene.view();
   const f32::PinholeCamera camera32 = f32::cameraFor(camera);
   const f64::PinholeCamera camera64 = f64::cameraFor(camera);
-  const f32::RenderSettings settings32 = f32::settingsFor(integrator, options.seed);
-  const f64::RenderSettings settings64 = f64::settingsFor(integrator, options.seed);
+  const f32::RenderSettings settings32 =
+      f32::withPixelSampling(f32::settingsFor(integrator, options.seed), camera.sampling);
+  const f64::RenderSettings settings64 =
+      f64::withPixelSampling(f64::settingsFor(integrator, options.seed), camera.sampling);
   const unsigned threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   // The workers read the shared math's fault switch; 0 again when the
   // render ends, however it ends.

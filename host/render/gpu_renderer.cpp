@@ -54,10 +54,14 @@ struct RenderConstantsRecord {
   uint32_t rouletteStartDepth;
   uint32_t seed;
   float clampRadiance;
+  uint32_t samplerKind;
+  uint32_t pixelFilter;
+  float pixelFilterWidth;
   uint32_t reserved0;
   uint32_t reserved1;
+  uint32_t reserved2;
 };
-static_assert(sizeof(RenderConstantsRecord) == 128);
+static_assert(sizeof(RenderConstantsRecord) == 144);
 
 struct RenderQueueRecord {
   uint32_t pathGroupsX;
@@ -184,9 +188,13 @@ void addTimings(vk::StageTimings& total, const vk::StageTimings& run) {
   }
 }
 
-// The camera's part of the constants: film size and view.
+// The camera's part of the constants: film size, view, sampler and pixel filter.
 void setCameraConstants(RenderConstantsRecord& c, const CameraDesc& camera) {
   const f32::PinholeCamera pinhole = f32::cameraFor(camera);
+  const f32::RenderSettings sampling = f32::withPixelSampling(f32::RenderSettings{}, camera.sampling);
+  c.samplerKind = sampling.samplerKind;
+  c.pixelFilter = sampling.pixelFilter;
+  c.pixelFilterWidth = sampling.pixelFilterWidth;
   c.cameraEye = glm::vec4(pinhole.eye, 0);
   c.cameraForward = glm::vec4(pinhole.forward, 0);
   c.cameraRight = glm::vec4(pinhole.right, 0);

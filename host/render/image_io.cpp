@@ -152,6 +152,8 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
   header.insert("seed", Imf::IntAttribute(int(metadata.seed)));
   header.insert("renderTimeSeconds", Imf::DoubleAttribute(metadata.renderSeconds));
   header.insert("scene", Imf::StringAttribute(metadata.scene));
+  header.insert("sampler", Imf::StringAttribute(metadata.sampler));
+  header.insert("pixelFilter", Imf::StringAttribute(metadata.pixelFilter));
   const std::string temporary = temporaryPathFor(path);
   try {
     Imf::OutputFile file(temporary.c_str(), header);
@@ -274,6 +276,8 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
     if (auto* a = h.findTypedAttribute<Imf::IntAttribute>("seed")) out.metadata.seed = uint32_t(a->value());
     if (auto* a = h.findTypedAttribute<Imf::DoubleAttribute>("renderTimeSeconds")) out.metadata.renderSeconds = a->value();
     if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("scene")) out.metadata.scene = a->value();
+    if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("sampler")) out.metadata.sampler = a->value();
+    if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("pixelFilter")) out.metadata.pixelFilter = a->value();
   } catch (const std::exception& e) {
     throw InputError(name + ": cannot read the EXR file: " + e.what());
   }

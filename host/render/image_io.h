@@ -20,12 +20,15 @@ struct RgbImage {
 };
 
 // Stored as EXR attributes "spp", "seed" (int), "renderTimeSeconds"
-// (double) and "scene" (string).
+// (double), "scene", "sampler" and "pixelFilter" (strings, e.g. "sobol" and
+// "blackman-harris 1.5": the name and width in pixels).
 struct ImageMetadata {
   uint32_t spp = 0;
   uint32_t seed = 0;
   double renderSeconds = 0;
   std::string scene;
+  std::string sampler;
+  std::string pixelFilter;
 };
 
 enum class ImageFormat { Exr, Png };

@@ -32,8 +32,18 @@ inline PinholeCamera cameraFor(const ::hairvk::CameraDesc& c) {
                              Real(c.width) / Real(c.height));
 }
 
+// The camera's sampler and pixel filter into settings.
+inline RenderSettings withPixelSampling(RenderSettings s, const ::hairvk::PixelSampling& sampling) {
+  s.samplerKind = sampling.sampler == ::hairvk::SamplerKind::Sobol ? SAMPLER_SOBOL : SAMPLER_INDEPENDENT;
+  s.pixelFilter = sampling.filter == ::hairvk::PixelFilterKind::Box        ? PIXEL_FILTER_BOX
+                  : sampling.filter == ::hairvk::PixelFilterKind::Gaussian ? PIXEL_FILTER_GAUSSIAN
+                                                                          : PIXEL_FILTER_BLACKMAN_HARRIS;
+  s.pixelFilterWidth = Real(sampling.filterWidth);
+  return s;
+}
+
 inline RenderSettings settingsFor(const ::hairvk::IntegratorDesc& integrator, uint32_t seed) {
-  RenderSettings s;
+  RenderSettings s = withPixelSampling(RenderSettings{}, ::hairvk::PixelSampling{});
   s.maxDepth = integrator.maxDepth;
   s.rouletteStartDepth = integrator.rouletteStartDepth;
   s.clampRadiance = Real(integrator.clamp);

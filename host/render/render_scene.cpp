@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "errors.h"
 #include "geometry/hair_file.h"
@@ -120,6 +121,8 @@ EnvironmentMap buildEnvironmentMap(const RgbImage& image) {
   map.width = w;
   map.height = h;
   for (const glm::vec3& texel : image.pixels) map.texels.emplace_back(glm::max(texel, glm::vec3(0)), 0.0f);
+  // Each texel spans (pi / h) (2 pi / w) in (theta, phi); the weights carry sin theta.
+  map.integratedLuminance = total * 2 * M_PI * M_PI / (double(w) * h);
   map.rowCdf.resize(h + 1);
   double running = 0;
   for (uint32_t row = 0; row < h; ++row) {
@@ -150,6 +153,61 @@ LightRecord directionalLightRecord(const LightDesc& light) {
                              : glm::vec3(light.irradiance);
   return r;
 }
+
+namespace {
+
+// The radius of a sphere about the centre of the bounds of the scene's
+// geometry (hair, meshes, spheres that are not lights); 1 without any.
+double sceneBoundingRadius(const RenderScene& scene) {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  auto add = [&](glm::dvec3 p, double r) {
+    lo = glm::min(lo, p - r);
+    hi = glm::max(hi, p + r);
+  };
+  for (const glm::vec4& p : scene.hairCurves.pointRadius) add(glm::dvec3(p), p.w);
+  for (const SphereRecord& s : scene.spheres)
+    if (s.light == f32::NO_LIGHT) add(glm::dvec3(s.center), s.radius);
+  for (const TriangleRecord& t : scene.triangles) {
+    add(glm::dvec3(t.p0), 0);
+    add(glm::dvec3(t.p1), 0);
+    add(glm::dvec3(t.p2), 0);
+  }
+  const double radius = 0.5 * glm::length(hi - lo);
+  return lo.x <= hi.x && radius > 0 && std::isfinite(radius) ? radius : 1.0;
+}
+
+// An estimate of the power (luminance) the scene receives from a light:
+// lights at infinity by their irradiance (a sun's; the environment's
+// radiance integrated over directions) over the scene's cross-section
+// pi R^2, a sphere light by the power it emits, 4 pi^2 r^2 L.
+double lightPowerEstimate(const LightDesc& light, const RenderScene& scene, double crossSection) {
+  if (light.type == LightType::Directional) return f64::luminance(light.irradiance) * crossSection;
+  if (light.type == LightType::Sphere) return 4 * M_PI * M_PI * light.radius * light.radius * f64::luminance(light.radiance);
+  const double integrated = light.mapFile.empty() ? 4 * M_PI : scene.environment.integratedLuminance;
+  return f64::luminance(light.radiance) * integrated * crossSection;
+}
+
+// Next-event estimation's light choice (shaders/path_shade.glsl) in
+// proportion to lightPowerEstimate; uniform when no light has power.
+void assignLightSelection(RenderScene& out, const Scene& scene) {
+  const double radius = sceneBoundingRadius(out);
+  std::vector<double> power;
+  double total = 0;
+  for (const LightDesc& light : scene.lights) {
+    power.push_back(std::max(0.0, lightPowerEstimate(light, out, M_PI * radius * radius)));
+    if (!std::isfinite(power.back())) power.back() = 0;
+    total += power.back();
+  }
+  double below = 0;
+  for (size_t i = 0; i < out.lights.size(); ++i) {
+    const double probability = total > 0 ? power[i] / total : 1.0 / double(out.lights.size());
+    out.lights[i].selectionProbability = float(probability);
+    out.lights[i].selectionCdf = float(below);
+    below += probability;
+  }
+}
+
+}  // namespace
 
 RenderScene buildRenderScene(const Scene& scene) {
   RenderScene out;
@@ -195,6 +253,7 @@ RenderScene buildRenderScene(const Scene& scene) {
   out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
   out.curveFlattening = scene.integrator.curveFlattening;
   out.hairBvh = buildLbvh(curveView(out.hairCurves));
+  assignLightSelection(out, scene);
   return out;
 }
 

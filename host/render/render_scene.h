@@ -21,6 +21,8 @@ struct EnvironmentMap {
   std::vector<glm::vec4> texels;
   std::vector<float> rowCdf;
   std::vector<float> columnCdf;
+  // Luminance integrated over the sphere of directions (before the light's scale).
+  double integratedLuminance = 0;
 };
 
 // Texel weights luminance * sin(theta at the row's centre), summed in

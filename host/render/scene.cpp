@@ -1,6 +1,7 @@
 #include "render/scene.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -167,7 +168,14 @@ CameraDesc readCamera(const Field& f) {
   return c;
 }
 
-FilmDesc readFilm(const Field& f) {
+PixelFilterKind pixelFilterNamed(const Field& f) {
+  const std::string name = choice(f, {"box", "gaussian", "blackman-harris"});
+  return name == "box" ? PixelFilterKind::Box : name == "gaussian" ? PixelFilterKind::Gaussian
+                                                                   : PixelFilterKind::BlackmanHarris;
+}
+
+// The film's sampling lands in the camera's PixelSampling (scene.h says why).
+FilmDesc readFilm(const Field& f, PixelSampling& sampling) {
   FilmDesc film;
   ObjectReader r(f);
   r.optional("output", [&](const Field& v) {
@@ -177,6 +185,24 @@ FilmDesc readFilm(const Field& f) {
   });
   r.optional("spp", [&](const Field& v) { film.spp = v.integer(1, 1u << 24); });
   r.optional("seed", [&](const Field& v) { film.seed = v.integer(0, 0xFFFFFFFFu); });
+  r.optional("sampler", [&](const Field& v) {
+    sampling.sampler = choice(v, {"sobol", "independent"}) == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
+  });
+  r.optional("filter", [&](const Field& v) {
+    // A name alone takes its default width: 1 pixel for the box, 1.5 for the others.
+    if (v.value.is_string()) {
+      sampling.filter = pixelFilterNamed(v);
+      sampling.filterWidth = sampling.filter == PixelFilterKind::Box ? 1.0 : 1.5;
+      return;
+    }
+    ObjectReader filter(v);
+    sampling.filter = pixelFilterNamed(filter.required("type"));
+    sampling.filterWidth = sampling.filter == PixelFilterKind::Box ? 1.0 : 1.5;
+    filter.optional("width", [&](const Field& w) {
+      sampling.filterWidth = w.numberIn("(0, 16] pixels", [](double x) { return x > 0 && x <= 16; });
+    });
+    filter.finish();
+  });
   r.finish();
   return film;
 }
@@ -428,6 +454,18 @@ Scene loadScene(const std::string& path) {
   return parseScene(text.str(), path);
 }
 
+const char* samplerName(SamplerKind sampler) { return sampler == SamplerKind::Sobol ? "sobol" : "independent"; }
+
+const char* pixelFilterName(PixelFilterKind filter) {
+  return filter == PixelFilterKind::Box ? "box" : filter == PixelFilterKind::Gaussian ? "gaussian" : "blackman-harris";
+}
+
+std::string pixelFilterDescription(const PixelSampling& sampling) {
+  char width[32];
+  std::snprintf(width, sizeof width, " %g", sampling.filterWidth);
+  return pixelFilterName(sampling.filter) + std::string(width);
+}
+
 Scene parseScene(std::string_view text, const std::string& path) {
   json root = parseJson(text, path);
   Scene scene;
@@ -436,7 +474,7 @@ Scene parseScene(std::string_view text, const std::string& path) {
   ObjectReader r(Field{root, "", path});
   r.optional("comment", [](const Field& v) { v.string(); });
   scene.camera = readCamera(r.required("camera"));
-  r.optional("film", [&](const Field& v) { scene.film = readFilm(v); });
+  r.optional("film", [&](const Field& v) { scene.film = readFilm(v, scene.camera.sampling); });
   r.optional("integrator", [&](const Field& v) { scene.integrator = readIntegrator(v); });
   r.optional("lights", [&](const Field& v) {
     if (!v.value.is_array()) v.fail("expected an array, " + v.got());

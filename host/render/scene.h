@@ -15,6 +15,24 @@
 
 namespace hairvk {
 
+// How a pixel's samples are drawn (shaders/rng.glsl, shaders/camera.glsl).
+enum class SamplerKind { Independent, Sobol };
+enum class PixelFilterKind { Box, Gaussian, BlackmanHarris };
+
+// Read from the scene's "film" section; kept with the camera, which every
+// renderer takes, as the film's sampling of the camera's view.
+struct PixelSampling {
+  SamplerKind sampler = SamplerKind::Sobol;
+  PixelFilterKind filter = PixelFilterKind::BlackmanHarris;
+  double filterWidth = 1.5;  // pixels: the filter's whole support, [-width/2, width/2]
+};
+
+// The names scene files and EXR attributes use.
+const char* samplerName(SamplerKind sampler);
+const char* pixelFilterName(PixelFilterKind filter);
+// The filter's name and width, "blackman-harris 1.5".
+std::string pixelFilterDescription(const PixelSampling& sampling);
+
 struct CameraDesc {
   glm::dvec3 eye{0, 0, 5};
   glm::dvec3 target{0, 0, 0};
@@ -22,6 +40,7 @@ struct CameraDesc {
   double vfovDeg = 40;
   uint32_t width = 64;
   uint32_t height = 64;
+  PixelSampling sampling;
 };
 
 struct FilmDesc {

@@ -46,6 +46,8 @@ SHARED_FN Light sceneLightAt(RenderSceneView view, uint index) {
   l.oneMinusCosMax = Real(r.oneMinusCosMax);
   l.center = Real3(r.center);
   l.radius = Real(r.radius);
+  l.selectionProbability = Real(r.selectionProbability);
+  l.selectionCdf = Real(r.selectionCdf);
   return l;
 }
 

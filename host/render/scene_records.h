@@ -54,8 +54,11 @@ struct LightRecord {
   float oneMinusCosMax;
   glm::vec3 center;
   float radius;
+  float selectionProbability;  // next-event estimation's choice (shaders/lights.glsl)
+  float selectionCdf;
+  float reserved[2];
 };
-static_assert(sizeof(LightRecord) == 48);
+static_assert(sizeof(LightRecord) == 64);
 
 struct RenderSceneView {
   BvhView hair;
