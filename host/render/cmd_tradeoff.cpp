@@ -32,8 +32,11 @@ const char* kTradeoffHelp =
     "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
     "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
     "other knobs at the scene's values. Knobs (--knobs names a subset): spp, max_depth, rr_start,\n"
-    "hair_lobes (pMax), light_sampling, and where the scene has hair curve_mode, split_segments,\n"
-    "cubic_tolerance and cubic_max_depth; precision (CPU float against double). GPU renders run on\n"
+    "hair_lobes (pMax), light_sampling, sampler (sobol, independent), pixel_filter (box 1,\n"
+    "gaussian 1.5, blackman-harris 1.5 and 2; measured against the reference in the scene's filter,\n"
+    "so their error includes the difference between the filters), and where the scene has hair\n"
+    "curve_mode, split_segments, cubic_tolerance and cubic_max_depth; precision (CPU float against\n"
+    "double). GPU renders run on\n"
     "the automatic Vulkan device or --device NAME. Writes one CSV row per render (-o, default\n"
     "tradeoff.csv): seconds of\n"
     "sampling and of setup (records, BVH, pipelines), samples per second, relative MSE against the\n"
@@ -98,6 +101,19 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
                      sc.integrator.curveFlattening.maxDepth = depth;
                    }});
   }
+  for (SamplerKind sampler : {SamplerKind::Sobol, SamplerKind::Independent})
+    s.push_back({"sampler", samplerName(sampler), Engine::Gpu, spp,
+                 [sampler](Scene& sc) { sc.camera.sampling.sampler = sampler; }});
+  const std::pair<PixelFilterKind, double> filters[] = {{PixelFilterKind::Box, 1.0},
+                                                        {PixelFilterKind::Gaussian, 1.5},
+                                                        {PixelFilterKind::BlackmanHarris, 1.5},
+                                                        {PixelFilterKind::BlackmanHarris, 2.0}};
+  for (const auto& [filter, width] : filters)
+    s.push_back({"pixel_filter", pixelFilterName(filter) + ("-" + (std::ostringstream() << width).str()), Engine::Gpu,
+                 spp, [filter, width](Scene& sc) {
+                   sc.camera.sampling.filter = filter;
+                   sc.camera.sampling.filterWidth = width;
+                 }});
   s.push_back({"precision", "float", Engine::CpuFloat, spp});
   s.push_back({"precision", "double", Engine::CpuDouble, spp});
   return s;
