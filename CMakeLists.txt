@@ -20,33 +20,30 @@ include(tests/sanitizer/sanitize.cmake)  # HAIRVK_SANITIZE
 # Compute kernels: compiled to SPIR-V, validated with spirv-val and embedded
 # in the binary, so it runs from any directory.
 include(cmake/Shaders.cmake)
-set(HAIRVK_KERNELS
-  shaders/bsdf_probe.comp
-)
+# host/ is layered (docs/conventions.md "Layout"); each layer lists its
+# sources, and tests/test_layering checks that no include runs up a layer.
 include(host/vk/sources.cmake)        # HAIRVK_VULKAN_SOURCES, HAIRVK_TEST_KERNELS
 include(host/geometry/sources.cmake)  # HAIRVK_GEOMETRY_SOURCES, HAIRVK_GEOMETRY_KERNELS
+include(host/shading/sources.cmake)   # HAIRVK_SHADING_SOURCES, HAIRVK_SHADING_KERNELS
+include(host/io/sources.cmake)        # HAIRVK_IO_SOURCES, HAIRVK_IO_LIBRARIES
 include(host/render/sources.cmake)    # HAIRVK_RENDER_SOURCES, HAIRVK_RENDER_KERNELS
-hairvk_add_shaders(hairvk_shaders ${HAIRVK_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_RENDER_KERNELS}
+include(host/cmd/sources.cmake)       # HAIRVK_COMMAND_SOURCES
+hairvk_add_shaders(hairvk_shaders ${HAIRVK_SHADING_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_RENDER_KERNELS}
                    ${HAIRVK_TEST_KERNELS})
 
 add_library(hairvk_core STATIC
   ${HAIRVK_VULKAN_SOURCES}
   ${HAIRVK_GEOMETRY_SOURCES}
+  ${HAIRVK_SHADING_SOURCES}
+  ${HAIRVK_IO_SOURCES}
   ${HAIRVK_RENDER_SOURCES}
-  host/cli.cpp
-  host/csv.cpp
-  host/output_file.cpp
-  host/hair_params.cpp
-  host/bsdf_probe.cpp
-  host/cmd_bsdf.cpp
-  host/bench_bsdf.cpp
 )
 target_include_directories(hairvk_core PUBLIC host shaders)
 # The Vulkan loader is opened at run time (host/vk/loader.h), so hairvk starts
 # without it; only the headers are needed to build.
 target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
 target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
-                      ${CMAKE_DL_LIBS})
+                      ${HAIRVK_IO_LIBRARIES} ${CMAKE_DL_LIBS})
 
 # Embree 3: an optional benchmark dependency. With it `hairvk bench trace`
 # measures Embree on the same curves and rays side by side, the yardstick the
@@ -73,7 +70,7 @@ endif()
 
 include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
 
-add_executable(hairvk host/main.cpp)
+add_executable(hairvk ${HAIRVK_COMMAND_SOURCES})
 target_link_libraries(hairvk PRIVATE hairvk_core hairvk_preview)
 
 enable_testing()

@@ -1,13 +1,13 @@
 // Every file of math shared by the GPU kernels and the C++ reference, in
 // dependency order. Shared files carry no include guards of their own
-// because C++ includes this list once per precision (host/shader_math.h);
+// because C++ includes this list once per precision (host/math/shader_math.h);
 // kernels include this file once, after glsl_prelude.glsl.
 
 // RENDER_FAULT, a test hook (tests/test_render_faults.cpp): one deliberate,
 // plausible bug in the shared math, to prove that the renderer tests catch
 // it. Render kernels declare it as a specialization constant
 // (render_kernel_buffers.glsl, set from GpuRenderOptions::fault), C++ as a
-// variable (host/glsl_prelude.h, set by renderCpu from
+// variable (host/math/glsl_prelude.h, set by renderCpu from
 // CpuRenderOptions::fault); every other kernel gets 0 here, so its branches
 // fold away and the BSDF probe compiles as without it.
 #ifndef RENDER_FAULT_DECLARED
@@ -23,10 +23,10 @@ const uint RENDER_FAULT_SPHERE_PDF_DOUBLED = 2u;
 // hairAttenuation takes the Fresnel reflectance F as 0 (every interface
 // transmits fully): no R or TRT, TT unattenuated by (1 - F)^2.
 const uint RENDER_FAULT_NO_FRESNEL = 3u;
-#include "math_util.glsl"
-#include "rng.glsl"
-#include "hair_bsdf.glsl"
-#include "render_sampling.glsl"
-#include "camera.glsl"
-#include "lights.glsl"
-#include "diffuse_bsdf.glsl"
+#include "common/math_util.glsl"
+#include "common/rng.glsl"
+#include "bsdf/hair_bsdf.glsl"
+#include "render/render_sampling.glsl"
+#include "render/camera.glsl"
+#include "render/lights.glsl"
+#include "bsdf/diffuse_bsdf.glsl"

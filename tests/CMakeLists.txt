@@ -24,3 +24,8 @@ include(geometry.cmake)
 include(render.cmake)
 include(preview.cmake)
 include(stability.cmake)  # GPU float against CPU double at the extremes (docs/stability.md)
+
+# No include runs up a layer of host/ or shaders/ (docs/conventions.md "Layout").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.NoIncludeRunsUpALayer COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Layering.CheckerFindsPlantedViolations COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check_layers.py --self-test)

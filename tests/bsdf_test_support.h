@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk::test {
 

@@ -4,7 +4,7 @@
 
 #include <glm/glm.hpp>
 
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk::test {
 

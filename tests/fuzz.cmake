@@ -13,14 +13,14 @@ endif()
 
 set(HAIRVK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(hairvk_fuzz_loaders STATIC
-  host/geometry/hair_file.cpp
+  host/io/hair_file.cpp
   host/geometry/hair_model.cpp
   host/geometry/cubic_curves.cpp
-  host/render/obj_file.cpp
-  host/render/image_io.cpp
-  host/render/scene.cpp
-  host/hair_params.cpp
-  host/output_file.cpp
+  host/io/obj_file.cpp
+  host/io/image_io.cpp
+  host/io/scene.cpp
+  host/shading/hair_params.cpp
+  host/io/output_file.cpp
 )
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "render/cpu_renderer.h"
-#include "render/image_io.h"
-#include "render/scene.h"
+#include "io/image_io.h"
+#include "io/scene.h"
 
 namespace hairvk::test {
 

@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz/hair_file_bytes.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "run_command.h"
 
 namespace hairvk {

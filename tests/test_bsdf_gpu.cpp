@@ -1,4 +1,4 @@
-// The hair BSDF's GPU kernel (shaders/bsdf_probe.comp, float, on the Vulkan
+// The hair BSDF's GPU kernel (shaders/kernels/bsdf_probe.comp, float, on the Vulkan
 // device) against the C++ reference (the same shared math in double):
 // finiteness over the whole valid range, and agreement within a bound
 // derived from a float error analysis (floatErrorBound below). Every test
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "bsdf_probe.h"
-#include "shader_math.h"
+#include "shading/bsdf_probe.h"
+#include "math/shader_math.h"
 #include "vk_test_fixture.h"
 
 namespace hairvk {

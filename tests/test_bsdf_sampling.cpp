@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "bsdf_probe.h"
+#include "shading/bsdf_probe.h"
 #include "bsdf_test_support.h"
 #include "chi_square.h"
 #include "quadrature.h"

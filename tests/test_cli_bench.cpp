@@ -55,7 +55,7 @@ TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
 }
 
 // --model-arrays picks the kernel build that reads nodes and points
-// (shaders/model_arrays.glsl) and the table's footer names it; auto, for a
+// (shaders/kernels/model_arrays.glsl) and the table's footer names it; auto, for a
 // model this small, binds them; validation stays quiet either way.
 TEST(BenchTraceCommand, ModelArraysChoiceRunsAndIsNamed) {
   for (const auto& [value, named] : {std::pair{"address", "model arrays read by address"},

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "bsdf_probe.h"
+#include "shading/bsdf_probe.h"
 #include "run_command.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {

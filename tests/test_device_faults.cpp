@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "run_command.h"
 
 namespace hairvk {

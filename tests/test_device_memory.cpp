@@ -14,7 +14,7 @@
 #include "geometry/gpu_lbvh.h"
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "run_command.h"
 #include "vk_test_fixture.h"
 

@@ -1,5 +1,5 @@
 // LBVH build (host/geometry/lbvh.cpp) and shared traversal
-// (shaders/bvh_traverse.glsl), float build, against brute force, over
+// (shaders/geometry/bvh_traverse.glsl), float build, against brute force, over
 // linear segments and cubic curves.
 // Random rays use std::mt19937 with the seed in each test.
 #include <algorithm>
@@ -16,9 +16,9 @@
 #include "geometry_test_models.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
-#include "geometry/hair_file.h"
+#include "io/hair_file.h"
 #include "geometry/sah_bvh.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {

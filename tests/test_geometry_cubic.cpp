@@ -1,5 +1,5 @@
 // Round cubic curves: conversion of strands (host/geometry/cubic_curves.cpp)
-// and ray intersection (shaders/curve_cubic.glsl), float and double builds.
+// and ray intersection (shaders/geometry/curve_cubic.glsl), float and double builds.
 // Random cases use std::mt19937 with the seed in each test.
 #include <algorithm>
 #include <array>
@@ -12,7 +12,7 @@
 #include "curve_test_rays.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {
@@ -361,7 +361,7 @@ TEST(CubicIntersect, MatchesItsFlatteningExactly) {
 }
 
 // Against the ideal solid: hit points lie within sqrt(2) times the
-// flattening bound of its surface (Wang's bound, shaders/curve_cubic.glsl),
+// flattening bound of its surface (Wang's bound, shaders/geometry/curve_cubic.glsl),
 // for random rays (measured: up to 0.69 of it); and rays along z onto a planar strand hit within
 // sqrt(2) (bound + bound of a 256-segment reference) / sqrt(1 - h^2) of the
 // reference's t (x2 for the surface's curvature), |h| < 0.8. Seeds 41, 42.

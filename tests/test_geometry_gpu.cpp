@@ -17,9 +17,9 @@
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
-#include "geometry/hair_file.h"
+#include "io/hair_file.h"
 #include "geometry/trace.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 #include "vk_test_fixture.h"
 
 namespace hairvk {

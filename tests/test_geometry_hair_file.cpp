@@ -1,4 +1,4 @@
-// .hair loader (host/geometry/hair_file.cpp): files written by the test
+// .hair loader (host/io/hair_file.cpp): files written by the test
 // byte by byte, and the real model when present.
 #include <cmath>
 #include <cstring>
@@ -10,8 +10,8 @@
 
 #include "errors.h"
 #include "fuzz/hair_file_bytes.h"
-#include "shader_math.h"
-#include "geometry/hair_file.h"
+#include "math/shader_math.h"
+#include "io/hair_file.h"
 #include "geometry/lbvh.h"
 
 namespace hairvk {

@@ -1,4 +1,4 @@
-// Ray vs. round linear segment (shaders/curve_intersect.glsl), float and
+// Ray vs. round linear segment (shaders/geometry/curve_intersect.glsl), float and
 // double builds. Random cases use std::mt19937 with the seed in each test.
 #include <cmath>
 #include <random>
@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "curve_test_rays.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {

@@ -19,7 +19,7 @@
 #include <regex>
 #include <thread>
 
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "render_test_support.h"
 
 extern char** environ;

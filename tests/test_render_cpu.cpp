@@ -8,10 +8,10 @@
 #include <filesystem>
 
 #include "render/cpu_renderer.h"
-#include "render/render_math.h"
-#include "render/image_io.h"
+#include "math/render_math.h"
+#include "io/image_io.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 
 namespace hairvk {

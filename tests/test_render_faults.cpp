@@ -12,9 +12,9 @@
 
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
-#include "render/render_math.h"
+#include "math/render_math.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 #include "vk_test_fixture.h"
 

@@ -10,7 +10,7 @@
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 #include "vk_test_fixture.h"
 
@@ -189,7 +189,7 @@ TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
 }
 
 // The kernels built to read the model arrays by address
-// (shaders/model_arrays.glsl) run the same math on the same data as those
+// (shaders/kernels/model_arrays.glsl) run the same math on the same data as those
 // that bind them: the films are bit for bit the same, for linear (furball)
 // and cubic (curly_dark) hair, a BVH built each way.
 TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {

@@ -11,7 +11,7 @@
 #include "render/cpu_renderer.h"
 #include "render/render_measure.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 namespace {

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
-#include "render/obj_file.h"
+#include "io/obj_file.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 
 namespace hairvk {

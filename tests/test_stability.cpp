@@ -26,7 +26,7 @@
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 #include "vk_test_fixture.h"
 

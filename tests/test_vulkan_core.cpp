@@ -22,7 +22,7 @@ namespace {
 
 using test::VulkanTest;
 
-// Matches the push-constant block of shaders/selftest_saxpy.comp.
+// Matches the push-constant block of shaders/kernels/selftest_saxpy.comp.
 struct SaxpyPush {
   float a;
   uint32_t n;

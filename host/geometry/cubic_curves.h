@@ -1,4 +1,4 @@
-// Strands as round cubic curves (shaders/curve_cubic.glsl): a strand's
+// Strands as round cubic curves (shaders/geometry/curve_cubic.glsl): a strand's
 // polyline becomes one cubic Bezier segment per polyline segment, so cubic
 // segment i spans the same strand points as linear segment i and the
 // strand-neighbour logic of SegmentBuffers carries over.
@@ -27,7 +27,8 @@
 #include <glm/glm.hpp>
 
 #include "geometry/hair_model.h"
-#include "shader_math.h"
+#include "geometry/lbvh.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 

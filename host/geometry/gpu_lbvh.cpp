@@ -7,7 +7,7 @@
 #include <string>
 
 #include "embedded_shaders.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 #include "vk/commands.h"
 #include "vk/kernel.h"
 
@@ -28,7 +28,7 @@ struct SegmentBoxRecord {
   glm::vec4 lo, hi;
 };
 
-// shaders/bvh_kernel_buffers.glsl BvhLevelRecord; its first three words are
+// shaders/kernels/bvh_kernel_buffers.glsl BvhLevelRecord; its first three words are
 // vkCmdDispatchIndirect arguments.
 struct LevelRecord {
   uint32_t groupsX, groupsY, groupsZ;

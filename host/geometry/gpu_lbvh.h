@@ -50,7 +50,7 @@ struct GpuBvh {
 // (about twice the usual count), so a plan made before the build is an upper
 // bound by at most that; GpuBvh::nodeCount makes it exact. With
 // ModelArrays::ByAddress the model arrays (wide nodes, points, binary nodes,
-// segment boxes; shaders/model_arrays.glsl) are planned byAddress.
+// segment boxes; shaders/kernels/model_arrays.glsl) are planned byAddress.
 inline constexpr uint64_t kMostWideNodes = ~uint64_t(0);
 struct LbvhBuildBuffers {
   vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint;
@@ -71,7 +71,7 @@ vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segment
 
 // Checks lbvhBuildBuffers against the device's limits (vk::checkMemoryPlan)
 // before it allocates anything, then runs the six passes of
-// shaders/bvh_build.glsl in two submissions (the
+// shaders/geometry/bvh_build.glsl in two submissions (the
 // wide-node count is read back between them to size the node buffer); the
 // result is node-for-node what buildLbvh(curveView(curves)) builds.
 // `stages` gets each pass's device time (timestamps; empty without them).

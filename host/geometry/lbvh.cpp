@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {

@@ -1,9 +1,9 @@
 // Linear BVH over hair segments (Karras 2012), built on the CPU by the same
-// passes the GPU build runs (shaders/bvh_build.glsl), and the views the
-// shared traversal reads it through (host/host/shader_math.h). The leaves
-// are round linear segments or round cubic curves (the view's curve mode,
-// shaders/bvh_traverse.glsl "Curve modes"); the build needs only their
-// boxes.
+// passes the GPU build runs (shaders/geometry/bvh_build.glsl), over the
+// records and views of math/bvh_records.h. The leaves are round linear
+// segments or round cubic curves (the view's curve mode,
+// shaders/geometry/bvh_traverse.glsl "Curve modes"); the build needs only
+// their boxes.
 #pragma once
 
 #include <cstdint>
@@ -13,35 +13,9 @@
 #include <glm/glm.hpp>
 
 #include "geometry/hair_model.h"
+#include "math/bvh_records.h"
 
 namespace hairvk {
-
-// The build's binary node (std430, 64 bytes; shaders/bvh_node.glsl).
-// child* carry BVH_LEAF_BIT for a segment.
-struct BvhBinaryNodeRecord {
-  glm::vec3 lo0;
-  uint32_t child0;
-  glm::vec3 hi0;
-  uint32_t child1;
-  glm::vec3 lo1;
-  uint32_t parent;  // 0xFFFFFFFF for the root
-  glm::vec3 hi1;
-  uint32_t reserved;  // keeps the record 64 bytes
-};
-static_assert(sizeof(BvhBinaryNodeRecord) == 64, "BvhBinaryNodeRecord must match the std430 node");
-
-// The traversal's wide node with quantised child boxes, as the GPU reads
-// it (std430, 64 bytes; layout in shaders/bvh_node.glsl).
-struct BvhNodeRecord {
-  glm::vec3 origin;
-  uint32_t scaleExponents;
-  glm::uvec3 quantLo;
-  uint32_t reserved0;
-  glm::uvec3 quantHi;
-  uint32_t reserved1;
-  glm::uvec4 child;  // BVH_LEAF_BIT | segment, a node, or BVH_NO_CHILD
-};
-static_assert(sizeof(BvhNodeRecord) == 64, "BvhNodeRecord must match the std430 node");
 
 // The binary Karras tree the build makes first (passes 1-5).
 struct BinaryBvh {
@@ -55,7 +29,7 @@ struct Bvh {
   std::vector<BvhNodeRecord> nodes;
 };
 
-// How finely the traversal flattens cubic curves (shaders/curve_cubic.glsl
+// How finely the traversal flattens cubic curves (shaders/geometry/curve_cubic.glsl
 // CubicFlattening), the speed/accuracy knob: a curve is flattened to the
 // fewest pieces, at most 2^maxDepth, that keep its deviation (Wang's bound)
 // under tolerance x its largest radius. Each extra level doubles the pieces
@@ -66,21 +40,6 @@ struct Bvh {
 struct CurveFlattening {
   uint32_t maxDepth = 5;
   float tolerance = 1.0f / 16;
-};
-
-// The GLSL views' C++ twins (kernel side: shaders/bvh_kernel_view.glsl).
-// curveMode is BVH_CURVE_LINEAR (0) or BVH_CURVE_CUBIC (1); pointRadius
-// then holds one point per strand point or four Bezier control points per
-// curve (xyz, w = radius). The cubic fields are unused for linear.
-struct BvhView {
-  uint32_t nodeCount;
-  uint32_t segmentCount;
-  const BvhNodeRecord* nodes;
-  const glm::vec4* pointRadius;
-  const uint32_t* segmentFirstPoint;
-  uint32_t curveMode = 0;
-  uint32_t cubicMaxDepth = 0;
-  float cubicTolerance = 0.0f;
 };
 
 // Linear segments without a tree (for buildLbvh, checkBvh, brute force);
@@ -105,7 +64,7 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values);
 struct BvhCheck {
   std::string error;  // empty when the tree is valid
   uint32_t maxDepth = 0;  // wide levels on the longest root-to-leaf path
-  // The most stack entries a traversal can need (shaders/bvh_traverse.glsl
+  // The most stack entries a traversal can need (shaders/geometry/bvh_traverse.glsl
   // "Stack"): over root-to-leaf paths, one plus the sum of each node's
   // internal children less one.
   uint32_t maxStackNeed = 0;
@@ -131,16 +90,5 @@ SahCost sahCost(const Bvh& bvh, const BvhView& curves);
 // point's ball of the largest control radius, which hold the curve by the
 // convex hull property), and a stack need the traversal's stack holds.
 BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves);
-
-// What the shared build reads sorted keys and binary nodes through
-// (bvh_build.glsl). Non-owning, like a bound descriptor.
-struct SortedKeysView {
-  uint32_t count;
-  const uint32_t* keys;
-};
-struct BinaryBvhView {
-  uint32_t nodeCount;
-  const BvhBinaryNodeRecord* nodes;
-};
 
 }  // namespace hairvk

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "shader_math.h"
+#include "math/shader_math.h"
 
 namespace hairvk {
 namespace {

@@ -1,8 +1,7 @@
-# Hair geometry: strands, the .hair loader, generators, the LBVH build.
+# Hair geometry: strands, generators, cubic curves, the LBVH build and traversal.
 # Paths are relative to the project root.
 set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/hair_model.cpp
-  host/geometry/hair_file.cpp
   host/geometry/generators.cpp
   host/geometry/lbvh.cpp
   host/geometry/sah_bvh.cpp
@@ -10,24 +9,23 @@ set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/gpu_lbvh.cpp
   host/geometry/trace.cpp
   host/geometry/traversal_counts.cpp
-  host/geometry/bench_trace.cpp
 )
-# Kernels that read model arrays (shaders/model_arrays.glsl), each also
+# Kernels that read model arrays (shaders/kernels/model_arrays.glsl), each also
 # built to read them by address.
 set(HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS
-  shaders/lbvh_segment_bounds.comp
-  shaders/lbvh_morton_codes.comp
-  shaders/lbvh_hierarchy.comp
-  shaders/lbvh_node_levels.comp
-  shaders/lbvh_node_boxes.comp
-  shaders/lbvh_wide_marks.comp
-  shaders/lbvh_wide_nodes.comp
-  shaders/trace_rays.comp
+  shaders/kernels/lbvh_segment_bounds.comp
+  shaders/kernels/lbvh_morton_codes.comp
+  shaders/kernels/lbvh_hierarchy.comp
+  shaders/kernels/lbvh_node_levels.comp
+  shaders/kernels/lbvh_node_boxes.comp
+  shaders/kernels/lbvh_wide_marks.comp
+  shaders/kernels/lbvh_wide_nodes.comp
+  shaders/kernels/trace_rays.comp
 )
 set(HAIRVK_GEOMETRY_KERNELS
-  shaders/lbvh_radix_histogram.comp
-  shaders/lbvh_radix_scan.comp
-  shaders/lbvh_radix_scatter.comp
+  shaders/kernels/lbvh_radix_histogram.comp
+  shaders/kernels/lbvh_radix_scan.comp
+  shaders/kernels/lbvh_radix_scatter.comp
   ${HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS}
 )
 list(TRANSFORM HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS APPEND "+MODEL_ARRAYS_BY_ADDRESS")

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "embedded_shaders.h"
-#include "shader_math.h"
+#include "math/shader_math.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/kernel.h"

@@ -1,6 +1,6 @@
-// Ray traversal of a hair BVH on a Vulkan device (shaders/trace_rays.comp)
+// Ray traversal of a hair BVH on a Vulkan device (shaders/kernels/trace_rays.comp)
 // and, for reference, on the CPU over all threads; both run the shared
-// bvhTraverse (shaders/bvh_traverse.glsl) in float, over linear segments or
+// bvhTraverse (shaders/geometry/bvh_traverse.glsl) in float, over linear segments or
 // cubic curves as the BVH's curve mode says (GpuBvh::curveMode and
 // ::flattening on the device, the BvhView's fields on the CPU).
 #pragma once
@@ -22,7 +22,7 @@ namespace hairvk {
 
 inline constexpr uint32_t kNoSegment = 0xFFFFFFFFu;  // CURVE_NO_SEGMENT
 
-// std430 record of shaders/trace_rays.comp, 48 bytes. Hits have
+// std430 record of shaders/kernels/trace_rays.comp, 48 bytes. Hits have
 // tMin < t < tMax; a ray continuing from a hit passes the hit segment as
 // ignoreSegment (see bvh_traverse.glsl, "Continuing rays").
 struct TraceRay {
@@ -33,7 +33,7 @@ struct TraceRay {
   uint32_t ignoreSegment = kNoSegment;
   uint32_t reserved[3] = {0, 0, 0};
 };
-static_assert(sizeof(TraceRay) == 48, "TraceRay must match shaders/trace_rays.comp");
+static_assert(sizeof(TraceRay) == 48, "TraceRay must match shaders/kernels/trace_rays.comp");
 
 // std430 record, 16 bytes; segment = kNoSegment (and t = FLT_MAX) for a miss.
 struct TraceHit {
@@ -43,7 +43,7 @@ struct TraceHit {
   float h;  // across the fibre, [-1, 1]
   bool hit() const { return segment != kNoSegment; }
 };
-static_assert(sizeof(TraceHit) == 16, "TraceHit must match shaders/trace_rays.comp");
+static_assert(sizeof(TraceHit) == 16, "TraceHit must match shaders/kernels/trace_rays.comp");
 
 enum class TraceMode {
   ClosestHit,

@@ -14,7 +14,7 @@ inline void countPrimitiveRead() { ++rayCounts->primitives; }
 HAIRVK_GLSL_TYPES(float)
 #include "shared_math.glsl"
 #include "shared_geometry.glsl"
-#include "geometry/geometry_access.h"
+#include "math/geometry_access.h"
 #undef HAIRVK_COUNTING_TRAVERSAL
 
 }  // namespace hairvk::counted

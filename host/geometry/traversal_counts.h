@@ -1,5 +1,5 @@
 // How much work the BVH traversal does per ray: the shared traversal
-// (shaders/bvh_traverse.glsl) run on the CPU in float over accessors that
+// (shaders/geometry/bvh_traverse.glsl) run on the CPU in float over accessors that
 // count, the same tree and rays as the device traces. The profile behind
 // docs/performance.md ("where the traversal's time goes").
 #pragma once

@@ -7,9 +7,9 @@
 
 #include <glm/glm.hpp>
 
-#include "hair_params.h"
+#include "shading/hair_params.h"
 #include "render/gpu_renderer.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 

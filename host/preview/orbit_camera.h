@@ -6,7 +6,7 @@
 
 #include <glm/glm.hpp>
 
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 

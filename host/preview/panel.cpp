@@ -9,7 +9,7 @@
 #include <glm/gtc/constants.hpp>
 #include <imgui.h>
 
-#include "bsdf_probe.h"
+#include "shading/bsdf_probe.h"
 
 namespace hairvk {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "preview/look_dev.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 

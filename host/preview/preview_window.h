@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "vk/buffer.h"
 #include "vk/context.h"
 

@@ -18,7 +18,6 @@ target_compile_options(hairvk_imgui_vulkan PRIVATE -w)  # a dependency's source:
 target_link_libraries(hairvk_imgui_vulkan PUBLIC Vulkan::Headers PkgConfig::IMGUI)
 
 add_library(hairvk_preview STATIC
-  host/preview/cmd_preview.cpp
   host/preview/look_dev.cpp
   host/preview/orbit_camera.cpp
   host/preview/panel.cpp

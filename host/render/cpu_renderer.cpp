@@ -4,7 +4,7 @@
 #include <chrono>
 #include <thread>
 
-#include "render/render_math.h"
+#include "math/render_math.h"
 
 namespace hairvk {
 
@@ -52,16 +52,6 @@ PassCounters renderPassTiles(const RenderSceneView& view, const Camera& camera, 
 }
 
 }  // namespace
-
-RgbImage Film::mean() const {
-  RgbImage image;
-  image.width = width;
-  image.height = height;
-  image.pixels.resize(sum.size());
-  for (size_t i = 0; i < sum.size(); ++i)
-    image.pixels[i] = samplesPerPixel > 0 ? glm::vec3(sum[i] / double(samplesPerPixel)) : glm::vec3(0);
-  return image;
-}
 
 CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const IntegratorDesc& integrator,
                     const CpuRenderOptions& options) {

@@ -1,5 +1,5 @@
 // The CPU reference renderer: one path at a time per pixel sample, the
-// shared per-bounce math (shaders/path_shade.glsl) in float or double,
+// shared per-bounce math (shaders/render/path_shade.glsl) in float or double,
 // image tiles spread over std::thread workers, one sample per pixel per pass.
 #pragma once
 
@@ -8,32 +8,12 @@
 #include <functional>
 #include <vector>
 
-#include <glm/glm.hpp>
-
-#include "bsdf_probe.h"
-#include "render/image_io.h"
+#include "io/scene.h"
+#include "math/precision.h"
+#include "render/film.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
 
 namespace hairvk {
-
-// Per pixel, the sum and sum of squares of its samples' radiance.
-struct Film {
-  uint32_t width = 0;
-  uint32_t height = 0;
-  std::vector<glm::dvec3> sum;
-  std::vector<glm::dvec3> sumSquares;
-  uint32_t samplesPerPixel = 0;
-
-  RgbImage mean() const;
-};
-
-struct RenderStats {
-  uint64_t paths = 0;
-  uint64_t rays = 0;        // closest-hit rays: camera rays and bounces
-  uint64_t shadowRays = 0;
-  double seconds = 0;
-};
 
 struct CpuRenderOptions {
   uint32_t spp = 1;

@@ -12,7 +12,7 @@
 #include "errors.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/gpu_lbvh.h"
-#include "render/render_math.h"
+#include "math/render_math.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/kernel.h"
@@ -34,7 +34,7 @@ constexpr uint32_t kMaxSamplesPerChunk = 64;
 // its last path.
 constexpr uint32_t kRoundsPerSubmission = 16;
 
-// std430 twins of shaders/render_kernel_buffers.glsl.
+// std430 twins of shaders/kernels/render_kernel_buffers.glsl.
 struct RenderConstantsRecord {
   glm::vec4 cameraEye;
   glm::vec4 cameraForward;

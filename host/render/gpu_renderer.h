@@ -1,5 +1,5 @@
 // The GPU wavefront renderer: the shared per-bounce math of the CPU
-// reference (shaders/path_shade.glsl) in float, one bounce per dispatch
+// reference (shaders/render/path_shade.glsl) in float, one bounce per dispatch
 // round over a fixed pool of paths (shaders/render_*.comp), the hair BVH
 // built on the device (buildLbvhOnGpu).
 //
@@ -19,9 +19,9 @@
 #include <utility>
 #include <vector>
 
-#include "render/cpu_renderer.h"
+#include "render/film.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "vk/context.h"
 #include "vk/kernel.h"
 #include "vk/memory_plan.h"
@@ -41,7 +41,7 @@ struct GpuRendererSettings {
   // material or light type, tilt, absorption); false runs the general
   // kernels, which handle any scene (for the tests and the benchmark).
   bool specialize = true;
-  // How the kernels reach the model arrays (shaders/model_arrays.glsl);
+  // How the kernels reach the model arrays (shaders/kernels/model_arrays.glsl);
   // empty: as the model needs (lbvhModelArrays). Tests compare the two.
   std::optional<vk::ModelArrays> modelArrays;
 };

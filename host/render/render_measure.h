@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "render/cpu_renderer.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "vk/context.h"
 
 namespace hairvk {

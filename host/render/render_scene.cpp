@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "errors.h"
-#include "geometry/hair_file.h"
-#include "hair_params.h"
-#include "render/obj_file.h"
-#include "render/render_math.h"
+#include "io/hair_file.h"
+#include "shading/hair_params.h"
+#include "io/obj_file.h"
+#include "math/render_math.h"
 
 namespace hairvk {
 

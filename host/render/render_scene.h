@@ -7,14 +7,14 @@
 
 #include "geometry/cubic_curves.h"
 #include "geometry/lbvh.h"
-#include "render/image_io.h"
-#include "render/scene.h"
-#include "render/scene_records.h"
+#include "io/image_io.h"
+#include "io/scene.h"
+#include "math/scene_records.h"
 
 namespace hairvk {
 
 // An equirectangular environment map with its sampling CDFs
-// (shaders/environment_map.glsl); width 0 for none.
+// (shaders/render/environment_map.glsl); width 0 for none.
 struct EnvironmentMap {
   uint32_t width = 0;
   uint32_t height = 0;

@@ -21,7 +21,7 @@ enum class MemoryKind {
 enum class BufferUsage {
   Storage,                 // storage buffer, transfer source and destination
   StorageAndIndirectArgs,  // ... and vkCmdDispatchIndirect arguments
-  // A model array (shaders/model_arrays.glsl) that kernels built with
+  // A model array (shaders/kernels/model_arrays.glsl) that kernels built with
   // MODEL_ARRAYS_BY_ADDRESS read through its device address: bounded by
   // maxMemoryAllocationSize, not by maxStorageBufferRange. It comes with a
   // 16-byte storage buffer holding that address (addressRecord()), which

@@ -20,7 +20,7 @@ using Specialization = std::vector<std::pair<uint32_t, uint32_t>>;
 // Workgroups needed to cover `items` with `localSize` invocations each.
 uint32_t groupCountFor(uint32_t items, uint32_t localSize);
 
-// How a kernel reaches the model arrays (shaders/model_arrays.glsl): through
+// How a kernel reaches the model arrays (shaders/kernels/model_arrays.glsl): through
 // descriptors of the buffers, or, in its variant built with
 // MODEL_ARRAYS_BY_ADDRESS, through their device addresses
 // (vk::BufferUsage::Addressed buffers).

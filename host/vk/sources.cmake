@@ -7,10 +7,9 @@ set(HAIRVK_VULKAN_SOURCES
   host/vk/kernel.cpp
   host/vk/commands.cpp
   host/vk/memory_plan.cpp
-  host/cmd_devices.cpp
 )
 set(HAIRVK_TEST_KERNELS
-  shaders/selftest_saxpy.comp
-  shaders/selftest_dispatch_args.comp
-  shaders/selftest_spin.comp
+  shaders/kernels/selftest_saxpy.comp
+  shaders/kernels/selftest_dispatch_args.comp
+  shaders/kernels/selftest_spin.comp
 )

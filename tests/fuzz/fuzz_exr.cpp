@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "errors.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

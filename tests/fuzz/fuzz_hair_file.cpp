@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "errors.h"
-#include "geometry/hair_file.h"
+#include "io/hair_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "errors.h"
-#include "render/obj_file.h"
+#include "io/obj_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream text(std::string(reinterpret_cast<const char*>(data), size));

@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "errors.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {

@@ -18,7 +18,7 @@
 #include <ImfTiledRgbaFile.h>
 
 #include "hair_file_bytes.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "errors.h"
-#include "geometry/hair_file.h"
-#include "render/image_io.h"
-#include "render/obj_file.h"
-#include "render/scene.h"
+#include "io/hair_file.h"
+#include "io/image_io.h"
+#include "io/obj_file.h"
+#include "io/scene.h"
 #include "../run_command.h"
 
 namespace hairvk {

@@ -1,0 +1,251 @@
+// hairvk preview: a scene accumulating progressively in a window, on the GPU
+// wavefront renderer of `hairvk render --device gpu`, with an orbit camera
+// and a look-development panel.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "vk/loader.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "cmd/cli.h"
+#include "cmd/commands.h"
+#include "errors.h"
+#include "preview/look_dev.h"
+#include "preview/orbit_camera.h"
+#include "preview/panel.h"
+#include "preview/preview_window.h"
+#include "render/gpu_renderer.h"
+#include "io/image_io.h"
+#include "render/render_scene.h"
+#include "io/scene.h"
+
+namespace hairvk {
+
+namespace {
+
+const char* kPreviewHelp =
+    "usage: hairvk preview SCENE.json [--device gpu|NAME] [--res WxH] [--seed S] [--pool N]\n"
+    "                      [--spp N] [--frames N] [--save OUT.exr|OUT.png] [--save-variance]\n"
+    "\n"
+    "Opens a window on SCENE.json rendering progressively with the GPU wavefront renderer of\n"
+    "'hairvk render --device gpu' (docs/preview.md). The image follows the window's size (--res: the\n"
+    "first size, default 512x512). Each frame traces about 60 ms of paths, at least one chunk of\n"
+    "--pool N paths (default 2048 on a CPU device such as lavapipe, else as hairvk render).\n"
+    "Left drag orbits, middle or shift drag pans, the wheel dollies, R resets the view; the panel\n"
+    "edits the hair material and a light. Any change restarts the accumulation. S saves the image\n"
+    "as OUT.exr (with its spp) and OUT.png (OUT: --save, default the scene's film.output); Esc quits.\n"
+    "--spp N and --frames N quit once the image has N samples per pixel or after N frames, saving\n"
+    "it when --save is given; --save-variance also writes OUT.variance.exr, each pixel's sample\n"
+    "variance (for statistical comparisons). Needs a display (DISPLAY or WAYLAND_DISPLAY);\n"
+    "hairvk render works headless.\n";
+
+// The GPU work one frame aims at: short enough for the window to follow the
+// mouse, long enough that presenting costs little of the frame.
+constexpr double kFrameGpuSeconds = 0.06;
+
+std::string stemOf(const std::string& path) {
+  std::filesystem::path p(path);
+  return p.replace_extension().string();
+}
+
+// Per pixel, the sample variance of its radiance (0 with fewer than two
+// samples), from the film's sums with the pass in progress counted.
+RgbImage sampleVariance(const Film& film, uint32_t passPixelsDone) {
+  RgbImage variance{film.width, film.height, std::vector<glm::vec3>(film.sum.size())};
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    const double n = film.samplesPerPixel + (i < passPixelsDone ? 1 : 0);
+    if (n < 2) continue;
+    variance.pixels[i] = glm::vec3(glm::max((film.sumSquares[i] - film.sum[i] * film.sum[i] / n) / (n - 1), 0.0));
+  }
+  return variance;
+}
+
+// OUT.exr and OUT.png (and OUT.variance.exr); the spp attribute counts the
+// passes finished (pixels of a pass in progress hold one sample more).
+std::string saveImages(const std::string& path, const GpuRenderer& renderer, const Scene& scene, bool variance) {
+  const std::string stem = stemOf(path);
+  ImageMetadata metadata;
+  metadata.spp = renderer.film().samplesPerPixel;
+  metadata.seed = scene.film.seed;
+  metadata.renderSeconds = renderer.stats().seconds;
+  metadata.scene = scene.path;
+  const RgbImage image = renderer.meanImage();
+  writeImage(stem + ".exr", image, metadata);
+  writeImage(stem + ".png", image, metadata);
+  if (variance) writeImage(stem + ".variance.exr", sampleVariance(renderer.film(), renderer.passPixelsDone()), metadata);
+  return "saved " + stem + ".exr and .png at " + std::to_string(metadata.spp) + " spp";
+}
+
+// A chunk (the pool's paths) is the least a frame traces. On a CPU device
+// (lavapipe) one chunk of the batch renderer's pool takes seconds; this
+// many paths take tens of milliseconds, at no loss of samples per second
+// (docs/preview.md).
+constexpr uint32_t kCpuDevicePool = 2048;
+
+// Paths per frame for kFrameGpuSeconds of device work, from the rate the
+// frames so far achieved.
+class FrameBudget {
+ public:
+  explicit FrameBudget(uint64_t firstBudget) : budget_(firstBudget) {}
+  uint64_t paths() const { return budget_; }
+  void record(uint64_t paths, double seconds) {
+    if (paths == 0 || seconds <= 0) return;
+    const double target = double(paths) / seconds * kFrameGpuSeconds;
+    // At most halving or doubling per frame: one frame slowed by something
+    // else (the system, the window) must not swing the budget.
+    budget_ = uint64_t(std::clamp(target, double(budget_) / 2, double(budget_) * 2));
+  }
+
+ private:
+  uint64_t budget_;
+};
+
+// Samples traced so far since the last restart: passes and the pass in progress.
+uint64_t samplesTraced(const GpuRenderer& renderer) {
+  const Film& film = renderer.film();
+  return uint64_t(film.samplesPerPixel) * film.sum.size() + renderer.passPixelsDone();
+}
+
+}  // namespace
+
+int runPreviewCommand(const Args& allArgs) {
+  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("preview", allArgs, kPreviewHelp);
+  if (!parsed) return 0;
+  const std::string& scenePath = parsed->scene;
+  Options options("preview", parsed->options,
+                  {"--device", "--res", "--seed", "--pool", "--spp", "--frames", "--save"}, {"--save-variance"});
+  const std::string device = options.get("--device", "gpu");
+  if (device == "cpu")
+    throw InputError("preview: runs the GPU renderer only; hairvk render --device cpu runs the CPU reference");
+  const Resolution firstSize = options.resolution("--res", {512, 512});
+  const uint32_t sppLimit = uint32_t(options.unsignedValue("--spp", 0, 1, 1u << 24));
+  const uint64_t frameLimit = options.unsignedValue("--frames", 0, 1, uint64_t(1) << 40);
+  options.unsignedValue("--pool", 0, 1, 1u << 26);  // checked now; its default needs the device
+  const bool saveVariance = options.has("--save-variance");
+  if (saveVariance && !options.has("--save")) throw InputError("preview: --save-variance needs --save");
+
+  Scene scene = loadScene(scenePath);
+  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  const std::string savePath = options.get("--save", scene.film.output);
+  imageFormatOf(savePath);
+  const std::filesystem::path saveDirectory = std::filesystem::path(savePath).parent_path();
+  if (!saveDirectory.empty() && !std::filesystem::is_directory(saveDirectory))
+    throw InputError(savePath + ": the output directory does not exist");
+  LookDev lookDev = lookDevOf(scene);
+  const RenderScene renderScene = buildRenderScene(scene);
+
+  WindowSystem windowSystem;
+  const std::unique_ptr<vk::Context> context = windowSystem.createContext(device == "gpu" ? "" : device);
+  vk::Context& ctx = *context;
+  PreviewWindow window(ctx, firstSize.width, firstSize.height, "hairvk preview");
+  OrbitCamera orbit(scene.camera);
+  GpuRendererSettings settings;
+  settings.seed = scene.film.seed;
+  const bool cpuDevice = ctx.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+  settings.poolSize = uint32_t(options.unsignedValue("--pool", cpuDevice ? kCpuDevicePool : settings.poolSize, 1, 1u << 26));
+  GpuRenderer renderer(ctx, renderScene, orbit.camera(window.width(), window.height()), scene.integrator, settings);
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  FrameBudget budget(settings.poolSize);
+  PanelStatus status;
+  status.device = ctx.deviceInfo().name;
+  uint64_t frames = 0, samplesInWindow = 0, framesInWindow = 0, samplesAll = 0;
+  Clock::time_point windowStart = start;
+  while (!glfwWindowShouldClose(window.handle())) {
+    glfwPollEvents();
+    window.beginFrame();
+    bool cameraChanged = renderer.film().width != window.width() || renderer.film().height != window.height();
+
+    const ImGuiIO& io = ImGui::GetIO();
+    if (!io.WantCaptureMouse) {
+      const double dx = io.MouseDelta.x, dy = io.MouseDelta.y;
+      const bool moved = dx != 0 || dy != 0;
+      if (moved && (ImGui::IsMouseDown(ImGuiMouseButton_Middle) ||
+                    (ImGui::IsMouseDown(ImGuiMouseButton_Left) && io.KeyShift))) {
+        orbit.pan(dx, dy, window.height());
+        cameraChanged = true;
+      } else if (moved && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+        orbit.orbit(dx, dy, window.height());
+        cameraChanged = true;
+      }
+      if (io.MouseWheel != 0) {
+        orbit.dolly(io.MouseWheel);
+        cameraChanged = true;
+      }
+    }
+    if (!io.WantCaptureKeyboard) {
+      if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) {
+        orbit.reset();
+        cameraChanged = true;
+      }
+      if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
+        try {
+          status.message = saveImages(savePath, renderer, scene, false);
+        } catch (const std::exception& e) {  // shown in the panel; the session goes on
+          status.message = std::string("not saved: ") + e.what();
+        }
+      }
+      if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) glfwSetWindowShouldClose(window.handle(), GLFW_TRUE);
+    }
+    if (cameraChanged) renderer.setCamera(orbit.camera(window.width(), window.height()));
+
+    status.spp = renderer.film().samplesPerPixel;
+    const CameraDesc view = orbit.camera(window.width(), window.height());
+    status.viewSinTheta = glm::dot(glm::normalize(view.eye - view.target), glm::normalize(view.up));
+    if (drawPanel(scene, lookDev, status)) {
+      try {
+        applyLookDev(scene, lookDev, renderer);
+        status.message.clear();
+      } catch (const InputError& e) {
+        status.message = e.what();
+      }
+    }
+
+    const uint64_t pixels = uint64_t(window.width()) * window.height();
+    const uint64_t before = samplesTraced(renderer);
+    const uint64_t wanted = sppLimit ? std::min(budget.paths(), sppLimit * pixels - before) : budget.paths();
+    if (wanted > 0) {
+      const Clock::time_point t0 = Clock::now();
+      renderer.advance(wanted);
+      budget.record(samplesTraced(renderer) - before, std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    const uint64_t traced = samplesTraced(renderer) - before;
+    samplesInWindow += traced;
+    samplesAll += traced;
+
+    window.present(renderer.meanImage());
+    ++frames;
+    ++framesInWindow;
+    const double windowSeconds = std::chrono::duration<double>(Clock::now() - windowStart).count();
+    if (windowSeconds >= 0.5) {
+      status.samplesPerSecond = double(samplesInWindow) / windowSeconds;
+      status.framesPerSecond = double(framesInWindow) / windowSeconds;
+      char title[160];
+      std::snprintf(title, sizeof title, "hairvk preview - %u spp, %.2f Msamples/s, %.1f frames/s",
+                    renderer.film().samplesPerPixel, status.samplesPerSecond * 1e-6, status.framesPerSecond);
+      glfwSetWindowTitle(window.handle(), title);
+      samplesInWindow = framesInWindow = 0;
+      windowStart = Clock::now();
+    }
+    if ((frameLimit && frames >= frameLimit) || (sppLimit && renderer.film().samplesPerPixel >= sppLimit)) break;
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  std::fprintf(stderr, "preview: %llu frames in %.2f s (%.1f frames/s), %ux%u, %u spp, %.3f Msamples/s\n",
+               (unsigned long long)frames, seconds, double(frames) / seconds, window.width(), window.height(),
+               renderer.film().samplesPerPixel, double(samplesAll) / seconds * 1e-6);
+  // Validation messages make the run a failure, which must not replace a good output.
+  const int exitStatus = exitStatusAfterValidation(ctx, 0);
+  if (exitStatus == 0 && options.has("--save") && (frameLimit || sppLimit))
+    std::fprintf(stderr, "preview: %s\n", saveImages(savePath, renderer, scene, saveVariance).c_str());
+  return exitStatus;
+}
+
+}  // namespace hairvk

@@ -1,0 +1,269 @@
+// hairvk render: a scene file to an image on the CPU reference renderer or
+// the GPU wavefront renderer.
+// hairvk merge: renders of one scene with different seeds averaged by spp.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cmd/cli.h"
+#include "cmd/commands.h"
+#include "errors.h"
+#include "render/cpu_renderer.h"
+#include "render/gpu_renderer.h"
+#include "io/image_io.h"
+#include "render/render_scene.h"
+#include "io/scene.h"
+
+namespace hairvk {
+
+namespace {
+
+const char* kRenderHelp =
+    "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
+    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
+    "                     [--stats]\n"
+    "\n"
+    "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
+    "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
+    "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
+    "reference renderer in --precision float (default) or double; gpu runs the wavefront renderer in\n"
+    "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
+    "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
+    "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
+    "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
+    "SIGTERM finishes the current pass and writes the image with the samples done; a Vulkan failure\n"
+    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
+
+const char* kMergeHelp =
+    "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
+    "\n"
+    "Averages renders of the same size, each weighted by its spp attribute; OUT's spp is the sum.\n";
+
+std::atomic<bool> gStopRequested{false};
+
+extern "C" void requestStop(int) { gStopRequested.store(true); }
+
+// SIGINT and SIGTERM set gStopRequested while this lives.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    gStopRequested.store(false);
+    struct sigaction action {};
+    action.sa_handler = requestStop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previousInt_);
+    sigaction(SIGTERM, &action, &previousTerm_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &previousInt_, nullptr);
+    sigaction(SIGTERM, &previousTerm_, nullptr);
+  }
+
+ private:
+  struct sigaction previousInt_ {};
+  struct sigaction previousTerm_ {};
+};
+
+// The line a pass ends with on a terminal: redrawn in place (\r, then clear
+// to the end of the line) so a long render shows one line, not thousands.
+void printProgressLine(uint32_t samplesDone, uint32_t spp, uint64_t pixels, double seconds) {
+  constexpr int kBarWidth = 10;
+  const int filled = int(uint64_t(kBarWidth) * samplesDone / spp);
+  const double samplesPerSecond = double(samplesDone) * double(pixels) / seconds;
+  const double etaSeconds = seconds / samplesDone * (spp - samplesDone);
+  std::fprintf(stderr, "\rrender: [%s%s] %u/%u spp, %.2f Msamples/s, ETA %.1f s\033[K",
+               std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), samplesDone, spp,
+               samplesPerSecond * 1e-6, etaSeconds);
+}
+
+// The output's directory must exist before hours of rendering go into it.
+void checkOutputDirectory(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError(path + ": the output directory does not exist");
+}
+
+}  // namespace
+
+int runRenderCommand(const Args& allArgs) {
+  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("render", allArgs, kRenderHelp);
+  if (!parsed) return 0;
+  const std::string& scenePath = parsed->scene;
+  Options options("render", parsed->options,
+                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool"},
+                  {"--stats"});
+  const std::string device = options.get("--device", "cpu");
+  const Precision precision =
+      options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
+  const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
+  const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
+  options.resolution("--res", {});
+  options.unsignedValue("--spp", 1, 1, 1u << 24);
+  options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
+  if (options.has("-o")) imageFormatOf(options.get("-o", ""));
+  if (device != "cpu" && precision == Precision::Double)
+    throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
+  if (device == "cpu" && options.has("--pool"))
+    throw InputError("render: --pool sizes the GPU renderer's path pool; it has no meaning with --device cpu");
+  if (device != "cpu" && options.has("--threads"))
+    throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
+
+  Scene scene = loadScene(scenePath);
+  const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+  scene.camera.width = resolution.width;
+  scene.camera.height = resolution.height;
+  scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
+  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  const std::string output = options.get("-o", scene.film.output);
+  imageFormatOf(output);
+  checkOutputDirectory(output);
+
+  const RenderScene renderScene = buildRenderScene(scene);
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto onPass = [&](uint32_t done, const RenderStats& stats) {
+    if (tty)
+      printProgressLine(done, scene.film.spp, uint64_t(scene.camera.width) * scene.camera.height, stats.seconds);
+    else
+      std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
+    std::fflush(stderr);
+  };
+  std::optional<vk::Context> context;
+  Film film;
+  RenderStats stats;
+  vk::StageTimings kernelMilliseconds;
+  uint64_t peakDeviceBytes = 0, plannedPeakDeviceBytes = 0;
+  double longestDispatchMs = 0;
+  uint32_t largestChunkPaths = 0;
+  std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
+  {
+    StopOnSignal stopOnSignal;
+    if (device == "cpu") {
+      CpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.seed = scene.film.seed;
+      renderOptions.precision = precision;
+      renderOptions.threads = threads;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      CpuRender render = renderCpu(renderScene, scene.camera, scene.integrator, renderOptions);
+      film = std::move(render.film);
+      stats = render.stats;
+    } else {
+      context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
+      GpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.settings.seed = scene.film.seed;
+      renderOptions.settings.poolSize = poolSize;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      GpuRender render;
+      try {
+        render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
+      } catch (const GpuRenderFailure& failure) {
+        render = failure.finished;
+        deviceFailure = failure.what();
+      }
+      film = std::move(render.film);
+      stats = render.stats;
+      kernelMilliseconds = std::move(render.kernelMilliseconds);
+      peakDeviceBytes = render.peakDeviceBytes;
+      plannedPeakDeviceBytes = render.plannedPeakDeviceBytes;
+      longestDispatchMs = render.longestDispatchMs;
+      largestChunkPaths = render.largestChunkPaths;
+    }
+  }
+  if (tty) std::fputc('\n', stderr);
+  if (deviceFailure && film.samplesPerPixel == 0)
+    throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
+  if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", film.samplesPerPixel,
+                 scene.film.spp);
+  if (film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
+  // Validation messages make the run a failure, which must not replace a good output.
+  const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
+  if (status != 0) return status;
+
+  ImageMetadata metadata;
+  metadata.spp = film.samplesPerPixel;
+  metadata.seed = scene.film.seed;
+  metadata.renderSeconds = stats.seconds;
+  metadata.scene = scenePath;
+  writeImage(output, film.mean(), metadata);
+  if (deviceFailure)
+    throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +
+                          std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
+
+  if (options.has("--stats")) {
+    std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
+    std::printf("resolution      %ux%u\n", film.width, film.height);
+    std::printf("spp             %u\n", film.samplesPerPixel);
+    std::printf("segments        %zu\n", renderScene.hairCurves.segmentCount());
+    std::printf("render seconds  %.3f\n", stats.seconds);
+    std::printf("paths           %llu\n", (unsigned long long)stats.paths);
+    std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)stats.rays, stats.rays / stats.seconds * 1e-6);
+    std::printf("shadow rays     %llu (%.3f M/s)\n", (unsigned long long)stats.shadowRays,
+                stats.shadowRays / stats.seconds * 1e-6);
+    std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
+    for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
+    if (context) {
+      std::printf("peak device memory %s (%llu bytes; planned %llu bytes)\n", vk::formatBytes(peakDeviceBytes).c_str(),
+                  (unsigned long long)peakDeviceBytes, (unsigned long long)plannedPeakDeviceBytes);
+      std::printf("longest dispatch %.3f ms (at most %u paths a dispatch; --pool bounds it)\n", longestDispatchMs,
+                  largestChunkPaths);
+    }
+  }
+  return 0;
+}
+
+int runMergeCommand(const Args& allArgs) {
+  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
+    std::fputs(kMergeHelp, stdout);
+    return 0;
+  }
+  std::vector<std::string> inputs;
+  Args flags;
+  for (size_t i = 0; i < allArgs.size(); ++i) {
+    if (!allArgs[i].empty() && allArgs[i][0] == '-') {
+      flags.push_back(allArgs[i]);
+      if (i + 1 < allArgs.size()) flags.push_back(allArgs[++i]);
+    } else {
+      inputs.push_back(allArgs[i]);
+    }
+  }
+  Options options("merge", flags, {"-o"});
+  const std::string output = options.required("-o");
+  if (imageFormatOf(output) != ImageFormat::Exr) throw InputError(output + ": merge writes .exr only");
+  if (inputs.size() < 2) throw InputError(std::string("merge: expected at least two input files\n") + kMergeHelp);
+  checkOutputDirectory(output);
+
+  std::vector<ExrFile> files;
+  for (const std::string& path : inputs) {
+    files.push_back(readExr(path));
+    const ExrFile& f = files.back();
+    if (f.metadata.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?)");
+    if (f.image.width != files[0].image.width || f.image.height != files[0].image.height)
+      throw InputError(path + ": " + std::to_string(f.image.width) + "x" + std::to_string(f.image.height) +
+                       " differs from " + inputs[0] + "'s " + std::to_string(files[0].image.width) + "x" +
+                       std::to_string(files[0].image.height));
+  }
+  ImageMetadata metadata = files[0].metadata;
+  metadata.spp = 0;
+  metadata.renderSeconds = 0;
+  std::vector<glm::dvec3> sum(files[0].image.pixels.size(), glm::dvec3(0));
+  for (const ExrFile& f : files) {
+    for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(f.image.pixels[i]) * double(f.metadata.spp);
+    metadata.spp += f.metadata.spp;
+    metadata.renderSeconds += f.metadata.renderSeconds;
+  }
+  RgbImage merged = files[0].image;
+  for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(metadata.spp));
+  writeImage(output, merged, metadata);
+  return 0;
+}
+
+}  // namespace hairvk

@@ -1,0 +1,14 @@
+# The hairvk executable: main, the argument parser and every command and
+# benchmark. Nothing links these but the executable.
+set(HAIRVK_COMMAND_SOURCES
+  host/cmd/main.cpp
+  host/cmd/cli.cpp
+  host/cmd/cmd_devices.cpp
+  host/cmd/cmd_bsdf.cpp
+  host/cmd/bench_bsdf.cpp
+  host/cmd/bench_trace.cpp
+  host/cmd/cmd_render.cpp
+  host/cmd/bench_render.cpp
+  host/cmd/cmd_tradeoff.cpp
+  host/cmd/cmd_preview.cpp
+)

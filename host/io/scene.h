@@ -1,0 +1,111 @@
+// Scene files (JSON, docs/scene-format.md): the description as loaded and
+// validated, in the scene's own units, before it becomes render records.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "geometry/cubic_curves.h"
+#include "geometry/generators.h"
+#include "geometry/lbvh.h"
+
+namespace hairvk {
+
+struct CameraDesc {
+  glm::dvec3 eye{0, 0, 5};
+  glm::dvec3 target{0, 0, 0};
+  glm::dvec3 up{0, 1, 0};
+  double vfovDeg = 40;
+  uint32_t width = 64;
+  uint32_t height = 64;
+};
+
+struct FilmDesc {
+  std::string output = "render.exr";  // relative to the working directory
+  uint32_t spp = 16;
+  uint32_t seed = 1;
+};
+
+// Which ways of reaching a light a path uses (shaders/render/path_shade.glsl).
+enum class LightStrategy { Mis, LightOnly, BsdfOnly };
+
+struct IntegratorDesc {
+  uint32_t maxDepth = 64;
+  uint32_t rouletteStartDepth = 8;
+  double clamp = 0;  // 0 = off
+  // How traversals flatten cubic curves (unused for linear ones).
+  CurveFlattening curveFlattening;
+  uint32_t hairExplicitLobes = 3;  // pMax of the hair BSDF, [1, 4]
+  LightStrategy lightStrategy = LightStrategy::Mis;
+};
+
+enum class LightType { Directional, Sphere, Environment };
+
+struct LightDesc {
+  LightType type = LightType::Environment;
+  glm::dvec3 direction{0, 1, 0};  // directional: unit, towards the light
+  glm::dvec3 irradiance{1};       // directional
+  double angularDiameterDeg = 0;  // directional: 0 = delta
+  glm::dvec3 center{0};           // sphere
+  double radius = 1;              // sphere
+  glm::dvec3 radiance{1};         // sphere, environment; a map's scale
+  std::string mapFile;            // environment: an equirectangular EXR, resolved; empty = constant
+};
+
+enum class MaterialType { Hair, Diffuse };
+
+struct MaterialDesc {
+  std::string name;
+  MaterialType type = MaterialType::Hair;
+  double eta = 1.55;
+  double betaM = 0.3;
+  double betaN = 0.3;
+  double alphaDeg = 2;
+  glm::dvec3 sigmaA{0};       // hair, from sigma_a, melanin or color
+  bool useStrandColor = false;
+  glm::dvec3 reflectance{0.5};  // diffuse
+};
+
+enum class ObjectType { Hair, Sphere, Mesh };
+enum class HairGenerator { FurBall, Straight, Curly };
+
+struct ObjectDesc {
+  ObjectType type = ObjectType::Hair;
+  std::string where;  // "objects[i]", for messages about the object's data
+  std::string file;   // hair or mesh file, resolved against the scene's directory; empty if generated
+  HairGenerator generator = HairGenerator::FurBall;
+  HairGeneratorParams generatorParams;
+  glm::dmat4 transform{1};
+  double radiusScale = 1;
+  double radiusOverride = 0;  // > 0: every point's radius
+  CurveMode curveMode = CurveMode::Linear;  // hair; the same for every hair object
+  double maxSegmentLengthRadii = 0;         // hair, linear: > 0 splits longer segments (splitLongSegments)
+  glm::dvec3 center{0};       // sphere
+  double radius = 1;          // sphere
+  uint32_t material = 0;      // index into Scene::materials
+};
+
+struct Scene {
+  std::string path;
+  CameraDesc camera;
+  FilmDesc film;
+  IntegratorDesc integrator;
+  std::vector<LightDesc> lights;
+  std::vector<MaterialDesc> materials;
+  std::vector<ObjectDesc> objects;
+};
+
+// Throws InputError "<file>: <json path>: expected ..." for a missing or
+// malformed file, a field of the wrong type or outside its range, an
+// unknown field or a reference to a material that is not there.
+Scene loadScene(const std::string& path);
+
+// The same for a scene file's text already in memory; `path` is the file
+// named in messages, and relative file names resolve against its directory.
+Scene parseScene(std::string_view text, const std::string& path);
+
+}  // namespace hairvk

@@ -1,0 +1,16 @@
+# File formats, one file each (and one fuzz target each, tests/fuzz.cmake):
+# .hair, OBJ, EXR/PNG, scene JSON, CSV, and the atomic output file they write
+# through. nlohmann-json parses scenes; OpenEXR writes and reads EXR; zlib
+# deflates PNG.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(ZLIB REQUIRED)
+set(HAIRVK_IO_SOURCES
+  host/io/output_file.cpp
+  host/io/csv.cpp
+  host/io/hair_file.cpp
+  host/io/obj_file.cpp
+  host/io/image_io.cpp
+  host/io/scene.cpp
+)
+set(HAIRVK_IO_LIBRARIES nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)

@@ -1,0 +1,45 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// LBVH pass 4 (shaders/geometry/bvh_build.glsl): the children of each internal node
+// (karrasInternalNode over the sorted keys), with leaves renamed from sorted
+// positions to segment indices, and every internal child's parent link.
+layout(local_size_x_id = 0) in;
+
+#include "common/glsl_prelude.glsl"
+#include "kernels/bvh_kernel_view.glsl"
+#include "shared_geometry.glsl"
+#include "kernels/bvh_kernel_buffers.glsl"
+
+layout(std430, binding = 0) readonly buffer SortedKeys { uint sortedKeys[]; };
+layout(std430, binding = 1) readonly buffer SortedSegments { uint sortedSegments[]; };
+MODEL_ARRAY(2, , BvhBinaryNodeRecord, nodes)
+layout(push_constant) uniform Push { uint segmentCount; };
+
+uint sortedKeyAt(SortedKeysView keys, uint index) {
+  return sortedKeys[index];
+}
+
+// The child as the tree stores it; an internal child records `node` as
+// its parent.
+uint linkChild(uint child, uint node) {
+  if ((child & BVH_LEAF_BIT) == 0u) {
+    nodes.at[child].parent = node;
+    return child;
+  }
+  return BVH_LEAF_BIT | sortedSegments[child & ~BVH_LEAF_BIT];
+}
+
+void main() {
+  uint node = gl_GlobalInvocationID.x;
+  if (node + 1u >= segmentCount) {
+    return;
+  }
+  SortedKeysView keys;
+  keys.count = segmentCount;
+  KarrasNode karras = karrasInternalNode(keys, node);
+  nodes.at[node].child0 = linkChild(karras.child[0], node);
+  nodes.at[node].child1 = linkChild(karras.child[1], node);
+  if (node == 0u) {
+    nodes.at[0].parent = BVH_NO_PARENT;
+  }
+}

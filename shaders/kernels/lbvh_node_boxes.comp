@@ -1,0 +1,50 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// LBVH pass 5b (shaders/geometry/bvh_build.glsl): boxes bottom-up, one dispatch per
+// level from the deepest to the root, over the level's nodes as
+// lbvh_node_levels.comp listed them. A node's internal children are one
+// level deeper, so their boxes were written by the previous dispatch and the
+// barrier between dispatches makes them visible: no in-shader fences, and
+// the same code on every device.
+layout(local_size_x_id = 0) in;
+
+#include "common/glsl_prelude.glsl"
+#include "kernels/bvh_kernel_view.glsl"
+#include "shared_geometry.glsl"
+#include "kernels/bvh_kernel_buffers.glsl"
+
+MODEL_ARRAY(0, readonly, SegmentBoxRecord, segmentBoxes)
+MODEL_ARRAY(1, , BvhBinaryNodeRecord, nodes)
+layout(std430, binding = 2) readonly buffer Levels { BvhLevelRecord levels[]; };
+layout(std430, binding = 3) readonly buffer LevelNodes { uint levelNodes[]; };
+layout(push_constant) uniform Push { uint level; };
+
+// The box of a child as its parent stores it.
+Aabb childBox(uint child) {
+  Aabb box;
+  if ((child & BVH_LEAF_BIT) != 0u) {
+    box.lo = segmentBoxes.at[child & ~BVH_LEAF_BIT].lo.xyz;
+    box.hi = segmentBoxes.at[child & ~BVH_LEAF_BIT].hi.xyz;
+    return box;
+  }
+  Aabb second;
+  box.lo = nodes.at[child].lo0;
+  box.hi = nodes.at[child].hi0;
+  second.lo = nodes.at[child].lo1;
+  second.hi = nodes.at[child].hi1;
+  return aabbUnion(box, second);
+}
+
+void main() {
+  uint index = gl_GlobalInvocationID.x;
+  if (index >= levels[level].nodeCount) {
+    return;
+  }
+  uint node = levelNodes[levels[level].firstSlot + index];
+  Aabb box0 = childBox(nodes.at[node].child0);
+  Aabb box1 = childBox(nodes.at[node].child1);
+  nodes.at[node].lo0 = box0.lo;
+  nodes.at[node].hi0 = box0.hi;
+  nodes.at[node].lo1 = box1.lo;
+  nodes.at[node].hi1 = box1.hi;
+}
