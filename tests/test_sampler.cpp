@@ -1,4 +1,4 @@
-// The samplers and pixel filters (shaders/rng.glsl, shaders/camera.glsl) and
+// The samplers and pixel filters (shaders/common/rng.glsl, shaders/render/camera.glsl) and
 // what they do to images: the Sobol sampler's pairs are stratified as
 // claimed, its numbers are uniform and its dimensions independent, the
 // filters are sampled by their own CDFs, lights are chosen by power, and a
@@ -12,9 +12,9 @@
 
 #include "chi_square.h"
 #include "render/cpu_renderer.h"
-#include "render/render_math.h"
+#include "math/render_math.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 
 namespace hairvk {

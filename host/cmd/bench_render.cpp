@@ -149,8 +149,8 @@ struct TimeToErrorRow {
 
 // The CPU double reference at `referenceSpp` (seed 0x5EF0, as tradeoff's),
 // read from `cacheDir` when an earlier run left it there (the file name
-// holds the scene, resolution and spp), else rendered and, with a
-// `cacheDir`, written there.
+// holds the scene, resolution and spp; its pixelFilter attribute must be
+// the scene's filter), else rendered and, with a `cacheDir`, written there.
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
                               const std::string& cacheDir) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
@@ -158,6 +158,10 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
                                                         std::to_string(referenceSpp) + "spp.exr";
   if (!cached.empty() && fs::exists(cached)) {
     ExrFile file = readExr(cached);
+    const std::string filter = pixelFilterDescription(scene.camera.sampling);
+    if (file.metadata.pixelFilter != filter)
+      throw InputError("bench render: cached reference " + cached + " was rendered with pixel filter '" +
+                       file.metadata.pixelFilter + "', not the scene's '" + filter + "'; delete it to render it again");
     if (file.image.width != scene.camera.width || file.image.height != scene.camera.height ||
         file.metadata.spp != referenceSpp)
       throw InputError("bench render: cached reference " + cached + " is not " + std::to_string(scene.camera.width) +
@@ -169,7 +173,10 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   std::fprintf(stderr, "bench render: %s: reference, CPU double, %u spp\n", name.c_str(), referenceSpp);
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
-  if (!cached.empty()) writeImage(cached, image, {referenceSpp, 0x5EF0u, reference.seconds, scene.path});
+  if (!cached.empty())
+    writeImage(cached, image,
+               {referenceSpp, 0x5EF0u, reference.seconds, scene.path, samplerName(scene.camera.sampling.sampler),
+                pixelFilterDescription(scene.camera.sampling)});
   return image;
 }
 

@@ -15,7 +15,7 @@
 
 namespace hairvk {
 
-// How a pixel's samples are drawn (shaders/rng.glsl, shaders/camera.glsl).
+// How a pixel's samples are drawn (shaders/common/rng.glsl, shaders/render/camera.glsl).
 enum class SamplerKind { Independent, Sobol };
 enum class PixelFilterKind { Box, Gaussian, BlackmanHarris };
 

@@ -54,7 +54,7 @@ struct LightRecord {
   float oneMinusCosMax;
   glm::vec3 center;
   float radius;
-  float selectionProbability;  // next-event estimation's choice (shaders/lights.glsl)
+  float selectionProbability;  // next-event estimation's choice (shaders/render/lights.glsl)
   float selectionCdf;
   float reserved[2];
 };

@@ -187,7 +187,7 @@ double lightPowerEstimate(const LightDesc& light, const RenderScene& scene, doub
   return f64::luminance(light.radiance) * integrated * crossSection;
 }
 
-// Next-event estimation's light choice (shaders/path_shade.glsl) in
+// Next-event estimation's light choice (shaders/render/path_shade.glsl) in
 // proportion to lightPowerEstimate; uniform when no light has power.
 void assignLightSelection(RenderScene& out, const Scene& scene) {
   const double radius = sceneBoundingRadius(out);
