@@ -21,6 +21,7 @@ target_compile_definitions(test_render_faults PRIVATE HAIRVK_SCENES_DIR="${PROJE
 hairvk_add_gtest(test_render_measure test_render_measure.cpp)
 target_compile_definitions(test_render_measure PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # The Sobol sampler's nets and independence, the pixel filters' sampling,
-# lights chosen by power, a lit plane at 1 spp for every sampler and filter.
+# lights chosen uniformly or by power, a lit plane at 1 spp for every sampler
+# and filter.
 hairvk_add_gtest(test_sampler test_sampler.cpp)
 target_compile_definitions(test_sampler PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -77,13 +77,15 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
 
 // The integrator's knobs reach the kernels (as specialization constants)
 // as they reach the CPU: GPU and CPU images agree for each light strategy,
-// for pMax at both ends, and for each sampler and pixel filter. straight_blond has a sun (delta: BSDF sampling
+// for pMax at both ends, for each sampler and pixel filter, and for lights
+// chosen by power (the others choose uniformly). straight_blond has a sun (delta: BSDF sampling
 // alone loses it on both sides alike) and a sky.
 struct IntegratorKnobs {
   const char* name;
   LightStrategy strategy;
   uint32_t hairLobes;
   PixelSampling sampling = {};
+  LightSelection lightSelection = LightSelection::Uniform;
 };
 
 class GpuMatchesCpuPerKnob : public test::VulkanTest, public ::testing::WithParamInterface<IntegratorKnobs> {};
@@ -94,6 +96,7 @@ TEST_P(GpuMatchesCpuPerKnob, ImageAgreesWithinTheNoise) {
   scene.integrator.lightStrategy = GetParam().strategy;
   scene.integrator.hairExplicitLobes = GetParam().hairLobes;
   scene.camera.sampling = GetParam().sampling;
+  scene.integrator.lightSelection = GetParam().lightSelection;
   expectGpuMatchesCpu(ctx(), scene, 128, 17, 18);
 }
 
@@ -107,7 +110,9 @@ INSTANTIATE_TEST_SUITE_P(Knobs, GpuMatchesCpuPerKnob,
                                            IntegratorKnobs{"BoxFilter", LightStrategy::Mis, 3,
                                                            {SamplerKind::Sobol, PixelFilterKind::Box, 1.0}},
                                            IntegratorKnobs{"GaussianFilter", LightStrategy::Mis, 3,
-                                                           {SamplerKind::Sobol, PixelFilterKind::Gaussian, 2.5}}),
+                                                           {SamplerKind::Sobol, PixelFilterKind::Gaussian, 2.5}},
+                                           IntegratorKnobs{"PowerLightSelection", LightStrategy::Mis, 3, {},
+                                                           LightSelection::Power}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Kernels specialised to each scene (GpuRendererSettings::specialize: no

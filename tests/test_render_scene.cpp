@@ -24,7 +24,8 @@ json fullScene() {
     "camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 30,
                "resolution": [32, 16]},
     "film": {"output": "out.png", "spp": 4, "seed": 9, "sampler": "independent", "filter": {"type": "gaussian", "width": 2}},
-    "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10, "hair_lobes": 2, "light_sampling": "light"},
+    "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10, "hair_lobes": 2, "light_sampling": "light",
+                   "light_selection": "power"},
     "lights": [
       {"type": "environment", "radiance": [0.1, 0.2, 0.3]},
       {"type": "directional", "direction": [0, 2, 0], "irradiance": [3, 3, 3], "angular_diameter_deg": 0.53},
@@ -96,6 +97,7 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_DOUBLE_EQ(scene.integrator.clamp, 10);
   EXPECT_EQ(scene.integrator.hairExplicitLobes, 2u);
   EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::LightOnly);
+  EXPECT_EQ(scene.integrator.lightSelection, LightSelection::Power);
   ASSERT_EQ(scene.lights.size(), 3u);
   EXPECT_EQ(scene.lights[1].direction, glm::dvec3(0, 1, 0));  // normalised
   EXPECT_DOUBLE_EQ(scene.lights[1].angularDiameterDeg, 0.53);
@@ -147,6 +149,7 @@ TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
   EXPECT_EQ(scene.integrator.clamp, 0);
   EXPECT_EQ(scene.integrator.hairExplicitLobes, 3u);
   EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::Mis);
+  EXPECT_EQ(scene.integrator.lightSelection, LightSelection::Uniform);
   EXPECT_TRUE(scene.lights.empty());
   EXPECT_TRUE(scene.objects.empty());
 }
@@ -214,6 +217,8 @@ const BadField kBadFields[] = {
     {"filter_width", "/film/filter", "{\"type\": \"box\", \"width\": 0}", "film.filter.width: expected a number in (0, 16] pixels, got 0"},
     {"output_extension", "/film/output", "\"out.jpg\"", "film.output: expected a file name ending in .exr or .png, got \"out.jpg\""},
     {"max_depth_type", "/integrator/max_depth", "true", "integrator.max_depth: expected an integer in [0, 1024], got a boolean"},
+    {"light_selection_name", "/integrator/light_selection", "\"area\"",
+     "integrator.light_selection: expected one of \"uniform\", \"power\", got \"area\""},
     {"clamp_negative", "/integrator/clamp", "-1", "integrator.clamp: expected a number in [0, inf), got -1"},
     {"light_type", "/lights/1/type", "\"spot\"", "lights[1].type: expected one of \"directional\", \"sphere\", \"environment\", got \"spot\""},
     {"irradiance_string", "/lights/1/irradiance", "\"bright\"", "lights[1].irradiance: expected an array of 3 numbers >= 0 (RGB), got \"bright\""},

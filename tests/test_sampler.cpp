@@ -1,7 +1,8 @@
 // The samplers and pixel filters (shaders/common/rng.glsl, shaders/render/camera.glsl) and
 // what they do to images: the Sobol sampler's pairs are stratified as
 // claimed, its numbers are uniform and its dimensions independent, the
-// filters are sampled by their own CDFs, lights are chosen by power, and a
+// filters are sampled by their own CDFs, lights are chosen uniformly or by
+// power, and a
 // uniformly lit plane at 1 spp keeps its exact mean with uncorrelated errors
 // between neighbouring pixels for every sampler and filter.
 #include <gtest/gtest.h>
@@ -232,18 +233,40 @@ INSTANTIATE_TEST_SUITE_P(
                       PlaneCase{"IndependentBox", SamplerKind::Independent, PixelFilterKind::Box, 1.0}),
     [](const auto& info) { return std::string(info.param.name); });
 
-// Lights are chosen by the power the scene receives: a sun of irradiance
-// E against a sky of radiance L over the same cross-section take E : 4 pi L,
-// a sphere light 4 pi^2 r^2 L; the intervals tile [0, 1).
-TEST(LightSelection, ProbabilitiesFollowPower) {
+// The lit plane's sun and sky and a sphere light.
+Scene threeLightScene(LightSelection selection) {
   Scene scene = litPlaneScene();
+  scene.integrator.lightSelection = selection;
   LightDesc sphere;
   sphere.type = LightType::Sphere;
   sphere.center = glm::dvec3(0, 5, 0);
   sphere.radius = 0.5;
   sphere.radiance = glm::dvec3(3);
   scene.lights.push_back(sphere);
-  const RenderScene render = buildRenderScene(scene);
+  return scene;
+}
+
+// "uniform" (the default) gives each light with power the same chance; the
+// intervals tile [0, 1).
+TEST(LightSelection, UniformGivesEveryLightTheSameProbability) {
+  EXPECT_EQ(Scene().integrator.lightSelection, LightSelection::Uniform);
+  const RenderScene render = buildRenderScene(threeLightScene(LightSelection::Uniform));
+  ASSERT_EQ(render.lights.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(render.lights[i].selectionProbability, 1.0 / 3, 1e-7) << i;
+    EXPECT_NEAR(render.lights[i].selectionCdf, i / 3.0, 1e-7) << i;
+  }
+  const RenderSceneView view = render.view();
+  EXPECT_EQ(f64::selectLight(view, 0.0), 0u);
+  EXPECT_EQ(f64::selectLight(view, 0.5), 1u);
+  EXPECT_EQ(f64::selectLight(view, 1 - 1e-12), 2u);
+}
+
+// "power": in proportion to the power the scene receives: a sun of
+// irradiance E against a sky of radiance L over the same cross-section take
+// E : 4 pi L, a sphere light 4 pi^2 r^2 L; the intervals tile [0, 1).
+TEST(LightSelection, ProbabilitiesFollowPower) {
+  const RenderScene render = buildRenderScene(threeLightScene(LightSelection::Power));
   ASSERT_EQ(render.lights.size(), 3u);
   // The floor quad scaled by 100: a bounding sphere of radius 100 sqrt(2).
   const double crossSection = M_PI * 2 * 100 * 100;
@@ -262,19 +285,33 @@ TEST(LightSelection, ProbabilitiesFollowPower) {
   EXPECT_EQ(f64::selectLight(view, 1 - 1e-12), 2u);
 }
 
-// A light without power is never chosen; all without power share evenly.
-TEST(LightSelection, DarkLightsAreNeverChosen) {
-  Scene scene = litPlaneScene();
+// In either mode a light without power is never chosen; all without power
+// share evenly.
+class DarkLights : public ::testing::TestWithParam<LightSelection> {};
+
+TEST_P(DarkLights, AreNeverChosen) {
+  Scene scene = threeLightScene(GetParam());
   scene.lights[1].radiance = glm::dvec3(0);
   const RenderScene render = buildRenderScene(scene);
-  EXPECT_EQ(render.lights[0].selectionProbability, 1.0f);
+  EXPECT_GT(render.lights[0].selectionProbability, 0.0f);
   EXPECT_EQ(render.lights[1].selectionProbability, 0.0f);
-  EXPECT_EQ(f64::selectLight(render.view(), 1 - 1e-12), 0u);
+  EXPECT_GT(render.lights[2].selectionProbability, 0.0f);
+  EXPECT_NEAR(render.lights[0].selectionProbability + render.lights[2].selectionProbability, 1.0, 1e-6);
+  if (GetParam() == LightSelection::Uniform) {
+    EXPECT_EQ(render.lights[0].selectionProbability, 0.5f);
+  }
+  EXPECT_NE(f64::selectLight(render.view(), render.lights[1].selectionCdf), 1u);
+  scene.lights[2].radiance = glm::dvec3(0);
+  const RenderScene sunOnly = buildRenderScene(scene);
+  EXPECT_EQ(sunOnly.lights[0].selectionProbability, 1.0f);
+  EXPECT_EQ(f64::selectLight(sunOnly.view(), 1 - 1e-12), 0u);
   scene.lights[0].irradiance = glm::dvec3(0);
   const RenderScene dark = buildRenderScene(scene);
-  EXPECT_EQ(dark.lights[0].selectionProbability, 0.5f);
-  EXPECT_EQ(dark.lights[1].selectionProbability, 0.5f);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(dark.lights[i].selectionProbability, 1.0f / 3) << i;
 }
+
+INSTANTIATE_TEST_SUITE_P(Selections, DarkLights, ::testing::Values(LightSelection::Uniform, LightSelection::Power),
+                         [](const auto& info) { return std::string(lightSelectionName(info.param)); });
 
 }  // namespace
 }  // namespace hairvk

@@ -32,9 +32,10 @@ const char* kTradeoffHelp =
     "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp (default\n"
     "1024), then once per setting of each knob at --spp (default 16; the spp knob sweeps it) with the\n"
     "other knobs at the scene's values. Knobs (--knobs names a subset): spp, max_depth, rr_start,\n"
-    "hair_lobes (pMax), light_sampling, sampler (sobol, independent), pixel_filter (box 1,\n"
-    "gaussian 1.5, blackman-harris 1.5 and 2; measured against the reference in the scene's filter,\n"
-    "so their error includes the difference between the filters), and where the scene has hair\n"
+    "hair_lobes (pMax), light_sampling, light_selection (uniform, power), sampler (sobol,\n"
+    "independent), pixel_filter (box 1, gaussian 1.5, blackman-harris 1.5 and 2; measured against\n"
+    "the reference in the scene's filter, so their error includes the difference between the\n"
+    "filters), and where the scene has hair\n"
     "curve_mode, split_segments, cubic_tolerance and cubic_max_depth; precision (CPU float against\n"
     "double). GPU renders run on\n"
     "the automatic Vulkan device or --device NAME. Writes one CSV row per render (-o, default\n"
@@ -75,6 +76,9 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp) {
   for (const auto& [name, strategy] : strategies)
     s.push_back({"light_sampling", name, Engine::Gpu, spp,
                  [strategy](Scene& sc) { sc.integrator.lightStrategy = strategy; }});
+  for (LightSelection selection : {LightSelection::Uniform, LightSelection::Power})
+    s.push_back({"light_selection", lightSelectionName(selection), Engine::Gpu, spp,
+                 [selection](Scene& sc) { sc.integrator.lightSelection = selection; }});
   if (std::any_of(scene.objects.begin(), scene.objects.end(),
                   [](const ObjectDesc& o) { return o.type == ObjectType::Hair; })) {
     for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline})

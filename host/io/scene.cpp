@@ -222,6 +222,9 @@ IntegratorDesc readIntegrator(const Field& f) {
                       : strategy == "light" ? LightStrategy::LightOnly
                                             : LightStrategy::BsdfOnly;
   });
+  r.optional("light_selection", [&](const Field& v) {
+    d.lightSelection = choice(v, {"uniform", "power"}) == "uniform" ? LightSelection::Uniform : LightSelection::Power;
+  });
   r.finish();
   return d;
 }
@@ -452,6 +455,10 @@ Scene loadScene(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parseScene(text.str(), path);
+}
+
+const char* lightSelectionName(LightSelection selection) {
+  return selection == LightSelection::Uniform ? "uniform" : "power";
 }
 
 const char* samplerName(SamplerKind sampler) { return sampler == SamplerKind::Sobol ? "sobol" : "independent"; }

@@ -52,6 +52,11 @@ struct FilmDesc {
 // Which ways of reaching a light a path uses (shaders/render/path_shade.glsl).
 enum class LightStrategy { Mis, LightOnly, BsdfOnly };
 
+// How next-event estimation picks a light (LightRecord.selectionProbability):
+// each light with power equally likely, or in proportion to its power.
+enum class LightSelection { Uniform, Power };
+const char* lightSelectionName(LightSelection selection);
+
 struct IntegratorDesc {
   uint32_t maxDepth = 64;
   uint32_t rouletteStartDepth = 8;
@@ -60,6 +65,7 @@ struct IntegratorDesc {
   CurveFlattening curveFlattening;
   uint32_t hairExplicitLobes = 3;  // pMax of the hair BSDF, [1, 4]
   LightStrategy lightStrategy = LightStrategy::Mis;
+  LightSelection lightSelection = LightSelection::Uniform;
 };
 
 enum class LightType { Directional, Sphere, Environment };

@@ -187,20 +187,23 @@ double lightPowerEstimate(const LightDesc& light, const RenderScene& scene, doub
   return f64::luminance(light.radiance) * integrated * crossSection;
 }
 
-// Next-event estimation's light choice (shaders/render/path_shade.glsl) in
-// proportion to lightPowerEstimate; uniform when no light has power.
+// Next-event estimation's light choice (shaders/render/path_shade.glsl):
+// every light with power equally likely, or in proportion to
+// lightPowerEstimate (scene.integrator.lightSelection); a light without
+// power is never chosen, unless no light has power, when all share evenly.
 void assignLightSelection(RenderScene& out, const Scene& scene) {
   const double radius = sceneBoundingRadius(out);
-  std::vector<double> power;
+  std::vector<double> weight;
   double total = 0;
   for (const LightDesc& light : scene.lights) {
-    power.push_back(std::max(0.0, lightPowerEstimate(light, out, M_PI * radius * radius)));
-    if (!std::isfinite(power.back())) power.back() = 0;
-    total += power.back();
+    double power = std::max(0.0, lightPowerEstimate(light, out, M_PI * radius * radius));
+    if (!std::isfinite(power)) power = 0;
+    weight.push_back(scene.integrator.lightSelection == LightSelection::Power ? power : power > 0 ? 1.0 : 0.0);
+    total += weight.back();
   }
   double below = 0;
   for (size_t i = 0; i < out.lights.size(); ++i) {
-    const double probability = total > 0 ? power[i] / total : 1.0 / double(out.lights.size());
+    const double probability = total > 0 ? weight[i] / total : 1.0 / double(out.lights.size());
     out.lights[i].selectionProbability = float(probability);
     out.lights[i].selectionCdf = float(below);
     below += probability;

@@ -209,8 +209,9 @@ SHARED_FN uint selectLight(RenderSceneView view, Real u) {
     return chosen;
 }
 
-// Next-event estimation: one light chosen by its share of the power the
-// scene receives (the host's selectionProbability), one point on it.
+// Next-event estimation: one light chosen by the host's selectionProbability
+// (integrator.light_selection: uniform over the lights with power, or by
+// their power), one point on it.
 SHARED_FN ShadowRequest sampleDirectLight(RenderSceneView view, RenderSettings settings, PathState s,
                                           SurfaceHit hit, SurfaceBsdf bsdf, Real3 woLocal) {
     ShadowRequest r = noShadowRay();
