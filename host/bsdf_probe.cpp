@@ -27,6 +27,7 @@ BsdfResult probeQuery(const BsdfQuery& q, ProbeMode mode) {
   params.eta = Real(q.eta);
   params.betaM = Real(q.betaM);
   params.betaN = Real(q.betaN);
+  params.betaR = Real(q.betaR.value_or(q.betaM));
   params.alpha = Real(q.alpha);
   params.sigmaA = Real3(q.sigmaA);
   params.explicitLobes = q.explicitLobes;
@@ -85,14 +86,14 @@ namespace {
 
 // std430 records of shaders/bsdf_probe.comp.
 struct BsdfQueryRecord {
-  float h, betaM, betaN, alpha, eta;
+  float h, betaM, betaN, alpha, eta, betaR;
   float sigmaA[3];
   float wo[3];
   float wi[3];
   float u[4];
   int32_t explicitLobes;
 };
-static_assert(sizeof(BsdfQueryRecord) == 76);
+static_assert(sizeof(BsdfQueryRecord) == 80);
 static_assert(BsdfQuery{}.explicitLobes == f32::HAIR_DEFAULT_EXPLICIT_LOBES);
 
 struct BsdfResultRecord {
@@ -110,6 +111,7 @@ BsdfQueryRecord toRecord(const BsdfQuery& q) {
   r.h = float(q.h);
   r.betaM = float(q.betaM);
   r.betaN = float(q.betaN);
+  r.betaR = float(q.betaR.value_or(q.betaM));
   r.alpha = float(q.alpha);
   r.eta = float(q.eta);
   for (int k = 0; k < 3; ++k) {
@@ -197,6 +199,9 @@ std::vector<BsdfQuery> randomBsdfQueries(size_t count, uint32_t seed) {
     q.wo = direction(d.z, d.w, e.x);
     q.wi = direction(e.y, e.z, e.w);
     q.u = draw(5);
+    // A quarter have a smoother R lobe of their own, as Cycles' coat makes it.
+    const glm::dvec4 coat = draw(6);
+    if (coat.x < 0.25) q.betaR = roundToFloat(std::max(0.01, roundToFloat(q.betaM) * coat.y));
 
     for (double* x : {&q.h, &q.betaM, &q.betaN, &q.alpha, &q.eta}) *x = roundToFloat(*x);
     for (int k = 0; k < 3; ++k) {

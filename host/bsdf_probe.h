@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct BsdfQuery {
   double h = 0;
   double betaM = 0.3;
   double betaN = 0.3;
+  std::optional<double> betaR;  // lobe R's own longitudinal roughness (coat); empty: betaM
   double alpha = 0;  // radians
   double eta = 1.55;
   glm::dvec3 sigmaA{0};

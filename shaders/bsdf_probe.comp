@@ -10,7 +10,7 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const bool SAMPLE_MODE = false;  // sample wi from u instead of evaluating wi
 
 struct BsdfQueryRecord {
-    float h, betaM, betaN, alpha, eta;
+    float h, betaM, betaN, alpha, eta, betaR;
     float sigmaA[3];
     float wo[3];
     float wi[3];
@@ -41,6 +41,7 @@ void main() {
     params.eta = q.eta;
     params.betaM = q.betaM;
     params.betaN = q.betaN;
+    params.betaR = q.betaR;
     params.alpha = q.alpha;
     params.sigmaA = vec3(q.sigmaA[0], q.sigmaA[1], q.sigmaA[2]);
     params.explicitLobes = q.explicitLobes;

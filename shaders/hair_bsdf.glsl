@@ -23,6 +23,7 @@ struct HairParams {
     Real eta;         // index of refraction of the cortex
     Real betaM;       // longitudinal roughness, [0.01, 1]
     Real betaN;       // azimuthal roughness, [0.01, 1]
+    Real betaR;       // longitudinal roughness of lobe R alone (Cycles' coat); betaM in pbrt-v3
     Real alpha;       // cuticle tilt in radians
     Real3 sigmaA;     // absorption per unit fibre radius
     int explicitLobes;// pMax, [1, HAIR_MAX_EXPLICIT_LOBES]
@@ -259,9 +260,10 @@ SHARED_FN HairBsdf hairBsdfCreate(HairParams params) {
     b.sigmaA = params.sigmaA;
     b.residual = clamp(params.explicitLobes, 1, HAIR_MAX_EXPLICIT_LOBES);
     b.gammaO = safeAsin(params.h);
-    b.v[0] = longitudinalVariance(params.betaM);
-    b.v[1] = Real(0.25) * b.v[0];
-    for (int p = 2; p < HAIR_MAX_LOBES; ++p) b.v[p] = Real(4) * b.v[0];
+    Real v = longitudinalVariance(params.betaM);
+    b.v[0] = longitudinalVariance(params.betaR);
+    b.v[1] = Real(0.25) * v;
+    for (int p = 2; p < HAIR_MAX_LOBES; ++p) b.v[p] = Real(4) * v;
     b.s = azimuthalScale(params.betaN);
     b.sin2kAlpha[0] = sin(params.alpha);
     b.cos2kAlpha[0] = cos(params.alpha);

@@ -121,6 +121,7 @@ SHARED_FN SurfaceBsdf surfaceBsdfAt(Material m, SurfaceHit hit, Real3 wo, Render
     params.eta = m.eta;
     params.betaM = m.betaM;
     params.betaN = m.betaN;
+    params.betaR = m.betaR;
     params.alpha = m.alpha;
     params.sigmaA = hit.sigmaA;
     params.explicitLobes = settings.hairExplicitLobes;

@@ -113,6 +113,8 @@ struct MaterialRecord {
   float betaN;
   vec3 color;
   float alpha;
+  float betaR;
+  float reserved[3];
 };
 
 struct SurfaceHitRecord {
@@ -268,6 +270,7 @@ Material sceneMaterialAt(RenderSceneView view, uint index) {
   m.eta = r.eta;
   m.betaM = r.betaM;
   m.betaN = r.betaN;
+  m.betaR = r.betaR;
   m.alpha = (SCENE_FEATURES & FEATURE_TILT) != 0u ? r.alpha : 0.0;
   m.color = r.color;
   return m;

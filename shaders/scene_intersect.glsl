@@ -31,6 +31,7 @@ struct Material {
     Real eta;      // hair
     Real betaM;    // hair
     Real betaN;    // hair
+    Real betaR;    // hair: lobe R's longitudinal roughness (coat)
     Real alpha;    // hair: cuticle tilt, radians
     Real3 color;   // hair: sigma_a per unit radius (unless per strand); diffuse: reflectance
 };

@@ -46,13 +46,15 @@ inline std::vector<double> longitudinalBreakpoints(SinCos axis, double v) {
   return points;
 }
 
+// betaR < 0: lobe R has betaM, as in pbrt-v3.
 inline HairBsdf makeBsdf(double h, double betaM, double betaN, double alpha, double eta, Real3 sigmaA,
-                         int explicitLobes = HAIR_DEFAULT_EXPLICIT_LOBES) {
+                         int explicitLobes = HAIR_DEFAULT_EXPLICIT_LOBES, double betaR = -1) {
   HairParams p;
   p.h = h;
   p.eta = eta;
   p.betaM = betaM;
   p.betaN = betaN;
+  p.betaR = betaR < 0 ? betaM : betaR;
   p.alpha = alpha;
   p.sigmaA = sigmaA;
   p.explicitLobes = explicitLobes;

@@ -14,6 +14,7 @@ endif()
 set(HAIRVK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(hairvk_fuzz_loaders STATIC
   host/geometry/hair_file.cpp
+  host/geometry/pbrt_curves.cpp
   host/geometry/hair_model.cpp
   host/geometry/cubic_curves.cpp
   host/render/obj_file.cpp
@@ -27,7 +28,7 @@ target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HA
 target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
 target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)
 
-foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr)
+foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves)
   add_executable(${target} tests/fuzz/${target}.cpp)
   target_link_libraries(${target} PRIVATE hairvk_fuzz_loaders)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -41,10 +42,13 @@ add_executable(make_fuzz_seeds tests/fuzz/make_fuzz_seeds.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE hairvk_fuzz_loaders)
 set(HAIRVK_FUZZ_CORPUS "${PROJECT_BINARY_DIR}/corpus")
 file(GLOB HAIRVK_FUZZ_SCENE_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.json")
+file(GLOB HAIRVK_FUZZ_PBRT_SEEDS "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/pbrt/*.pbrt")
 file(GLOB HAIRVK_FUZZ_OBJ_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.obj" "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/obj/*.obj")
 add_custom_target(fuzz_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_scene" "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_SCENE_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_scene"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_OBJ_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
+  COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_PBRT_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
   COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
   COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

@@ -12,6 +12,9 @@ hairvk_add_gtest(test_geometry_gpu
   test_geometry_gpu.cpp
 )
 
+# The pbrt curves reader (Shape "curve", transforms, Include, messages).
+hairvk_add_gtest(test_pbrt_curves test_pbrt_curves.cpp)
+
 # Round cubic curves: Catmull-Rom / B-spline conversion, ray intersection.
 hairvk_add_gtest(test_geometry_cubic test_geometry_cubic.cpp)
 

@@ -2,6 +2,8 @@
 # pixels on the CPU and GPU renderers, GPU against CPU images, image files,
 # and `hairvk render` / `merge` as subprocesses (bad flags, Ctrl-C).
 hairvk_add_gtest(test_render_scene test_render_scene.cpp)
+# principled_hair: Blender's inputs converted as Cycles does (docs/materials.md).
+hairvk_add_gtest(test_principled_hair test_principled_hair.cpp)
 hairvk_add_gtest(test_render_cpu test_render_cpu.cpp)
 hairvk_add_gtest(test_render_cli test_render_cli.cpp)
 target_compile_definitions(test_render_cpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

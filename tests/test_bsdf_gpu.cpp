@@ -165,6 +165,7 @@ ErrorBound floatErrorBound(const BsdfQuery& q) {
   params.eta = q.eta;
   params.betaM = q.betaM;
   params.betaN = q.betaN;
+  params.betaR = q.betaR.value_or(q.betaM);
   params.alpha = q.alpha;
   params.sigmaA = q.sigmaA;
   params.explicitLobes = f64::HAIR_DEFAULT_EXPLICIT_LOBES;

@@ -186,6 +186,24 @@ INSTANTIATE_TEST_SUITE_P(RoughnessPairs, BsdfFurnaceSphere,
                                            std::pair{0.3, 0.3}, std::pair{0.6, 0.6}, std::pair{1.0, 1.0},
                                            std::pair{0.01, 1.0}, std::pair{1.0, 0.01}));
 
+// Lobe R with a roughness of its own (principled_hair's coat): each Mp stays
+// normalised, so the non-absorbing BSDF still conserves energy, and only
+// lobe R's variance follows beta_r.
+TEST(BsdfFurnaceSphere, ProjectedBsdfIntegratesToOneWithACoat) {
+  for (double betaR : {0.01, 0.1})
+    for (double h : {-0.9, 0.0, 0.5})
+      for (double thetaO : {-1.2, 0.3}) {
+        HairBsdf b = makeBsdf(h, 0.5, 0.3, 2 * kDegree, 1.55, Real3(0), HAIR_DEFAULT_EXPLICIT_LOBES, betaR);
+        HairBsdf uncoated = makeBsdf(h, 0.5, 0.3, 2 * kDegree, 1.55, Real3(0));
+        EXPECT_EQ(b.v[0], longitudinalVariance(betaR));
+        for (int p = 1; p < HAIR_MAX_LOBES; ++p) EXPECT_EQ(b.v[p], uncoated.v[p]) << "lobe " << p;
+        HairOutgoing o = hairOutgoing(b, outgoingFrom(thetaO));
+        Quadrature q = integrateSphere(b, o, [&](Real3 wi) { return hairScatter(b, o, wi).projected.x; });
+        ASSERT_EQ(q.unconvergedPieces, 0);
+        EXPECT_NEAR(q.value, 1, 1e-3) << "beta_r " << betaR << " h " << h << " theta_o " << thetaO;
+      }
+}
+
 // 2. The sampling pdf integrates to one -------------------------------------
 
 // Each lobe's pdf is Mp(x) Np(phi), a product in (x, phi): its sphere

@@ -28,6 +28,7 @@ struct SamplingCase {
   const char* name;
   double h, betaM, betaN, alphaDeg, eta, sigmaA, thetaO;
   int explicitLobes = HAIR_DEFAULT_EXPLICIT_LOBES;
+  double betaR = -1;  // lobe R's own roughness (Cycles' coat); < 0: betaM
 };
 
 // Names the case in test listings instead of dumping its bytes.
@@ -61,6 +62,9 @@ const std::vector<SamplingCase> kCases = {
     {"TwoExplicitLobes", 0.3, 0.3, 0.3, 5, 1.55, 0.2, 0.4, 2},
     {"FourExplicitLobes", 0.3, 0.3, 0.3, 5, 1.55, 0.2, 0.4, 4},
     {"FourExplicitLobesSmooth", -0.5, 0.05, 0.05, 5, 1.55, 0, -0.8, 4},
+    // Lobe R smoother than the others, as principled_hair's coat makes it.
+    {"CoatHalf", 0.3, 0.4, 0.3, 2, 1.55, 0.5, 0.4, 3, 0.2},
+    {"CoatFull", -0.5, 0.6, 0.3, -3, 1.55, 0.1, -0.8, 3, 0.01},
 };
 
 const int kThetaBins = 32;
@@ -70,7 +74,7 @@ const double kSignificance = 1e-3;
 
 HairBsdf caseBsdf(const SamplingCase& c) {
   return makeBsdf(c.h, c.betaM, c.betaN, c.alphaDeg * kDegree, c.eta, Real3(c.sigmaA, 0.6 * c.sigmaA, 0.2 * c.sigmaA),
-                  c.explicitLobes);
+                  c.explicitLobes, c.betaR);
 }
 
 // wo has phi_o = 0, so a direction's bin is read from its phi directly.
@@ -123,6 +127,7 @@ std::vector<BsdfQuery> sampleQueries(const SamplingCase& c, uint32_t seed) {
     q.wo = directionFrom(c.thetaO, 0);
     q.u = uniform4(glm::uvec4(uint32_t(k), seed, 0x53414d50u, 0));
     q.explicitLobes = c.explicitLobes;
+    if (c.betaR >= 0) q.betaR = c.betaR;
   }
   return queries;
 }

@@ -89,7 +89,7 @@ TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   MaterialRecord material{};
   material.type = f64::MATERIAL_HAIR;
   material.eta = 1.55f;
-  material.betaM = material.betaN = 0.05f;
+  material.betaM = material.betaN = material.betaR = 0.05f;
   scene.materials = {material};
   const RenderSceneView view = scene.view();
 

@@ -158,6 +158,31 @@ TEST_F(GpuRendererTest, EveryShippedSceneIsFinite) {
   EXPECT_GE(scenes, 4u);
 }
 
+// principled_hair reaches the kernels as it reaches the CPU: lobe R's own
+// roughness (coat) in the material records, and the records of their own
+// that random roughness gives strands.
+TEST_F(GpuRendererTest, PrincipledHairWithCoatAndRandomRoughnessMatchesCpu) {
+  Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/") + "straight_blond.json");
+  scene.camera.width = scene.camera.height = 16;
+  PrincipledHair principled;
+  principled.parametrization = HairParametrization::Melanin;
+  principled.melanin = 0.3;
+  principled.coat = 0.7;
+  principled.randomRoughness = 0.8;
+  principled.randomColor = 0.5;
+  const ChiangHair middle = chiangFromPrincipled(principled, 0.5);
+  for (MaterialDesc& m : scene.materials) {
+    if (m.type != MaterialType::Hair) continue;
+    m.principled = principled;
+    m.betaM = middle.betaM;
+    m.betaN = middle.betaN;
+    m.alphaDeg = middle.alphaDeg;
+    m.sigmaA = middle.sigmaA;
+  }
+  ASSERT_GT(buildRenderScene(scene).materials.size(), scene.materials.size() + 10);
+  expectGpuMatchesCpu(ctx(), scene, 256, 7, 8);
+}
+
 // Peak device memory follows the path pool, not the image or the spp: the
 // same pool at 8x8 x 1 spp and 48x48 x 4 spp peaks alike (up to the
 // staging copies of one chunk's sums, which devices without mappable device

@@ -3,6 +3,7 @@
 set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/hair_model.cpp
   host/geometry/hair_file.cpp
+  host/geometry/pbrt_curves.cpp
   host/geometry/generators.cpp
   host/geometry/lbvh.cpp
   host/geometry/sah_bvh.cpp

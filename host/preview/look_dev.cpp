@@ -62,6 +62,7 @@ Scene sceneWithLookDev(const Scene& scene, const LookDev& lookDev) {
   m.betaN = lookDev.betaN;
   m.alphaDeg = lookDev.alphaDeg;
   m.eta = lookDev.eta;
+  m.principled.reset();  // the panel edits pbrt-v3's parameters, which now stand alone
   checkHairParams(HairParamInput{0, m.betaM, m.betaN, m.alphaDeg, m.eta, m.sigmaA}, where);
 
   LightDesc& light = out.lights[lookDev.light];

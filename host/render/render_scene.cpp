@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "errors.h"
 #include "geometry/hair_file.h"
+#include "geometry/pbrt_curves.h"
 #include "hair_params.h"
 #include "render/obj_file.h"
 #include "render/render_math.h"
@@ -19,6 +22,16 @@ glm::vec3 transformPoint(const glm::dmat4& m, glm::dvec3 p) { return glm::vec3(m
 double radiusScaleOf(const glm::dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
 
 HairModel loadHairObject(const ObjectDesc& object) {
+  if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
+    PbrtCurves curves = loadPbrtCurves(object.file);
+    if (!curves.skipped.empty()) {
+      std::string list;
+      for (const std::string& s : curves.skipped) list += (list.empty() ? "" : ", ") + s;
+      std::fprintf(stderr, "hairvk: warning: %s: skipped what hairvk does not read: %s\n", object.file.c_str(),
+                   list.c_str());
+    }
+    return std::move(curves.model);
+  }
   if (!object.file.empty()) return loadHairFile(object.file);
   switch (object.generator) {
     case HairGenerator::FurBall: return generateFurBall(object.generatorParams);
@@ -28,8 +41,39 @@ HairModel loadHairObject(const ObjectDesc& object) {
   return {};
 }
 
-void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const Scene& scene,
-             const ObjectDesc& object) {
+MaterialRecord materialRecord(const MaterialDesc& m) {
+  MaterialRecord r{};
+  if (m.type == MaterialType::Diffuse) {
+    r.type = f32::MATERIAL_DIFFUSE;
+    r.color = glm::vec3(m.reflectance);
+    return r;
+  }
+  r.type = f32::MATERIAL_HAIR;
+  r.eta = float(m.eta);
+  r.betaM = float(m.betaM);
+  r.betaN = float(m.betaN);
+  r.betaR = float(m.principled ? chiangFromPrincipled(*m.principled, 0.5).betaR : m.betaM);
+  r.alpha = float(glm::radians(m.alphaDeg));
+  r.color = glm::vec3(m.sigmaA);
+  return r;
+}
+
+// The record of a principled_hair strand whose roughness the random value
+// varies: the material's own when it matches, else the last one appended
+// when that does (a fixed random value), else a new one.
+uint32_t strandMaterialIndex(std::vector<MaterialRecord>& materials, uint32_t base, const ChiangHair& strand) {
+  MaterialRecord r = materials[base];
+  r.betaM = float(strand.betaM);
+  r.betaN = float(strand.betaN);
+  r.betaR = float(strand.betaR);
+  auto same = [&](const MaterialRecord& m) { return m.betaM == r.betaM && m.betaN == r.betaN && m.betaR == r.betaR; };
+  if (same(materials[base])) return base;
+  if (materials.size() > base + 1 && same(materials.back())) return uint32_t(materials.size() - 1);
+  materials.push_back(r);
+  return uint32_t(materials.size() - 1);
+}
+
+void addHair(HairModel& merged, RenderScene& out, const Scene& scene, const ObjectDesc& object) {
   HairModel model = loadHairObject(object);
   const MaterialDesc& material = scene.materials[object.material];
   if (material.useStrandColor && model.strandColor.empty())
@@ -49,13 +93,20 @@ void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const S
   for (size_t strand = 0; strand < model.strandCount(); ++strand) {
     merged.strandFirstPoint.push_back(pointBase + model.strandFirstPoint[strand + 1]);
     glm::dvec3 sigmaA = material.sigmaA;
-    if (material.useStrandColor) {
+    uint32_t materialIndex = object.material;
+    if (material.principled) {
+      // Cycles' curve random: the curve's index within its object.
+      const double random = material.principled->random.value_or(curveRandom(uint32_t(strand)));
+      const ChiangHair converted = chiangFromPrincipled(*material.principled, random);
+      sigmaA = converted.sigmaA;
+      materialIndex = strandMaterialIndex(out.materials, object.material, converted);
+    } else if (material.useStrandColor) {
       // The colour inversion needs reflectances in (0, 1]; .hair colours may be 0.
       glm::dvec3 color = glm::clamp(glm::dvec3(model.strandColor[strand]), glm::dvec3(1e-3), glm::dvec3(1));
       sigmaA = sigmaAFromSource(AbsorptionSource::Color, color, material.betaN, object.where + ": strand colour");
     }
     const size_t segments = model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand] - 1;
-    for (size_t k = 0; k < segments; ++k) shading.push_back(HairShadingRecord{glm::vec3(sigmaA), object.material});
+    for (size_t k = 0; k < segments; ++k) out.hairShading.push_back(HairShadingRecord{glm::vec3(sigmaA), materialIndex});
   }
 }
 
@@ -78,22 +129,6 @@ RgbImage loadEnvironmentImage(const std::string& path) {
       throw InputError(path + ": environment map texel (" + std::to_string(i % image.width) + ", " +
                        std::to_string(i / image.width) + ") is not finite");
   return image;
-}
-
-MaterialRecord materialRecord(const MaterialDesc& m) {
-  MaterialRecord r{};
-  if (m.type == MaterialType::Diffuse) {
-    r.type = f32::MATERIAL_DIFFUSE;
-    r.color = glm::vec3(m.reflectance);
-    return r;
-  }
-  r.type = f32::MATERIAL_HAIR;
-  r.eta = float(m.eta);
-  r.betaM = float(m.betaM);
-  r.betaN = float(m.betaN);
-  r.alpha = float(glm::radians(m.alphaDeg));
-  r.color = glm::vec3(m.sigmaA);
-  return r;
 }
 
 }  // namespace
@@ -157,7 +192,7 @@ RenderScene buildRenderScene(const Scene& scene) {
   for (const MaterialDesc& m : scene.materials) out.materials.push_back(materialRecord(m));
   for (const ObjectDesc& object : scene.objects) {
     if (object.type == ObjectType::Hair) {
-      addHair(merged, out.hairShading, scene, object);
+      addHair(merged, out, scene, object);
     } else if (object.type == ObjectType::Mesh) {
       addMesh(out, object);
     } else {

@@ -241,11 +241,52 @@ LightDesc readLight(const Field& f, const fs::path& sceneDir) {
   return l;
 }
 
+// Blender's Principled Hair BSDF under its input names in snake_case; every
+// input may be given whatever the parametrization, as Blender keeps them all.
+void readPrincipledHair(ObjectReader& r, MaterialDesc& m) {
+  PrincipledHair p;
+  r.optional("parametrization", [&](const Field& v) {
+    const std::string name = choice(v, {"melanin", "absorption", "color"});
+    p.parametrization = name == "melanin"      ? HairParametrization::Melanin
+                        : name == "absorption" ? HairParametrization::Absorption
+                                               : HairParametrization::Color;
+  });
+  auto number = [&](const char* key, double& to) { r.optional(key, [&](const Field& v) { to = v.number(); }); };
+  auto triple = [&](const char* key, glm::dvec3& to) { r.optional(key, [&](const Field& v) { to = v.vec3(); }); };
+  triple("color", p.color);
+  number("melanin", p.melanin);
+  number("melanin_redness", p.melaninRedness);
+  triple("tint", p.tint);
+  triple("absorption_coefficient", p.absorptionCoefficient);
+  number("roughness", p.roughness);
+  number("radial_roughness", p.radialRoughness);
+  number("coat", p.coat);
+  number("ior", p.ior);
+  number("offset_deg", p.offsetDeg);
+  number("random_color", p.randomColor);
+  number("random_roughness", p.randomRoughness);
+  r.optional("random", [&](const Field& v) { p.random = v.number(); });
+  checkPrincipledHair(p, r.field().file + ": " + r.field().path);
+  r.finish();
+  const ChiangHair c = chiangFromPrincipled(p, 0.5);
+  m.eta = c.eta;
+  m.betaM = c.betaM;
+  m.betaN = c.betaN;
+  m.alphaDeg = c.alphaDeg;
+  m.sigmaA = c.sigmaA;
+  m.principled = p;
+}
+
 MaterialDesc readMaterial(const Field& f, const std::string& name) {
   MaterialDesc m;
   m.name = name;
   ObjectReader r(f);
-  std::string type = choice(r.required("type"), {"hair", "diffuse"});
+  std::string type = choice(r.required("type"), {"hair", "principled_hair", "diffuse"});
+  if (type == "principled_hair") {
+    m.type = MaterialType::Hair;
+    readPrincipledHair(r, m);
+    return m;
+  }
   if (type == "diffuse") {
     m.type = MaterialType::Diffuse;
     r.optional("reflectance", [&](const Field& v) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/lbvh.h"
+#include "hair_params.h"
 
 namespace hairvk {
 
@@ -67,6 +69,11 @@ struct MaterialDesc {
   double alphaDeg = 2;
   glm::dvec3 sigmaA{0};       // hair, from sigma_a, melanin or color
   bool useStrandColor = false;
+  // principled_hair: Blender's inputs, converted per strand (its random
+  // value varies colour and roughness); the fields above hold the
+  // conversion at random = 0.5, where neither varies, less lobe R's own
+  // roughness (coat), which only the conversion has.
+  std::optional<PrincipledHair> principled;
   glm::dvec3 reflectance{0.5};  // diffuse
 };
 

@@ -56,6 +56,7 @@ SHARED_FN Material sceneMaterialAt(RenderSceneView view, uint index) {
   m.eta = Real(r.eta);
   m.betaM = Real(r.betaM);
   m.betaN = Real(r.betaN);
+  m.betaR = Real(r.betaR);
   m.alpha = Real(r.alpha);
   m.color = Real3(r.color);
   return m;

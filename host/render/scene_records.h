@@ -19,8 +19,10 @@ struct MaterialRecord {
   float betaN;
   glm::vec3 color;  // hair: sigma_a per unit radius; diffuse: reflectance
   float alpha;      // hair: cuticle tilt, radians
+  float betaR;      // hair: lobe R's longitudinal roughness (Cycles' coat; betaM otherwise)
+  float reserved[3];
 };
-static_assert(sizeof(MaterialRecord) == 32);
+static_assert(sizeof(MaterialRecord) == 48);
 
 struct HairShadingRecord {
   glm::vec3 sigmaA;
