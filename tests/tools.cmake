@@ -1,0 +1,10 @@
+# The Python tools under tools/ that talk to other programs. Each test exits
+# 77, which ctest reports as skipped (not passed), when what it needs is
+# missing: blender on PATH (Debian's `blender`), usd-core for
+# HAIRVK_USD_PYTHON (pip install usd-core; not a build dependency).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(HAIRVK_USD_PYTHON "${Python3_EXECUTABLE}" CACHE FILEPATH "Python with usd-core for the USD round-trip test")
+add_test(NAME tools.cycles_render COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cycles_tools_test.py)
+add_test(NAME tools.usd_round_trip COMMAND ${HAIRVK_USD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/usd_round_trip.py)
+set_tests_properties(tools.cycles_render tools.usd_round_trip PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(tools.cycles_render PROPERTIES TIMEOUT 600)

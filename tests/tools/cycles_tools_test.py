@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""ctest: tools/cycles_render.py and tools/compare_renders.py in Blender.
+
+Renders a small hair scene (written here: 20 strands of a .hair file, a
+sun and a sky, principled_hair) in Cycles, checks the image has hair
+pixels, that a render compared with itself differs by 0 and with a
+darker material by less than 0, and that generated hair is refused with a
+message. Exits 77 (skipped) when blender is not on PATH."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+TOOLS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools")
+sys.path.insert(0, TOOLS)
+import hair_io  # noqa: E402
+
+blender = shutil.which("blender")
+if blender is None:
+    print("skipped: blender is not installed (apt-get install blender)")
+    sys.exit(77)
+
+
+def blender_run(script, *args):
+    return subprocess.run([blender, "-b", "--factory-startup", "-P", os.path.join(TOOLS, script), "--"] + list(args),
+                          capture_output=True, text=True)
+
+
+def check(condition, what):
+    if not condition:
+        sys.exit("failed: " + what)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    counts, points = [], []
+    for i in range(20):
+        strand = [(-0.5 + i / 19.0, 0.5 - 0.1 * k, 0.05 * math.sin(3 * k + i)) for k in range(11)]
+        counts.append(len(strand))
+        points.extend(strand)
+    hair_io.write_hair(os.path.join(tmp, "tiny.hair"), counts, points, [0.05] * len(points))
+
+    def scene(name, material, objects=None):
+        desc = {"camera": {"look_at": {"eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 30,
+                           "resolution": [48, 48]},
+                "film": {"spp": 4}, "integrator": {"max_depth": 8},
+                "lights": [{"type": "directional", "direction": [-1, 1, 1.2], "irradiance": [3, 3, 3]},
+                           {"type": "environment", "radiance": [0.5, 0.5, 0.5]}],
+                "materials": {"h": material},
+                "objects": objects or [{"type": "hair", "file": "tiny.hair", "curve_mode": "catmull-rom",
+                                        "material": "h"}]}
+        path = os.path.join(tmp, name + ".json")
+        with open(path, "w") as f:
+            json.dump(desc, f)
+        return path
+
+    light = scene("light", {"type": "principled_hair", "parametrization": "melanin", "melanin": 0.2})
+    dark = scene("dark", {"type": "principled_hair", "parametrization": "melanin", "melanin": 0.9})
+    for name, path in (("light", light), ("dark", dark)):
+        r = blender_run("cycles_render.py", path, "-o", os.path.join(tmp, name + ".exr"), "--spp", "4")
+        check(r.returncode == 0, "cycles_render.py %s: %s%s" % (name, r.stdout[-2000:], r.stderr[-2000:]))
+
+    same = os.path.join(tmp, "same.json")
+    r = blender_run("compare_renders.py", os.path.join(tmp, "light.exr"), os.path.join(tmp, "light.exr"), "--json", same)
+    check(r.returncode == 0, "compare_renders.py: " + r.stderr)
+    with open(same) as f:
+        result = json.load(f)
+    check(result["hair_pixels"] > 50, "only %d hair pixels" % result["hair_pixels"])
+    check(result["difference"] == [0.0, 0.0, 0.0], "an image differs from itself: %s" % result["difference"])
+
+    darker = os.path.join(tmp, "darker.json")
+    r = blender_run("compare_renders.py", os.path.join(tmp, "dark.exr"), os.path.join(tmp, "light.exr"), "--json", darker)
+    check(r.returncode == 0, "compare_renders.py: " + r.stderr)
+    with open(darker) as f:
+        result = json.load(f)
+    check(all(d < -0.3 for d in result["difference"]), "melanin 0.9 is not darker than 0.2: %s" % result["difference"])
+
+    generated = scene("generated", {"type": "principled_hair"},
+                      [{"type": "hair", "generator": {"type": "curly"}, "material": "h"}])
+    r = blender_run("cycles_render.py", generated, "-o", os.path.join(tmp, "g.exr"))
+    check(r.returncode != 0 and "generated hair is not carried over" in r.stderr, "generated hair: " + r.stderr[-500:])
+print("passed")
