@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "errors.h"
-#include "geometry/pbrt_curves.h"
+#include "io/pbrt_curves.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 namespace {

@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "errors.h"
-#include "hair_params.h"
+#include "shading/hair_params.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 
 namespace hairvk {
 namespace {

@@ -6,11 +6,11 @@
 #include <filesystem>
 
 #include "errors.h"
-#include "geometry/hair_file.h"
-#include "geometry/pbrt_curves.h"
-#include "hair_params.h"
-#include "render/obj_file.h"
-#include "render/render_math.h"
+#include "io/hair_file.h"
+#include "io/pbrt_curves.h"
+#include "shading/hair_params.h"
+#include "io/obj_file.h"
+#include "math/render_math.h"
 
 namespace hairvk {
 

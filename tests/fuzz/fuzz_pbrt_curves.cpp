@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "errors.h"
-#include "geometry/pbrt_curves.h"
+#include "io/pbrt_curves.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto noIncludes = [](const std::string& path) -> std::string {
