@@ -21,8 +21,10 @@ Conventions that make the two renderers see the same scene:
 - Film: box pixel filter one pixel wide (hairvk jitters uniformly over the
   pixel), Standard view transform, no clamping, no glossy filter, caustics
   on, light sampling threshold 0: nothing hairvk does not do either.
-- Bounces: max_depth as Cycles' max bounces for every kind; Russian roulette
-  from rr_start as Cycles' min bounces ("min_light_bounces").
+- Bounces: max_depth D (scattering events) as D - 1 of Cycles' bounces (it
+  counts those after the first hit) for every kind; Russian roulette from
+  rr_start as Cycles' min bounces ("min_light_bounces"); `--max-depth` is
+  hairvk's D too.
 - Hair: Cycles' 3D curves; `catmull-rom` curves as Catmull-Rom splines,
   `linear` as poly curves (Blender 3.4 renders both as Catmull-Rom).
 - A sphere light of radius r and radiance L is a point light of that radius
@@ -330,6 +332,11 @@ def configure_cycles(scene_desc, args, width, height):
     cycles.pixel_filter_type = "BOX"
     cycles.filter_width = 1.0
     depth = args.max_depth if args.max_depth is not None else integrator.get("max_depth", 64)
+    if depth < 1:
+        fail("max_depth 0 (emitters only) has no Cycles counterpart")
+    # hairvk counts scattering events, Cycles bounces after the first hit:
+    # max_depth D is D - 1 bounces (measured: docs/materials.md).
+    depth -= 1
     cycles.max_bounces = depth
     for name in ("diffuse_bounces", "glossy_bounces", "transmission_bounces", "volume_bounces",
                  "transparent_max_bounces"):
