@@ -223,7 +223,7 @@ const BadField kBadFields[] = {
     {"color_range", "/materials/red/color", "[0, 0.5, 0.5]", "materials.red.color: color_r = 0 is outside (0, 1]"},
     {"melanin_negative", "/materials/blond/melanin/eumelanin", "-1", "materials.blond.melanin: eumelanin = -1 is outside [0, inf)"},
     {"reflectance_above_one", "/materials/floor/reflectance", "[0.5, 1.5, 0.5]", "materials.floor.reflectance[1]: expected a number in [0, 1], got 1.5"},
-    {"material_type", "/materials/floor/type", "\"metal\"", "materials.floor.type: expected one of \"hair\", \"diffuse\", got \"metal\""},
+    {"material_type", "/materials/floor/type", "\"metal\"", "materials.floor.type: expected one of \"hair\", \"principled_hair\", \"diffuse\", got \"metal\""},
     {"unknown_top_level", "/lihgts", "[]", "lihgts: unknown field"},
     {"unknown_camera_field", "/camera/fov", "40", "camera.fov: unknown field"},
     {"unknown_material_field", "/materials/blond/shine", "1", "materials.blond.shine: unknown field"},
