@@ -82,18 +82,16 @@ glm::vec3 framingEye(glm::vec3 sphereCentre, float sphereRadius, float verticalF
 
 std::vector<TraceRay> cameraRays(glm::vec3 sphereCentre, float sphereRadius, uint32_t width, uint32_t height,
                                  float verticalFovDegrees) {
-  const float tanHalfFov = std::tan(glm::radians(verticalFovDegrees) * 0.5f);
   const glm::vec3 eye = framingEye(sphereCentre, sphereRadius, verticalFovDegrees);
-  const glm::vec3 forward(0.0f, 1.0f, 0.0f), right(1.0f, 0.0f, 0.0f), up(0.0f, 0.0f, 1.0f);
-  const float aspect = float(width) / float(height);
+  const f32::PinholeCamera camera = f32::pinholeCameraLookAt(
+      eye, sphereCentre, glm::vec3(0.0f, 0.0f, 1.0f), glm::radians(verticalFovDegrees), float(width) / float(height));
   std::vector<TraceRay> rays(size_t(width) * height);
   for (uint32_t y = 0; y < height; ++y) {
     for (uint32_t x = 0; x < width; ++x) {
-      const float sx = (2.0f * (float(x) + 0.5f) / float(width) - 1.0f) * tanHalfFov * aspect;
-      const float sy = (1.0f - 2.0f * (float(y) + 0.5f) / float(height)) * tanHalfFov;
+      const glm::vec2 film((float(x) + 0.5f) / float(width), (float(y) + 0.5f) / float(height));
       TraceRay& ray = rays[size_t(y) * width + x];
       ray.origin = eye;
-      ray.dir = glm::normalize(forward + sx * right + sy * up);
+      ray.dir = f32::pinholeCameraRay(camera, film);
     }
   }
   return rays;
@@ -104,12 +102,9 @@ std::vector<TraceRay> randomBounceRays(std::span<const TraceRay> rays, std::span
   for (size_t i = 0; i < rays.size(); ++i) {
     if (!hits[i].hit()) continue;
     const glm::vec4 u(f32::uniform4(glm::uvec4(uint32_t(i), seed, 0x626f756eu, 0u)));
-    const float z = 2.0f * u.x - 1.0f;
-    const float phi = 6.28318531f * u.y;
-    const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
     TraceRay bounce;
     bounce.origin = rays[i].origin + hits[i].t * rays[i].dir;
-    bounce.dir = glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+    bounce.dir = f32::sampleUniformSphere(glm::vec2(u));
     bounce.ignoreSegment = hits[i].segment;
     bounces.push_back(bounce);
   }

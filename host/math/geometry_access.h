@@ -61,12 +61,6 @@ SHARED_FN CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
   return curve;
 }
 
-SHARED_FN uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {
-  const int neighbour = int(segmentIndex) + step;
-  if (neighbour < 0 || neighbour >= int(view.segmentCount)) {
-    return CURVE_NO_SEGMENT;
-  }
-  // Segments of a strand are consecutive and share their middle points.
-  const bool sameStrand = view.segmentFirstPoint[neighbour] == view.segmentFirstPoint[segmentIndex] + uint(step);
-  return sameStrand ? uint(neighbour) : CURVE_NO_SEGMENT;
+SHARED_FN uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex) {
+  return view.segmentFirstPoint[segmentIndex];
 }

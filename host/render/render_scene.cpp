@@ -104,12 +104,10 @@ EnvironmentMap buildEnvironmentMap(const RgbImage& image) {
   std::vector<double> rowWeight(h, 0.0);
   std::vector<double> columnCdf(size_t(h) * (w + 1), 0.0);
   for (uint32_t row = 0; row < h; ++row) {
-    const double sinTheta = std::sin((row + 0.5) / h * M_PI);
     double sum = 0;
     for (uint32_t column = 0; column < w; ++column) {
-      const glm::dvec3 texel = glm::max(glm::dvec3(image.pixels[size_t(row) * w + column]), glm::dvec3(0));
       columnCdf[size_t(row) * (w + 1) + column] = sum;
-      sum += f64::luminance(texel) * sinTheta;
+      sum += f64::environmentTexelSamplingWeight(glm::dvec3(image.pixels[size_t(row) * w + column]), row, h);
     }
     columnCdf[size_t(row) * (w + 1) + w] = sum;
     rowWeight[row] = sum;

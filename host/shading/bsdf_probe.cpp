@@ -47,7 +47,7 @@ BsdfResult probeQuery(const BsdfQuery& q, ProbeMode mode) {
     r.f = e.f;
     r.pdf = e.pdf;
     r.wi = wi;
-    r.weight = e.pdf > 0 ? glm::dvec3(e.f) * std::abs(double(wi.z)) / double(e.pdf) : glm::dvec3(0);
+    r.weight = hairEvaluationWeight(e, wi);
   }
   return r;
 }
@@ -83,7 +83,7 @@ std::vector<BsdfResult> probeBsdfCpu(std::span<const BsdfQuery> queries, ProbeMo
 
 namespace {
 
-// std430 records of shaders/bsdf_probe.comp.
+// std430 records of shaders/kernels/bsdf_probe.comp.
 struct BsdfQueryRecord {
   float h, betaM, betaN, alpha, eta;
   float sigmaA[3];

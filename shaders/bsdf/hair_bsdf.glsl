@@ -340,6 +340,12 @@ SHARED_FN HairEvaluation hairBsdfEvaluate(HairBsdf b, Real3 wo, Real3 wi) {
     return e;
 }
 
+// The estimator's weight f |wi.z| / pdf for an evaluated direction (what
+// hairBsdfSample returns as weight for a sampled one); 0 where pdf is 0.
+SHARED_FN Real3 hairEvaluationWeight(HairEvaluation e, Real3 wi) {
+    return e.pdf > Real(0) ? e.f * abs(wi.z) / e.pdf : Real3(Real(0));
+}
+
 struct HairSample {
     Real3 wi;
     Real3 f;

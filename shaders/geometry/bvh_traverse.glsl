@@ -20,11 +20,10 @@
 //   after including:  BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex);
 //                     CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex);
 //                     CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex);
-//                     uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step);
-// bvhStrandNeighbour gives the segment `step` (+1 or -1) along the same
-// strand, or CURVE_NO_SEGMENT past the strand's ends; a cubic curve is
-// "segment" i as well (host/geometry/cubic_curves.h: curve i spans the
-// strand points of linear segment i).
+//                     uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex);
+// bvhSegmentFirstPointAt is the index of segment i's first strand point; a
+// cubic curve is "segment" i as well (host/geometry/cubic_curves.h: curve i
+// spans the strand points of linear segment i).
 //
 // Stack. Depth-first with an explicit stack of BVH_STACK_SIZE entries: at
 // each wide node the leaves the ray enters are tested, then the internal
@@ -56,7 +55,18 @@ const uint BVH_STACK_SIZE = 64u;
 SHARED_FN BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex);
 SHARED_FN CurveSegment bvhSegmentAt(BvhView view, uint segmentIndex);
 SHARED_FN CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex);
-SHARED_FN uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step);
+SHARED_FN uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex);
+
+// The segment `step` (+1 or -1) along the same strand as segmentIndex, or
+// CURVE_NO_SEGMENT past the strand's ends.
+SHARED_FN uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {
+    int neighbour = int(segmentIndex) + step;
+    if (neighbour < 0 || neighbour >= int(view.segmentCount)) return CURVE_NO_SEGMENT;
+    // Segments of a strand are consecutive and share their middle points.
+    bool sameStrand =
+        bvhSegmentFirstPointAt(view, uint(neighbour)) == bvhSegmentFirstPointAt(view, segmentIndex) + uint(step);
+    return sameStrand ? uint(neighbour) : CURVE_NO_SEGMENT;
+}
 
 const uint BVH_CURVE_LINEAR = 0u;
 const uint BVH_CURVE_CUBIC = 1u;

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Evaluates or samples the hair BSDF for a batch of queries (hairvk bsdf,
-// tests, bench bsdf). Record layouts mirror host/bsdf_probe.h.
+// tests, bench bsdf). Record layouts mirror host/shading/bsdf_probe.h.
 
 #include "common/glsl_prelude.glsl"
 #include "shared_math.glsl"
@@ -57,7 +57,7 @@ void main() {
         wi = vec3(q.wi[0], q.wi[1], q.wi[2]);
         HairEvaluation e = hairBsdfEvaluate(bsdf, wo, wi);
         f = e.f; pdf = e.pdf;
-        weight = pdf > 0.0 ? f * abs(wi.z) / pdf : vec3(0.0);
+        weight = hairEvaluationWeight(e, wi);
     }
 
     BsdfResultRecord r;

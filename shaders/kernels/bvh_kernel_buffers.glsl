@@ -5,7 +5,7 @@
 // bvhNodeAt over a read-only wide-node buffer there.
 // A kernel that reads segments defines SEGMENT_POINTS_BINDING and
 // SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt,
-// bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
+// bvhCubicCurveAt and bvhSegmentFirstPointAt over those buffers. The points
 // buffer holds what the view's curve mode reads: for linear segments one
 // vec4 per strand point, for cubic curves four Bezier control points per
 // curve (host/geometry/cubic_curves.h HairCurves). The node and point
@@ -153,14 +153,8 @@ CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
   return curve;
 }
 
-uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {
-  int neighbour = int(segmentIndex) + step;
-  if (neighbour < 0 || neighbour >= int(view.segmentCount)) {
-    return CURVE_NO_SEGMENT;
-  }
-  // Segments of a strand are consecutive and share their middle points.
-  bool sameStrand = segmentFirstPoint[neighbour] == segmentFirstPoint[segmentIndex] + uint(step);
-  return sameStrand ? uint(neighbour) : CURVE_NO_SEGMENT;
+uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex) {
+  return segmentFirstPoint[segmentIndex];
 }
 #endif
 

@@ -25,6 +25,13 @@ SHARED_FN Real3 sceneEnvironmentTexel(RenderSceneView view, uint column, uint ro
 SHARED_FN Real sceneEnvironmentRowCdf(RenderSceneView view, uint index);
 SHARED_FN Real sceneEnvironmentColumnCdf(RenderSceneView view, uint row, uint index);
 
+// Texel (column, row)'s sampling weight before normalisation (the CDFs'
+// increments, built on the host from the map): luminance times sin theta at
+// the row's centre, the solid angle the texel covers.
+SHARED_FN Real environmentTexelSamplingWeight(Real3 radiance, uint row, uint height) {
+    return luminance(max(radiance, Real3(Real(0)))) * sin((Real(row) + Real(0.5)) / Real(height) * PI);
+}
+
 // The largest i in [0, count) with cdf(i) <= u, by bisection over cdf(0..count).
 SHARED_FN uint environmentRowSearch(RenderSceneView view, Real u) {
     uint lo = 0u;
