@@ -10,6 +10,7 @@ function(hairvk_add_gtest name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE hairvk_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
+    HAIRVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HAIRVK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     HAIRVK_BINARY="$<TARGET_FILE:hairvk>")
   add_dependencies(${name} hairvk)

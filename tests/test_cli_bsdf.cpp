@@ -463,7 +463,7 @@ TEST_F(CliTest, UnknownDeviceIndexExitsThreeListingTheDevices) {
 TEST_F(CliTest, PlotLobesToolWritesAPng) {
   const std::string python = "/usr/bin/python3";
   if (run(python, {"-c", "import matplotlib"}).status != 0) GTEST_SKIP() << python << " has no matplotlib";
-  fs::path script = fs::path(__FILE__).parent_path().parent_path() / "tools" / "plot_lobes.py";
+  fs::path script = fs::path(HAIRVK_SOURCE_DIR) / "tools" / "plot_lobes.py";
   RunResult r = run(python, {script.string(), "--hairvk", HAIRVK_BINARY, "--out", path("lobes.png").string(),
                              "--resolution", "24"});
   ASSERT_EQ(r.status, 0) << r.err;
