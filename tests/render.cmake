@@ -6,9 +6,13 @@ hairvk_add_gtest(test_render_cpu test_render_cpu.cpp)
 hairvk_add_gtest(test_render_cli test_render_cli.cpp)
 target_compile_definitions(test_render_cpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 target_compile_definitions(test_render_cli PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-# The GPU wavefront renderer: the furnace, the CPU reference, finite pixels.
+# The GPU wavefront renderer: the CPU reference, pool, chunks, restarts.
 hairvk_add_gtest(test_render_gpu test_render_gpu.cpp)
 target_compile_definitions(test_render_gpu PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# What every engine (CPU float, CPU double, GPU) passes: the white furnace,
+# finite pixels on every shipped scene.
+hairvk_add_gtest(test_render_engines test_render_engines.cpp)
+target_compile_definitions(test_render_engines PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # `hairvk bench render` bad flags as a subprocess.
 hairvk_add_gtest(test_cli_bench_render test_cli_bench_render.cpp)
 target_compile_definitions(test_cli_bench_render PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -62,8 +62,8 @@ TEST_F(DeviceMemoryPlan, PlannedPeakIsTheMeasuredPeakForEveryScene) {
       const std::vector<vk::MemoryPhase> phases =
           gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings, vk::memoryLimitsOf(ctx()));
       ASSERT_EQ(phases.size(), 2u);
-      const uint64_t segments = renderScene.hairCurves.segmentCount();
-      const uint64_t builtNodes = buildLbvh(curveView(renderScene.hairCurves)).nodes.size();
+      const uint64_t segments = renderScene.geometry.hairCurves.segmentCount();
+      const uint64_t builtNodes = buildLbvh(curveView(renderScene.geometry.hairCurves)).nodes.size();
       const uint64_t mostNodes = segments < 2 ? segments : segments - 1;
       EXPECT_EQ(vk::peakBytes(phases), render.plannedPeakDeviceBytes + (mostNodes - builtNodes) * sizeof(BvhNodeRecord))
           << entry.path() << ", pool " << pool;

@@ -116,7 +116,8 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   constexpr uint32_t kSpp = 64;
   GpuRendererSettings settings;
   settings.seed = 3;
-  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+  RenderScene render = buildRenderScene(scene);
+  GpuRenderer renderer(ctx(), render, scene.camera, scene.integrator, settings);
   renderer.addSamples(kSpp);
   const Film before = renderer.film();
 
@@ -124,13 +125,13 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   ASSERT_EQ(scene.materials[lookDev.material].name, "ginger");
   LookDev refused = lookDev;
   refused.betaM = 5;
-  EXPECT_THROW(applyLookDev(scene, refused, renderer), InputError);
+  EXPECT_THROW(applyLookDev(scene, render, refused, renderer), InputError);
   EXPECT_EQ(renderer.film().samplesPerPixel, kSpp) << "a refused change must leave the accumulation alone";
   EXPECT_EQ(scene.materials[lookDev.material].betaM, 0.25);
 
   lookDev.absorption = AbsorptionSource::Color;
   lookDev.absorptionValues = {0.2, 0.3, 0.9};  // ginger to blue
-  applyLookDev(scene, lookDev, renderer);
+  applyLookDev(scene, render, lookDev, renderer);
   EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
   EXPECT_EQ(renderer.passPixelsDone(), 0u);
   for (const glm::vec3& p : renderer.meanImage().pixels) ASSERT_EQ(p, glm::vec3(0)) << "accumulation restarted";
@@ -147,6 +148,48 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   const test::ImageComparison same = test::compareImages(after, fresh.film());
   ASSERT_GT(same.noisyChannels, after.sum.size()) << "the fur ball should cover much of the image";
   EXPECT_TRUE(same.agrees()) << same;
+}
+
+// A look-development edit touches the shading only: through applyLookDev no
+// geometry is built (no .hair file read, no generator run, no curves), no
+// host BVH and no environment map read, and the renderer then renders,
+// bit for bit at the same seed, what a renderer made from scratch for the
+// edited scene renders. Each of the panel's edits: the fur ball's hair
+// colour, BSDF and sphere light (its direction moves the sphere); the white
+// furnace's environment map (its intensity).
+TEST_F(LookDevTest, EditRebuildsNoGeometryAndRendersAsAFreshRenderer) {
+  for (const bool furnace : {false, true}) {
+    SCOPED_TRACE(furnace ? "furnace with an environment map" : "fur ball");
+    Scene scene = furnace ? test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", true, test::freshTestDirectory())
+                          : loadScene(kFurball);
+    scene.camera.width = scene.camera.height = 12;
+    GpuRendererSettings settings;
+    settings.seed = 5;
+    RenderScene render = buildRenderScene(scene);
+    GpuRenderer renderer(ctx(), render, scene.camera, scene.integrator, settings);
+    renderer.addSamples(2);
+
+    LookDev lookDev = lookDevOf(scene);
+    lookDev.absorption = AbsorptionSource::Melanin;
+    lookDev.absorptionValues = {0.8, 0.2, 0};
+    lookDev.betaM = 0.4;
+    lookDev.alphaDeg = 3;
+    lookDev.lightIntensity *= 0.5;
+    lookDev.lightDirection = glm::normalize(glm::dvec3(1, 2, 1));
+    ASSERT_EQ(lightHasDirection(scene.lights[lookDev.light]), !furnace);
+    const RenderSceneBuildCounts before = renderSceneBuildCounts();
+    applyLookDev(scene, render, lookDev, renderer);
+    const RenderSceneBuildCounts after = renderSceneBuildCounts();
+    EXPECT_EQ(after.geometry, before.geometry) << "the edit rebuilt the geometry";
+    EXPECT_EQ(after.hostBvh, before.hostBvh) << "the edit built a host BVH";
+    EXPECT_EQ(after.environmentMaps, before.environmentMaps) << "the edit reread the environment map";
+    renderer.addSamples(4);
+
+    GpuRenderer fresh(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+    fresh.addSamples(4);
+    EXPECT_EQ(renderer.film().sum, fresh.film().sum);
+    EXPECT_EQ(renderer.film().sumSquares, fresh.film().sumSquares);
+  }
 }
 
 // No display: exit 2 with a message that `hairvk render` works headless,

@@ -1,6 +1,8 @@
-// The CPU renderer: the white furnace converges to the environment in every
-// pixel; every scene in scenes/ renders without NaN or Inf; images survive
-// the trip through EXR and PNG files.
+// The CPU renderer alone: the fibre frame against a cylinder, the light
+// strategies and segment splitting agree, light and environment-map
+// sampling are consistent, and images survive the trip through EXR and PNG
+// files. The furnace and finite-pixel checks every engine passes are in
+// test_render_engines.cpp.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -19,56 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct FurnaceCase {
-  const char* name;
-  Precision precision;
-  uint32_t spp;
-  bool environmentMap;  // the white environment as a constant 8x4 EXR map
-};
-
-// The white furnace (test::expectFurnaceConverges) in each precision.
-class WhiteFurnace : public ::testing::TestWithParam<FurnaceCase> {};
-
-TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
-  const Scene scene =
-      test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam().environmentMap, test::freshTestDirectory());
-  const RenderScene renderScene = buildRenderScene(scene);
-  CpuRenderOptions options;
-  options.spp = GetParam().spp;
-  options.seed = 12345;
-  options.precision = GetParam().precision;
-  const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
-  ASSERT_EQ(film.samplesPerPixel, options.spp);
-  test::expectFurnaceConverges(film);
-}
-
-INSTANTIATE_TEST_SUITE_P(Precisions, WhiteFurnace,
-                         ::testing::Values(FurnaceCase{"Float", Precision::Float, 256, false},
-                                           FurnaceCase{"Double", Precision::Double, 96, false},
-                                           FurnaceCase{"FloatEnvironmentMap", Precision::Float, 96, true}),
-                         [](const auto& info) { return std::string(info.param.name); });
-
-// Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
-TEST(SceneRenders, EveryShippedSceneIsFinite) {
-  size_t scenes = 0;
-  for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
-    if (entry.path().extension() != ".json") continue;
-    ++scenes;
-    Scene scene = loadScene(entry.path().string());
-    scene.camera.width = scene.camera.height = 16;
-    const RenderScene renderScene = buildRenderScene(scene);
-    CpuRenderOptions options;
-    options.spp = 2;
-    options.seed = 3;
-    const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
-    size_t bad = 0;
-    for (const glm::dvec3& s : film.sum)
-      for (int c = 0; c < 3; ++c) bad += !(std::isfinite(s[c]) && s[c] >= 0);
-    EXPECT_EQ(bad, 0u) << entry.path();
-  }
-  EXPECT_GE(scenes, 4u);
-}
-
 // The fibre frame against the geometry of a cylinder: a ray down -z passing
 // a fibre along x at y = +r/2 meets the surface where the normal is
 // (0, 1/2, sqrt(3)/2); the centre of the R lobe (alpha = 0, smooth) must be
@@ -83,14 +35,13 @@ TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   model.radii = {0.1f, 0.1f};
   model.strandFirstPoint = {0, 2};
   RenderScene scene;
-  scene.hairCurves = makeHairCurves(model, GetParam());
-  scene.hairBvh = buildLbvh(curveView(scene.hairCurves));
-  scene.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
+  scene.geometry.hairCurves = makeHairCurves(model, GetParam());
+  scene.shading.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
   MaterialRecord material{};
   material.type = f64::MATERIAL_HAIR;
   material.eta = 1.55f;
   material.betaM = material.betaN = 0.05f;
-  scene.materials = {material};
+  scene.shading.materials = {material};
   const RenderSceneView view = scene.view();
 
   const glm::dvec3 dir(0, 0, -1);

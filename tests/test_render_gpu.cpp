@@ -1,10 +1,10 @@
-// The GPU wavefront renderer: the white furnace converges as on the CPU, a
-// GPU image agrees with the CPU reference within their noise, and every
-// scene in scenes/ renders without NaN or Inf.
+// The GPU wavefront renderer alone: a GPU image agrees with the CPU
+// reference within their noise, specialised kernels with the general ones,
+// memory follows the pool, chunks, bounded steps and shading and camera
+// changes. The furnace and finite-pixel checks every engine passes are in
+// test_render_engines.cpp.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <filesystem>
 #include <tuple>
 
 #include "render/cpu_renderer.h"
@@ -16,27 +16,6 @@
 
 namespace hairvk {
 namespace {
-
-namespace fs = std::filesystem;
-
-// The furnace test of test_render_cpu.cpp (test::expectFurnaceConverges) at
-// fewer samples (lavapipe traces ~0.1 M rays/s), with a pool much smaller
-// than a pass's paths, so one pass spans several chunks.
-class GpuWhiteFurnace : public test::VulkanTest, public ::testing::WithParamInterface<bool> {};
-
-TEST_P(GpuWhiteFurnace, EveryPixelConvergesToTheEnvironment) {
-  const Scene scene = test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam(), test::freshTestDirectory());
-  GpuRenderOptions options;
-  options.spp = 96;
-  options.settings.seed = 12345;
-  options.settings.poolSize = 5000;
-  const Film film = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).film;
-  ASSERT_EQ(film.samplesPerPixel, options.spp);
-  test::expectFurnaceConverges(film);
-}
-
-INSTANTIATE_TEST_SUITE_P(Environments, GpuWhiteFurnace, ::testing::Bool(),
-                         [](const auto& info) { return info.param ? "EnvironmentMap" : "Constant"; });
 
 // GPU and CPU images of one scene at equal spp with different seeds agree
 // within their noise (test::compareImages).
@@ -120,7 +99,7 @@ TEST_P(SpecializedMatchesGeneral, ImageAgreesWithinTheNoise) {
     return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).film;
   };
   const test::ImageComparison comparison = test::compareImages(render(true, 21), render(false, 22));
-  ASSERT_GT(comparison.noisyChannels, renderScene.hairShading.empty() ? 0u : 256u);
+  ASSERT_GT(comparison.noisyChannels, renderScene.shading.hairShading.empty() ? 0u : 256u);
   EXPECT_TRUE(comparison.agrees()) << comparison;
 }
 
@@ -128,7 +107,6 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SpecializedMatchesGeneral,
                          ::testing::Values("straight_blond", "furball", "furnace", "curly_dark"),
                          [](const auto& info) { return std::string(info.param); });
 
-// Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
 class GpuRendererTest : public test::VulkanTest {
  protected:
   static Scene smallScene(const char* name, uint32_t size) {
@@ -138,24 +116,18 @@ class GpuRendererTest : public test::VulkanTest {
   }
 };
 
-TEST_F(GpuRendererTest, EveryShippedSceneIsFinite) {
-  size_t scenes = 0;
-  for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
-    if (entry.path().extension() != ".json") continue;
-    ++scenes;
-    Scene scene = loadScene(entry.path().string());
-    scene.camera.width = scene.camera.height = 16;
-    GpuRenderOptions options;
-    options.spp = 2;
-    options.settings.seed = 3;
-    const Film film = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).film;
-    size_t bad = 0;
-    for (size_t i = 0; i < film.sum.size(); ++i)
-      for (int c = 0; c < 3; ++c)
-        bad += !(std::isfinite(film.sum[i][c]) && film.sum[i][c] >= 0 && std::isfinite(film.sumSquares[i][c]));
-    EXPECT_EQ(bad, 0u) << entry.path();
-  }
-  EXPECT_GE(scenes, 4u);
+// The GPU renderer builds its BVH on the device: a render (what `hairvk
+// render --device gpu` runs) never builds the host BVH the CPU renderer
+// reads.
+TEST_F(GpuRendererTest, RendersWithoutBuildingAHostBvh) {
+  const Scene scene = smallScene("furball", 8);
+  const RenderSceneBuildCounts before = renderSceneBuildCounts();
+  GpuRenderOptions options;
+  options.spp = 1;
+  const Film film = renderGpu(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  EXPECT_EQ(film.samplesPerPixel, 1u);
+  EXPECT_EQ(renderSceneBuildCounts().geometry, before.geometry + 1);
+  EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh);
 }
 
 // Peak device memory follows the path pool, not the image or the spp: the
@@ -272,7 +244,7 @@ TEST_F(GpuRendererTest, ShadingAndCameraChangesRestartTheFilm) {
   for (MaterialDesc& m : scene.materials)
     if (m.type == MaterialType::Hair) m.sigmaA = glm::dvec3(0);
   const RenderScene white = buildRenderScene(scene);
-  renderer.updateShading(white);
+  renderer.updateShading(white.shading);
   EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
   EXPECT_EQ(renderer.stats().paths, 0u);
   renderer.addSamples(4);
@@ -292,7 +264,7 @@ TEST_F(GpuRendererTest, ShadingAndCameraChangesRestartTheFilm) {
   EXPECT_GE(renderer.film().samplesPerPixel, 1u);
 
   Scene other = smallScene("curly_dark", 12);
-  EXPECT_THROW(renderer.updateShading(buildRenderScene(other)), std::invalid_argument);
+  EXPECT_THROW(renderer.updateShading(buildRenderScene(other).shading), std::invalid_argument);
 }
 
 // A shading change that gives the scene a feature its kernels were
@@ -306,7 +278,7 @@ TEST_F(GpuRendererTest, ShadingChangeRespecialisesTheKernels) {
     m.alphaDeg = 3;
   }
   const RenderScene changed = buildRenderScene(scene);
-  renderer.updateShading(changed);
+  renderer.updateShading(changed.shading);
   renderer.addSamples(4);
   GpuRendererSettings general;
   general.specialize = false;

@@ -56,7 +56,7 @@ TEST(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
     SCOPED_TRACE(name);
     Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/bench/") + name);
     for (ObjectDesc& object : scene.objects) object.curveMode = CurveMode::Linear;
-    const BoundingSphere sphere = boundingSphere(buildRenderScene(scene).hairCurves);
+    const BoundingSphere sphere = boundingSphere(buildRenderScene(scene).geometry.hairCurves);
     const glm::dvec3 eye(framingEye(sphere.centre, sphere.radius, 30.0f));
     const double tolerance = 1e-5 * sphere.radius;
     EXPECT_LT(glm::length(scene.camera.eye - eye), tolerance);

@@ -5,7 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
 #include "errors.h"
+#include "io/image_io.h"
 #include "io/obj_file.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
@@ -116,18 +121,18 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_NEAR(scene.objects[3].transform[3][1], -1, 0);  // row-major matrix: translation in the last column
 
   const RenderScene render = buildRenderScene(scene);
-  EXPECT_EQ(render.triangles.size(), 2u);                // the quad as a fan
-  EXPECT_EQ(render.spheres.size(), 2u);                  // the object, then the sphere light
-  EXPECT_EQ(render.spheres[1].light, 2u);
-  EXPECT_EQ(render.hairShading.size(), 5u * 3 + 3u * 15);  // curly 5 x 3 segments, straight 3 x 15 (default 16 points)
-  EXPECT_FLOAT_EQ(render.triangles[0].p0.y, -1);
+  EXPECT_EQ(render.geometry.triangles.size(), 2u);                // the quad as a fan
+  EXPECT_EQ(render.shading.spheres.size(), 2u);                  // the object, then the sphere light
+  EXPECT_EQ(render.shading.spheres[1].light, 2u);
+  EXPECT_EQ(render.shading.hairShading.size(), 5u * 3 + 3u * 15);  // curly 5 x 3 segments, straight 3 x 15 (default 16 points)
+  EXPECT_FLOAT_EQ(render.geometry.triangles[0].p0.y, -1);
   // Radii: curly root 0.01 x radius_scale 1.5 x transform scale 2.
-  EXPECT_NEAR(render.hairCurves.pointRadius[0].w, 0.03, 1e-6);
-  EXPECT_FLOAT_EQ(render.hairCurves.pointRadius.back().w, 0.02f);
+  EXPECT_NEAR(render.geometry.hairCurves.pointRadius[0].w, 0.03, 1e-6);
+  EXPECT_FLOAT_EQ(render.geometry.hairCurves.pointRadius.back().w, 0.02f);
   // The sun: L = E / (pi sin^2(theta)), theta = half of 0.53 degrees.
   const double theta = 0.5 * 0.53 * M_PI / 180;
-  EXPECT_NEAR(render.lights[1].radiance.x / (3 / (M_PI * std::pow(std::sin(theta), 2))), 1, 1e-6);
-  EXPECT_NEAR(render.lights[1].oneMinusCosMax / (1 - std::cos(theta)), 1, 1e-6);
+  EXPECT_NEAR(render.shading.lights[1].radiance.x / (3 / (M_PI * std::pow(std::sin(theta), 2))), 1, 1e-6);
+  EXPECT_NEAR(render.shading.lights[1].oneMinusCosMax / (1 - std::cos(theta)), 1, 1e-6);
 }
 
 TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
@@ -159,9 +164,9 @@ TEST_F(SceneFileTest, CubicCurveModesBuildCubicSegments) {
     const CurveMode expected = std::string(mode) == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;
     EXPECT_EQ(scene.objects[1].curveMode, expected) << mode;
     const RenderScene render = buildRenderScene(scene);
-    EXPECT_EQ(render.hairCurves.mode, expected) << mode;
-    EXPECT_EQ(render.hairCurves.segmentCount(), render.hairShading.size()) << mode;
-    EXPECT_EQ(render.hairCurves.pointRadius.size(), 4 * render.hairShading.size()) << mode;
+    EXPECT_EQ(render.geometry.hairCurves.mode, expected) << mode;
+    EXPECT_EQ(render.geometry.hairCurves.segmentCount(), render.shading.hairShading.size()) << mode;
+    EXPECT_EQ(render.geometry.hairCurves.pointRadius.size(), 4 * render.shading.hairShading.size()) << mode;
     const RenderSceneView view = render.view();
     EXPECT_EQ(view.hair.curveMode, f32::BVH_CURVE_CUBIC);
     EXPECT_EQ(view.hair.cubicMaxDepth, 3u);
@@ -177,11 +182,11 @@ TEST_F(SceneFileTest, SplitSegmentsCutsLongSegments) {
   file["objects"][1]["split_segments"] = 1;
   const RenderScene split = buildRenderScene(loadScene(write(file)));
   const RenderScene whole = buildRenderScene(loadScene(write(fullScene())));
-  EXPECT_GE(split.hairShading.size(), whole.hairShading.size() + 3u * 15);
-  EXPECT_EQ(split.hairCurves.segmentCount(), split.hairShading.size());
+  EXPECT_GE(split.shading.hairShading.size(), whole.shading.hairShading.size() + 3u * 15);
+  EXPECT_EQ(split.geometry.hairCurves.segmentCount(), split.shading.hairShading.size());
   // The curly object's 5 x 3 segments come first and are not split.
-  const std::vector<glm::vec4>& p = split.hairCurves.pointRadius;
-  const std::vector<uint32_t>& firsts = split.hairCurves.segmentFirstPoint;
+  const std::vector<glm::vec4>& p = split.geometry.hairCurves.pointRadius;
+  const std::vector<uint32_t>& firsts = split.geometry.hairCurves.segmentFirstPoint;
   for (size_t i = 15; i < firsts.size(); ++i)
     EXPECT_LE(glm::distance(glm::vec3(p[firsts[i]]), glm::vec3(p[firsts[i] + 1])), 0.02f * (1 + 1e-5f)) << i;
 }
@@ -333,6 +338,95 @@ TEST_P(BadObjFile, IsAnInputErrorNamingTheLine) {
 
 INSTANTIATE_TEST_SUITE_P(Files, BadObjFile, ::testing::ValuesIn(kBadObjs),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The records as the renderers read them, byte for byte.
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::equal(reinterpret_cast<const char*>(a.data()),
+                                            reinterpret_cast<const char*>(a.data() + a.size()),
+                                            reinterpret_cast<const char*>(b.data()));
+}
+
+void expectSameShading(const RenderShading& a, const RenderShading& b) {
+  EXPECT_TRUE(sameBytes(a.hairShading, b.hairShading));
+  EXPECT_TRUE(sameBytes(a.spheres, b.spheres));
+  EXPECT_TRUE(sameBytes(a.lights, b.lights));
+  EXPECT_TRUE(sameBytes(a.materials, b.materials));
+  EXPECT_TRUE(sameBytes(a.environment.texels, b.environment.texels));
+  EXPECT_TRUE(sameBytes(a.environment.rowCdf, b.environment.rowCdf));
+  EXPECT_TRUE(sameBytes(a.environment.columnCdf, b.environment.columnCdf));
+  EXPECT_EQ(a.environmentFile, b.environmentFile);
+}
+
+// The geometry is built once, without the host BVH: that waits for the
+// first CPU view of the scene (the GPU renderer builds its own), and a copy
+// of the scene takes the built tree along.
+TEST_F(SceneFileTest, TheHostBvhIsBuiltOnlyWhenTheCpuViewAsks) {
+  const Scene scene = loadScene(write(fullScene()));
+  const RenderSceneBuildCounts before = renderSceneBuildCounts();
+  const RenderScene render = buildRenderScene(scene);
+  EXPECT_EQ(renderSceneBuildCounts().geometry, before.geometry + 1);
+  EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh);
+  const RenderSceneView view = render.view();
+  EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh + 1);
+  EXPECT_EQ(view.hair.segmentCount, render.geometry.hairCurves.segmentCount());
+  EXPECT_GT(view.hair.nodeCount, 0u);
+  render.view();
+  const RenderScene copy = render;
+  EXPECT_EQ(copy.view().hair.nodeCount, view.hair.nodeCount);
+  EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh + 1) << "built once, for the scene and its copy";
+  EXPECT_EQ(renderSceneBuildCounts().geometry, before.geometry + 1);
+}
+
+// What a look-development edit rebuilds: the shading of the edited scene on
+// the geometry already built (materials, sphere and environment lights, the
+// absorption per segment) equals, record for record, the shading a fresh
+// build of the edited scene makes, and runs no geometry build, no host BVH
+// and no read of the unchanged environment map. A changed map file is read.
+TEST_F(SceneFileTest, ShadingRebuiltForAnEditEqualsAFreshBuildAndRebuildsNoGeometry) {
+  RgbImage sky{8, 4, {}};
+  for (uint32_t i = 0; i < 32; ++i) sky.pixels.push_back(glm::vec3(0.1f * (i % 8), 0.5f, 0.02f * i));
+  writeImage((dir_ / "sky.exr").string(), sky, {});
+  for (glm::vec3& p : sky.pixels) p = glm::vec3(1) - p;
+  writeImage((dir_ / "other_sky.exr").string(), sky, {});
+  json file = fullScene();
+  file["lights"][0] = {{"type", "environment"}, {"map", "sky.exr"}};
+  const Scene scene = loadScene(write(file));
+  const RenderScene render = buildRenderScene(scene);
+  ASSERT_EQ(render.shading.environment.width, 8u);
+
+  Scene edited = scene;
+  edited.materials[0].betaN = 0.6;
+  edited.materials[3].sigmaA = glm::dvec3(0.1, 0.2, 0.3);
+  edited.lights[0].radiance = glm::dvec3(2);
+  edited.lights[1].direction = glm::normalize(glm::dvec3(1, 1, 0));
+  edited.lights[2].center = glm::dvec3(-1, 2, 3);
+  const RenderSceneBuildCounts before = renderSceneBuildCounts();
+  const RenderShading shading = buildRenderShading(edited, render.geometry, &render.shading);
+  const RenderSceneBuildCounts after = renderSceneBuildCounts();
+  EXPECT_EQ(after.geometry, before.geometry);
+  EXPECT_EQ(after.hostBvh, before.hostBvh);
+  EXPECT_EQ(after.environmentMaps, before.environmentMaps);
+  expectSameShading(shading, buildRenderScene(edited).shading);
+  EXPECT_FALSE(sameBytes(shading.hairShading, render.shading.hairShading)) << "the red hair's absorption changed";
+  EXPECT_FALSE(sameBytes(shading.spheres, render.shading.spheres)) << "the sphere light moved";
+
+  edited.lights[0].mapFile = (dir_ / "other_sky.exr").string();
+  const RenderSceneBuildCounts beforeNewMap = renderSceneBuildCounts();
+  const RenderShading newMap = buildRenderShading(edited, render.geometry, &shading);
+  EXPECT_EQ(renderSceneBuildCounts().environmentMaps, beforeNewMap.environmentMaps + 1);
+  expectSameShading(newMap, buildRenderScene(edited).shading);
+  EXPECT_FALSE(sameBytes(newMap.environment.texels, shading.environment.texels));
+}
+
+// Shading for a scene whose objects are not the geometry's is refused.
+TEST_F(SceneFileTest, ShadingOfOtherObjectsThanTheGeometrysIsRefused) {
+  const Scene scene = loadScene(write(fullScene()));
+  const RenderGeometry geometry = buildRenderGeometry(scene);
+  Scene fewer = scene;
+  fewer.objects.erase(fewer.objects.begin());
+  EXPECT_THROW(buildRenderShading(fewer, geometry), std::invalid_argument);
+}
 
 TEST_F(SceneFileTest, ObjNegativeIndicesAndPolygonFans) {
   const std::string file = (dir_ / "mesh.obj").string();

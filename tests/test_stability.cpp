@@ -92,9 +92,8 @@ CaseScene fromObjects(Scene scene) {
 // out hair: one shading record per segment, material 0.
 CaseScene withHandMadeHair(Scene scene, const HairModel& model, CurveMode mode) {
   RenderScene render = buildRenderScene(scene);
-  render.hairCurves = makeHairCurves(model, mode);
-  render.hairBvh = buildLbvh(curveView(render.hairCurves));
-  render.hairShading.assign(model.segmentCount(), HairShadingRecord{glm::vec3(scene.materials[0].sigmaA), 0});
+  render.geometry.hairCurves = makeHairCurves(model, mode);
+  render.shading.hairShading.assign(model.segmentCount(), HairShadingRecord{glm::vec3(scene.materials[0].sigmaA), 0});
   return {std::move(scene), std::move(render)};
 }
 
@@ -308,7 +307,7 @@ TEST_P(Stability, FloatGpuAgreesWithDoubleCpu) {
   }
   const double channels = 3.0 * double(cpu.sum.size());
   std::printf("| %s | %ux%u x %u | %zu | %.2f (%.2f) | %.2f (%.2f) | %+.1e | %.1e | %zu / %zu | %.1f | %.1f |\n",
-              c.name, gpu.width, gpu.height, c.spp, s.render.hairShading.size(), comparison.largestZ,
+              c.name, gpu.width, gpu.height, c.spp, s.render.shading.hairShading.size(), comparison.largestZ,
               comparison.zLimit, comparison.summedZ, comparison.summedZLimit, meanError,
               comparison.summedZLimit * comparison.summedStandardError / (cpuMean * channels), gpuBad, cpuBad,
               gpuSeconds, cpuSeconds);

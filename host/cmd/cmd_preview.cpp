@@ -139,7 +139,7 @@ int runPreviewCommand(const Args& allArgs) {
   if (!saveDirectory.empty() && !std::filesystem::is_directory(saveDirectory))
     throw InputError(savePath + ": the output directory does not exist");
   LookDev lookDev = lookDevOf(scene);
-  const RenderScene renderScene = buildRenderScene(scene);
+  RenderScene renderScene = buildRenderScene(scene);
 
   WindowSystem windowSystem;
   const std::unique_ptr<vk::Context> context = windowSystem.createContext(device == "gpu" ? "" : device);
@@ -202,7 +202,7 @@ int runPreviewCommand(const Args& allArgs) {
     status.viewSinTheta = glm::dot(glm::normalize(view.eye - view.target), glm::normalize(view.up));
     if (drawPanel(scene, lookDev, status)) {
       try {
-        applyLookDev(scene, lookDev, renderer);
+        applyLookDev(scene, renderScene, lookDev, renderer);
         status.message.clear();
       } catch (const InputError& e) {
         status.message = e.what();

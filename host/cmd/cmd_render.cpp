@@ -202,7 +202,7 @@ int runRenderCommand(const Args& allArgs) {
     std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
     std::printf("resolution      %ux%u\n", film.width, film.height);
     std::printf("spp             %u\n", film.samplesPerPixel);
-    std::printf("segments        %zu\n", renderScene.hairCurves.segmentCount());
+    std::printf("segments        %zu\n", renderScene.geometry.hairCurves.segmentCount());
     std::printf("render seconds  %.3f\n", stats.seconds);
     std::printf("paths           %llu\n", (unsigned long long)stats.paths);
     std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)stats.rays, stats.rays / stats.seconds * 1e-6);

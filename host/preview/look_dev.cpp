@@ -84,9 +84,11 @@ Scene sceneWithLookDev(const Scene& scene, const LookDev& lookDev) {
   return out;
 }
 
-void applyLookDev(Scene& scene, const LookDev& lookDev, GpuRenderer& renderer) {
+void applyLookDev(Scene& scene, RenderScene& render, const LookDev& lookDev, GpuRenderer& renderer) {
   Scene edited = sceneWithLookDev(scene, lookDev);
-  renderer.updateShading(buildRenderScene(edited));
+  RenderShading shading = buildRenderShading(edited, render.geometry, &render.shading);
+  renderer.updateShading(shading);
+  render.shading = std::move(shading);
   scene = std::move(edited);
 }
 

@@ -9,6 +9,7 @@
 
 #include "shading/hair_params.h"
 #include "render/gpu_renderer.h"
+#include "render/render_scene.h"
 #include "io/scene.h"
 
 namespace hairvk {
@@ -45,9 +46,11 @@ LookDev lookDevOf(const Scene& scene);
 // file's fields (InputError naming the parameter and its range).
 Scene sceneWithLookDev(const Scene& scene, const LookDev& lookDev);
 
-// What a change in the panel does: `scene` becomes sceneWithLookDev, its
-// records are rebuilt and replace the renderer's shading, and accumulation
-// restarts at 0 samples. On InputError nothing changes.
-void applyLookDev(Scene& scene, const LookDev& lookDev, GpuRenderer& renderer);
+// What a change in the panel does: `scene` becomes sceneWithLookDev, the
+// shading of `render` (made from `scene`, the geometry `renderer` was made
+// with) is rebuilt from it and replaces the renderer's, and accumulation
+// restarts at 0 samples. The geometry is left alone: no file is read, no
+// curve or BVH built. On InputError nothing changes.
+void applyLookDev(Scene& scene, RenderScene& render, const LookDev& lookDev, GpuRenderer& renderer);
 
 }  // namespace hairvk

@@ -96,29 +96,28 @@ vk::PlannedBuffer recordsBuffer(std::string name, const std::vector<T>& records)
   return {std::move(name), records.size() * sizeof(T)};
 }
 
-// The buffers of the scene's records, which updateShading replaces.
-struct SceneRecordBuffers {
-  vk::PlannedBuffer hairShading, spheres, triangles, lights, materials;
+// The buffers of the shading records, which updateShading replaces.
+struct ShadingRecordBuffers {
+  vk::PlannedBuffer hairShading, spheres, lights, materials;
   vk::PlannedBuffer environmentTexels, environmentRowCdf, environmentColumnCdf;
 };
 
-SceneRecordBuffers sceneRecordBuffers(const RenderScene& scene) {
-  return {recordsBuffer("hair shading", scene.hairShading),
-          recordsBuffer("spheres", scene.spheres),
-          recordsBuffer("triangles", scene.triangles),
-          recordsBuffer("lights", scene.lights),
-          recordsBuffer("materials", scene.materials),
-          recordsBuffer("environment texels", scene.environment.texels),
-          recordsBuffer("environment row cdf", scene.environment.rowCdf),
-          recordsBuffer("environment column cdf", scene.environment.columnCdf)};
+ShadingRecordBuffers shadingRecordBuffers(const RenderShading& shading) {
+  return {recordsBuffer("hair shading", shading.hairShading),
+          recordsBuffer("spheres", shading.spheres),
+          recordsBuffer("lights", shading.lights),
+          recordsBuffer("materials", shading.materials),
+          recordsBuffer("environment texels", shading.environment.texels),
+          recordsBuffer("environment row cdf", shading.environment.rowCdf),
+          recordsBuffer("environment column cdf", shading.environment.columnCdf)};
 }
 
 // Every device buffer a GpuRenderer makes, with the size it makes it with.
 struct RendererBuffers {
   vk::ModelArrays modelArrays;  // as the BVH is built with
   LbvhBuildBuffers bvh;
-  vk::PlannedBuffer constants;
-  SceneRecordBuffers records;
+  vk::PlannedBuffer constants, triangles;
+  ShadingRecordBuffers records;
   // The path pool, and a chunk's queues and sums.
   vk::PlannedBuffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
   vk::PlannedBuffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue, queues;
@@ -128,7 +127,7 @@ struct RendererBuffers {
   std::vector<vk::MemoryPhase> phases() const {
     std::vector<vk::PlannedBuffer> building = bvh.building(), rendering = bvh.bvh();
     rendering.insert(rendering.end(),
-                     {constants, records.hairShading, records.spheres, records.triangles, records.lights,
+                     {constants, records.hairShading, records.spheres, triangles, records.lights,
                       records.materials, records.environmentTexels, records.environmentRowCdf,
                       records.environmentColumnCdf, pathOriginDepth, pathDirectionPdf, pathThroughputFlags,
                       pathRadianceIgnore, pathPixelSample, hits, shadowOriginTMax, shadowDirectionIgnore,
@@ -140,12 +139,14 @@ struct RendererBuffers {
 RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& integrator,
                                 const GpuRendererSettings& settings, const vk::MemoryLimits& limits) {
   const uint64_t pool = settings.poolSize;
-  const uint64_t segments = scene.hairCurves.segmentCount(), points = scene.hairCurves.pointRadius.size();
+  const uint64_t segments = scene.geometry.hairCurves.segmentCount(),
+                 points = scene.geometry.hairCurves.pointRadius.size();
   const vk::ModelArrays arrays = settings.modelArrays.value_or(lbvhModelArrays(limits, segments, points));
   return {arrays,
           lbvhBuildBuffers(segments, points, kMostWideNodes, arrays),
           {"render constants", sizeof(RenderConstantsRecord)},
-          sceneRecordBuffers(scene),
+          recordsBuffer("triangles", scene.geometry.triangles),
+          shadingRecordBuffers(scene.shading),
           {"path origins", pool * 16},
           {"path directions", pool * 16},
           {"path throughputs", pool * 16},
@@ -195,17 +196,21 @@ void setCameraConstants(RenderConstantsRecord& c, const CameraDesc& camera) {
   c.filmHeight = camera.height;
 }
 
-// The scene's and the integrator's part.
-void setSceneConstants(RenderConstantsRecord& c, const RenderScene& scene, const GpuBvh& bvh,
-                       const IntegratorDesc& integrator, const GpuRendererSettings& rendererSettings) {
-  const f32::RenderSettings settings = f32::settingsFor(integrator, rendererSettings.seed);
+// The geometry's part.
+void setGeometryConstants(RenderConstantsRecord& c, const RenderGeometry& geometry, const GpuBvh& bvh) {
   c.nodeCount = bvh.nodeCount;
   c.segmentCount = bvh.segmentCount;
-  c.sphereCount = uint32_t(scene.spheres.size());
-  c.triangleCount = uint32_t(scene.triangles.size());
-  c.lightCount = uint32_t(scene.lights.size());
-  c.environmentWidth = scene.environment.width;
-  c.environmentHeight = scene.environment.height;
+  c.triangleCount = uint32_t(geometry.triangles.size());
+}
+
+// The shading's and the integrator's part.
+void setShadingConstants(RenderConstantsRecord& c, const RenderShading& shading, const IntegratorDesc& integrator,
+                         const GpuRendererSettings& rendererSettings) {
+  const f32::RenderSettings settings = f32::settingsFor(integrator, rendererSettings.seed);
+  c.sphereCount = uint32_t(shading.spheres.size());
+  c.lightCount = uint32_t(shading.lights.size());
+  c.environmentWidth = shading.environment.width;
+  c.environmentHeight = shading.environment.height;
   c.poolSize = rendererSettings.poolSize;
   c.maxDepth = settings.maxDepth;
   c.rouletteStartDepth = settings.rouletteStartDepth;
@@ -232,24 +237,30 @@ int soleTypeOf(const std::vector<Record>& records) {
   return records.front().type;
 }
 
-SceneFeatures sceneFeaturesOf(const RenderScene& scene) {
+// The features the geometry decides: hair, triangles.
+uint32_t geometryFeaturesOf(const RenderGeometry& geometry) {
+  uint32_t mask = 0;
+  if (geometry.hairCurves.segmentCount() > 0) mask |= f32::FEATURE_HAIR;
+  if (!geometry.triangles.empty()) mask |= f32::FEATURE_TRIANGLES;
+  return mask;
+}
+
+SceneFeatures sceneFeaturesOf(uint32_t geometryFeatures, const RenderShading& shading) {
   SceneFeatures f;
-  f.mask = 0;
-  if (scene.hairCurves.segmentCount() > 0) f.mask |= f32::FEATURE_HAIR;
-  if (!scene.spheres.empty()) f.mask |= f32::FEATURE_SPHERES;
-  if (!scene.triangles.empty()) f.mask |= f32::FEATURE_TRIANGLES;
-  for (const MaterialRecord& m : scene.materials)
+  f.mask = geometryFeatures;
+  if (!shading.spheres.empty()) f.mask |= f32::FEATURE_SPHERES;
+  for (const MaterialRecord& m : shading.materials)
     if (m.type == f32::MATERIAL_HAIR && m.alpha != 0) f.mask |= f32::FEATURE_TILT;
-  for (const HairShadingRecord& s : scene.hairShading)
+  for (const HairShadingRecord& s : shading.hairShading)
     if (s.sigmaA != glm::vec3(0)) f.mask |= f32::FEATURE_ABSORPTION;
-  f.soleMaterialType = soleTypeOf(scene.materials);
-  f.soleLightType = soleTypeOf(scene.lights);
+  f.soleMaterialType = soleTypeOf(shading.materials);
+  f.soleLightType = soleTypeOf(shading.lights);
   return f;
 }
 
 GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, vk::ModelArrays arrays) {
-  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves, nullptr, arrays);
-  bvh.flattening = scene.curveFlattening;
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.geometry.hairCurves, nullptr, arrays);
+  bvh.flattening = scene.geometry.curveFlattening;
   return bvh;
 }
 
@@ -285,17 +296,20 @@ struct GpuRenderer::State {
         rounds(roundsFor(integratorDesc)),
         start(std::chrono::steady_clock::now()),
         bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays)),
-        features(settings.specialize ? sceneFeaturesOf(scene) : SceneFeatures{}),
+        geometryFeatures(geometryFeaturesOf(scene.geometry)),
+        features(settings.specialize ? sceneFeaturesOf(geometryFeatures, scene.shading) : SceneFeatures{}),
         constants(deviceBuffer(context, buffers.constants)),
-        hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.hairShading)),
-        spheres(uploadedBuffer(context, buffers.records.spheres, scene.spheres)),
-        triangles(uploadedBuffer(context, buffers.records.triangles, scene.triangles)),
-        lights(uploadedBuffer(context, buffers.records.lights, scene.lights)),
-        materials(uploadedBuffer(context, buffers.records.materials, scene.materials)),
-        environmentTexels(uploadedBuffer(context, buffers.records.environmentTexels, scene.environment.texels)),
-        environmentRowCdf(uploadedBuffer(context, buffers.records.environmentRowCdf, scene.environment.rowCdf)),
+        triangles(uploadedBuffer(context, buffers.triangles, scene.geometry.triangles)),
+        hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.shading.hairShading)),
+        spheres(uploadedBuffer(context, buffers.records.spheres, scene.shading.spheres)),
+        lights(uploadedBuffer(context, buffers.records.lights, scene.shading.lights)),
+        materials(uploadedBuffer(context, buffers.records.materials, scene.shading.materials)),
+        environmentTexels(
+            uploadedBuffer(context, buffers.records.environmentTexels, scene.shading.environment.texels)),
+        environmentRowCdf(
+            uploadedBuffer(context, buffers.records.environmentRowCdf, scene.shading.environment.rowCdf)),
         environmentColumnCdf(
-            uploadedBuffer(context, buffers.records.environmentColumnCdf, scene.environment.columnCdf)),
+            uploadedBuffer(context, buffers.records.environmentColumnCdf, scene.shading.environment.columnCdf)),
         pathOriginDepth(deviceBuffer(context, buffers.pathOriginDepth)),
         pathDirectionPdf(deviceBuffer(context, buffers.pathDirectionPdf)),
         pathThroughputFlags(deviceBuffer(context, buffers.pathThroughputFlags)),
@@ -324,9 +338,11 @@ struct GpuRenderer::State {
     static_assert(kBindingCount == 26);
     // Planned with the most wide nodes the build could make; now exact.
     buffers.bvh =
-        lbvhBuildBuffers(bvh.segmentCount, scene.hairCurves.pointRadius.size(), bvh.nodeCount, bvh.modelArrays);
+        lbvhBuildBuffers(bvh.segmentCount, scene.geometry.hairCurves.pointRadius.size(), bvh.nodeCount,
+                         bvh.modelArrays);
     setCameraConstants(constantsRecord, camera);
-    setSceneConstants(constantsRecord, scene, bvh, integrator, settings);
+    setGeometryConstants(constantsRecord, scene.geometry, bvh);
+    setShadingConstants(constantsRecord, scene.shading, integrator, settings);
     constants.upload(&constantsRecord, sizeof(constantsRecord));
     clearFilm();
   }
@@ -459,10 +475,12 @@ struct GpuRenderer::State {
   const uint32_t rounds;
   std::chrono::steady_clock::time_point start;
   const GpuBvh bvh;
+  const uint32_t geometryFeatures;  // geometryFeaturesOf the scene it was made with
   SceneFeatures features;
   RenderConstantsRecord constantsRecord{};
   vk::Buffer constants;
-  vk::Buffer hairShading, spheres, triangles, lights, materials;
+  const vk::Buffer triangles;
+  vk::Buffer hairShading, spheres, lights, materials;
   vk::Buffer environmentTexels, environmentRowCdf, environmentColumnCdf;
   const vk::Buffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
   const vk::Buffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue;
@@ -493,23 +511,25 @@ void GpuRenderer::setCamera(const CameraDesc& camera) {
   s.restart();
 }
 
-void GpuRenderer::updateShading(const RenderScene& scene) {
+void GpuRenderer::updateShading(const RenderShading& shading) {
   State& s = *state_;
-  if (scene.hairShading.size() != s.bvh.segmentCount || scene.triangles.size() != s.constantsRecord.triangleCount)
-    throw std::invalid_argument("GpuRenderer::updateShading: the scene's geometry is not the renderer's");
-  const SceneRecordBuffers records = sceneRecordBuffers(scene);
-  s.hairShading = uploadedBuffer(s.ctx, records.hairShading, scene.hairShading);
-  s.spheres = uploadedBuffer(s.ctx, records.spheres, scene.spheres);
-  s.triangles = uploadedBuffer(s.ctx, records.triangles, scene.triangles);
-  s.lights = uploadedBuffer(s.ctx, records.lights, scene.lights);
-  s.materials = uploadedBuffer(s.ctx, records.materials, scene.materials);
-  s.environmentTexels = uploadedBuffer(s.ctx, records.environmentTexels, scene.environment.texels);
-  s.environmentRowCdf = uploadedBuffer(s.ctx, records.environmentRowCdf, scene.environment.rowCdf);
-  s.environmentColumnCdf = uploadedBuffer(s.ctx, records.environmentColumnCdf, scene.environment.columnCdf);
-  setSceneConstants(s.constantsRecord, scene, s.bvh, s.integrator, s.settings);
+  if (shading.hairShading.size() != s.bvh.segmentCount)
+    throw std::invalid_argument("GpuRenderer::updateShading: " + std::to_string(shading.hairShading.size()) +
+                                " hair shading records for the renderer's " + std::to_string(s.bvh.segmentCount) +
+                                " segments: not its geometry's shading");
+  const ShadingRecordBuffers records = shadingRecordBuffers(shading);
+  s.hairShading = uploadedBuffer(s.ctx, records.hairShading, shading.hairShading);
+  s.spheres = uploadedBuffer(s.ctx, records.spheres, shading.spheres);
+  s.lights = uploadedBuffer(s.ctx, records.lights, shading.lights);
+  s.materials = uploadedBuffer(s.ctx, records.materials, shading.materials);
+  s.environmentTexels = uploadedBuffer(s.ctx, records.environmentTexels, shading.environment.texels);
+  s.environmentRowCdf = uploadedBuffer(s.ctx, records.environmentRowCdf, shading.environment.rowCdf);
+  s.environmentColumnCdf = uploadedBuffer(s.ctx, records.environmentColumnCdf, shading.environment.columnCdf);
+  setShadingConstants(s.constantsRecord, shading, s.integrator, s.settings);
   s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
-  if (s.settings.specialize && sceneFeaturesOf(scene) != s.features) {
-    s.features = sceneFeaturesOf(scene);
+  const SceneFeatures features = sceneFeaturesOf(s.geometryFeatures, shading);
+  if (s.settings.specialize && features != s.features) {
+    s.features = features;
     s.buildKernels();
   }
   s.restart();

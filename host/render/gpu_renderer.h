@@ -60,10 +60,12 @@ class GpuRenderer {
 
   // Each of these restarts the film at 0 samples.
   void setCamera(const CameraDesc& camera);  // the resolution may change
-  // Materials, lights and hair absorption of `scene`, whose hair geometry
-  // must be the one the renderer was made with (buildRenderScene of the
-  // same objects); throws std::invalid_argument otherwise.
-  void updateShading(const RenderScene& scene);
+  // Replaces the shading records (materials, lights, spheres, hair
+  // absorption, the environment map), which must be for the geometry the
+  // renderer was made with (buildRenderShading on it); throws
+  // std::invalid_argument when the hair's segment count differs. The
+  // geometry on the device (BVH, curves, triangles) stays as it is.
+  void updateShading(const RenderShading& shading);
   void restart();
 
   // Adds `samples` samples to every pixel. When it throws, the film holds

@@ -1,7 +1,9 @@
 #include "render/render_scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 #include "errors.h"
 #include "io/hair_file.h"
@@ -28,13 +30,11 @@ HairModel loadHairObject(const ObjectDesc& object) {
   return {};
 }
 
-void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const Scene& scene,
-             const ObjectDesc& object) {
+// Counts of renderSceneBuildCounts.
+std::atomic<uint64_t> gGeometryBuilds{0}, gHostBvhBuilds{0}, gEnvironmentMapReads{0};
+
+void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const ObjectDesc& object) {
   HairModel model = loadHairObject(object);
-  const MaterialDesc& material = scene.materials[object.material];
-  if (material.useStrandColor && model.strandColor.empty())
-    throw InputError(object.where + ": material \"" + material.name +
-                     "\" has use_strand_color but the hair has no strand colours");
   // To world space first: the split compares lengths with the final radii.
   const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
   for (size_t i = 0; i < model.points.size(); ++i) {
@@ -46,20 +46,38 @@ void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const S
   if (merged.strandFirstPoint.empty()) merged.strandFirstPoint.push_back(0);
   merged.points.insert(merged.points.end(), model.points.begin(), model.points.end());
   merged.radii.insert(merged.radii.end(), model.radii.begin(), model.radii.end());
+  HairObjectStrands strands;
+  strands.object = objectIndex;
+  strands.strandColor = model.strandColor;
   for (size_t strand = 0; strand < model.strandCount(); ++strand) {
     merged.strandFirstPoint.push_back(pointBase + model.strandFirstPoint[strand + 1]);
+    strands.strandSegments.push_back(model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand] - 1);
+  }
+  out.hairObjects.push_back(std::move(strands));
+}
+
+// One record per segment of `strands`, with the absorption of the object's
+// material (or of each strand's colour).
+void addHairShading(std::vector<HairShadingRecord>& shading, const Scene& scene, const HairObjectStrands& strands) {
+  if (strands.object >= scene.objects.size() || scene.objects[strands.object].type != ObjectType::Hair)
+    throw std::invalid_argument("buildRenderShading: the geometry was not built from this scene's objects");
+  const ObjectDesc& object = scene.objects[strands.object];
+  const MaterialDesc& material = scene.materials[object.material];
+  if (material.useStrandColor && strands.strandColor.empty())
+    throw InputError(object.where + ": material \"" + material.name +
+                     "\" has use_strand_color but the hair has no strand colours");
+  for (size_t strand = 0; strand < strands.strandSegments.size(); ++strand) {
     glm::dvec3 sigmaA = material.sigmaA;
     if (material.useStrandColor) {
       // The colour inversion needs reflectances in (0, 1]; .hair colours may be 0.
-      glm::dvec3 color = glm::clamp(glm::dvec3(model.strandColor[strand]), glm::dvec3(1e-3), glm::dvec3(1));
+      glm::dvec3 color = glm::clamp(glm::dvec3(strands.strandColor[strand]), glm::dvec3(1e-3), glm::dvec3(1));
       sigmaA = sigmaAFromSource(AbsorptionSource::Color, color, material.betaN, object.where + ": strand colour");
     }
-    const size_t segments = model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand] - 1;
-    for (size_t k = 0; k < segments; ++k) shading.push_back(HairShadingRecord{glm::vec3(sigmaA), object.material});
+    shading.insert(shading.end(), strands.strandSegments[strand], HairShadingRecord{glm::vec3(sigmaA), object.material});
   }
 }
 
-void addMesh(RenderScene& out, const ObjectDesc& object) {
+void addMesh(RenderGeometry& out, const ObjectDesc& object) {
   TriangleMesh mesh = loadObjFile(object.file);
   for (const glm::uvec3& tri : mesh.triangles) {
     TriangleRecord r{};
@@ -72,6 +90,7 @@ void addMesh(RenderScene& out, const ObjectDesc& object) {
 }
 
 RgbImage loadEnvironmentImage(const std::string& path) {
+  ++gEnvironmentMapReads;
   RgbImage image = readExr(path).image;
   for (size_t i = 0; i < image.pixels.size(); ++i)
     if (!(std::isfinite(image.pixels[i].x) && std::isfinite(image.pixels[i].y) && std::isfinite(image.pixels[i].z)))
@@ -151,23 +170,34 @@ LightRecord directionalLightRecord(const LightDesc& light) {
   return r;
 }
 
-RenderScene buildRenderScene(const Scene& scene) {
-  RenderScene out;
+RenderGeometry buildRenderGeometry(const Scene& scene) {
+  ++gGeometryBuilds;
+  RenderGeometry out;
   HairModel merged;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectDesc& object = scene.objects[i];
+    if (object.type == ObjectType::Hair) addHair(merged, out, uint32_t(i), object);
+    else if (object.type == ObjectType::Mesh) addMesh(out, object);
+  }
+  const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                 [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
+  out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
+  out.curveFlattening = scene.integrator.curveFlattening;
+  return out;
+}
+
+RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geometry, const RenderShading* previous) {
+  RenderShading out;
   for (const MaterialDesc& m : scene.materials) out.materials.push_back(materialRecord(m));
+  for (const HairObjectStrands& strands : geometry.hairObjects) addHairShading(out.hairShading, scene, strands);
   for (const ObjectDesc& object : scene.objects) {
-    if (object.type == ObjectType::Hair) {
-      addHair(merged, out.hairShading, scene, object);
-    } else if (object.type == ObjectType::Mesh) {
-      addMesh(out, object);
-    } else {
-      SphereRecord s{};
-      s.center = glm::vec3(object.center);
-      s.radius = float(object.radius);
-      s.material = object.material;
-      s.light = f32::NO_LIGHT;
-      out.spheres.push_back(s);
-    }
+    if (object.type != ObjectType::Sphere) continue;
+    SphereRecord s{};
+    s.center = glm::vec3(object.center);
+    s.radius = float(object.radius);
+    s.material = object.material;
+    s.light = f32::NO_LIGHT;
+    out.spheres.push_back(s);
   }
   for (const LightDesc& light : scene.lights) {
     LightRecord r{};
@@ -176,7 +206,12 @@ RenderScene buildRenderScene(const Scene& scene) {
     } else if (light.type == LightType::Environment) {
       r.type = light.mapFile.empty() ? f32::LIGHT_ENVIRONMENT : f32::LIGHT_ENVIRONMENT_MAP;
       r.radiance = glm::vec3(light.radiance);
-      if (!light.mapFile.empty()) out.environment = buildEnvironmentMap(loadEnvironmentImage(light.mapFile));
+      if (!light.mapFile.empty()) {
+        out.environment = previous && previous->environmentFile == light.mapFile
+                              ? previous->environment
+                              : buildEnvironmentMap(loadEnvironmentImage(light.mapFile));
+        out.environmentFile = light.mapFile;
+      }
     } else {
       r.type = f32::LIGHT_SPHERE;
       r.radiance = glm::vec3(light.radiance);
@@ -190,12 +225,39 @@ RenderScene buildRenderScene(const Scene& scene) {
     }
     out.lights.push_back(r);
   }
-  const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                 [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
-  out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
-  out.curveFlattening = scene.integrator.curveFlattening;
-  out.hairBvh = buildLbvh(curveView(out.hairCurves));
   return out;
+}
+
+RenderScene buildRenderScene(const Scene& scene) {
+  RenderScene out;
+  out.geometry = buildRenderGeometry(scene);
+  out.shading = buildRenderShading(scene, out.geometry);
+  return out;
+}
+
+RenderSceneBuildCounts renderSceneBuildCounts() {
+  return {gGeometryBuilds.load(), gHostBvhBuilds.load(), gEnvironmentMapReads.load()};
+}
+
+LazyBvh::LazyBvh(const LazyBvh& other) {
+  const std::lock_guard<std::mutex> lock(other.mutex_);
+  bvh_ = other.bvh_;
+}
+
+LazyBvh& LazyBvh::operator=(const LazyBvh& other) {
+  if (this == &other) return *this;
+  std::scoped_lock lock(mutex_, other.mutex_);
+  bvh_ = other.bvh_;
+  return *this;
+}
+
+const Bvh& LazyBvh::get(const HairCurves& curves) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!bvh_) {
+    ++gHostBvhBuilds;
+    bvh_ = buildLbvh(curveView(curves));
+  }
+  return *bvh_;
 }
 
 namespace {
@@ -208,27 +270,32 @@ uint64_t bytesOf(const std::vector<T>& values) {
 }  // namespace
 
 uint64_t RenderScene::recordBytes() const {
-  return bytesOf(hairCurves.pointRadius) + bytesOf(hairCurves.segmentFirstPoint) + bytesOf(hairBvh.nodes) +
-         bytesOf(hairShading) + bytesOf(spheres) + bytesOf(triangles) + bytesOf(lights) + bytesOf(materials) +
-         bytesOf(environment.texels) + bytesOf(environment.rowCdf) + bytesOf(environment.columnCdf);
+  const RenderGeometry& g = geometry;
+  const RenderShading& s = shading;
+  return bytesOf(g.hairCurves.pointRadius) + bytesOf(g.hairCurves.segmentFirstPoint) + bytesOf(g.hostBvh().nodes) +
+         bytesOf(s.hairShading) + bytesOf(s.spheres) + bytesOf(g.triangles) + bytesOf(s.lights) +
+         bytesOf(s.materials) + bytesOf(s.environment.texels) + bytesOf(s.environment.rowCdf) +
+         bytesOf(s.environment.columnCdf);
 }
 
 RenderSceneView RenderScene::view() const {
+  const RenderGeometry& g = geometry;
+  const RenderShading& s = shading;
   RenderSceneView v{};
-  v.hair = makeBvhView(hairBvh, curveView(hairCurves, curveFlattening));
-  v.hairShading = hairShading.data();
-  v.sphereCount = uint32_t(spheres.size());
-  v.spheres = spheres.data();
-  v.triangleCount = uint32_t(triangles.size());
-  v.triangles = triangles.data();
-  v.lightCount = uint32_t(lights.size());
-  v.lights = lights.data();
-  v.materials = materials.data();
-  v.environmentWidth = environment.width;
-  v.environmentHeight = environment.height;
-  v.environmentTexels = environment.texels.data();
-  v.environmentRowCdf = environment.rowCdf.data();
-  v.environmentColumnCdf = environment.columnCdf.data();
+  v.hair = makeBvhView(g.hostBvh(), curveView(g.hairCurves, g.curveFlattening));
+  v.hairShading = s.hairShading.data();
+  v.sphereCount = uint32_t(s.spheres.size());
+  v.spheres = s.spheres.data();
+  v.triangleCount = uint32_t(g.triangles.size());
+  v.triangles = g.triangles.data();
+  v.lightCount = uint32_t(s.lights.size());
+  v.lights = s.lights.data();
+  v.materials = s.materials.data();
+  v.environmentWidth = s.environment.width;
+  v.environmentHeight = s.environment.height;
+  v.environmentTexels = s.environment.texels.data();
+  v.environmentRowCdf = s.environment.rowCdf.data();
+  v.environmentColumnCdf = s.environment.columnCdf.data();
   return v;
 }
 

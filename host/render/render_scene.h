@@ -1,8 +1,19 @@
 // A loaded scene turned into the flat records the shared path tracer reads
-// (render/scene_records.h): hair of every object merged and transformed to
-// world space under one LBVH, spheres, triangles, lights and materials.
+// (math/scene_records.h), in two parts that change at different rates:
+// - RenderGeometry: what the files and generators make (hair of every
+//   object merged and transformed to world space as curves, mesh
+//   triangles), built once; the host LBVH over the hair only when a CPU
+//   renderer first asks for it (the GPU renderer builds its own on the
+//   device).
+// - RenderShading: materials, lights, the spheres, per-segment hair
+//   absorption and the environment map's tables, rebuilt from the scene
+//   description on a look-development edit without touching the geometry.
 #pragma once
 
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "geometry/cubic_curves.h"
@@ -28,26 +39,89 @@ struct EnvironmentMap {
 // light gets width 0 (it emits nothing).
 EnvironmentMap buildEnvironmentMap(const RgbImage& image);
 
-struct RenderScene {
+// The strands one hair object added to the merged curves, in order: what
+// the per-segment absorption is computed from.
+struct HairObjectStrands {
+  uint32_t object = 0;                      // index into Scene::objects
+  std::vector<uint32_t> strandSegments;     // segments of each strand (after splitting)
+  std::vector<glm::vec3> strandColor;       // the file's colour of each strand, or empty
+};
+
+// The host LBVH of some curves, built on first use (thread-safe); a copy
+// takes the built tree along, if any.
+class LazyBvh {
+ public:
+  LazyBvh() = default;
+  LazyBvh(const LazyBvh& other);
+  LazyBvh& operator=(const LazyBvh& other);
+
+  const Bvh& get(const HairCurves& curves) const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::optional<Bvh> bvh_;
+};
+
+struct RenderGeometry {
   // Hair of every object, in the scene's curve mode (one for all hair).
   HairCurves hairCurves{CurveMode::Linear, {}, {}};
   CurveFlattening curveFlattening;
-  Bvh hairBvh;
-  std::vector<HairShadingRecord> hairShading;  // one per segment
-  std::vector<SphereRecord> spheres;           // objects, then sphere lights
+  std::vector<HairObjectStrands> hairObjects;
   std::vector<TriangleRecord> triangles;
+
+  // The LBVH of hairCurves, built at the first call; hairCurves must not
+  // change after it.
+  const Bvh& hostBvh() const { return hostBvh_.get(hairCurves); }
+
+ private:
+  LazyBvh hostBvh_;
+};
+
+struct RenderShading {
+  std::vector<HairShadingRecord> hairShading;  // one per segment of the geometry's hair
+  // Objects' spheres, then the sphere lights': a sphere light's centre is a
+  // light parameter, and spheres need no acceleration structure.
+  std::vector<SphereRecord> spheres;
   std::vector<LightRecord> lights;
   std::vector<MaterialRecord> materials;
   EnvironmentMap environment;
+  std::string environmentFile;  // the EXR `environment` was built from; empty for none
+};
 
+struct RenderScene {
+  RenderGeometry geometry;
+  RenderShading shading;
+
+  // For the CPU renderer: builds the host BVH if it is not built yet.
   RenderSceneView view() const;
-  // Bytes of the records the renderers read (curves, BVH, shading, lights, ...).
+  // Bytes of the records the CPU renderer reads (curves, BVH, shading,
+  // lights, ...); builds the host BVH if it is not built yet.
   uint64_t recordBytes() const;
 };
 
 // Loads the hair and mesh files and runs the generators. Throws InputError
-// for bad files or a use_strand_color material on hair without colours.
+// for bad files.
+RenderGeometry buildRenderGeometry(const Scene& scene);
+
+// The shading of `scene` on `geometry` (built from a scene with the same
+// objects; std::invalid_argument otherwise). The environment map's tables
+// are taken from `previous` when it was built from the same map file, else
+// the file is read. Throws InputError for a bad map file or a
+// use_strand_color material on hair without colours.
+RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geometry,
+                                 const RenderShading* previous = nullptr);
+
+// buildRenderGeometry, then buildRenderShading on it.
 RenderScene buildRenderScene(const Scene& scene);
+
+// How often this process has run the costly steps above (all threads), so
+// tests can check that a shading edit runs none of them.
+struct RenderSceneBuildCounts {
+  uint64_t geometry = 0;          // buildRenderGeometry: file loads, generators, curves
+  uint64_t hostBvh = 0;           // host LBVH builds
+  uint64_t environmentMaps = 0;   // environment map files read
+};
+RenderSceneBuildCounts renderSceneBuildCounts();
 
 // The radiance of a directional light: its irradiance for a delta light,
 // else E / (pi sin^2 theta_max), the uniform radiance over its cone whose
