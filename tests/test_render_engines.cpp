@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include "math/precision.h"
@@ -34,6 +35,9 @@ struct Engine {
   uint32_t furnaceSpp;
   uint32_t furnaceMapSpp;
 };
+
+// gtest names the parameter in test listings by this, not by its bytes.
+void PrintTo(const Engine& engine, std::ostream* out) { *out << engine.name; }
 
 // The GPU gets a Vulkan context with the validation layer on, and fails if
 // the layer reported anything; the CPU engines need no device.
