@@ -5,7 +5,8 @@
 #   std::span<const uint32_t> hairvk::embeddedShader(std::string_view stem);
 # An entry kernel.comp+MACRO is a variant of the kernel compiled with MACRO
 # defined, embedded as stem__macro (lower case), e.g.
-# shaders/trace_rays.comp+MODEL_ARRAYS_BY_ADDRESS is "trace_rays__model_arrays_by_address".
+# shaders/trace_rays.comp+MODEL_ARRAYS_BY_ADDRESS is "trace_rays__model_arrays_by_address",
+# shaders/trace_rays.comp+MODEL_READS_TEXEL "trace_rays__model_reads_texel".
 # The binary never reads shaders from disk.
 #
 # This file is also the embedding step itself, run as

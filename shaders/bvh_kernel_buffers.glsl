@@ -105,14 +105,15 @@ BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
 
 #ifdef BVH_NODES_BINDING
 // Read as four uvec4 words (BvhNodeRecord's layout): vector loads, much
-// faster than the member-by-member loads of the struct on lavapipe.
-MODEL_ARRAY(BVH_NODES_BINDING, readonly, uvec4, nodeWords)
+// faster than the member-by-member loads of the struct on lavapipe; texel
+// fetches in a MODEL_READS_TEXEL build (model_arrays.glsl).
+MODEL_WORD_ARRAY(BVH_NODES_BINDING, nodeWord)
 
 BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  uvec4 header = nodeWords.at[4u * nodeIndex];
-  uvec4 quantLo = nodeWords.at[4u * nodeIndex + 1u];
-  uvec4 quantHi = nodeWords.at[4u * nodeIndex + 2u];
-  uvec4 child = nodeWords.at[4u * nodeIndex + 3u];
+  uvec4 header = nodeWord(4u * nodeIndex);
+  uvec4 quantLo = nodeWord(4u * nodeIndex + 1u);
+  uvec4 quantHi = nodeWord(4u * nodeIndex + 2u);
+  uvec4 child = nodeWord(4u * nodeIndex + 3u);
   BvhWideNode node;
   node.origin = uintBitsToFloat(header.xyz);
   node.scaleExponents = header.w;

@@ -28,6 +28,56 @@
 #else
 #define MODEL_ARRAY(bindingIndex, qualifier, Element, name) \
   layout(std430, binding = bindingIndex) qualifier buffer name##Elements { Element at[]; } name;
+
+// Arrays of uvec4 words that traversals read inside their loop (the wide
+// nodes): MODEL_WORD_ARRAY(binding, name) at global scope, then name(i).
+// llvmpipe compiles a storage-buffer load there as a loop over the SIMD
+// lanes with a branch and a bounds check per lane and component, but a
+// texel fetch as vector loads and a transpose (docs/performance.md). So the
+// traversal kernels are also built with MODEL_READS_TEXEL
+// (kernel.comp+MODEL_READS_TEXEL), which reads these arrays as uniform
+// texel buffers of RGBA32UI texels; the host picks that build per device
+// (vk::ModelReads, host/geometry/gpu_lbvh.h lbvhModelReads). It lifts the
+// storage-buffer range too (maxTexelBufferElements texels), but the build
+// still writes the arrays as storage buffers, so it takes bound arrays.
+#ifdef MODEL_READS_TEXEL
+#ifdef MODEL_ARRAYS_BY_ADDRESS
+#error "MODEL_READS_TEXEL reads bound model arrays; no variant combines it with MODEL_ARRAYS_BY_ADDRESS"
+#endif
+#define MODEL_WORD_ARRAY(bindingIndex, name)                         \
+  layout(binding = bindingIndex) uniform usamplerBuffer name##Texels; \
+  uvec4 name(uint index) { return texelFetch(name##Texels, int(index)); }
+#else
+#define MODEL_WORD_ARRAY(bindingIndex, name)             \
+  MODEL_ARRAY(bindingIndex, readonly, uvec4, name##Words) \
+  uvec4 name(uint index) { return name##Words.at[index]; }
+#endif
+
+#endif
+
+
+// Arrays of uvec4 words that traversals read inside their loop (the wide
+// nodes): MODEL_WORD_ARRAY(binding, name) at global scope, then name(i).
+// llvmpipe compiles a storage-buffer load there as a loop over the SIMD
+// lanes with a branch and a bounds check per lane and component, but a
+// texel fetch as vector loads and a transpose (docs/performance.md). So the
+// traversal kernels are also built with MODEL_READS_TEXEL
+// (kernel.comp+MODEL_READS_TEXEL), which reads these arrays as uniform
+// texel buffers of RGBA32UI texels; the host picks that build per device
+// (vk::ModelReads, host/geometry/gpu_lbvh.h lbvhModelReads). It lifts the
+// storage-buffer range too (maxTexelBufferElements texels), but the build
+// still writes the arrays as storage buffers, so it takes bound arrays.
+#ifdef MODEL_READS_TEXEL
+#ifdef MODEL_ARRAYS_BY_ADDRESS
+#error "MODEL_READS_TEXEL reads bound model arrays; no variant combines it with MODEL_ARRAYS_BY_ADDRESS"
+#endif
+#define MODEL_WORD_ARRAY(bindingIndex, name)                         \
+  layout(binding = bindingIndex) uniform usamplerBuffer name##Texels; \
+  uvec4 name(uint index) { return texelFetch(name##Texels, int(index)); }
+#else
+#define MODEL_WORD_ARRAY(bindingIndex, name)             \
+  MODEL_ARRAY(bindingIndex, readonly, uvec4, name##Words) \
+  uvec4 name(uint index) { return name##Words.at[index]; }
 #endif
 
 #endif

@@ -70,6 +70,28 @@ TEST(BenchTraceCommand, ModelArraysChoiceRunsAndIsNamed) {
   EXPECT_NE(bad.err.find("--model-arrays"), std::string::npos) << bad.err;
 }
 
+// --model-reads picks the traversal build that reads nodes as texels or
+// from storage buffers (shaders/model_arrays.glsl MODEL_WORD_ARRAY); auto,
+// on lavapipe (a CPU device), takes texels; texels by address is refused.
+TEST(BenchTraceCommand, ModelReadsChoiceRunsAndIsNamed) {
+  for (const auto& [value, named] : {std::pair{"texel", "nodes read as texels"},
+                                     std::pair{"storage", "nodes read as storage buffers"},
+                                     std::pair{"auto", "nodes read as texels"}}) {
+    const RunResult r = benchTrace({"--model-reads", value, "--curve", "linear"});
+    ASSERT_EQ(r.status, 0) << value << ": " << r.err;
+    EXPECT_NE(r.out.find(std::string(named) + " (--model-reads"), std::string::npos) << value << ":\n" << r.out;
+  }
+  const RunResult byAddress = benchTrace({"--model-reads", "auto", "--model-arrays", "address", "--curve", "linear"});
+  ASSERT_EQ(byAddress.status, 0) << byAddress.err;
+  EXPECT_NE(byAddress.out.find("nodes read as storage buffers (--model-reads"), std::string::npos) << byAddress.out;
+  const RunResult both = benchTrace({"--model-reads", "texel", "--model-arrays", "address"});
+  EXPECT_EQ(both.status, 2) << both.err;
+  EXPECT_NE(both.err.find("--model-reads texel"), std::string::npos) << both.err;
+  const RunResult bad = benchTrace({"--model-reads", "uniform"});
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--model-reads"), std::string::npos) << bad.err;
+}
+
 TEST(BenchTraceCommand, BadCubicDepthExits2NamingTheFlag) {
   for (const char* value : {"0", "11", "-1", "2.5", "deep", ""}) {
     const RunResult r = benchTrace({"--cubic-depth", value});

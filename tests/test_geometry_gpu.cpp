@@ -130,6 +130,13 @@ std::vector<TraceRay> testRays(const HairCurves& curves, uint32_t cameraSide, si
 }
 
 // Device hits are the CPU's, bit for bit (same float math, same tree).
+bool sameBytes(const Bvh& a, const Bvh& b) {
+  return a.nodes.size() == b.nodes.size() &&
+         std::equal(reinterpret_cast<const std::byte*>(a.nodes.data()),
+                    reinterpret_cast<const std::byte*>(a.nodes.data()) + a.nodes.size() * sizeof(BvhNodeRecord),
+                    reinterpret_cast<const std::byte*>(b.nodes.data()));
+}
+
 void expectSameHits(const std::vector<TraceHit>& gpu, const std::vector<TraceHit>& cpu, const char* what) {
   ASSERT_EQ(gpu.size(), cpu.size());
   for (size_t i = 0; i < cpu.size(); ++i) {
@@ -330,6 +337,72 @@ TEST_F(GpuGeometryTest, TraceByAddressMatchesCpu) {
     expectSameHits(traceOnGpu(ctx(), gpuBvh, bounces, TraceMode::ClosestHit),
                    traceOnCpu(view, bounces, TraceMode::ClosestHit), "bounce");
   }
+}
+
+// The two ways the traversal reads nodes (vk::ModelReads: storage buffer,
+// or the MODEL_READS_TEXEL build's texel buffer) over trees built each way:
+// the trees are the CPU's bytes, and the hits, closest, any and bounce, are
+// the CPU traversal's and each other's, linear and cubic: 20,000 rays and
+// their bounces on a 16,000-segment fur ball (seed 52).
+TEST_F(GpuGeometryTest, TraceByTexelAndStorageReadsMatchCpuAndEachOther) {
+  const HairModel model = generateFurBall(test::testModelParams(2000, 9));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    const HairCurves curves = makeHairCurves(model, mode);
+    const Bvh cpuBvh = buildLbvh(curveView(curves));
+    const BvhView view = makeBvhView(cpuBvh, curveView(curves));
+    const std::vector<TraceRay> rays = testRays(curves, 64, 20000, 52);
+    const std::vector<TraceHit> cpuHits = traceOnCpu(view, rays, TraceMode::ClosestHit);
+    EXPECT_GT(std::count_if(cpuHits.begin(), cpuHits.end(), [](const TraceHit& hit) { return hit.hit(); }), 1000);
+    const std::vector<TraceRay> bounces = randomBounceRays(rays, cpuHits, 52);
+    const std::vector<TraceHit> cpuBounceHits = traceOnCpu(view, bounces, TraceMode::ClosestHit);
+    std::vector<std::vector<TraceHit>> anyHitsByReads;
+    for (vk::ModelReads reads : {vk::ModelReads::Storage, vk::ModelReads::Texel}) {
+      SCOPED_TRACE(vk::modelReadsName(reads));
+      const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, vk::ModelArrays::Bound, reads);
+      ASSERT_EQ(gpuBvh.modelReads, reads);
+      EXPECT_EQ(gpuBvh.nodes.texelView() != VK_NULL_HANDLE, reads == vk::ModelReads::Texel);
+      ASSERT_TRUE(sameBytes(gpuBvh.download(), cpuBvh));
+      expectSameHits(traceOnGpu(ctx(), gpuBvh, rays, TraceMode::ClosestHit), cpuHits, "closest");
+      anyHitsByReads.push_back(traceOnGpu(ctx(), gpuBvh, rays, TraceMode::AnyHit));
+      expectAnyHitsAgree(curves, rays, anyHitsByReads.back(), cpuHits);
+      expectSameHits(traceOnGpu(ctx(), gpuBvh, bounces, TraceMode::ClosestHit), cpuBounceHits, "bounce");
+    }
+    // Any hit is the first found: the same order of visits finds the same.
+    expectSameHits(anyHitsByReads[1], anyHitsByReads[0], "any hit, texel vs storage");
+  }
+}
+
+// Texel reads of trees too small for the build (uploaded from the CPU) and
+// of the empty tree, whose node buffer is the smallest one (one texel).
+TEST_F(GpuGeometryTest, TraceTinyTreesByTexelReads) {
+  for (uint32_t points : {1u, 2u, 3u}) {  // 0, 1 and 2 segments
+    const GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), makeHairCurves(test::lineModel(points), CurveMode::Linear), nullptr,
+                                         vk::ModelArrays::Bound, vk::ModelReads::Texel);
+    TraceRay ray;
+    ray.origin = glm::vec3(0.5f, 0.0f, -3.0f);
+    ray.dir = glm::vec3(0.0f, 0.0f, 1.0f);
+    const std::vector<TraceHit> hits = traceOnGpu(ctx(), gpuBvh, std::span(&ray, 1), TraceMode::ClosestHit);
+    EXPECT_EQ(hits[0].hit(), points >= 2) << points;
+  }
+}
+
+// Texel reads on CPU devices with bound arrays, where they measured faster;
+// storage reads by address and on GPUs; no build takes both texel reads
+// and arrays by address.
+TEST_F(GpuGeometryTest, ModelReadsFollowTheDeviceKind) {
+  vk::DeviceInfo device;
+  device.type = VK_PHYSICAL_DEVICE_TYPE_CPU;
+  EXPECT_EQ(lbvhModelReads(device, vk::ModelArrays::Bound), vk::ModelReads::Texel);
+  EXPECT_EQ(lbvhModelReads(device, vk::ModelArrays::ByAddress), vk::ModelReads::Storage);
+  for (VkPhysicalDeviceType type : {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU}) {
+    device.type = type;
+    EXPECT_EQ(lbvhModelReads(device, vk::ModelArrays::Bound), vk::ModelReads::Storage);
+  }
+  EXPECT_THROW(vk::kernelVariant("trace_rays", vk::ModelArrays::ByAddress, vk::ModelReads::Texel),
+               std::invalid_argument);
+  const HairCurves curves = makeHairCurves(test::lineModel(3), CurveMode::Linear);
+  EXPECT_THROW(buildLbvhOnGpu(ctx(), curves, nullptr, vk::ModelArrays::ByAddress, vk::ModelReads::Texel),
+               std::invalid_argument);
 }
 
 TEST_F(GpuGeometryTest, TraceEmptyAndTinyTrees) {

@@ -192,6 +192,34 @@ TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
 // (shaders/model_arrays.glsl) run the same math on the same data as those
 // that bind them: the films are bit for bit the same, for linear (furball)
 // and cubic (curly_dark) hair, a BVH built each way.
+// The extension and shadow kernels read the BVH's nodes as texels or from
+// a storage buffer (vk::ModelReads): the same math on the same nodes, so
+// the films are bit for bit the same, linear and cubic hair.
+TEST_F(GpuRendererTest, ModelReadsTexelAndStorageRenderTheSameFilm) {
+  for (const char* name : {"furball", "curly_dark"}) {
+    const Scene scene = smallScene(name, 24);
+    const RenderScene renderScene = buildRenderScene(scene);
+    auto render = [&](vk::ModelReads reads) {
+      GpuRenderOptions options;
+      options.spp = 2;
+      options.settings.modelArrays = vk::ModelArrays::Bound;
+      options.settings.modelReads = reads;
+      return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options);
+    };
+    const GpuRender storage = render(vk::ModelReads::Storage), texel = render(vk::ModelReads::Texel);
+    EXPECT_EQ(storage.modelReads, vk::ModelReads::Storage);
+    EXPECT_EQ(texel.modelReads, vk::ModelReads::Texel);
+    ASSERT_EQ(storage.film.sum.size(), texel.film.sum.size());
+    size_t differing = 0, lit = 0;
+    for (size_t i = 0; i < storage.film.sum.size(); ++i) {
+      differing += storage.film.sum[i] != texel.film.sum[i] || storage.film.sumSquares[i] != texel.film.sumSquares[i];
+      lit += storage.film.sum[i] != glm::dvec3(0);
+    }
+    EXPECT_EQ(differing, 0u) << name;
+    EXPECT_GT(lit, storage.film.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+  }
+}
+
 TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {
   if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
   for (const char* name : {"furball", "curly_dark"}) {

@@ -2,6 +2,7 @@
 // here), with the validation layer on.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
@@ -258,6 +259,35 @@ TEST_F(VulkanTest, AddressedBuffersBindOnlyToKernelsReadingByAddress) {
   });
   EXPECT_EQ(message, "kernel 'selftest_saxpy' binds buffer 'addressed x', which is read by address, but reads its model "
                      "arrays bound");
+}
+
+// A kernel's texel bindings take only StorageAndTexel buffers (their
+// texel view), refused by name before submission otherwise; such a buffer
+// is a whole number of RGBA32UI texels and still a storage buffer.
+TEST_F(VulkanTest, TexelBindingsTakeOnlyBuffersWithTexelViews) {
+  // The traversal built to read its nodes (binding 0) as texels.
+  const std::span<const uint32_t> spirv = embeddedShader("trace_rays__model_reads_texel");
+  constexpr uint32_t kTracePushBytes = 12;
+  Kernel trace(ctx(), "trace_rays", spirv, 5, kTracePushBytes, {{0, 64}}, ModelArrays::Bound, {0});
+  EXPECT_TRUE(trace.texelBinding(0));
+  EXPECT_FALSE(trace.texelBinding(1));
+  EXPECT_THROW(Kernel(ctx(), "past its bindings", spirv, 5, kTracePushBytes, {}, ModelArrays::Bound, {5}),
+               std::invalid_argument);
+  Buffer texels(ctx(), "texels", 32, MemoryKind::DeviceLocal, BufferUsage::StorageAndTexel), x(ctx(), "x", 16);
+  EXPECT_NE(texels.texelView(), VK_NULL_HANDLE);
+  EXPECT_EQ(x.texelView(), VK_NULL_HANDLE);
+  const std::vector<float> values{1, 2, 3, 4, 5, 6, 7, 8};
+  texels.upload(values);
+  EXPECT_EQ(texels.download<float>(8), values);
+  const std::string message =
+      errorMessage([&] { Buffer(ctx(), "odd texels", 20, MemoryKind::DeviceLocal, BufferUsage::StorageAndTexel); });
+  EXPECT_EQ(message, "buffer 'odd texels' of 20 bytes is read as texels of 16 bytes, so needs a multiple of that");
+  const std::array<uint32_t, 3> push{0, 0, 0};
+  const std::string refused = errorMessage([&] {
+    ctx().run([&](CommandList& cmd) { cmd.dispatch(trace, {&x, &x, &x, &x, &x}, pushConstants(push), 1); });
+  });
+  EXPECT_EQ(refused, "kernel 'trace_rays' reads buffer 'x' as texels, but it has no texel view "
+                     "(BufferUsage::StorageAndTexel)");
 }
 
 TEST(VulkanCore, GroupCountRoundsUp) {

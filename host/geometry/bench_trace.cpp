@@ -87,11 +87,10 @@ TimedTree buildTree(TreeKind tree, const BvhView& curves) {
 // same curves.
 GpuBvh withNodes(vk::Context& ctx, GpuBvh lbvh, const Bvh& tree) {
   vk::Buffer nodes(ctx, "bvh nodes", tree.nodes.size() * sizeof(BvhNodeRecord), vk::MemoryKind::DeviceLocal,
-                   lbvh.modelArrays == vk::ModelArrays::ByAddress ? vk::BufferUsage::Addressed
-                                                                  : vk::BufferUsage::Storage);
+                   lbvhNodeUsage(lbvh.modelArrays, lbvh.modelReads));
   nodes.upload(tree.nodes);
   return GpuBvh{lbvh.segmentCount, uint32_t(tree.nodes.size()), lbvh.curveMode, lbvh.modelArrays,
-                lbvh.flattening,   std::move(nodes),            std::move(lbvh.pointRadius),
+                lbvh.modelReads,   lbvh.flattening,   std::move(nodes),            std::move(lbvh.pointRadius),
                 std::move(lbvh.segmentFirstPoint)};
 }
 
@@ -219,10 +218,12 @@ struct ModelResult {
   double sahBuildMs = 0;          // --stats only
   DivergenceRow cameraDivergence, bounceDivergence;  // --stats only
   vk::ModelArrays modelArrays;  // how the device's kernels read nodes and points
+  vk::ModelReads modelReads;    // ... and whether nodes as texels
 };
 
 ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode, CurveFlattening flattening,
-                       uint32_t seed, TreeKind tree, bool stats, std::optional<vk::ModelArrays> arrays) {
+                       uint32_t seed, TreeKind tree, bool stats, std::optional<vk::ModelArrays> arrays,
+                       std::optional<vk::ModelReads> reads) {
   ModelResult result;
   result.name = model.name;
   result.mode = mode;
@@ -231,8 +232,9 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   result.segments = curves.segmentCount();
 
   const TimedTree lbvh = buildTree(TreeKind::Lbvh, curvesOnly);
-  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages, arrays);
+  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages, arrays, reads);
   result.modelArrays = lbvhOnDevice.modelArrays;
+  result.modelReads = lbvhOnDevice.modelReads;
   lbvhOnDevice.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
   result.identical = sameTree(lbvhOnDevice.download(), lbvh.bvh);
@@ -341,9 +343,11 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
                 double(r.framed.radius), r.secondaryRays);
   }
   for (const ModelResult& r : results) {
-    std::printf("%s, %s: model arrays %s (--model-arrays auto|bound|address; device build and rays/s are theirs)\n",
+    std::printf("%s, %s: model arrays %s (--model-arrays auto|bound|address; device build and rays/s are theirs), "
+                "nodes read as %s (--model-reads auto|texel|storage; rays/s are theirs)\n",
                 r.name.c_str(), curveModeName(r.mode),
-                r.modelArrays == vk::ModelArrays::ByAddress ? "read by address" : "bound");
+                r.modelArrays == vk::ModelArrays::ByAddress ? "read by address" : "bound",
+                r.modelReads == vk::ModelReads::Texel ? "texels" : "storage buffers");
   }
 #ifdef HAIRVK_WITH_EMBREE
   printEmbreeTable(results, nameWidth);
@@ -381,7 +385,7 @@ int runBenchTraceCommand(const Args& args) {
   const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
   const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
                         {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance",
-                         "--tree", "--model-arrays"},
+                         "--tree", "--model-arrays", "--model-reads"},
                         {"--stats"});
   const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
   const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
@@ -407,6 +411,16 @@ int runBenchTraceCommand(const Args& args) {
       arraysChoice == "auto"    ? std::nullopt
       : arraysChoice == "bound" ? std::optional(vk::ModelArrays::Bound)
                                 : std::optional(vk::ModelArrays::ByAddress);
+  // auto: as the renderer, texels on a CPU device with bound arrays
+  // (lbvhModelReads); the others measure the two traversal builds.
+  const std::string readsChoice = options.choice("--model-reads", "auto", {"auto", "texel", "storage"});
+  const std::optional<vk::ModelReads> reads = readsChoice == "auto"    ? std::nullopt
+                                              : readsChoice == "texel" ? std::optional(vk::ModelReads::Texel)
+                                                                       : std::optional(vk::ModelReads::Storage);
+  if (reads == vk::ModelReads::Texel && arrays == vk::ModelArrays::ByAddress) {
+    throw InputError("bench trace: --model-reads texel reads bound model arrays; it cannot go with --model-arrays "
+                     "address");
+  }
 
   std::vector<BenchModel> models;
   if (!hasModel) {
@@ -426,7 +440,8 @@ int runBenchTraceCommand(const Args& args) {
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
     for (CurveMode mode : modes) {
-      results.push_back(benchModel(context, model, mode, flattening, seed, tree, options.has("--stats"), arrays));
+      results.push_back(
+          benchModel(context, model, mode, flattening, seed, tree, options.has("--stats"), arrays, reads));
     }
   }
   printTable(results, context.deviceInfo().name, flattening, tree, options.has("--stats"));

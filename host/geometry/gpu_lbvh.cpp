@@ -166,10 +166,12 @@ std::vector<LevelRecord> rootLevelRecords() {
 
 // The nodes of trees of fewer than two segments, which have no internal
 // node for the Karras pass to compute: buildLbvh's, uploaded as they are.
-vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, vk::ModelArrays arrays, uint32_t* nodeCount) {
+vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, vk::ModelArrays arrays, vk::ModelReads reads,
+                          uint32_t* nodeCount) {
   const Bvh bvh = buildLbvh(curveView(curves));
   *nodeCount = uint32_t(bvh.nodes.size());
-  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size(), arrays).nodes);
+  vk::Buffer nodes =
+      deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size(), arrays).nodes, lbvhNodeUsage(arrays, reads));
   nodes.upload(bvh.nodes);
   return nodes;
 }
@@ -208,6 +210,21 @@ vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segment
   return vk::ModelArrays::Bound;
 }
 
+vk::ModelReads lbvhModelReads(const vk::DeviceInfo& device, vk::ModelArrays arrays) {
+  return device.type == VK_PHYSICAL_DEVICE_TYPE_CPU && arrays == vk::ModelArrays::Bound ? vk::ModelReads::Texel
+                                                                                          : vk::ModelReads::Storage;
+}
+
+std::vector<uint32_t> traversalTexelBindings(vk::ModelReads reads, uint32_t nodesBinding) {
+  if (reads == vk::ModelReads::Texel) return {nodesBinding};
+  return {};
+}
+
+vk::BufferUsage lbvhNodeUsage(vk::ModelArrays arrays, vk::ModelReads reads) {
+  if (arrays == vk::ModelArrays::ByAddress) return vk::BufferUsage::Addressed;
+  return reads == vk::ModelReads::Texel ? vk::BufferUsage::StorageAndTexel : vk::BufferUsage::Storage;
+}
+
 Bvh GpuBvh::download() const {
   Bvh bvh;
   bvh.nodes = nodes.download<BvhNodeRecord>(nodeCount);
@@ -215,7 +232,7 @@ Bvh GpuBvh::download() const {
 }
 
 GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages,
-                      std::optional<vk::ModelArrays> requestedArrays) {
+                      std::optional<vk::ModelArrays> requestedArrays, std::optional<vk::ModelReads> requestedReads) {
   if (curves.segmentCount() > std::numeric_limits<uint32_t>::max() / 2) {
     throw vk::VulkanError("GPU BVH build: " + std::to_string(curves.segmentCount()) +
                           " segments do not fit 31-bit leaf indices");
@@ -225,6 +242,10 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx);
   const vk::ModelArrays arrays =
       requestedArrays.value_or(lbvhModelArrays(limits, count, curves.pointRadius.size()));
+  const vk::ModelReads reads = requestedReads.value_or(lbvhModelReads(ctx.deviceInfo(), arrays));
+  if (arrays == vk::ModelArrays::ByAddress && reads == vk::ModelReads::Texel) {
+    throw std::invalid_argument("GPU BVH build: texel reads of the nodes need bound model arrays, not by address");
+  }
   const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size(), kMostWideNodes, arrays);
   vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, limits);
   vk::Buffer points = deviceBuffer(ctx, planned.pointRadius);
@@ -234,8 +255,8 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   if (stages) stages->clear();
   if (count < 2) {
     uint32_t nodeCount = 0;
-    vk::Buffer nodes = uploadTinyTree(ctx, curves, arrays, &nodeCount);
-    return GpuBvh{count, nodeCount, curveMode, arrays, CurveFlattening{}, std::move(nodes), std::move(points),
+    vk::Buffer nodes = uploadTinyTree(ctx, curves, arrays, reads, &nodeCount);
+    return GpuBvh{count, nodeCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(points),
                   std::move(firstPoints)};
   }
   requireSubgroupArithmetic(ctx);
@@ -312,7 +333,8 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   uint32_t wideCount = 0;
   wideIndex.download(&wideCount, sizeof(wideCount), uint64_t(binaryNodeCount) * 4);
-  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount, arrays).nodes);
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount, arrays).nodes,
+                                  lbvhNodeUsage(arrays, reads));
   const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
     cmd.dispatch(wideNodes, {&binaryNodes, &wideIndex, &nodes}, vk::pushConstants(binaryNodeCount),
                  groupsFor(ctx, binaryNodeCount, kElementLocalSize, "wide nodes"));
@@ -321,7 +343,7 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   timings.insert(timings.end(), encodeTimings.begin(), encodeTimings.end());
   if (stages) *stages = timings;
-  return GpuBvh{count, wideCount, curveMode, arrays, CurveFlattening{}, std::move(nodes), std::move(points),
+  return GpuBvh{count, wideCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(points),
                 std::move(firstPoints)};
 }
 

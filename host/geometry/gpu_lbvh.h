@@ -25,6 +25,9 @@ struct GpuBvh {
   // How kernels reach nodes and points: the variant of every kernel that
   // reads them must match (vk::kernelVariant).
   vk::ModelArrays modelArrays;
+  // How traversal kernels read the nodes (vk::kernelVariant): Texel needs
+  // Bound arrays, and then the nodes are a StorageAndTexel buffer.
+  vk::ModelReads modelReads;
   // How traversals flatten cubic curves; a traversal setting, free to
   // change after the build (boxes hold every flattening).
   CurveFlattening flattening;
@@ -69,19 +72,34 @@ LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, ui
 // maxStorageBufferRange, else Bound (descriptors are faster on lavapipe).
 vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount);
 
+// How the traversal kernels on `device` read the nodes of a BVH whose model
+// arrays are `arrays`: Texel on a CPU device (lavapipe: 2x-3x the rays/s of
+// storage reads, docs/performance.md) when the arrays are bound, Storage
+// otherwise (real GPUs: not measured yet, so the long-standing path).
+vk::ModelReads lbvhModelReads(const vk::DeviceInfo& device, vk::ModelArrays arrays);
+
+// The bindings a traversal kernel built for `reads` takes as texel buffers
+// (vk::Kernel's texelBindings), its nodes bound at `nodesBinding`.
+std::vector<uint32_t> traversalTexelBindings(vk::ModelReads reads, uint32_t nodesBinding);
+
+// The usage of the wide nodes' buffer that kernels built for `reads` bind.
+vk::BufferUsage lbvhNodeUsage(vk::ModelArrays arrays, vk::ModelReads reads);
+
 // Checks lbvhBuildBuffers against the device's limits (vk::checkMemoryPlan)
 // before it allocates anything, then runs the six passes of
 // shaders/bvh_build.glsl in two submissions (the
 // wide-node count is read back between them to size the node buffer); the
 // result is node-for-node what buildLbvh(curveView(curves)) builds.
 // `stages` gets each pass's device time (timestamps; empty without them).
-// `arrays` overrides lbvhModelArrays (tests compare the two ways). Throws
+// `arrays` overrides lbvhModelArrays and `reads` lbvhModelReads (tests
+// compare the ways; std::invalid_argument for ByAddress with Texel). Throws
 // vk::VulkanError naming the buffer when one would exceed a device limit
 // (maxMemoryAllocationSize; maxStorageBufferRange for the arrays still
 // bound, and for all on a device without bufferDeviceAddress), and when the
 // device lacks the subgroup operations the sort uses.
 GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr,
-                      std::optional<vk::ModelArrays> arrays = std::nullopt);
+                      std::optional<vk::ModelArrays> arrays = std::nullopt,
+                      std::optional<vk::ModelReads> reads = std::nullopt);
 
 // The build's sort pass on its own: a stable LSD radix sort of (key, value)
 // pairs, the same passes as radixSortPairs on the CPU.

@@ -29,14 +29,16 @@ TraceHit toTraceHit(const f32::CurveHit& hit) {
 
 std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<const TraceRay> rays, TraceMode mode,
                                  double* kernelMs) {
-  const vk::Kernel kernel(ctx, "trace_rays", embeddedShader(vk::kernelVariant("trace_rays", bvh.modelArrays)), 5,
+  // Binding 0, the nodes, is a texel buffer in the MODEL_READS_TEXEL build.
+  const vk::Kernel kernel(ctx, "trace_rays",
+                          embeddedShader(vk::kernelVariant("trace_rays", bvh.modelArrays, bvh.modelReads)), 5,
                           sizeof(TracePush),
                           {{0, kTraceLocalSize},
                            {1, mode == TraceMode::AnyHit ? 1u : 0u},
                            {2, bvh.curveMode},
                            {3, bvh.flattening.maxDepth},
                            {4, std::bit_cast<uint32_t>(bvh.flattening.tolerance)}},
-                          bvh.modelArrays);
+                          bvh.modelArrays, traversalTexelBindings(bvh.modelReads, 0));
   // Batches fit one storage-buffer range and one dispatch's workgroup count.
   const uint64_t byRange = ctx.limits().maxStorageBufferRange / sizeof(TraceRay);
   const uint64_t byGroups = uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kTraceLocalSize;

@@ -139,6 +139,7 @@ int runRenderCommand(const Args& allArgs) {
   uint64_t peakDeviceBytes = 0, plannedPeakDeviceBytes = 0;
   double longestDispatchMs = 0;
   uint32_t largestChunkPaths = 0;
+  std::string modelReads;  // GPU only: how the kernels read the BVH
   std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
   {
     StopOnSignal stopOnSignal;
@@ -175,6 +176,9 @@ int runRenderCommand(const Args& allArgs) {
       plannedPeakDeviceBytes = render.plannedPeakDeviceBytes;
       longestDispatchMs = render.longestDispatchMs;
       largestChunkPaths = render.largestChunkPaths;
+      modelReads = std::string(render.modelArrays == vk::ModelArrays::ByAddress ? "model arrays by address"
+                                                                                 : "model arrays bound") +
+                   ", nodes read as " + vk::modelReadsName(render.modelReads);
     }
   }
   if (tty) std::fputc('\n', stderr);
@@ -215,6 +219,7 @@ int runRenderCommand(const Args& allArgs) {
                   (unsigned long long)peakDeviceBytes, (unsigned long long)plannedPeakDeviceBytes);
       std::printf("longest dispatch %.3f ms (at most %u paths a dispatch; --pool bounds it)\n", longestDispatchMs,
                   largestChunkPaths);
+      std::printf("model reads     %s\n", modelReads.c_str());
     }
   }
   return 0;

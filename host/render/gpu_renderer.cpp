@@ -247,8 +247,9 @@ SceneFeatures sceneFeaturesOf(const RenderScene& scene) {
   return f;
 }
 
-GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, vk::ModelArrays arrays) {
-  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves, nullptr, arrays);
+GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, vk::ModelArrays arrays,
+                     std::optional<vk::ModelReads> reads) {
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.hairCurves, nullptr, arrays, reads);
   bvh.flattening = scene.curveFlattening;
   return bvh;
 }
@@ -284,7 +285,7 @@ struct GpuRenderer::State {
         integrator(integratorDesc),
         rounds(roundsFor(integratorDesc)),
         start(std::chrono::steady_clock::now()),
-        bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays)),
+        bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays, settings.modelReads)),
         features(settings.specialize ? sceneFeaturesOf(scene) : SceneFeatures{}),
         constants(deviceBuffer(context, buffers.constants)),
         hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.hairShading)),
@@ -311,9 +312,9 @@ struct GpuRenderer::State {
         chunkSums(deviceBuffer(context, buffers.chunkSums)),
         chunkSquaredDeviations(deviceBuffer(context, buffers.chunkSquaredDeviations)),
         generate(kernel("render_generate")),
-        extend(kernel("render_extend")),
+        extend(traversalKernel("render_extend")),
         shade(kernel("render_shade")),
-        connect(kernel("render_connect")),
+        connect(traversalKernel("render_connect")),
         accumulate(kernel("render_accumulate")) {
     // In the order of render_kernel_buffers.glsl (enum Binding).
     bindings = {&bvh.nodes, &bvh.pointRadius, &bvh.segmentFirstPoint, &constants, &hairShading, &spheres, &triangles,
@@ -335,13 +336,17 @@ struct GpuRenderer::State {
   // changes them.
   void buildKernels() {
     generate = kernel("render_generate");
-    extend = kernel("render_extend");
+    extend = traversalKernel("render_extend");
     shade = kernel("render_shade");
-    connect = kernel("render_connect");
+    connect = traversalKernel("render_connect");
     accumulate = kernel("render_accumulate");
   }
 
-  vk::Kernel kernel(const char* name) const {
+  // The extension and shadow kernels, which traverse the hair BVH, read its
+  // nodes as the BVH says (binding 0, a texel buffer for ModelReads::Texel).
+  vk::Kernel traversalKernel(const char* name) const { return kernel(name, bvh.modelReads); }
+
+  vk::Kernel kernel(const char* name, vk::ModelReads reads = vk::ModelReads::Storage) const {
     const f32::RenderSettings renderSettings = f32::settingsFor(integrator, settings.seed);
     const vk::Specialization specialization{{0, kRenderLocalSize},
                                             {1, bvh.curveMode},
@@ -353,8 +358,8 @@ struct GpuRenderer::State {
                                             {7, features.mask},
                                             {8, uint32_t(features.soleMaterialType)},
                                             {9, uint32_t(features.soleLightType)}};
-    return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays)), kBindingCount,
-                      sizeof(RenderPush), specialization, bvh.modelArrays);
+    return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays, reads)), kBindingCount,
+                      sizeof(RenderPush), specialization, bvh.modelArrays, traversalTexelBindings(reads, 0));
   }
 
   uint32_t pixelCount() const { return camera.width * camera.height; }
@@ -570,6 +575,8 @@ double GpuRenderer::longestDispatchMs() const { return state_->longestDispatchMs
 uint32_t GpuRenderer::largestChunkPaths() const { return state_->largestChunkPaths; }
 uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk(); }
 uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
+vk::ModelArrays GpuRenderer::modelArrays() const { return state_->bvh.modelArrays; }
+vk::ModelReads GpuRenderer::modelReads() const { return state_->bvh.modelReads; }
 
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
                                                    const GpuRendererSettings& settings,
@@ -598,7 +605,8 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
     return GpuRender{renderer.film(),           renderer.stats(),
                      renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
                      renderer.plannedPeakDeviceBytes(), renderer.longestDispatchMs(),
-                     renderer.largestChunkPaths()};
+                     renderer.largestChunkPaths(),  renderer.modelArrays(),
+                     renderer.modelReads()};
   };
   while (renderer.film().samplesPerPixel < options.spp) {
     if (options.stop && options.stop->load()) break;

@@ -44,6 +44,9 @@ struct GpuRendererSettings {
   // How the kernels reach the model arrays (shaders/model_arrays.glsl);
   // empty: as the model needs (lbvhModelArrays). Tests compare the two.
   std::optional<vk::ModelArrays> modelArrays;
+  // How the extension and shadow kernels read the BVH's nodes; empty: as
+  // the device suits (lbvhModelReads). Tests compare the two.
+  std::optional<vk::ModelReads> modelReads;
 };
 
 // A scene held on the device (BVH, records, kernels, path pool) rendering
@@ -96,6 +99,9 @@ class GpuRenderer {
   // The most device memory its buffers take at once, by its plan
   // (gpuRendererMemoryPlan) made exact by the built BVH's wide-node count.
   uint64_t plannedPeakDeviceBytes() const;
+  // How its kernels read the model arrays and the BVH's nodes.
+  vk::ModelArrays modelArrays() const;
+  vk::ModelReads modelReads() const;
 
  private:
   struct State;
@@ -123,6 +129,8 @@ struct GpuRender {
   uint64_t plannedPeakDeviceBytes = 0;  // as GpuRenderer::plannedPeakDeviceBytes
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
   uint32_t largestChunkPaths = 0;  // as GpuRenderer::largestChunkPaths
+  vk::ModelArrays modelArrays = vk::ModelArrays::Bound;  // as GpuRenderer::modelArrays
+  vk::ModelReads modelReads = vk::ModelReads::Storage;   // as GpuRenderer::modelReads
 };
 
 // The device buffers a GpuRenderer makes for `scene`, by the phases in which

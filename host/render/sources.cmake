@@ -28,6 +28,10 @@ set(HAIRVK_RENDER_KERNELS
 set(HAIRVK_RENDER_KERNELS_BY_ADDRESS ${HAIRVK_RENDER_KERNELS})
 list(TRANSFORM HAIRVK_RENDER_KERNELS_BY_ADDRESS APPEND "+MODEL_ARRAYS_BY_ADDRESS")
 list(APPEND HAIRVK_RENDER_KERNELS ${HAIRVK_RENDER_KERNELS_BY_ADDRESS})
+# The two that traverse the hair BVH also built to read its nodes as texels
+# (vk::ModelReads).
+list(APPEND HAIRVK_RENDER_KERNELS shaders/render_extend.comp+MODEL_READS_TEXEL
+  shaders/render_connect.comp+MODEL_READS_TEXEL)
 # hairvk_core is created after this file is included (its source list names
 # HAIRVK_RENDER_SOURCES); link the libraries once it exists.
 cmake_language(DEFER CALL target_link_libraries hairvk_core PUBLIC

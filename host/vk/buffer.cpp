@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <stdexcept>
 
 #include "vk/commands.h"
 #include "vk/loader.h"
@@ -11,6 +12,9 @@
 namespace hairvk::vk {
 
 namespace {
+
+// An RGBA32UI texel.
+constexpr VkDeviceSize kTexelBytes = 16;
 
 constexpr VkMemoryPropertyFlags kMappable =
     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
@@ -40,6 +44,17 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
                       "Vulkan 1.2 feature bufferDeviceAddress; '" + ctx.deviceInfo().name +
                       "' does not support it");
   }
+  const bool texels = usage == BufferUsage::StorageAndTexel;
+  if (texels && bytes % kTexelBytes != 0) {
+    throw std::invalid_argument("buffer '" + name_ + "' of " + std::to_string(bytes) +
+                                " bytes is read as texels of " + std::to_string(kTexelBytes) +
+                                " bytes, so needs a multiple of that");
+  }
+  const uint64_t texelLimit = ctx.limits().maxTexelBufferElements;
+  if (texels && bytes / kTexelBytes > texelLimit) {
+    throw VulkanError("buffer '" + name_ + "' is read as " + std::to_string(bytes / kTexelBytes) +
+                      " RGBA32UI texels but the device's maxTexelBufferElements is " + std::to_string(texelLimit));
+  }
   const VkDeviceSize limit =
       addressed() ? memoryLimitsOf(ctx).maxMemoryAllocationSize : ctx.limits().maxStorageBufferRange;
   if (bytes > limit) {
@@ -55,6 +70,7 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   if (indirectArgs()) info.usage |= VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
+  if (texels) info.usage |= VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
   if (addressed()) {
     info.usage = VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                  VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -95,6 +111,18 @@ Buffer::Buffer(Context& ctx, std::string name, VkDeviceSize bytes, MemoryKind me
     check(vkMapMemory(ctx.device(), deviceMemory, 0, VK_WHOLE_SIZE, 0, &mapped), "vkMapMemory",
           name_);
     mapped_ = static_cast<std::byte*>(mapped);
+  }
+
+  if (texels) {
+    VkBufferViewCreateInfo viewInfo{};
+    viewInfo.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+    viewInfo.buffer = buffer;
+    viewInfo.format = VK_FORMAT_R32G32B32A32_UINT;  // uniform texel buffers of it are required of every device
+    viewInfo.offset = 0;
+    viewInfo.range = VK_WHOLE_SIZE;
+    VkBufferView view = VK_NULL_HANDLE;
+    check(vkCreateBufferView(ctx.device(), &viewInfo, nullptr, &view), "vkCreateBufferView", name_);
+    texelView_ = {ctx, view};
   }
 
   if (addressed()) {

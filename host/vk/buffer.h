@@ -1,4 +1,4 @@
-// Storage buffers.
+// Storage buffers (and texel-buffer views of them).
 #pragma once
 
 #include <cstddef>
@@ -28,6 +28,12 @@ enum class BufferUsage {
   // CommandList::bind binds in its place; transfer source and destination
   // too. Needs Context::hasBufferDeviceAddress().
   Addressed,
+  // A model array that kernels built with MODEL_READS_TEXEL read as a
+  // uniform texel buffer of RGBA32UI texels (texelView(), the whole buffer;
+  // shaders/model_arrays.glsl MODEL_WORD_ARRAY), and the others, the build
+  // that writes it included, as a storage buffer. Its size must be a
+  // multiple of 16 bytes, and its texels at most maxTexelBufferElements.
+  StorageAndTexel,
 };
 
 // Vulkan has no empty buffers: a zero-size Buffer is made this size.
@@ -41,9 +47,11 @@ inline constexpr VkDeviceSize kAddressRecordBytes = 16;
 class Buffer {
  public:
   // Throws VulkanError naming the buffer when `bytes` exceeds the device's
-  // maxStorageBufferRange (BufferUsage::Addressed: maxMemoryAllocationSize),
-  // when the allocation fails, or when an Addressed buffer's device lacks
-  // bufferDeviceAddress.
+  // maxStorageBufferRange (BufferUsage::Addressed: maxMemoryAllocationSize;
+  // StorageAndTexel: also maxTexelBufferElements texels), when the
+  // allocation fails, or when an Addressed buffer's device lacks
+  // bufferDeviceAddress; std::invalid_argument for a StorageAndTexel size
+  // that is no whole number of texels.
   Buffer(Context& ctx, std::string name, VkDeviceSize bytes,
          MemoryKind memory = MemoryKind::HostVisible, BufferUsage usage = BufferUsage::Storage);
 
@@ -74,6 +82,8 @@ class Buffer {
   const std::string& name() const { return name_; }
   bool indirectArgs() const { return usage_ == BufferUsage::StorageAndIndirectArgs; }
   bool addressed() const { return usage_ == BufferUsage::Addressed; }
+  // A StorageAndTexel buffer's RGBA32UI view; VK_NULL_HANDLE for others.
+  VkBufferView texelView() const { return texelView_.get(); }
   // An Addressed buffer's address record, the buffer kernels bind for it;
   // std::logic_error for other buffers.
   const Buffer& addressRecord() const;
@@ -115,6 +125,7 @@ class Buffer {
   std::unique_ptr<Buffer> addressRecord_;
   DeviceHandle<VkDeviceMemory, vkFreeMemory> memory_;  // outlives buffer_
   DeviceHandle<VkBuffer, vkDestroyBuffer> buffer_;
+  DeviceHandle<VkBufferView, vkDestroyBufferView> texelView_;  // destroyed before buffer_
   MemoryAccount account_;
   std::byte* mapped_ = nullptr;  // null when transfers go through staging
 };

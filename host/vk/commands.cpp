@@ -75,12 +75,15 @@ VkDescriptorSet CommandList::allocateDescriptorSet(const Kernel& kernel) {
   const uint32_t needed = kernel.bufferCount();
   if (descriptorPools_.empty() || setsLeft_ == 0 || descriptorsLeft_ < needed) {
     const uint32_t descriptors = std::max(kDescriptorsPerPool, needed);
-    const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, descriptors};
+    // Either type may take all of a set's descriptors (descriptorsLeft_
+    // counts both together).
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, descriptors},
+                                          {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, descriptors}};
     VkDescriptorPoolCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
     info.maxSets = kSetsPerPool;
-    info.poolSizeCount = 1;
-    info.pPoolSizes = &size;
+    info.poolSizeCount = 2;
+    info.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     check(vkCreateDescriptorPool(ctx_.device(), &info, nullptr, &pool), "vkCreateDescriptorPool");
     descriptorPools_.emplace_back(ctx_, pool);
@@ -118,6 +121,10 @@ void CommandList::bind(const Kernel& kernel, const std::vector<const Buffer*>& b
       throw std::invalid_argument("kernel '" + kernel.name() + "': buffer " + std::to_string(i) +
                                   " is null");
     }
+    if (kernel.texelBinding(uint32_t(i)) && buffers[i]->texelView() == VK_NULL_HANDLE) {
+      throw std::invalid_argument("kernel '" + kernel.name() + "' reads buffer '" + buffers[i]->name() +
+                                  "' as texels, but it has no texel view (BufferUsage::StorageAndTexel)");
+    }
     if (buffers[i]->addressed() && kernel.modelArrays() != ModelArrays::ByAddress) {
       throw std::invalid_argument("kernel '" + kernel.name() + "' binds buffer '" + buffers[i]->name() +
                                   "', which is read by address, but reads its model arrays bound");
@@ -127,18 +134,26 @@ void CommandList::bind(const Kernel& kernel, const std::vector<const Buffer*>& b
   if (!buffers.empty()) {
     const VkDescriptorSet set = allocateDescriptorSet(kernel);
     std::vector<VkDescriptorBufferInfo> infos;
+    std::vector<VkBufferView> views;
     std::vector<VkWriteDescriptorSet> writes;
-    infos.reserve(buffers.size());  // writes point into it
+    infos.reserve(buffers.size());  // writes point into them
+    views.reserve(buffers.size());
     for (uint32_t i = 0; i < buffers.size(); ++i) {
-      const Buffer& bound = buffers[i]->addressed() ? buffers[i]->addressRecord() : *buffers[i];
-      infos.push_back({bound.handle(), 0, VK_WHOLE_SIZE});
       VkWriteDescriptorSet write{};
       write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
       write.dstSet = set;
       write.dstBinding = i;
       write.descriptorCount = 1;
-      write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      write.pBufferInfo = &infos.back();
+      if (kernel.texelBinding(i)) {
+        views.push_back(buffers[i]->texelView());
+        write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        write.pTexelBufferView = &views.back();
+      } else {
+        const Buffer& bound = buffers[i]->addressed() ? buffers[i]->addressRecord() : *buffers[i];
+        infos.push_back({bound.handle(), 0, VK_WHOLE_SIZE});
+        write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        write.pBufferInfo = &infos.back();
+      }
       writes.push_back(write);
     }
     vkUpdateDescriptorSets(ctx_.device(), uint32_t(writes.size()), writes.data(), 0, nullptr);

@@ -1,5 +1,8 @@
 #include "vk/kernel.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "vk/loader.h"
 
 namespace hairvk::vk {
@@ -9,25 +12,44 @@ uint32_t groupCountFor(uint32_t items, uint32_t localSize) {
   return items / localSize + (items % localSize != 0);
 }
 
-std::string kernelVariant(std::string_view stem, ModelArrays arrays) {
+const char* modelReadsName(ModelReads reads) { return reads == ModelReads::Texel ? "texel" : "storage"; }
+
+std::string kernelVariant(std::string_view stem, ModelArrays arrays, ModelReads reads) {
+  if (arrays == ModelArrays::ByAddress && reads == ModelReads::Texel) {
+    throw std::invalid_argument("kernel '" + std::string(stem) +
+                                "': no variant reads model arrays both by address and as texels");
+  }
+  if (reads == ModelReads::Texel) return std::string(stem) + "__model_reads_texel";
   return std::string(stem) + (arrays == ModelArrays::ByAddress ? "__model_arrays_by_address" : "");
+}
+
+bool Kernel::texelBinding(uint32_t binding) const {
+  return std::find(texelBindings_.begin(), texelBindings_.end(), binding) != texelBindings_.end();
 }
 
 Kernel::Kernel(Context& ctx, std::string name, std::span<const uint32_t> spirv,
                uint32_t bufferCount, uint32_t pushConstantBytes,
-               const Specialization& specialization, ModelArrays arrays)
+               const Specialization& specialization, ModelArrays arrays, std::vector<uint32_t> texelBindings)
     : name_(std::move(name)), bufferCount_(bufferCount), pushConstantBytes_(pushConstantBytes),
-      modelArrays_(arrays) {
+      modelArrays_(arrays), texelBindings_(std::move(texelBindings)) {
   if (spirv.empty()) throw std::invalid_argument("kernel '" + name_ + "': no SPIR-V");
   if (pushConstantBytes % 4 != 0 || pushConstantBytes > 128) {
     throw std::invalid_argument("kernel '" + name_ + "': " + std::to_string(pushConstantBytes) +
                                 " bytes of push constants; need a multiple of 4, at most 128");
   }
+  for (uint32_t binding : texelBindings_) {
+    if (binding >= bufferCount) {
+      throw std::invalid_argument("kernel '" + name_ + "': texel binding " + std::to_string(binding) +
+                                  " is past its " + std::to_string(bufferCount) + " bindings");
+    }
+  }
   const VkDevice device = ctx.device();
 
   std::vector<VkDescriptorSetLayoutBinding> bindings(bufferCount);
   for (uint32_t i = 0; i < bufferCount; ++i) {
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    const VkDescriptorType type =
+        texelBinding(i) ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    bindings[i] = {i, type, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   }
   VkDescriptorSetLayoutCreateInfo setInfo{};
   setInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;

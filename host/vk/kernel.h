@@ -26,25 +26,39 @@ uint32_t groupCountFor(uint32_t items, uint32_t localSize);
 // (vk::BufferUsage::Addressed buffers).
 enum class ModelArrays { Bound, ByAddress };
 
-// The embedded kernel built for `arrays`: `stem`, or its
-// MODEL_ARRAYS_BY_ADDRESS variant (cmake/Shaders.cmake names it).
-std::string kernelVariant(std::string_view stem, ModelArrays arrays);
+// How a traversal kernel reads the model arrays it loads inside its loop
+// (shaders/model_arrays.glsl MODEL_WORD_ARRAY): as storage buffers, or, in
+// its variant built with MODEL_READS_TEXEL, as uniform texel buffers of
+// RGBA32UI texels (vk::BufferUsage::StorageAndTexel buffers), which
+// llvmpipe loads without a loop over the lanes. Texel reads need
+// ModelArrays::Bound (no variant combines the two).
+enum class ModelReads { Storage, Texel };
 
-// A compute pipeline whose storage buffers are set 0, bindings
-// 0..bufferCount-1, with pushConstantBytes (a multiple of 4, at most 128) of
-// push constants.
+const char* modelReadsName(ModelReads reads);  // "storage" or "texel"
+
+// The embedded kernel built for `arrays` and `reads`: `stem`, its
+// MODEL_ARRAYS_BY_ADDRESS or its MODEL_READS_TEXEL variant
+// (cmake/Shaders.cmake names them). std::invalid_argument for ByAddress
+// with Texel.
+std::string kernelVariant(std::string_view stem, ModelArrays arrays, ModelReads reads = ModelReads::Storage);
+
+// A compute pipeline whose buffers are set 0, bindings 0..bufferCount-1,
+// with pushConstantBytes (a multiple of 4, at most 128) of push constants.
+// Each binding is a storage buffer, except those in texelBindings, which are
+// uniform texel buffers (the buffer's Buffer::texelView()).
 class Kernel {
  public:
   // `arrays`: how the SPIR-V reads model arrays; CommandList::bind binds
   // Addressed buffers only to a ModelArrays::ByAddress kernel.
   Kernel(Context& ctx, std::string name, std::span<const uint32_t> spirv, uint32_t bufferCount,
          uint32_t pushConstantBytes = 0, const Specialization& specialization = {},
-         ModelArrays arrays = ModelArrays::Bound);
+         ModelArrays arrays = ModelArrays::Bound, std::vector<uint32_t> texelBindings = {});
 
   const std::string& name() const { return name_; }
   uint32_t bufferCount() const { return bufferCount_; }
   uint32_t pushConstantBytes() const { return pushConstantBytes_; }
   ModelArrays modelArrays() const { return modelArrays_; }
+  bool texelBinding(uint32_t binding) const;
   VkPipeline pipeline() const { return pipeline_.get(); }
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorSetLayout setLayout() const { return setLayout_.get(); }
@@ -54,6 +68,7 @@ class Kernel {
   uint32_t bufferCount_;
   uint32_t pushConstantBytes_;
   ModelArrays modelArrays_;
+  std::vector<uint32_t> texelBindings_;
   DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout> setLayout_;
   DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout> layout_;
   DeviceHandle<VkPipeline, vkDestroyPipeline> pipeline_;

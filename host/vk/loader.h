@@ -43,6 +43,8 @@
   X(vkWaitForFences)                   \
   X(vkCreateBuffer)                    \
   X(vkDestroyBuffer)                   \
+  X(vkCreateBufferView)                \
+  X(vkDestroyBufferView)               \
   X(vkGetBufferMemoryRequirements)     \
   X(vkAllocateMemory)                  \
   X(vkFreeMemory)                      \
