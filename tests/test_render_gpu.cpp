@@ -188,10 +188,19 @@ TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
   EXPECT_GE(biggerPool - small, uint64_t(kBiggerPool - kPool) * 200);
 }
 
-// The kernels built to read the model arrays by address
-// (shaders/kernels/model_arrays.glsl) run the same math on the same data as those
-// that bind them: the films are bit for bit the same, for linear (furball)
-// and cubic (curly_dark) hair, a BVH built each way.
+// Two films bit for bit the same, a quarter of their pixels lit at least
+// (so that the comparison means something).
+void expectSameLitFilms(const Film& a, const Film& b, const char* name) {
+  ASSERT_EQ(a.sum.size(), b.sum.size()) << name;
+  size_t differing = 0, lit = 0;
+  for (size_t i = 0; i < a.sum.size(); ++i) {
+    differing += a.sum[i] != b.sum[i] || a.sumSquares[i] != b.sumSquares[i];
+    lit += a.sum[i] != glm::dvec3(0);
+  }
+  EXPECT_EQ(differing, 0u) << name;
+  EXPECT_GT(lit, a.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+}
+
 // The extension and shadow kernels read the BVH's nodes as texels or from
 // a storage buffer (vk::ModelReads): the same math on the same nodes, so
 // the films are bit for bit the same, linear and cubic hair.
@@ -209,17 +218,14 @@ TEST_F(GpuRendererTest, ModelReadsTexelAndStorageRenderTheSameFilm) {
     const GpuRender storage = render(vk::ModelReads::Storage), texel = render(vk::ModelReads::Texel);
     EXPECT_EQ(storage.modelReads, vk::ModelReads::Storage);
     EXPECT_EQ(texel.modelReads, vk::ModelReads::Texel);
-    ASSERT_EQ(storage.film.sum.size(), texel.film.sum.size());
-    size_t differing = 0, lit = 0;
-    for (size_t i = 0; i < storage.film.sum.size(); ++i) {
-      differing += storage.film.sum[i] != texel.film.sum[i] || storage.film.sumSquares[i] != texel.film.sumSquares[i];
-      lit += storage.film.sum[i] != glm::dvec3(0);
-    }
-    EXPECT_EQ(differing, 0u) << name;
-    EXPECT_GT(lit, storage.film.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+    expectSameLitFilms(storage.film, texel.film, name);
   }
 }
 
+// The kernels built to read the model arrays by address
+// (shaders/kernels/model_arrays.glsl) run the same math on the same data as those
+// that bind them: the films are bit for bit the same, for linear (furball)
+// and cubic (curly_dark) hair, a BVH built each way.
 TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {
   if (!ctx().hasBufferDeviceAddress()) GTEST_SKIP() << "no bufferDeviceAddress on " << ctx().deviceInfo().name;
   for (const char* name : {"furball", "curly_dark"}) {
@@ -232,14 +238,7 @@ TEST_F(GpuRendererTest, ModelArraysByAddressRenderTheSameFilm) {
       return renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options).film;
     };
     const Film bound = film(vk::ModelArrays::Bound), byAddress = film(vk::ModelArrays::ByAddress);
-    ASSERT_EQ(bound.sum.size(), byAddress.sum.size());
-    size_t differing = 0, lit = 0;
-    for (size_t i = 0; i < bound.sum.size(); ++i) {
-      differing += bound.sum[i] != byAddress.sum[i] || bound.sumSquares[i] != byAddress.sumSquares[i];
-      lit += bound.sum[i] != glm::dvec3(0);
-    }
-    EXPECT_EQ(differing, 0u) << name;
-    EXPECT_GT(lit, bound.sum.size() / 4) << name << ": too few pixels see anything for the comparison to mean much";
+    expectSameLitFilms(bound, byAddress, name);
   }
 }
 
