@@ -19,3 +19,7 @@ set(HAIRVK_RENDER_KERNELS
 set(HAIRVK_RENDER_KERNELS_BY_ADDRESS ${HAIRVK_RENDER_KERNELS})
 list(TRANSFORM HAIRVK_RENDER_KERNELS_BY_ADDRESS APPEND "+MODEL_ARRAYS_BY_ADDRESS")
 list(APPEND HAIRVK_RENDER_KERNELS ${HAIRVK_RENDER_KERNELS_BY_ADDRESS})
+# The two that traverse the hair BVH also built to read its nodes as texels
+# (vk::ModelReads).
+list(APPEND HAIRVK_RENDER_KERNELS shaders/kernels/render_extend.comp+MODEL_READS_TEXEL
+  shaders/kernels/render_connect.comp+MODEL_READS_TEXEL)
