@@ -173,7 +173,7 @@ TEST(PbrtCurves, HairObjectsLoadPbrtFiles) {
     "materials": {"h": {"type": "principled_hair"}},
     "objects": [{"type": "hair", "file": "groom.pbrt", "material": "h"}]})";
   RenderScene render = buildRenderScene(loadScene((dir / "scene.json").string()));
-  EXPECT_EQ(render.hairShading.size(), size_t(2 * kPbrtPiecesPerSegment));
+  EXPECT_EQ(render.shading.hairShading.size(), size_t(2 * kPbrtPiecesPerSegment));
   std::filesystem::remove_all(dir);
 }
 

@@ -163,14 +163,14 @@ TEST(PrincipledHair, SceneMaterialConvertsPerStrand) {
   ASSERT_TRUE(scene.materials[0].principled.has_value());
   RenderScene render = buildRenderScene(scene);
   const PrincipledHair& p = *scene.materials[0].principled;
-  ASSERT_EQ(render.hairShading.size(), 80u);  // 40 strands of 2 segments
+  ASSERT_EQ(render.shading.hairShading.size(), 80u);  // 40 strands of 2 segments
   for (uint32_t strand = 0; strand < 40; ++strand) {
     const ChiangHair expected = chiangFromPrincipled(p, curveRandom(strand));
     for (int k = 0; k < 2; ++k) {
-      const HairShadingRecord& s = render.hairShading[2 * strand + k];
+      const HairShadingRecord& s = render.shading.hairShading[2 * strand + k];
       // The records are float: the conversion's double rounded once.
       expectNear3(glm::dvec3(s.sigmaA), expected.sigmaA, 1e-6, "strand " + std::to_string(strand));
-      const MaterialRecord& m = render.materials[s.material];
+      const MaterialRecord& m = render.shading.materials[s.material];
       EXPECT_EQ(m.betaM, float(expected.betaM)) << "strand " << strand;
       EXPECT_EQ(m.betaN, float(expected.betaN)) << "strand " << strand;
       EXPECT_EQ(m.betaR, float(expected.betaR)) << "strand " << strand;
@@ -178,19 +178,19 @@ TEST(PrincipledHair, SceneMaterialConvertsPerStrand) {
     }
   }
   // The hash spreads the strands: some darker, some lighter than the middle.
-  EXPECT_GT(render.materials.size(), 30u);
+  EXPECT_GT(render.shading.materials.size(), 30u);
 
   // A fixed random value: one record for every strand.
   render = buildRenderScene(sceneWith(R"({"type": "principled_hair", "random": 0.9, "random_roughness": 1})"));
-  EXPECT_EQ(render.materials.size(), 2u);
-  for (const HairShadingRecord& s : render.hairShading) EXPECT_EQ(s.material, 1u);
-  EXPECT_FLOAT_EQ(render.materials[1].betaM, 0.3f * 1.8f);
+  EXPECT_EQ(render.shading.materials.size(), 2u);
+  for (const HairShadingRecord& s : render.shading.hairShading) EXPECT_EQ(s.material, 1u);
+  EXPECT_FLOAT_EQ(render.shading.materials[1].betaM, 0.3f * 1.8f);
 }
 
 TEST(PrincipledHair, PlainHairKeepsOneRoughness) {
   RenderScene render = buildRenderScene(sceneWith(R"({"type": "hair", "beta_m": 0.2, "sigma_a": [0.1, 0.2, 0.3]})"));
-  ASSERT_EQ(render.materials.size(), 1u);
-  EXPECT_EQ(render.materials[0].betaR, render.materials[0].betaM);
+  ASSERT_EQ(render.shading.materials.size(), 1u);
+  EXPECT_EQ(render.shading.materials[0].betaR, render.shading.materials[0].betaM);
 }
 
 TEST(PrincipledHair, BadInputNamesTheField) {

@@ -44,6 +44,9 @@ struct GpuRendererSettings {
   // How the kernels reach the model arrays (shaders/kernels/model_arrays.glsl);
   // empty: as the model needs (lbvhModelArrays). Tests compare the two.
   std::optional<vk::ModelArrays> modelArrays;
+  // How the extension and shadow kernels read the BVH's nodes; empty: as
+  // the device suits (lbvhModelReads). Tests compare the two.
+  std::optional<vk::ModelReads> modelReads;
 };
 
 // A scene held on the device (BVH, records, kernels, path pool) rendering
@@ -60,10 +63,12 @@ class GpuRenderer {
 
   // Each of these restarts the film at 0 samples.
   void setCamera(const CameraDesc& camera);  // the resolution may change
-  // Materials, lights and hair absorption of `scene`, whose hair geometry
-  // must be the one the renderer was made with (buildRenderScene of the
-  // same objects); throws std::invalid_argument otherwise.
-  void updateShading(const RenderScene& scene);
+  // Replaces the shading records (materials, lights, spheres, hair
+  // absorption, the environment map), which must be for the geometry the
+  // renderer was made with (buildRenderShading on it); throws
+  // std::invalid_argument when the hair's segment count differs. The
+  // geometry on the device (BVH, curves, triangles) stays as it is.
+  void updateShading(const RenderShading& shading);
   void restart();
 
   // Adds `samples` samples to every pixel. When it throws, the film holds
@@ -96,6 +101,9 @@ class GpuRenderer {
   // The most device memory its buffers take at once, by its plan
   // (gpuRendererMemoryPlan) made exact by the built BVH's wide-node count.
   uint64_t plannedPeakDeviceBytes() const;
+  // How its kernels read the model arrays and the BVH's nodes.
+  vk::ModelArrays modelArrays() const;
+  vk::ModelReads modelReads() const;
 
  private:
   struct State;
@@ -123,6 +131,8 @@ struct GpuRender {
   uint64_t plannedPeakDeviceBytes = 0;  // as GpuRenderer::plannedPeakDeviceBytes
   double longestDispatchMs = 0;  // as GpuRenderer::longestDispatchMs
   uint32_t largestChunkPaths = 0;  // as GpuRenderer::largestChunkPaths
+  vk::ModelArrays modelArrays = vk::ModelArrays::Bound;  // as GpuRenderer::modelArrays
+  vk::ModelReads modelReads = vk::ModelReads::Storage;   // as GpuRenderer::modelReads
 };
 
 // The device buffers a GpuRenderer makes for `scene`, by the phases in which
