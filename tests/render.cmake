@@ -20,3 +20,6 @@ target_compile_definitions(test_render_faults PRIVATE HAIRVK_SCENES_DIR="${PROJE
 # (scenes/bench/straight_peer.json reads ../shared/data/straight.hair).
 hairvk_add_gtest(test_render_measure test_render_measure.cpp)
 target_compile_definitions(test_render_measure PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# hairvk render --checkpoint, --time-limit and --resume as subprocesses.
+hairvk_add_gtest(test_render_farm test_render_farm.cpp)
+target_compile_definitions(test_render_farm PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -26,7 +26,7 @@ namespace {
 const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
     "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
-    "                     [--stats]\n"
+    "                     [--stats] [--checkpoint SECONDS] [--time-limit SECONDS] [--resume CHECKPOINT.exr]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
@@ -37,7 +37,13 @@ const char* kRenderHelp =
     "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
     "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
     "SIGTERM finishes the current pass and writes the image with the samples done; a Vulkan failure\n"
-    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
+    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n"
+    "--checkpoint SECONDS writes the image so far to the output, with its spp, every SECONDS (after the\n"
+    "pass that crosses each interval; the file is replaced atomically). --time-limit SECONDS stops after\n"
+    "the pass that crosses SECONDS and writes the samples done. --resume CHECKPOINT.exr continues an EXR\n"
+    "that hairvk render wrote (a checkpoint, a stopped render) up to --spp samples in all: the new\n"
+    "samples continue its sample indices with its seed, so they are independent of the ones it holds\n"
+    "and the result is the render an uninterrupted run would have made.\n";
 
 const char* kMergeHelp =
     "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
@@ -88,6 +94,48 @@ void checkOutputDirectory(const std::string& path) {
     throw InputError(path + ": the output directory does not exist");
 }
 
+// The samples a resumed render starts from: a checkpoint's mean and spp
+// (none when not resuming).
+struct ResumedSamples {
+  RgbImage mean;
+  uint32_t spp = 0;
+  double renderSeconds = 0;
+};
+
+// The checkpoint's samples and the film's new ones, weighted by their counts.
+RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
+  if (resumed.spp == 0) return film.mean();
+  const double spp = double(resumed.spp) + film.samplesPerPixel;
+  RgbImage image = resumed.mean;
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    image.pixels[i] = glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+  return image;
+}
+
+// Reads --resume's checkpoint and makes the render continue it: its size and
+// seed (a --res or --seed that differs is an error), sample indices from its
+// spp on, up to `targetSpp` in all.
+ResumedSamples resumeFrom(const std::string& path, const Options& options, Scene& scene) {
+  ExrFile checkpoint = readExr(path);
+  const ImageMetadata& m = checkpoint.metadata;
+  if (m.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?); cannot resume it");
+  const Resolution size{checkpoint.image.width, checkpoint.image.height};
+  const Resolution asked = options.resolution("--res", size);
+  if (asked.width != size.width || asked.height != size.height)
+    throw InputError("render: --res " + std::to_string(asked.width) + "x" + std::to_string(asked.height) + " differs from " +
+                     path + "'s " + std::to_string(size.width) + "x" + std::to_string(size.height));
+  if (options.has("--seed") && options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu) != m.seed)
+    throw InputError("render: --seed differs from " + path + "'s seed " + std::to_string(m.seed) +
+                     "; a resumed render continues the checkpoint's samples with its seed");
+  if (scene.film.spp <= m.spp)
+    throw InputError("render: " + path + " already holds " + std::to_string(m.spp) + " spp; --spp (" +
+                     std::to_string(scene.film.spp) + ") is the total to reach and must be larger");
+  scene.camera.width = size.width;
+  scene.camera.height = size.height;
+  scene.film.seed = m.seed;
+  return ResumedSamples{std::move(checkpoint.image), m.spp, m.renderSeconds};
+}
+
 }  // namespace
 
 int runRenderCommand(const Args& allArgs) {
@@ -95,17 +143,22 @@ int runRenderCommand(const Args& allArgs) {
   if (!parsed) return 0;
   const std::string& scenePath = parsed->scene;
   Options options("render", parsed->options,
-                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool"},
+                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool", "--checkpoint",
+                   "--time-limit", "--resume"},
                   {"--stats"});
   const std::string device = options.get("--device", "cpu");
   const Precision precision =
       options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
   const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
   const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
+  const double checkpointSeconds = options.positiveNumber("--checkpoint", 0);
+  const double timeLimitSeconds = options.positiveNumber("--time-limit", 0);
   options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
   if (options.has("-o")) imageFormatOf(options.get("-o", ""));
+  if (options.has("--resume") && imageFormatOf(options.get("--resume", "")) != ImageFormat::Exr)
+    throw InputError("render: --resume reads a checkpoint .exr (PNG holds no spp and clamps)");
   if (device != "cpu" && precision == Precision::Double)
     throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
   if (device == "cpu" && options.has("--pool"))
@@ -114,23 +167,48 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
 
   Scene scene = loadScene(scenePath);
-  const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
-  scene.camera.width = resolution.width;
-  scene.camera.height = resolution.height;
   scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
-  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  ResumedSamples resumed;
+  if (options.has("--resume")) {
+    resumed = resumeFrom(options.get("--resume", ""), options, scene);
+  } else {
+    const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+    scene.camera.width = resolution.width;
+    scene.camera.height = resolution.height;
+    scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  }
   const std::string output = options.get("-o", scene.film.output);
   imageFormatOf(output);
   checkOutputDirectory(output);
+  // New samples to add: the rest of --spp after the checkpoint's.
+  const uint32_t newSpp = scene.film.spp - resumed.spp;
 
   const RenderScene renderScene = buildRenderScene(scene);
   const bool tty = ::isatty(STDERR_FILENO);
-  auto onPass = [&](uint32_t done, const RenderStats& stats) {
+  auto metadataFor = [&](const Film& film, double seconds) {
+    ImageMetadata metadata;
+    metadata.spp = resumed.spp + film.samplesPerPixel;
+    metadata.seed = scene.film.seed;
+    metadata.renderSeconds = resumed.renderSeconds + seconds;
+    metadata.scene = scenePath;
+    return metadata;
+  };
+  double lastCheckpointSeconds = 0;
+  bool timeLimitReached = false;
+  auto onPass = [&](const Film& film, const RenderStats& stats) {
+    const uint32_t done = resumed.spp + film.samplesPerPixel;
     if (tty)
       printProgressLine(done, scene.film.spp, uint64_t(scene.camera.width) * scene.camera.height, stats.seconds);
     else
       std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
+    if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
+        done < scene.film.spp) {
+      writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
+      lastCheckpointSeconds = stats.seconds;
+    }
+    timeLimitReached = timeLimitSeconds > 0 && stats.seconds >= timeLimitSeconds;
+    return !timeLimitReached;
   };
   std::optional<vk::Context> context;
   Film film;
@@ -144,8 +222,9 @@ int runRenderCommand(const Args& allArgs) {
     StopOnSignal stopOnSignal;
     if (device == "cpu") {
       CpuRenderOptions renderOptions;
-      renderOptions.spp = scene.film.spp;
+      renderOptions.spp = newSpp;
       renderOptions.seed = scene.film.seed;
+      renderOptions.firstSample = resumed.spp;
       renderOptions.precision = precision;
       renderOptions.threads = threads;
       renderOptions.stop = &gStopRequested;
@@ -156,8 +235,9 @@ int runRenderCommand(const Args& allArgs) {
     } else {
       context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
       GpuRenderOptions renderOptions;
-      renderOptions.spp = scene.film.spp;
+      renderOptions.spp = newSpp;
       renderOptions.settings.seed = scene.film.seed;
+      renderOptions.settings.firstSample = resumed.spp;
       renderOptions.settings.poolSize = poolSize;
       renderOptions.stop = &gStopRequested;
       renderOptions.onPass = onPass;
@@ -178,30 +258,28 @@ int runRenderCommand(const Args& allArgs) {
     }
   }
   if (tty) std::fputc('\n', stderr);
+  const uint32_t sppDone = resumed.spp + film.samplesPerPixel;
   if (deviceFailure && film.samplesPerPixel == 0)
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
-  if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
-    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", film.samplesPerPixel,
-                 scene.film.spp);
+  if (timeLimitReached && sppDone < scene.film.spp)
+    std::fprintf(stderr, "render: reached --time-limit %g s after %u of %u samples per pixel\n", timeLimitSeconds,
+                 sppDone, scene.film.spp);
+  else if (!deviceFailure && sppDone < scene.film.spp)
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", sppDone, scene.film.spp);
   if (film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
   // Validation messages make the run a failure, which must not replace a good output.
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
 
-  ImageMetadata metadata;
-  metadata.spp = film.samplesPerPixel;
-  metadata.seed = scene.film.seed;
-  metadata.renderSeconds = stats.seconds;
-  metadata.scene = scenePath;
-  writeImage(output, film.mean(), metadata);
+  writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
   if (deviceFailure)
-    throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +
+    throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +
                           std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
 
   if (options.has("--stats")) {
     std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
     std::printf("resolution      %ux%u\n", film.width, film.height);
-    std::printf("spp             %u\n", film.samplesPerPixel);
+    std::printf("spp             %u\n", sppDone);
     std::printf("segments        %zu\n", renderScene.hairCurves.segmentCount());
     std::printf("render seconds  %.3f\n", stats.seconds);
     std::printf("paths           %llu\n", (unsigned long long)stats.paths);

@@ -93,8 +93,8 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
     for (unsigned t = 0; t < threads; ++t) {
       workers.emplace_back([&, t] {
         counters[t] = options.precision == Precision::Float
-                          ? renderPassTiles(view, camera32, settings32, film, pass, nextTile)
-                          : renderPassTiles(view, camera64, settings64, film, pass, nextTile);
+                          ? renderPassTiles(view, camera32, settings32, film, options.firstSample + pass, nextTile)
+                          : renderPassTiles(view, camera64, settings64, film, options.firstSample + pass, nextTile);
       });
     }
     for (std::thread& w : workers) w.join();
@@ -105,7 +105,7 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
     ++film.samplesPerPixel;
     render.stats.paths += uint64_t(film.width) * film.height;
     render.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.onPass) options.onPass(film.samplesPerPixel, render.stats);
+    if (options.onPass && !options.onPass(film, render.stats)) break;
   }
   return render;
 }

@@ -38,6 +38,9 @@ struct RenderStats {
 struct CpuRenderOptions {
   uint32_t spp = 1;
   uint32_t seed = 1;
+  // Sample index of the first pass: a resumed render continues its
+  // checkpoint's samples (0 .. firstSample-1) with new ones.
+  uint32_t firstSample = 0;
   Precision precision = Precision::Float;
   unsigned threads = 0;  // 0 = one per hardware thread
   // Test hook: one of the RENDER_FAULT_* bugs of shaders/shared_math.glsl
@@ -46,8 +49,9 @@ struct CpuRenderOptions {
   uint32_t fault = 0;
   // Checked between passes: when set, the render stops with the passes done.
   const std::atomic<bool>* stop = nullptr;
-  // After each pass, with the passes done so far.
-  std::function<void(uint32_t passesDone, const RenderStats&)> onPass;
+  // After each pass, with the film so far; returning false stops the render
+  // there (a time limit).
+  std::function<bool(const Film& film, const RenderStats&)> onPass;
 };
 
 struct CpuRender {

@@ -530,7 +530,7 @@ void GpuRenderer::addSamples(uint32_t samples) {
     std::vector<State::ChunkSums> pass;
     for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
       pass.push_back(s.traceChunk(
-          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.film.samplesPerPixel, batch, 0}));
+          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.settings.firstSample + s.film.samplesPerPixel, batch, 0}));
     for (const State::ChunkSums& chunk : pass) s.addToFilm(chunk);
     s.film.samplesPerPixel += batch;
     done += batch;
@@ -546,13 +546,13 @@ void GpuRenderer::advance(uint64_t pathBudget) {
       // The whole image fits a chunk: as many whole samples as the budget allows.
       const uint64_t affordable = std::max<uint64_t>(1, (pathBudget - traced) / pixels);
       const uint32_t batch = uint32_t(std::min<uint64_t>(s.samplesPerChunk(), affordable));
-      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.film.samplesPerPixel, batch, 0}));
+      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.settings.firstSample + s.film.samplesPerPixel, batch, 0}));
       s.film.samplesPerPixel += batch;
       traced += uint64_t(pixels) * batch;
       continue;
     }
     const uint32_t count = std::min(s.pixelsPerChunk(), pixels - s.passPixelsDone);
-    s.addToFilm(s.traceChunk(RenderPush{s.passPixelsDone, count, s.film.samplesPerPixel, 1, 0}));
+    s.addToFilm(s.traceChunk(RenderPush{s.passPixelsDone, count, s.settings.firstSample + s.film.samplesPerPixel, 1, 0}));
     traced += count;
     s.passPixelsDone += count;
     if (s.passPixelsDone == pixels) {
@@ -607,7 +607,7 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
     } catch (const vk::VulkanError& error) {
       throw GpuRenderFailure(error, result());
     }
-    if (options.onPass) options.onPass(renderer.film().samplesPerPixel, renderer.stats());
+    if (options.onPass && !options.onPass(renderer.film(), renderer.stats())) break;
   }
   return result();
 }

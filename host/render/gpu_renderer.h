@@ -30,6 +30,9 @@ namespace hairvk {
 
 struct GpuRendererSettings {
   uint32_t seed = 1;
+  // Sample index of the film's first sample: a resumed render continues its
+  // checkpoint's samples (0 .. firstSample-1) with new ones.
+  uint32_t firstSample = 0;
   // Paths in flight; fixes the pool's memory (about 200 bytes a path),
   // whatever the resolution and spp.
   uint32_t poolSize = 1u << 18;
@@ -108,8 +111,9 @@ struct GpuRenderOptions {
   // Checked between passes of whole samples: when set, the render stops
   // with the samples done.
   const std::atomic<bool>* stop = nullptr;
-  // After each pass, with the samples per pixel done so far.
-  std::function<void(uint32_t samplesDone, const RenderStats&)> onPass;
+  // After each pass, with the film so far; returning false stops the render
+  // there (a time limit).
+  std::function<bool(const Film& film, const RenderStats&)> onPass;
 };
 
 struct GpuRender {
