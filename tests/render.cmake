@@ -23,3 +23,8 @@ target_compile_definitions(test_render_measure PRIVATE HAIRVK_SCENES_DIR="${PROJ
 # hairvk render --checkpoint, --time-limit and --resume as subprocesses.
 hairvk_add_gtest(test_render_farm test_render_farm.cpp)
 target_compile_definitions(test_render_farm PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The statistical check of a render split over a farm (tools/slurm_*.sh):
+# run by tools/ci_slurm_test.sh on a real Slurm, and by test_farm_scripts
+# on the same job scripts run by hand, with broken farms it must fail.
+add_executable(hairvk_farm_check farm_check.cpp)
+target_link_libraries(hairvk_farm_check PRIVATE hairvk_core)
