@@ -28,3 +28,6 @@ target_compile_definitions(test_render_farm PRIVATE HAIRVK_SCENES_DIR="${PROJECT
 # on the same job scripts run by hand, with broken farms it must fail.
 add_executable(hairvk_farm_check farm_check.cpp)
 target_link_libraries(hairvk_farm_check PRIVATE hairvk_core)
+add_test(NAME test_farm_scripts
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/farm_scripts_test.sh $<TARGET_FILE:hairvk> $<TARGET_FILE:hairvk_farm_check>
+          ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/scenes/furball.json)
