@@ -9,8 +9,8 @@
 void main() {
   uint slot = gl_GlobalInvocationID.x;
   if (slot >= pixelCount * sampleCount) return;
-  uint pixel = firstPixel + slot % pixelCount;
   uvec2 resolution = uvec2(constants.filmWidth, constants.filmHeight);
+  uint pixel = passPixel(firstPixel + slot % pixelCount, resolution, pixelOrder);
   uvec2 pixelXY = uvec2(pixel % resolution.x, pixel / resolution.x);
   storePathState(slot, pathStart(renderCamera(), pixelXY, resolution, firstSample + slot / pixelCount,
                                  renderSettings()));

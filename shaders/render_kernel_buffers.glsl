@@ -7,7 +7,8 @@
 // The path pool is structure-of-arrays: each PathState field group is its
 // own vec4 array indexed by pool slot, so a kernel reads only the fields it
 // uses. Slots live for one chunk of (pixel, sample) pairs: slot
-// s * pixelCount + i traces pixel firstPixel + i, sample firstSample + s.
+// s * pixelCount + i traces sample firstSample + s of the pixel at pass
+// position firstPixel + i (pass_order.glsl).
 //
 // Include after glsl_prelude.glsl; this file includes the shared math.
 layout(local_size_x_id = 0) in;
@@ -177,6 +178,8 @@ layout(push_constant) uniform Push {
   uint firstSample;
   uint sampleCount;
   uint round;
+  // passPixel's order of the pass's pixels; firstPixel is a position in it.
+  uint pixelOrder;
 };
 
 RenderSceneView renderSceneView() {

@@ -8,3 +8,4 @@
 #include "scene_intersect.glsl"
 #include "environment_map.glsl"
 #include "path_shade.glsl"
+#include "pass_order.glsl"

@@ -14,6 +14,7 @@
 
 #include "errors.h"
 #include "preview/look_dev.h"
+#include "preview/pass_preview.h"
 #include "render/gpu_renderer.h"
 #include "render/image_io.h"
 #include "render/render_scene.h"
@@ -102,6 +103,87 @@ TEST(PreviewWindow, SavedImageAgreesWithTheBatchRender) {
   ASSERT_GT(comparison.noisyChannels, preview.sum.size()) << "the fur ball should cover much of the image";
   EXPECT_TRUE(comparison.agrees()) << comparison;
   std::printf("preview vs render: %s\n", (std::ostringstream() << comparison).str().c_str());
+}
+
+// The first frames: `hairvk preview --frames 2 --save` at 512x512 saves the
+// image after two frames, a few thousand paths of a 262144-pixel pass on
+// lavapipe, which must nonetheless cover the whole picture: no row of the
+// saved image is unrendered (all black; the scene's environment is never
+// black), and no more than 1% of its pixels are black.
+TEST(PreviewWindow, FirstFramesCoverTheWholeImage) {
+  const std::string xvfbRun = findOnPath("xvfb-run");
+  if (xvfbRun.empty())
+    GTEST_SKIP() << "xvfb-run not found (Debian: xvfb, xauth; tools/install-deps.sh installs them, CI must have them)";
+  test::TemporaryDirectory dir;
+  const fs::path saved = dir.path() / "first.exr";
+  const test::RunResult run = test::runCommand(
+      xvfbRun,
+      {"-a", "-s", "-screen 0 640x640x24", HAIRVK_BINARY, "preview", kFurball, "--res", "512x512", "--frames", "2",
+       "--save", saved.string()},
+      {{"HAIRVK_VALIDATION", "1"}}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const ExrFile first = readExr(saved.string());
+  ASSERT_EQ(first.image.width, 512u);
+  ASSERT_EQ(first.image.height, 512u);
+  size_t blackPixels = 0, unrenderedRows = 0;
+  for (uint32_t y = 0; y < first.image.height; ++y) {
+    size_t blackInRow = 0;
+    for (uint32_t x = 0; x < first.image.width; ++x)
+      blackInRow += first.image.pixels[size_t(y) * first.image.width + x] == glm::vec3(0);
+    blackPixels += blackInRow;
+    unrenderedRows += blackInRow == first.image.width;
+  }
+  EXPECT_EQ(unrenderedRows, 0u) << "at " << first.metadata.spp << " spp\n" << run.err;
+  EXPECT_LE(blackPixels, first.image.pixels.size() / 100) << run.err;
+  std::printf("first frames: %u spp, %zu black pixels, %zu unrendered rows\n", first.metadata.spp, blackPixels,
+              unrenderedRows);
+}
+
+// previewImage during a pass: the pixels that hold a sample show their mean;
+// each other pixel shows the nearest of them in its row (rows where the
+// pass has reached a pixel), or a value some reached pixel has.
+class PassPreviewTest : public test::VulkanTest {};
+
+TEST_F(PassPreviewTest, PixelsNotReachedShowTheirNearestReachedNeighbour) {
+  Scene scene = loadScene(kFurball);
+  scene.camera.width = 40;
+  scene.camera.height = 24;
+  GpuRendererSettings settings;
+  settings.poolSize = 70;  // the 8-grid (15 pixels), the 4-grid (60) and 10 of the 2-grid's
+  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+  renderer.advance(1);
+  ASSERT_EQ(renderer.passPixelsDone(), 70u);
+  const RgbImage mean = renderer.meanImage();
+  const RgbImage shown = previewImage(renderer);
+  const uint32_t w = mean.width;
+  size_t reached = 0;
+  for (size_t i = 0; i < mean.pixels.size(); ++i) {
+    if (renderer.pixelSamples(i) > 0) {
+      ++reached;
+      EXPECT_EQ(shown.pixels[i], mean.pixels[i]);
+      continue;
+    }
+    const size_t y = i / w, x = i % w;
+    size_t nearest = SIZE_MAX, distance = SIZE_MAX;
+    for (size_t other = 0; other < w; ++other) {
+      const size_t d = other > x ? other - x : x - other;
+      if (renderer.pixelSamples(y * w + other) > 0 && d < distance) {
+        nearest = y * w + other;
+        distance = d;
+      }
+    }
+    if (nearest != SIZE_MAX) {
+      EXPECT_EQ(shown.pixels[i], mean.pixels[nearest]) << "pixel " << x << ", " << y;
+    } else {
+      bool anyReached = false;
+      for (size_t other = 0; other < mean.pixels.size(); ++other)
+        anyReached = anyReached || (renderer.pixelSamples(other) > 0 && shown.pixels[i] == mean.pixels[other]);
+      EXPECT_TRUE(anyReached) << "pixel " << x << ", " << y;
+    }
+  }
+  EXPECT_EQ(reached, 70u);
+  for (int i = 0; i < 20 && renderer.film().samplesPerPixel == 0; ++i) renderer.advance(1);
+  EXPECT_EQ(previewImage(renderer).pixels, renderer.meanImage().pixels) << "a finished pass shows as it is";
 }
 
 // Through applyLookDev, what the panel calls on a change: the film restarts

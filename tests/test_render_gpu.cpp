@@ -9,6 +9,7 @@
 
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
+#include "render/render_math.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
 #include "render_test_support.h"
@@ -236,6 +237,31 @@ TEST_F(GpuRendererTest, LargeFramesAreSplitIntoDispatchesOfAtMostThePool) {
   }
 }
 
+// The pass order of the preview's chunks (shaders/pass_order.glsl): a
+// bijection of the pixels, whose first grid(s) positions are the s-grid
+// (the pixels with x and y multiples of s) for every power of two s.
+TEST(PassOrder, CoarseToFineVisitsEveryPixelOnceAndEachGridFirst) {
+  for (const glm::uvec2 size : {glm::uvec2(1, 1), glm::uvec2(1, 7), glm::uvec2(9, 1), glm::uvec2(5, 3),
+                                glm::uvec2(16, 16), glm::uvec2(33, 17), glm::uvec2(640, 480), glm::uvec2(16384, 3)}) {
+    const uint32_t pixels = size.x * size.y;
+    std::vector<uint32_t> position(pixels, UINT32_MAX);
+    for (uint32_t p = 0; p < pixels; ++p) {
+      const uint32_t pixel = f32::passPixel(p, size, f32::PASS_ORDER_COARSE_TO_FINE);
+      ASSERT_LT(pixel, pixels) << size.x << "x" << size.y << " position " << p;
+      ASSERT_EQ(position[pixel], UINT32_MAX) << size.x << "x" << size.y << ": pixel " << pixel << " twice";
+      position[pixel] = p;
+      ASSERT_EQ(f32::passPixel(p, size, f32::PASS_ORDER_ROW_MAJOR), p);
+    }
+    for (uint32_t s = 1; s <= 16384; s *= 2) {
+      const uint32_t grid = f32::passGridPixels(size, s);
+      for (uint32_t pixel = 0; pixel < pixels; ++pixel) {
+        const bool inGrid = (pixel % size.x) % s == 0 && (pixel / size.x) % s == 0;
+        ASSERT_EQ(position[pixel] < grid, inGrid) << size.x << "x" << size.y << " s " << s << " pixel " << pixel;
+      }
+    }
+  }
+}
+
 // The preview's bounded steps (advance) trace the same chunks as whole
 // passes (addSamples) when the image takes several chunks per pass, so the
 // films are identical; a pass in progress is visible through meanImage.
@@ -250,8 +276,16 @@ TEST_F(GpuRendererTest, AdvanceInBoundedStepsMatchesWholePasses) {
   stepped.advance(1);
   EXPECT_EQ(stepped.film().samplesPerPixel, 0u);
   EXPECT_EQ(stepped.passPixelsDone(), 100u);
+  // The first chunk reaches the whole 2-grid (64 pixels) of the coarse-to-fine
+  // order, and its pixels alone show in the mean image.
   const RgbImage partial = stepped.meanImage();
-  EXPECT_EQ(partial.pixels[200], glm::vec3(0));  // not reached yet
+  size_t reached = 0;
+  for (size_t i = 0; i < partial.pixels.size(); ++i) {
+    reached += stepped.pixelSamples(i);
+    if (i % 2 == 0 && (i / 16) % 2 == 0) EXPECT_EQ(stepped.pixelSamples(i), 1u) << "pixel " << i;
+    if (stepped.pixelSamples(i) == 0) EXPECT_EQ(partial.pixels[i], glm::vec3(0)) << "pixel " << i;
+  }
+  EXPECT_EQ(reached, 100u);
   for (int step = 0; step < 5; ++step) stepped.advance(1);
   ASSERT_EQ(stepped.film().samplesPerPixel, 2u);
   EXPECT_EQ(stepped.passPixelsDone(), 0u);

@@ -20,6 +20,7 @@
 #include "preview/look_dev.h"
 #include "preview/orbit_camera.h"
 #include "preview/panel.h"
+#include "preview/pass_preview.h"
 #include "preview/preview_window.h"
 #include "render/gpu_renderer.h"
 #include "render/image_io.h"
@@ -37,7 +38,9 @@ const char* kPreviewHelp =
     "Opens a window on SCENE.json rendering progressively with the GPU wavefront renderer of\n"
     "'hairvk render --device gpu' (docs/preview.md). The image follows the window's size (--res: the\n"
     "first size, default 512x512). Each frame traces about 60 ms of paths, at least one chunk of\n"
-    "--pool N paths (default 2048 on a CPU device such as lavapipe, else as hairvk render).\n"
+    "--pool N paths (default 2048 on a CPU device such as lavapipe, else as hairvk render); the\n"
+    "first frames reach pixels spread over the whole image, which stand in for their neighbours\n"
+    "until the first pass is done.\n"
     "Left drag orbits, middle or shift drag pans, the wheel dollies, R resets the view; the panel\n"
     "edits the hair material and a light. Any change restarts the accumulation. S saves the image\n"
     "as OUT.exr (with its spp) and OUT.png (OUT: --save, default the scene's film.output); Esc quits.\n"
@@ -57,10 +60,11 @@ std::string stemOf(const std::string& path) {
 
 // Per pixel, the sample variance of its radiance (0 with fewer than two
 // samples), from the film's sums with the pass in progress counted.
-RgbImage sampleVariance(const Film& film, uint32_t passPixelsDone) {
+RgbImage sampleVariance(const GpuRenderer& renderer) {
+  const Film& film = renderer.film();
   RgbImage variance{film.width, film.height, std::vector<glm::vec3>(film.sum.size())};
   for (size_t i = 0; i < film.sum.size(); ++i) {
-    const double n = film.samplesPerPixel + (i < passPixelsDone ? 1 : 0);
+    const double n = renderer.pixelSamples(i);
     if (n < 2) continue;
     variance.pixels[i] = glm::vec3(glm::max((film.sumSquares[i] - film.sum[i] * film.sum[i] / n) / (n - 1), 0.0));
   }
@@ -68,7 +72,10 @@ RgbImage sampleVariance(const Film& film, uint32_t passPixelsDone) {
 }
 
 // OUT.exr and OUT.png (and OUT.variance.exr); the spp attribute counts the
-// passes finished (pixels of a pass in progress hold one sample more).
+// passes finished (pixels of a pass in progress hold one sample more). The
+// images are what the window shows: in the first pass, the pixels not yet
+// reached take their nearest reached neighbour's value (previewImage); the
+// variance is of the samples each pixel holds.
 std::string saveImages(const std::string& path, const GpuRenderer& renderer, const Scene& scene, bool variance) {
   const std::string stem = stemOf(path);
   ImageMetadata metadata;
@@ -76,10 +83,10 @@ std::string saveImages(const std::string& path, const GpuRenderer& renderer, con
   metadata.seed = scene.film.seed;
   metadata.renderSeconds = renderer.stats().seconds;
   metadata.scene = scene.path;
-  const RgbImage image = renderer.meanImage();
+  const RgbImage image = previewImage(renderer);
   writeImage(stem + ".exr", image, metadata);
   writeImage(stem + ".png", image, metadata);
-  if (variance) writeImage(stem + ".variance.exr", sampleVariance(renderer.film(), renderer.passPixelsDone()), metadata);
+  if (variance) writeImage(stem + ".variance.exr", sampleVariance(renderer), metadata);
   return "saved " + stem + ".exr and .png at " + std::to_string(metadata.spp) + " spp";
 }
 
@@ -221,7 +228,7 @@ int runPreviewCommand(const Args& allArgs) {
     samplesInWindow += traced;
     samplesAll += traced;
 
-    window.present(renderer.meanImage());
+    window.present(previewImage(renderer));
     ++frames;
     ++framesInWindow;
     const double windowSeconds = std::chrono::duration<double>(Clock::now() - windowStart).count();

@@ -22,6 +22,7 @@ add_library(hairvk_preview STATIC
   host/preview/look_dev.cpp
   host/preview/orbit_camera.cpp
   host/preview/panel.cpp
+  host/preview/pass_preview.cpp
   host/preview/preview_window.cpp
 )
 target_link_libraries(hairvk_preview PUBLIC hairvk_core hairvk_imgui_vulkan glfw)

@@ -73,11 +73,12 @@ static_assert(sizeof(RenderQueueRecord) == 32);
 constexpr VkDeviceSize kShadowArgsOffset = offsetof(RenderQueueRecord, shadowGroupsX);
 
 struct RenderPush {
-  uint32_t firstPixel;
+  uint32_t firstPixel;  // a pass position (shaders/pass_order.glsl)
   uint32_t pixelCount;
   uint32_t firstSample;
   uint32_t sampleCount;
   uint32_t round;
+  uint32_t pixelOrder = f32::PASS_ORDER_ROW_MAJOR;  // of positions to pixels (shaders/pass_order.glsl)
 };
 
 // The bindings of render_kernel_buffers.glsl, in order.
@@ -375,6 +376,7 @@ struct GpuRenderer::State {
     film.sum.assign(pixelCount(), glm::dvec3(0));
     film.sumSquares = film.sum;
     passPixelsDone = 0;
+    pixelInPass.assign(pixelCount(), 0);
     stats = RenderStats{};
     kernelMilliseconds.clear();
     longestDispatchMs = 0;
@@ -442,12 +444,17 @@ struct GpuRenderer::State {
 
   // Host arithmetic only, so it cannot fail part way. M2 + S^2 / k goes
   // into the film's sum of squares, in double.
-  void addToFilm(const ChunkSums& chunk) {
+  // `inPass`: the chunk is part of a pass in progress, whose pixels the
+  // film marks until the pass ends.
+  void addToFilm(const ChunkSums& chunk, bool inPass) {
+    const glm::uvec2 resolution(camera.width, camera.height);
     for (uint32_t i = 0; i < chunk.push.pixelCount; ++i) {
+      const uint32_t pixel = f32::passPixel(chunk.push.firstPixel + i, resolution, chunk.push.pixelOrder);
       const glm::dvec3 sum = glm::dvec3(glm::vec3(chunk.sums[i]));
-      film.sum[chunk.push.firstPixel + i] += sum;
-      film.sumSquares[chunk.push.firstPixel + i] +=
+      film.sum[pixel] += sum;
+      film.sumSquares[pixel] +=
           glm::dvec3(glm::vec3(chunk.squaredDeviations[i])) + sum * sum / double(chunk.push.sampleCount);
+      if (inPass) pixelInPass[pixel] = 1;
     }
   }
 
@@ -473,6 +480,7 @@ struct GpuRenderer::State {
 
   Film film;
   uint32_t passPixelsDone = 0;
+  std::vector<uint8_t> pixelInPass;  // 1: holds the sample of the pass in progress
   RenderStats stats;
   vk::StageTimings kernelMilliseconds;
   double longestDispatchMs = 0;
@@ -531,7 +539,7 @@ void GpuRenderer::addSamples(uint32_t samples) {
     for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
       pass.push_back(s.traceChunk(
           RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.settings.firstSample + s.film.samplesPerPixel, batch, 0}));
-    for (const State::ChunkSums& chunk : pass) s.addToFilm(chunk);
+    for (const State::ChunkSums& chunk : pass) s.addToFilm(chunk, false);
     s.film.samplesPerPixel += batch;
     done += batch;
   }
@@ -546,17 +554,22 @@ void GpuRenderer::advance(uint64_t pathBudget) {
       // The whole image fits a chunk: as many whole samples as the budget allows.
       const uint64_t affordable = std::max<uint64_t>(1, (pathBudget - traced) / pixels);
       const uint32_t batch = uint32_t(std::min<uint64_t>(s.samplesPerChunk(), affordable));
-      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.settings.firstSample + s.film.samplesPerPixel, batch, 0}));
+      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.settings.firstSample + s.film.samplesPerPixel, batch, 0}), false);
       s.film.samplesPerPixel += batch;
       traced += uint64_t(pixels) * batch;
       continue;
     }
     const uint32_t count = std::min(s.pixelsPerChunk(), pixels - s.passPixelsDone);
-    s.addToFilm(s.traceChunk(RenderPush{s.passPixelsDone, count, s.settings.firstSample + s.film.samplesPerPixel, 1, 0}));
+    // Coarse to fine, so that the whole image shows while the pass is in
+    // progress.
+    const RenderPush push{s.passPixelsDone, count, s.settings.firstSample + s.film.samplesPerPixel, 1, 0,
+                          f32::PASS_ORDER_COARSE_TO_FINE};
+    s.addToFilm(s.traceChunk(push), true);
     traced += count;
     s.passPixelsDone += count;
     if (s.passPixelsDone == pixels) {
       s.passPixelsDone = 0;
+      std::fill(s.pixelInPass.begin(), s.pixelInPass.end(), 0);
       ++s.film.samplesPerPixel;
     }
   } while (traced < pathBudget);
@@ -564,6 +577,9 @@ void GpuRenderer::advance(uint64_t pathBudget) {
 
 const Film& GpuRenderer::film() const { return state_->film; }
 uint32_t GpuRenderer::passPixelsDone() const { return state_->passPixelsDone; }
+uint32_t GpuRenderer::pixelSamples(size_t pixel) const {
+  return state_->film.samplesPerPixel + state_->pixelInPass[pixel];
+}
 const RenderStats& GpuRenderer::stats() const { return state_->stats; }
 const vk::StageTimings& GpuRenderer::kernelMilliseconds() const { return state_->kernelMilliseconds; }
 double GpuRenderer::longestDispatchMs() const { return state_->longestDispatchMs; }
@@ -584,7 +600,7 @@ RgbImage GpuRenderer::meanImage() const {
   image.height = s.film.height;
   image.pixels.resize(s.film.sum.size());
   for (size_t i = 0; i < image.pixels.size(); ++i) {
-    const uint32_t samples = s.film.samplesPerPixel + (i < s.passPixelsDone ? 1 : 0);
+    const uint32_t samples = pixelSamples(i);
     image.pixels[i] = samples ? glm::vec3(s.film.sum[i] / double(samples)) : glm::vec3(0);
   }
   return image;

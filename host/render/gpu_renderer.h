@@ -5,7 +5,9 @@
 //
 // Work is cut into chunks of (pixel, sample) pairs that fit the pool:
 // all pixels and several whole samples when the image is small, else a
-// range of pixels and one sample. A chunk runs generate, then per round
+// range of pixels and one sample (for the preview's advance, a range of
+// the coarse-to-fine order of shaders/pass_order.glsl, which spreads it over
+// the image). A chunk runs generate, then per round
 // extend -> shade -> connect over queues compacted with atomic counters and
 // sized by dispatchIndirect, until a round leaves no path, then accumulate.
 #pragma once
@@ -76,10 +78,12 @@ class GpuRenderer {
   // `pathBudget` paths were traced; a pass is one sample of every pixel.
   void advance(uint64_t pathBudget);
 
-  // Passes completed in samplesPerPixel; pixels [0, passPixelsDone()) also
-  // hold the sample of the pass in progress.
+  // Passes completed in samplesPerPixel; passPixelsDone() pixels, spread
+  // over the image (shaders/pass_order.glsl), also hold the sample of the
+  // pass in progress: pixelSamples says which.
   const Film& film() const;
   uint32_t passPixelsDone() const;
+  uint32_t pixelSamples(size_t pixel) const;
   // Per pixel, the mean of the samples it holds (0 for none).
   RgbImage meanImage() const;
 
