@@ -4,10 +4,12 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -39,6 +41,21 @@ inline std::string readText(const fs::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// `hairvk ARGS...` (HAIRVK_BINARY) run in `dir`, its stdout and stderr to
+// dir/stdout.txt and dir/stderr.txt; the exit status (-1: killed) and stderr.
+struct CommandRun {
+  int status;
+  std::string err;
+};
+
+inline CommandRun runHairvk(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string command = std::string("cd '") + dir.string() + "' && '" HAIRVK_BINARY "'";
+  for (const std::string& a : args) command += " '" + a + "'";
+  command += " > stdout.txt 2> stderr.txt";
+  const int raw = std::system(command.c_str());
+  return CommandRun{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readText(dir / "stderr.txt")};
 }
 
 // z such that a standard normal exceeds |z| with probability p (two-sided).

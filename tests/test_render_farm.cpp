@@ -26,22 +26,11 @@ namespace hairvk {
 namespace {
 
 namespace fs = std::filesystem;
+using test::CommandRun;
+using test::runHairvk;
 
 const std::string kFurnace = HAIRVK_SCENES_DIR "/furnace.json";
 const std::string kFurball = HAIRVK_SCENES_DIR "/furball.json";
-
-struct CommandRun {
-  int status;
-  std::string err;
-};
-
-CommandRun runHairvk(const std::vector<std::string>& args, const fs::path& dir) {
-  std::string command = std::string("cd '") + dir.string() + "' && '" HAIRVK_BINARY "'";
-  for (const std::string& a : args) command += " '" + a + "'";
-  command += " > stdout.txt 2> stderr.txt";
-  const int raw = std::system(command.c_str());
-  return CommandRun{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, test::readText(dir / "stderr.txt")};
-}
 
 // Images of the same samples summed in a different order: the checkpoint
 // stores its mean in float (relative rounding 2^-24), which the resumed
