@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "errors.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 
 namespace {
 

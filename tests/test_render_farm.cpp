@@ -15,9 +15,9 @@
 #include <thread>
 
 #include "render/cpu_renderer.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 
 extern char** environ;

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "render/gpu_renderer.h"
-#include "render/image_io.h"
+#include "io/image_io.h"
 
 namespace hairvk {
 
