@@ -26,3 +26,14 @@ target_compile_definitions(test_render_faults PRIVATE HAIRVK_SCENES_DIR="${PROJE
 # (scenes/bench/straight_peer.json reads ../shared/data/straight.hair).
 hairvk_add_gtest(test_render_measure test_render_measure.cpp)
 target_compile_definitions(test_render_measure PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# hairvk render --checkpoint, --time-limit and --resume as subprocesses.
+hairvk_add_gtest(test_render_farm test_render_farm.cpp)
+target_compile_definitions(test_render_farm PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The statistical check of a render split over a farm (tools/slurm_*.sh):
+# run by tools/ci_slurm_test.sh on a real Slurm, and by test_farm_scripts
+# on the same job scripts run by hand, with broken farms it must fail.
+add_executable(hairvk_farm_check farm_check.cpp)
+target_link_libraries(hairvk_farm_check PRIVATE hairvk_core)
+add_test(NAME test_farm_scripts
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/farm_scripts_test.sh $<TARGET_FILE:hairvk> $<TARGET_FILE:hairvk_farm_check>
+          ${PROJECT_SOURCE_DIR}/tools ${PROJECT_SOURCE_DIR}/scenes/furball.json)

@@ -5,7 +5,9 @@
 //
 // Work is cut into chunks of (pixel, sample) pairs that fit the pool:
 // all pixels and several whole samples when the image is small, else a
-// range of pixels and one sample. A chunk runs generate, then per round
+// range of pixels and one sample (for the preview's advance, a range of
+// the coarse-to-fine order of shaders/pass_order.glsl, which spreads it over
+// the image). A chunk runs generate, then per round
 // extend -> shade -> connect over queues compacted with atomic counters and
 // sized by dispatchIndirect, until a round leaves no path, then accumulate.
 #pragma once
@@ -30,6 +32,9 @@ namespace hairvk {
 
 struct GpuRendererSettings {
   uint32_t seed = 1;
+  // Sample index of the film's first sample: a resumed render continues its
+  // checkpoint's samples (0 .. firstSample-1) with new ones.
+  uint32_t firstSample = 0;
   // Paths in flight; fixes the pool's memory (about 200 bytes a path),
   // whatever the resolution and spp.
   uint32_t poolSize = 1u << 18;
@@ -78,10 +83,12 @@ class GpuRenderer {
   // `pathBudget` paths were traced; a pass is one sample of every pixel.
   void advance(uint64_t pathBudget);
 
-  // Passes completed in samplesPerPixel; pixels [0, passPixelsDone()) also
-  // hold the sample of the pass in progress.
+  // Passes completed in samplesPerPixel; passPixelsDone() pixels, spread
+  // over the image (shaders/pass_order.glsl), also hold the sample of the
+  // pass in progress: pixelSamples says which.
   const Film& film() const;
   uint32_t passPixelsDone() const;
+  uint32_t pixelSamples(size_t pixel) const;
   // Per pixel, the mean of the samples it holds (0 for none).
   RgbImage meanImage() const;
 
@@ -116,8 +123,9 @@ struct GpuRenderOptions {
   // Checked between passes of whole samples: when set, the render stops
   // with the samples done.
   const std::atomic<bool>* stop = nullptr;
-  // After each pass, with the samples per pixel done so far.
-  std::function<void(uint32_t samplesDone, const RenderStats&)> onPass;
+  // After each pass, with the film so far; returning false stops the render
+  // there (a time limit).
+  std::function<bool(const Film& film, const RenderStats&)> onPass;
 };
 
 struct GpuRender {
