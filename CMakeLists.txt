@@ -34,6 +34,7 @@ add_library(hairvk_core STATIC
   ${HAIRVK_GEOMETRY_SOURCES}
   ${HAIRVK_RENDER_SOURCES}
   host/cli.cpp
+  host/input_file.cpp
   host/csv.cpp
   host/output_file.cpp
   host/hair_params.cpp

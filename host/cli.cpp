@@ -3,11 +3,24 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "errors.h"
 #include "vk/context.h"
 
 namespace hairvk {
+
+namespace {
+
+// The whole of `text` as decimal digits of a value that fits 64 bits: no
+// sign, space or other character (which stoull and sscanf's %u would take,
+// and %u would wrap).
+bool parseUnsigned(std::string_view text, uint64_t& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return !text.empty() && error == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
 
 Options::Options(const std::string& command, const Args& args, const std::set<std::string>& valued,
                  const std::set<std::string>& flags)
@@ -42,15 +55,8 @@ uint64_t Options::unsignedValue(const std::string& name, uint64_t fallback, uint
   auto it = values_.find(name);
   if (it == values_.end()) return fallback;
   const std::string& text = it->second;
-  size_t used = 0;
   uint64_t value = 0;
-  bool ok = !text.empty() && text[0] != '-';
-  try {
-    value = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    ok = false;
-  }
-  if (!ok || used != text.size() || value < lo || value > hi)
+  if (!parseUnsigned(text, value) || value < lo || value > hi)
     throw InputError(command_ + ": " + name + " = '" + text + "' is not an integer in [" + std::to_string(lo) +
                      ", " + std::to_string(hi) + "]");
   return value;
@@ -71,13 +77,13 @@ Resolution Options::resolution(const std::string& name, Resolution fallback) con
   auto it = values_.find(name);
   if (it == values_.end()) return fallback;
   const std::string& text = it->second;
-  unsigned w = 0, h = 0;
-  char x = 0, extra = 0;
-  // sscanf's %u accepts a sign, which a resolution must not have.
-  if (std::sscanf(text.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
-      h > 16384 || text[0] == '-' || text[0] == '+')
-    throw InputError(command_ + ": " + name + " = '" + text + "' is not WxH with W and H in [1, 16384]");
-  return {w, h};
+  const size_t x = text.find('x');
+  uint64_t w = 0, h = 0;
+  if (x == std::string::npos || !parseUnsigned(std::string_view(text).substr(0, x), w) ||
+      !parseUnsigned(std::string_view(text).substr(x + 1), h) || w < 1 || h < 1 || w > kMaxSide || h > kMaxSide)
+    throw InputError(command_ + ": " + name + " = '" + text + "' is not WxH with W and H in [1, " +
+                     std::to_string(kMaxSide) + "]");
+  return {uint32_t(w), uint32_t(h)};
 }
 
 std::string Options::choice(const std::string& name, const std::string& fallback,

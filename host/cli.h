@@ -36,7 +36,8 @@ class Options {
   double positiveNumber(const std::string& name, double fallback) const;
   // One of `choices`.
   std::string choice(const std::string& name, const std::string& fallback, const std::set<std::string>& choices) const;
-  // "WxH" with W and H in [1, 16384].
+  // "WxH" with W and H in [1, kMaxSide].
+  static constexpr uint64_t kMaxSide = 16384;
   Resolution resolution(const std::string& name, Resolution fallback) const;
 
  private:

@@ -9,6 +9,7 @@
 #include "csv.h"
 #include "errors.h"
 #include "hair_params.h"
+#include "output_file.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -117,6 +118,7 @@ int runBsdfCommand(const Args& args) {
   if (device != "cpu" && precision == "double")
     throw InputError("bsdf: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
 
+  checkOutput(outPath, {inPath});
   CsvTable table = readCsv(inPath);
   std::vector<BsdfQuery> queries = queriesFromTable(table, inPath);
 

@@ -3,11 +3,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "errors.h"
+#include "input_file.h"
 #include "output_file.h"
 
 namespace hairvk {
@@ -39,11 +38,7 @@ std::vector<std::string> splitFields(const std::string& line) {
 }  // namespace
 
 CsvTable readCsv(const std::string& path) {
-  // A directory opens as a stream on Linux and fails only at the first read.
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a CSV file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open for reading");
+  std::istringstream in(readInputFile(path, "the CSV file", kMaxCsvFileBytes));
   CsvTable table;
   std::string line;
   size_t lineNumber = 0;
@@ -69,7 +64,8 @@ CsvTable readCsv(const std::string& path) {
       char* end = nullptr;
       errno = 0;
       row[i] = std::strtod(text, &end);
-      if (fields[i].empty() || *end != '\0')
+      // A NUL inside the field would end strtod's string early.
+      if (fields[i].empty() || end != text + fields[i].size())
         throw InputError(path + ":" + std::to_string(lineNumber) + ": column '" + table.columns[i] +
                          "': '" + fields[i] + "' is not a number");
     }

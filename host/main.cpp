@@ -1,5 +1,6 @@
 // hairvk: a physically based hair renderer on Vulkan compute.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -51,9 +52,7 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   throw hairvk::InputError("unknown command '" + command + "'\n" + kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
@@ -70,4 +69,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hairvk: internal error: %s\n", e.what());
     return 4;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int status = run(argc, argv);
+  // Work a timed-out or lost device was still running when its context went
+  // away: leave without exit's static destructors, which it could crash.
+  if (hairvk::vk::abandonedWorkMayStillRun()) {
+    std::fflush(nullptr);
+    std::_Exit(status);
+  }
+  return status;
 }

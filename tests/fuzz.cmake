@@ -21,6 +21,7 @@ add_library(hairvk_fuzz_loaders STATIC
   host/render/scene.cpp
   host/hair_params.cpp
   host/output_file.cpp
+  host/input_file.cpp
 )
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})

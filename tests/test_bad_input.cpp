@@ -153,7 +153,7 @@ struct BadInput {
 const BadInput kBadInputs[] = {
     // The scene file itself.
     {"scene_missing", [](CaseFiles&) {}, ": cannot open the scene file"},
-    {"scene_is_directory", [](CaseFiles& f) { fs::create_directory(f.scene); }, ": is a directory, expected a scene file"},
+    {"scene_is_directory", [](CaseFiles& f) { fs::create_directory(f.scene); }, ": cannot open the scene file: is a directory"},
     {"scene_unreadable", field("/film/spp", "1"), ": cannot open the scene file", true},
     {"scene_empty", sceneText([](std::string) { return std::string(); }), ": malformed JSON: "},
     {"scene_truncated", sceneText([](std::string t) { return t.substr(0, t.size() / 2); }),
@@ -188,8 +188,8 @@ const BadInput kBadInputs[] = {
        sceneWithHair(f, test::twoStrandHair());
        fs::remove(f.named);
        fs::create_directory(f.named);
-     }, "not a regular file: "},
-    {"hair_unreadable", hair([](test::HairFileContents&) {}), "': cannot open: Permission denied", true},
+     }, "objects[0].file: is a directory: "},
+    {"hair_unreadable", hair([](test::HairFileContents&) {}), ": cannot open the hair file: Permission denied", true},
     {"hair_empty", hairBytes([](std::string) { return std::string(); }), "': truncated header: 0 bytes"},
     {"hair_truncated", hairBytes([](std::string b) { return b.substr(0, b.size() - 1); }),
      "': truncated: the header's counts (2 strands, 5 points) need 292 bytes, the file has 291"},
@@ -254,7 +254,7 @@ const BadInput kBadInputs[] = {
        writeScene(f.scene, scene);
        f.named = f.dir / "sky.exr";
      }, "no such file: "},
-    {"exr_unreadable", map(skyWithTexel(glm::vec3(1)), unchanged), ": cannot read the EXR file: cannot open: Permission denied", true},
+    {"exr_unreadable", map(skyWithTexel(glm::vec3(1)), unchanged), ": cannot open the EXR file: Permission denied", true},
     {"exr_empty", map(skyWithTexel(glm::vec3(1)), [](std::string) { return std::string(); }), ": cannot read the EXR file: "},
     {"exr_truncated", map(skyWithTexel(glm::vec3(1)), [](std::string b) { return b.substr(0, b.size() / 2); }),
      ": cannot read the EXR file: "},
@@ -296,8 +296,9 @@ TEST_P(BadRenderInput, ExitsTwoNamingTheFileAndWritesNothing) {
     fs::permissions(f.named, fs::perms::none);
     if (::access(f.named.c_str(), R_OK) == 0) {
       if (::geteuid() != 0) GTEST_SKIP() << "chmod 000 does not stop this user from reading " << f.named;
-      for (const fs::path& dir : {directory.path(), f.dir})
-        fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+      // The output's directory writable too: outputs are checked first.
+      fs::permissions(directory.path(), fs::perms::all);
+      fs::permissions(f.dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                  fs::perms::others_read | fs::perms::others_exec);
       command.insert(command.begin(), {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"});
     }
@@ -323,7 +324,7 @@ INSTANTIATE_TEST_SUITE_P(Rows, BadRenderInput, ::testing::ValuesIn(kBadInputs),
 
 // The control for the table: the good scene, from the same directory with
 // spaces and non-ASCII, renders, and a render over an existing output
-// replaces it; a directory in the output's place is an error after the
+// replaces it; a directory in the output's place is an error before the
 // render, which leaves the directory and no temporary file behind.
 TEST(BadRenderInput, GoodSceneRendersAndAnOutputDirectoryIsAnError) {
   test::TemporaryDirectory directory;
@@ -344,8 +345,9 @@ TEST(BadRenderInput, GoodSceneRendersAndAnOutputDirectoryIsAnError) {
   run = test::runCommand(HAIRVK_BINARY, {"render", scene.string(), "-o", directoryOutput.string(), "--device", "cpu"}, {},
                          directory);
   EXPECT_EQ(run.status, 2) << run.err;
-  EXPECT_NE(run.err.find(directoryOutput.string() + ": cannot rename the finished file into place"), std::string::npos)
+  EXPECT_NE(run.err.find(directoryOutput.string() + ": is a directory, expected an output file name"), std::string::npos)
       << run.err;
+  EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << "refused before any work: " << run.err;
   EXPECT_TRUE(fs::is_directory(directoryOutput));
   EXPECT_EQ(filesIn(directory.path()), before);
 }

@@ -244,7 +244,7 @@ RgbImage gradientImage() {
 TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
   const fs::path dir = test::freshTestDirectory();
   const RgbImage image = gradientImage();
-  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json"};
+  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json", "fnv1a64:0123456789abcdef", {42}};
   writeImage((dir / "a.exr").string(), image, metadata);
   const ExrFile back = readExr((dir / "a.exr").string());
   EXPECT_EQ(back.image.width, image.width);

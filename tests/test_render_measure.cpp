@@ -12,6 +12,7 @@
 #include "render/render_measure.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
+#include "shared_data.h"
 
 namespace hairvk {
 namespace {
@@ -51,10 +52,17 @@ TEST(HairPixels, AreThoseWhoseCentreRayMeetsHairBeforeAnythingElse) {
 // scenes/bench/*.json: eye and target as framingEye puts them for the
 // bounding sphere of the hair as linear segments (the numbers `hairvk bench
 // trace MODEL --curve linear` prints), 30 degrees, z up.
-TEST(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
-  for (const char* name : {"furball_peer.json", "straight_peer.json"}) {
-    SCOPED_TRACE(name);
-    Scene scene = loadScene(std::string(HAIRVK_SCENES_DIR "/bench/") + name);
+class BenchScenes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
+  const char* name = GetParam();
+  {
+    // straight_peer.json reads ../shared/data/straight.hair beside the
+    // repository, which a clone does not have.
+    const std::string scenePath = std::string(HAIRVK_SCENES_DIR "/bench/") + name;
+    if (const std::string missing = test::missingNamedFile(scenePath); !missing.empty())
+      GTEST_SKIP() << scenePath << " names " << missing << ", which is not here (outside data, not in the repository)";
+    Scene scene = loadScene(scenePath);
     for (ObjectDesc& object : scene.objects) object.curveMode = CurveMode::Linear;
     const BoundingSphere sphere = boundingSphere(buildRenderScene(scene).hairCurves);
     const glm::dvec3 eye(framingEye(sphere.centre, sphere.radius, 30.0f));
@@ -67,6 +75,9 @@ TEST(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
     EXPECT_EQ(scene.camera.height, 256u);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, BenchScenes, ::testing::Values("furball_peer.json", "straight_peer.json"),
+                         [](const auto& info) { return std::string(info.param).substr(0, std::string(info.param).find('.')); });
 
 }  // namespace
 }  // namespace hairvk

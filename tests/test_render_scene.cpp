@@ -285,7 +285,7 @@ TEST_F(SceneFileTest, MissingFileIsAnInputError) {
     loadScene(file);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), file + ": cannot open the scene file");
+    EXPECT_EQ(std::string(e.what()), file + ": cannot open the scene file: no such file");
   }
 }
 

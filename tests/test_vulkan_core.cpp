@@ -294,6 +294,39 @@ TEST(VulkanCore, SubmissionTimeoutThrowsAndBreaksTheContext) {
   EXPECT_NE(message.find("did not finish within 1 ms"), std::string::npos) << message;
   EXPECT_TRUE(ctx.isBroken());
   EXPECT_THROW(ctx.run([](CommandList&) {}), VulkanError);
+  // The spin still runs (lavapipe may still be compiling it); exit's static
+  // destructors must not run under it (a crash at exit about one run in
+  // five under load before this wait).
+  EXPECT_TRUE(ctx.waitForAbandonedWork(std::chrono::seconds(120)));
+}
+
+// The product's side of that race: a broken context destroyed while the
+// work it gave up on still runs, beyond kAbandonedWorkGrace, marks the
+// process, so that hairvk's main() leaves with _Exit instead of running
+// exit's static destructors. In a child process (a death test), which
+// leaves the spin running.
+TEST(VulkanCoreDeathTest, ContextDestroyedWhileItsWorkStillRunsMarksTheProcess) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        {
+          Context ctx;
+          Kernel spin(ctx, "selftest_spin", embeddedShader("selftest_spin"), 1, sizeof(uint32_t));
+          Buffer state(ctx, "spin state", sizeof(uint32_t));
+          // About 140 ms per 128 groups of 50,000 steps on lavapipe (which
+          // caps steps at 65535): 128 times that, several times the grace.
+          try {
+            ctx.run([&](CommandList& cmd) { cmd.dispatch(spin, {&state}, pushConstants(50'000u), 128 * 128); },
+                    std::chrono::milliseconds(1));
+          } catch (const VulkanError&) {
+          }
+          std::fprintf(stderr, "before: %d\n", int(abandonedWorkMayStillRun()));
+        }
+        std::fprintf(stderr, "after: %d\n", int(abandonedWorkMayStillRun()));
+        std::fflush(stderr);
+        std::_Exit(0);
+      },
+      testing::ExitedWithCode(0), "before: 0\nafter: 1");
 }
 
 // The loader is opened once per process, so this runs where it was not yet:

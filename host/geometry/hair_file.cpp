@@ -1,17 +1,14 @@
 #include "geometry/hair_file.h"
 
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <string_view>
 #include <vector>
 
 #include "errors.h"
+#include "input_file.h"
 
 namespace hairvk {
 namespace {
@@ -74,19 +71,7 @@ class HairFileBytes {
 }  // namespace
 
 HairModel loadHairFile(const std::string& path) {
-  // A directory opens, then fails the first read with an exception.
-  if (std::filesystem::is_directory(path)) {
-    throw InputError("hair file '" + path + "': is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("hair file '" + path + "': cannot open: " + std::strerror(errno));
-  }
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    throw InputError("hair file '" + path + "': read error");
-  }
-  return parseHairFile(bytes, path);
+  return parseHairFile(readInputFile(path, "the hair file", kMaxHairFileBytes), path);
 }
 
 HairModel parseHairFile(std::string_view bytes, const std::string& name) {

@@ -169,7 +169,7 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   std::fprintf(stderr, "bench render: %s: reference, CPU double, %u spp\n", name.c_str(), referenceSpp);
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
-  if (!cached.empty()) writeImage(cached, image, {referenceSpp, 0x5EF0u, reference.seconds, scene.path});
+  if (!cached.empty()) writeImage(cached, image, {referenceSpp, 0x5EF0u, reference.seconds, scene.path, "", {}});
   return image;
 }
 

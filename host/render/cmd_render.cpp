@@ -1,11 +1,11 @@
 // hairvk render: a scene file to an image on the CPU reference renderer or
 // the GPU wavefront renderer.
-// hairvk merge: renders of one scene with different seeds averaged by spp.
 #include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -13,11 +13,13 @@
 #include "cli.h"
 #include "commands.h"
 #include "errors.h"
+#include "output_file.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "render/image_io.h"
 #include "render/render_scene.h"
 #include "render/scene.h"
+#include "render/scene_hash.h"
 
 namespace hairvk {
 
@@ -39,20 +41,20 @@ const char* kRenderHelp =
     "SIGTERM finishes the current pass and writes the image with the samples done; a Vulkan failure\n"
     "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
 
-const char* kMergeHelp =
-    "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
-    "\n"
-    "Averages renders of the same size, each weighted by its spp attribute; OUT's spp is the sum.\n";
-
 std::atomic<bool> gStopRequested{false};
+std::atomic<int> gStopSignal{0};
 
-extern "C" void requestStop(int) { gStopRequested.store(true); }
+extern "C" void requestStop(int signal) {
+  gStopSignal.store(signal);
+  gStopRequested.store(true);
+}
 
 // SIGINT and SIGTERM set gStopRequested while this lives.
 class StopOnSignal {
  public:
   StopOnSignal() {
     gStopRequested.store(false);
+    gStopSignal.store(0);
     struct sigaction action {};
     action.sa_handler = requestStop;
     sigemptyset(&action.sa_mask);
@@ -81,12 +83,10 @@ void printProgressLine(uint32_t samplesDone, uint32_t spp, uint64_t pixels, doub
                samplesPerSecond * 1e-6, etaSeconds);
 }
 
-// The output's directory must exist before hours of rendering go into it.
-void checkOutputDirectory(const std::string& path) {
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty() && !std::filesystem::is_directory(dir))
-    throw InputError(path + ": the output directory does not exist");
-}
+// A render stopped by SIGINT or SIGTERM exits as the shell reports a
+// process the signal ended, 128 + its number (130, 143), after writing the
+// samples done, so a scheduler does not count a preempted job as finished.
+int exitStatusForSignal(int signal) { return 128 + signal; }
 
 }  // namespace
 
@@ -121,9 +121,12 @@ int runRenderCommand(const Args& allArgs) {
   scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
   const std::string output = options.get("-o", scene.film.output);
   imageFormatOf(output);
-  checkOutputDirectory(output);
+  // Before hours of rendering go into it.
+  checkOutput(output, filesReadBy(scene));
 
   const RenderScene renderScene = buildRenderScene(scene);
+  // After the loaders, which name what is wrong with a file.
+  const std::string hash = sceneHash(scene);
   const bool tty = ::isatty(STDERR_FILENO);
   auto onPass = [&](uint32_t done, const RenderStats& stats) {
     if (tty)
@@ -180,10 +183,14 @@ int runRenderCommand(const Args& allArgs) {
   if (tty) std::fputc('\n', stderr);
   if (deviceFailure && film.samplesPerPixel == 0)
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
+  const int stopSignal = gStopSignal.load();
   if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
-    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel\n", film.samplesPerPixel,
-                 scene.film.spp);
-  if (film.samplesPerPixel == 0) throw InputError("render: stopped before the first pass; nothing written");
+    std::fprintf(stderr, "render: stopped by signal %d (%s) after %u of %u samples per pixel\n", stopSignal,
+                 strsignal(stopSignal), film.samplesPerPixel, scene.film.spp);
+  if (film.samplesPerPixel == 0) {
+    std::fprintf(stderr, "hairvk: error: render: stopped before the first pass; nothing written\n");
+    return stopSignal ? exitStatusForSignal(stopSignal) : 2;
+  }
   // Validation messages make the run a failure, which must not replace a good output.
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
@@ -193,6 +200,7 @@ int runRenderCommand(const Args& allArgs) {
   metadata.seed = scene.film.seed;
   metadata.renderSeconds = stats.seconds;
   metadata.scene = scenePath;
+  metadata.sceneHash = hash;
   writeImage(output, film.mean(), metadata);
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +
@@ -217,53 +225,7 @@ int runRenderCommand(const Args& allArgs) {
                   largestChunkPaths);
     }
   }
-  return 0;
-}
-
-int runMergeCommand(const Args& allArgs) {
-  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
-    std::fputs(kMergeHelp, stdout);
-    return 0;
-  }
-  std::vector<std::string> inputs;
-  Args flags;
-  for (size_t i = 0; i < allArgs.size(); ++i) {
-    if (!allArgs[i].empty() && allArgs[i][0] == '-') {
-      flags.push_back(allArgs[i]);
-      if (i + 1 < allArgs.size()) flags.push_back(allArgs[++i]);
-    } else {
-      inputs.push_back(allArgs[i]);
-    }
-  }
-  Options options("merge", flags, {"-o"});
-  const std::string output = options.required("-o");
-  if (imageFormatOf(output) != ImageFormat::Exr) throw InputError(output + ": merge writes .exr only");
-  if (inputs.size() < 2) throw InputError(std::string("merge: expected at least two input files\n") + kMergeHelp);
-  checkOutputDirectory(output);
-
-  std::vector<ExrFile> files;
-  for (const std::string& path : inputs) {
-    files.push_back(readExr(path));
-    const ExrFile& f = files.back();
-    if (f.metadata.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?)");
-    if (f.image.width != files[0].image.width || f.image.height != files[0].image.height)
-      throw InputError(path + ": " + std::to_string(f.image.width) + "x" + std::to_string(f.image.height) +
-                       " differs from " + inputs[0] + "'s " + std::to_string(files[0].image.width) + "x" +
-                       std::to_string(files[0].image.height));
-  }
-  ImageMetadata metadata = files[0].metadata;
-  metadata.spp = 0;
-  metadata.renderSeconds = 0;
-  std::vector<glm::dvec3> sum(files[0].image.pixels.size(), glm::dvec3(0));
-  for (const ExrFile& f : files) {
-    for (size_t i = 0; i < sum.size(); ++i) sum[i] += glm::dvec3(f.image.pixels[i]) * double(f.metadata.spp);
-    metadata.spp += f.metadata.spp;
-    metadata.renderSeconds += f.metadata.renderSeconds;
-  }
-  RgbImage merged = files[0].image;
-  for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(metadata.spp));
-  writeImage(output, merged, metadata);
-  return 0;
+  return film.samplesPerPixel < scene.film.spp && stopSignal ? exitStatusForSignal(stopSignal) : 0;
 }
 
 }  // namespace hairvk

@@ -20,6 +20,7 @@
 #include "render/image_io.h"
 #include "render/render_measure.h"
 #include "render/scene.h"
+#include "render/scene_hash.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -129,14 +130,18 @@ int runTradeoffCommand(const Args& allArgs) {
     if (chosen.empty()) throw InputError("tradeoff: --knobs: expected one or more knobs\n" + std::string(kTradeoffHelp));
     std::erase_if(settings, [&](const Setting& s) { return !chosen.contains(s.knob); });
   }
-  // Checked before hours of rendering go into it.
+  // Checked before hours of rendering go into them.
+  const std::vector<std::string> inputs = filesReadBy(scene);
+  checkOutput(output, inputs);
   const std::string imageDir = options.get("--images", "");
   if (!imageDir.empty()) {
     std::error_code error;
     std::filesystem::create_directories(imageDir, error);
-    if (!std::filesystem::is_directory(imageDir))
+    if (!std::filesystem::is_directory(imageDir, error))
       throw InputError("tradeoff: --images: " + imageDir + " is not a directory that can be made" +
                        (error ? " (" + error.message() + ")" : ""));
+    for (const Setting& setting : settings) checkOutput(imageDir + "/" + setting.knob + "_" + setting.value + ".exr", inputs);
+    checkOutput(imageDir + "/reference.exr", inputs);
   }
   vk::ContextOptions contextOptions;
   contextOptions.deviceSelector = options.get("--device", "");

@@ -1,6 +1,7 @@
 #include "render/image_io.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <zlib.h>
 
 #include "errors.h"
+#include "input_file.h"
 #include "output_file.h"
 
 namespace hairvk {
@@ -137,11 +139,58 @@ void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
   }
 }
 
-std::string temporaryPathFor(const std::string& path) {
-  // Keeps the extension: OpenEXR does not care, but a reader of the
-  // directory sees what the file is.
-  std::filesystem::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+constexpr const char* kSceneHashAttribute = "hairvk:sceneHash";
+constexpr const char* kSeedsAttribute = "hairvk:seeds";
+
+std::string seedList(const std::vector<uint32_t>& seeds) {
+  std::string list;
+  for (uint32_t seed : seeds) list += (list.empty() ? "" : ",") + std::to_string(seed);
+  return list;
+}
+
+// A whole-string unsigned 32-bit decimal.
+bool parseSeed(std::string_view text, uint32_t& seed) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  return !text.empty() && error == std::errc() && end == text.data() + text.size();
+}
+
+// hairvk's attributes of a file's header into `out`, noting the first one
+// that is present but unusable.
+void readMetadata(const Imf::Header& h, ExrFile& out) {
+  auto problem = [&](const std::string& text) {
+    if (out.metadataProblem.empty()) out.metadataProblem = text;
+  };
+  if (auto* a = h.findTypedAttribute<Imf::IntAttribute>("spp")) {
+    if (a->value() < 1) problem("attribute \"spp\" is " + std::to_string(a->value()) + ", not a sample count >= 1");
+    else out.metadata.spp = uint32_t(a->value());
+  }
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("seed")) {
+    if (!parseSeed(a->value(), out.metadata.seed))
+      problem("attribute \"seed\" is \"" + a->value() + "\", not an integer in [0, 4294967295]");
+  } else if (auto* a = h.findTypedAttribute<Imf::IntAttribute>("seed")) {
+    // Files from before the seed was a string: an int, negative for seeds of 2^31 and above.
+    out.metadata.seed = uint32_t(a->value());
+  }
+  if (auto* a = h.findTypedAttribute<Imf::DoubleAttribute>("renderTimeSeconds")) out.metadata.renderSeconds = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("scene")) out.metadata.scene = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kSceneHashAttribute)) out.metadata.sceneHash = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kSeedsAttribute)) {
+    const std::string& text = a->value();
+    for (size_t at = 0; at <= text.size();) {
+      const size_t comma = std::min(text.find(',', at), text.size());
+      uint32_t seed = 0;
+      if (!parseSeed(std::string_view(text).substr(at, comma - at), seed)) {
+        problem(std::string("attribute \"") + kSeedsAttribute + "\" is \"" + text.substr(0, 64) +
+                "\", not a comma-separated list of integers in [0, 4294967295]");
+        out.metadata.seeds.clear();
+        break;
+      }
+      out.metadata.seeds.push_back(seed);
+      at = comma + 1;
+    }
+  } else {
+    out.metadata.seeds = {out.metadata.seed};
+  }
 }
 
 void writeExr(const std::string& path, const RgbImage& image, const ImageMetadata& metadata) {
@@ -149,9 +198,12 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
   Imf::Header header(int(image.width), int(image.height));
   for (const char* channel : {"R", "G", "B"}) header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
   header.insert("spp", Imf::IntAttribute(int(metadata.spp)));
-  header.insert("seed", Imf::IntAttribute(int(metadata.seed)));
+  header.insert("seed", Imf::StringAttribute(std::to_string(metadata.seed)));
   header.insert("renderTimeSeconds", Imf::DoubleAttribute(metadata.renderSeconds));
   header.insert("scene", Imf::StringAttribute(metadata.scene));
+  if (!metadata.sceneHash.empty()) header.insert(kSceneHashAttribute, Imf::StringAttribute(metadata.sceneHash));
+  header.insert(kSeedsAttribute, Imf::StringAttribute(seedList(metadata.seeds.empty() ? std::vector<uint32_t>{metadata.seed}
+                                                                                       : metadata.seeds)));
   const std::string temporary = temporaryPathFor(path);
   try {
     Imf::OutputFile file(temporary.c_str(), header);
@@ -238,12 +290,7 @@ void writeImage(const std::string& path, const RgbImage& image, const ImageMetad
 }
 
 ExrFile readExr(const std::string& path) {
-  // A directory opens, then fails the first read with an exception.
-  if (std::filesystem::is_directory(path)) throw InputError(path + ": cannot read the EXR file: is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read the EXR file: cannot open: " + std::strerror(errno));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parseExr(bytes, path);
+  return parseExr(readInputFile(path, "the EXR file", kMaxExrFileBytes), path);
 }
 
 ExrFile parseExr(std::string_view bytes, const std::string& name) {
@@ -253,6 +300,13 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
   try {
     ExrMemoryStream stream(bytes, name);
     Imf::InputFile file(stream);
+    std::string channels;
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+      channels += std::string(channels.empty() ? "" : ", ") + it.name();
+    for (const char* channel : {"R", "G", "B"})
+      if (!file.header().channels().findChannel(channel))
+        throw InputError(name + ": has the channels " + (channels.empty() ? "(none)" : channels) + " but no " + channel +
+                         "; expected R, G and B (an RGB image)");
     const Imath::Box2i window = file.header().dataWindow();
     out.image.width = uint32_t(window.max.x - window.min.x + 1);
     out.image.height = uint32_t(window.max.y - window.min.y + 1);
@@ -269,11 +323,9 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
     frame.insert("B", Imf::Slice::Make(Imf::FLOAT, pixels + 2 * sizeof(float), window, pixelStride, rowStride));
     file.setFrameBuffer(frame);
     file.readPixels(window.min.y, window.max.y);
-    const Imf::Header& h = file.header();
-    if (auto* a = h.findTypedAttribute<Imf::IntAttribute>("spp")) out.metadata.spp = uint32_t(a->value());
-    if (auto* a = h.findTypedAttribute<Imf::IntAttribute>("seed")) out.metadata.seed = uint32_t(a->value());
-    if (auto* a = h.findTypedAttribute<Imf::DoubleAttribute>("renderTimeSeconds")) out.metadata.renderSeconds = a->value();
-    if (auto* a = h.findTypedAttribute<Imf::StringAttribute>("scene")) out.metadata.scene = a->value();
+    readMetadata(file.header(), out);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw InputError(name + ": cannot read the EXR file: " + e.what());
   }

@@ -19,13 +19,18 @@ struct RgbImage {
   std::vector<glm::vec3> pixels;  // row-major, top row first, linear radiance
 };
 
-// Stored as EXR attributes "spp", "seed" (int), "renderTimeSeconds"
-// (double) and "scene" (string).
+// Stored as EXR attributes "spp" (int), "seed" (string: the unsigned
+// decimal, as an int attribute would store seeds of 2^31 and above
+// negative), "renderTimeSeconds" (double), "scene" (string),
+// "hairvk:sceneHash" (string, sceneHash()) and "hairvk:seeds" (string, the
+// seeds averaged into the image, comma-separated).
 struct ImageMetadata {
   uint32_t spp = 0;
   uint32_t seed = 0;
   double renderSeconds = 0;
   std::string scene;
+  std::string sceneHash;        // empty: not written
+  std::vector<uint32_t> seeds;  // empty: written as {seed}
 };
 
 enum class ImageFormat { Exr, Png };
@@ -38,10 +43,15 @@ void writeImage(const std::string& path, const RgbImage& image, const ImageMetad
 struct ExrFile {
   RgbImage image;
   ImageMetadata metadata;  // fields missing from the file stay at their defaults
+  // Why one of the attributes above is present but unusable (an spp of -1,
+  // a seed that is not an unsigned 32-bit decimal); empty if none is. An
+  // environment map may carry anything; merge refuses such a file.
+  std::string metadataProblem;
 };
 
 // Reads the R, G, B channels of a scanline or tiled EXR of at most
-// kMaxExrSide pixels a side. Throws InputError.
+// kMaxExrSide pixels a side; a file without all three (a luminance-only Y
+// image) is refused rather than read with zeros. Throws InputError.
 ExrFile readExr(const std::string& path);
 
 // The same for an EXR file's bytes already in memory; `name` is the file

@@ -2,10 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "errors.h"
+#include "input_file.h"
 
 namespace hairvk {
 
@@ -40,8 +40,7 @@ uint32_t parseCorner(const std::string& token, size_t positionCount, const std::
 }  // namespace
 
 TriangleMesh loadObjFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the mesh file");
+  std::istringstream in(readInputFile(path, "the mesh file", kMaxObjFileBytes));
   return parseObjFile(in, path);
 }
 

@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "input_file.h"
 #include "hair_params.h"
 
 namespace hairvk {
@@ -201,9 +201,12 @@ IntegratorDesc readIntegrator(const Field& f) {
 }
 
 std::string resolveFile(const Field& f, const fs::path& sceneDir) {
-  fs::path p(f.string());
+  const std::string name = f.string();
+  // A JSON string may hold "\u0000"; the system would read the name up to it.
+  if (name.find('\0') != std::string::npos) f.fail("the file name contains a NUL byte");
+  fs::path p(name);
   if (p.is_relative()) p = sceneDir / p;
-  if (!fs::is_regular_file(p)) f.fail((fs::exists(p) ? "not a regular file: " : "no such file: ") + p.string());
+  if (const std::string problem = regularFileProblem(p.string()); !problem.empty()) f.fail(problem + ": " + p.string());
   return p.string();
 }
 
@@ -419,13 +422,7 @@ json parseJson(std::string_view text, const std::string& path) {
 }  // namespace
 
 Scene loadScene(const std::string& path) {
-  // A directory opens and reads as empty.
-  if (fs::is_directory(path)) throw InputError(path + ": is a directory, expected a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScene(text.str(), path);
+  return parseScene(readInputFile(path, "the scene file", kMaxSceneFileBytes), path);
 }
 
 Scene parseScene(std::string_view text, const std::string& path) {

@@ -13,6 +13,8 @@ set(HAIRVK_RENDER_SOURCES
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/cmd_render.cpp
+  host/render/cmd_merge.cpp
+  host/render/scene_hash.cpp
   host/render/bench_render.cpp
   host/render/render_measure.cpp
   host/render/cmd_tradeoff.cpp

@@ -236,13 +236,16 @@ StageTimings CommandList::submit(std::chrono::milliseconds timeout) {
   const char* call = "vkQueueSubmit";
   VkResult result = ctx_.injectedSubmitResult();
   if (result == VK_SUCCESS) result = vkQueueSubmit(ctx_.queue(), 1, &submitInfo, fence);
-  if (result == VK_SUCCESS) {
+  const bool submitted = result == VK_SUCCESS;
+  if (submitted) {
     call = "vkWaitForFences";
     const auto nanoseconds = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout);
     result = vkWaitForFences(ctx_.device(), 1, &fence, VK_TRUE, uint64_t(nanoseconds.count()));
   }
   if (result == VK_TIMEOUT || result == VK_ERROR_DEVICE_LOST) {
     ctx_.broken_ = true;
+    // Submitted for real (not an injected fault): the device may still be running it.
+    if (submitted) ctx_.abandonedFences_.push_back(fence);
     if (result == VK_TIMEOUT) {
       throw VulkanError("GPU work did not finish within " + std::to_string(timeout.count()) +
                         " ms (vkWaitForFences: VK_TIMEOUT); the device is left unusable");

@@ -378,8 +378,29 @@ Context::Context(const ContextOptions& options) {
   }
 }
 
+namespace {
+std::atomic<bool> gAbandonedWorkMayStillRun{false};
+}  // namespace
+
+bool abandonedWorkMayStillRun() { return gAbandonedWorkMayStillRun.load(); }
+
+bool Context::waitForAbandonedWork(std::chrono::milliseconds timeout) {
+  if (abandonedFences_.empty()) return true;
+  const auto nanoseconds = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout);
+  const VkResult result = vkWaitForFences(device_, uint32_t(abandonedFences_.size()), abandonedFences_.data(),
+                                          VK_TRUE, uint64_t(nanoseconds.count()));
+  if (result != VK_SUCCESS) return false;
+  abandonedFences_.clear();  // still leaked with the rest of a broken context's objects
+  return true;
+}
+
 Context::~Context() {
-  if (broken_) return;  // the device may still run the work that timed out
+  if (broken_) {
+    // Its objects are leaked (the device may still use them); what is left
+    // to decide is whether the process may run exit's destructors.
+    if (!waitForAbandonedWork(kAbandonedWorkGrace)) gAbandonedWorkMayStillRun.store(true);
+    return;
+  }
   destroy();
   if (validationMessages_ > 0) {
     std::fprintf(stderr, "hairvk: validation: %zu message(s) in total\n",

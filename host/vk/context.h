@@ -77,6 +77,14 @@ class CommandList;
 using StageTimings = std::vector<std::pair<std::string, double>>;
 
 inline constexpr std::chrono::milliseconds kDefaultSubmitTimeout{60'000};
+inline constexpr std::chrono::milliseconds kAbandonedWorkGrace{5'000};
+
+// True once a broken Context was destroyed while work it gave up on may
+// still run on the device (lavapipe's queue thread, say, still compiling the
+// kernel that timed out). Exit's static destructors (LLVM's, the validation
+// layer's) would then pull the code from under that thread, a crash at
+// exit: main() leaves with _exit after flushing its output instead.
+bool abandonedWorkMayStillRun();
 
 // Not thread-safe: one thread records and runs work at a time. Buffers and
 // Kernels keep a pointer to their Context, which must outlive them.
@@ -116,6 +124,13 @@ class Context {
   // busy, so objects of a broken context are leaked rather than destroyed
   // (destroying them could hang or crash); further runs throw.
   bool isBroken() const { return broken_; }
+
+  // After a timeout: waits at most `timeout` for the submitted work that
+  // was given up on to finish. True when it has (or none was left running);
+  // false after a device loss, whose work can never be seen to finish. The
+  // destructor waits kAbandonedWorkGrace; should the work still run then,
+  // abandonedWorkMayStillRun() is true from then on.
+  bool waitForAbandonedWork(std::chrono::milliseconds timeout);
 
   VkInstance instance() const { return instance_; }
   VkPhysicalDevice physicalDevice() const { return physicalDevice_; }
@@ -168,6 +183,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_{};
   std::atomic<size_t> validationMessages_{0};
   bool broken_ = false;
+  std::vector<VkFence> abandonedFences_;  // of runs that timed out or lost the device, never destroyed
   uint64_t submissions_ = 0;
   uint64_t faultySubmission_ = 0;  // 0: none
   VkResult injectedResult_ = VK_SUCCESS;

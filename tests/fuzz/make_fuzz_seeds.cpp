@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   writeHairSeed(hairDir / "default_segments.hair", 0x02 | 0x04);
   writeHairSeed(hairDir / "segments_and_points.hair", 0x03);
 
-  hairvk::writeImage((exrDir / "hairvk.exr").string(), gradient(), hairvk::ImageMetadata{16, 3, 1.5, "seed.json"});
+  hairvk::writeImage((exrDir / "hairvk.exr").string(), gradient(), hairvk::ImageMetadata{16, 3, 1.5, "seed.json", "fnv1a64:0123456789abcdef", {3}});
   const Imath::Box2i origin(Imath::V2i(0, 0), Imath::V2i(kWidth - 1, kHeight - 1));
   const struct {
     const char* name;

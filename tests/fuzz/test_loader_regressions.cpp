@@ -52,9 +52,9 @@ const LoaderCase kCases[] = {
     // A directory opened as a file throws std::ios_base::failure on the
     // first read, which main reported as an internal error (exit 4).
     {"hair_directory", [](const std::string& p) { loadHairFile(p); }, "", "is a directory"},
-    {"exr_directory", [](const std::string& p) { readExr(p); }, "", "cannot read the EXR file: is a directory"},
+    {"exr_directory", [](const std::string& p) { readExr(p); }, "", "cannot open the EXR file: is a directory"},
     // It reads as empty: "malformed JSON" was true but no help.
-    {"scene_directory", [](const std::string& p) { loadScene(p); }, "", "is a directory, expected a scene file"},
+    {"scene_directory", [](const std::string& p) { loadScene(p); }, "", "cannot open the scene file: is a directory"},
 };
 
 class LoaderRegression : public ::testing::TestWithParam<LoaderCase> {};

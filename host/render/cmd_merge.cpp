@@ -1,0 +1,124 @@
+// hairvk merge: renders of one scene with different seeds averaged by spp.
+// Every input is checked before it counts (docs/robustness.md): an EXR
+// written by hairvk render (or merge) of the same scene (its
+// hairvk:sceneHash), the same size, RGB, finite, with a usable spp, and
+// none of its seeds already counted. The inputs are read one at a time
+// into one running sum.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "commands.h"
+#include "errors.h"
+#include "input_file.h"
+#include "output_file.h"
+#include "render/image_io.h"
+
+namespace hairvk {
+
+namespace {
+
+const char* kMergeHelp =
+    "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
+    "\n"
+    "Averages renders of one scene, each weighted by its spp attribute; OUT's spp is the sum. The\n"
+    "inputs must be renders by hairvk render or merge of the same scene (the hairvk:sceneHash\n"
+    "attribute), of one size, with different seeds, and their spp must sum to at most 2147483647.\n";
+
+// An EXR int attribute holds OUT's spp.
+constexpr uint64_t kMaxMergedSpp = uint64_t(std::numeric_limits<int32_t>::max());
+
+}  // namespace
+
+int runMergeCommand(const Args& allArgs) {
+  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
+    std::fputs(kMergeHelp, stdout);
+    return 0;
+  }
+  std::vector<std::string> inputs;
+  Args flags;
+  for (size_t i = 0; i < allArgs.size(); ++i) {
+    if (!allArgs[i].empty() && allArgs[i][0] == '-') {
+      flags.push_back(allArgs[i]);
+      if (i + 1 < allArgs.size()) flags.push_back(allArgs[++i]);
+    } else {
+      inputs.push_back(allArgs[i]);
+    }
+  }
+  Options options("merge", flags, {"-o"});
+  const std::string output = options.required("-o");
+  if (imageFormatOf(output) != ImageFormat::Exr) throw InputError(output + ": merge writes .exr only");
+  if (inputs.size() < 2) throw InputError(std::string("merge: expected at least two input files\n") + kMergeHelp);
+  checkOutput(output, inputs);
+  std::vector<FileIdentity> identities;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    if (const std::string problem = regularFileProblem(inputs[i]); !problem.empty())
+      throw InputError(inputs[i] + ": cannot open the EXR file: " + problem);
+    FileIdentity identity;
+    fileIdentity(inputs[i], identity);
+    for (size_t j = 0; j < i; ++j)
+      if (identities[j] == identity) throw InputError(inputs[i] + ": the same file as " + inputs[j] + ", given twice");
+    identities.push_back(identity);
+  }
+
+  ImageMetadata metadata;
+  RgbImage merged;
+  std::vector<glm::dvec3> sum;
+  std::map<uint32_t, std::string> seedFrom;  // every seed counted, and the input it came from
+  uint64_t spp = 0;
+  for (size_t n = 0; n < inputs.size(); ++n) {
+    const std::string& path = inputs[n];
+    const ExrFile file = readExr(path);
+    if (!file.metadataProblem.empty()) throw InputError(path + ": " + file.metadataProblem);
+    if (file.metadata.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?)");
+    if (file.metadata.sceneHash.empty())
+      throw InputError(path + ": no hairvk:sceneHash attribute (not written by this version of hairvk render), so "
+                       "nothing shows it is a render of the same scene as the others");
+    if (n == 0) {
+      metadata = file.metadata;
+      metadata.spp = 0;
+      metadata.renderSeconds = 0;
+      metadata.seeds.clear();
+      merged = file.image;
+      sum.assign(merged.pixels.size(), glm::dvec3(0));
+    } else {
+      if (file.metadata.sceneHash != metadata.sceneHash)
+        throw InputError(path + ": a render of another scene: its hairvk:sceneHash " + file.metadata.sceneHash +
+                         " differs from " + inputs[0] + "'s " + metadata.sceneHash);
+      if (file.image.width != merged.width || file.image.height != merged.height)
+        throw InputError(path + ": " + std::to_string(file.image.width) + "x" + std::to_string(file.image.height) +
+                         " differs from " + inputs[0] + "'s " + std::to_string(merged.width) + "x" +
+                         std::to_string(merged.height));
+    }
+    for (uint32_t seed : file.metadata.seeds) {
+      const auto [at, fresh] = seedFrom.emplace(seed, path);
+      if (!fresh)
+        throw InputError(path + ": seed " + std::to_string(seed) + " is also in " + at->second +
+                         ": the same samples would count twice");
+      metadata.seeds.push_back(seed);
+    }
+    spp += file.metadata.spp;
+    if (spp > kMaxMergedSpp)
+      throw InputError(path + ": the inputs' spp sum to " + std::to_string(spp) + " with this one, more than " +
+                       std::to_string(kMaxMergedSpp) + ", the most an output's spp attribute holds");
+    for (size_t i = 0; i < sum.size(); ++i) {
+      const glm::vec3 pixel = file.image.pixels[i];
+      if (!std::isfinite(pixel.x) || !std::isfinite(pixel.y) || !std::isfinite(pixel.z))
+        throw InputError(path + ": pixel (" + std::to_string(i % merged.width) + ", " +
+                         std::to_string(i / merged.width) + ") is not finite");
+      sum[i] += glm::dvec3(pixel) * double(file.metadata.spp);
+    }
+    metadata.renderSeconds += file.metadata.renderSeconds;
+  }
+  metadata.spp = uint32_t(spp);
+  metadata.seed = metadata.seeds.front();
+  for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(spp));
+  writeImage(output, merged, metadata);
+  return 0;
+}
+
+}  // namespace hairvk
