@@ -114,6 +114,9 @@ SHARED_FN Real logScaledBesselI0(Real x) {
 // -|(cos_i, sin_i) - (cos_o, -sin_o)|^2 / (2v): written as that distance it
 // has no cancellation at the lobe's peak, however small v is.
 // csch(1/v) / (2v) = exp(-1/v) / (v (1 - exp(-2/v))).
+// Near the fibre sin_i + sin_o (both ~ +-1) keeps only an absolute error
+// of a few u, whose square is far below the smallest 2v (2.7e-5): no need
+// to form it from the cosines, which would lose more elsewhere.
 SHARED_FN Real longitudinalScattering(SinCos thetaI, SinCos thetaO, Real v) {
     Real a = thetaI.c * thetaO.c / v;
     Real distance2 = sqr(thetaI.c - thetaO.c) + sqr(thetaI.s + thetaO.s);
@@ -205,10 +208,29 @@ SHARED_FN Real fresnelDielectric(Real cosThetaI, Real eta) {
     return min(Real(0.5) * (sqr(parallel) + sqr(perpendicular)), Real(1));
 }
 
+// 1 - F for the same interface, not by subtraction: near grazing (h -> +-1,
+// or theta_o -> +-pi/2) F -> 1 and 1 - F in float keeps only F's rounding,
+// u-sized where the exact value is 0 (at c = 0) or far smaller. Each
+// polarisation transmits 1 - r^2 = 4 eta c cos_t / (c + eta cos_t)^2
+// (resp. (eta c + cos_t)^2), which is relatively exact down to c = 0.
+SHARED_FN Real fresnelDielectricTransmittance(Real cosThetaI, Real eta) {
+    Real c = cosThetaI;
+    Real cosThetaT = sqrt((eta - Real(1)) * (eta + Real(1)) + sqr(c)) / eta;
+    Real twoEtaCCosT = Real(2) * eta * c * cosThetaT;
+    return min(twoEtaCCosT / sqr(c + eta * cosThetaT) + twoEtaCCosT / sqr(eta * c + cosThetaT), Real(1));
+}
+
+// eta^2 - sin^2 theta as eta^2 - 1 + cos^2 theta: with cos theta from the
+// direction's other components (fibreTheta) it keeps its precision along
+// the fibre, where sin^2 theta -> 1 and eta may be near 1.
+SHARED_FN Real etaSquaredMinusSinSquared(Real eta, SinCos theta) {
+    return (eta - Real(1)) * (eta + Real(1)) + sqr(theta.c);
+}
+
 // sin(gamma_t) = h / eta' with eta' = sqrt(eta^2 - sin^2 theta_o) / cos theta_o,
 // multiplied out so theta_o = +-pi/2 (cos theta_o = 0) needs no division by 0.
 SHARED_FN Real refractedOffsetAngle(Real h, Real eta, SinCos thetaO) {
-    return safeAsin(h * thetaO.c / sqrt(sqr(eta) - sqr(thetaO.s)));
+    return safeAsin(h * thetaO.c / sqrt(etaSquaredMinusSinSquared(eta, thetaO)));
 }
 
 struct HairAttenuation {
@@ -223,14 +245,15 @@ struct HairAttenuation {
 SHARED_FN HairAttenuation hairAttenuation(Real h, Real eta, Real3 sigmaA, SinCos thetaO, Real gammaT,
                                           int explicitLobes) {
     Real cosGammaO = safeSqrt((Real(1) - h) * (Real(1) + h));
-    Real f = RENDER_FAULT == RENDER_FAULT_NO_FRESNEL ? Real(0) : fresnelDielectric(thetaO.c * cosGammaO, eta);
-    Real sinThetaT = thetaO.s / eta;
-    Real cosThetaT = safeSqrt((Real(1) - sinThetaT) * (Real(1) + sinThetaT));
+    Real cosFresnel = thetaO.c * cosGammaO;
+    Real f = RENDER_FAULT == RENDER_FAULT_NO_FRESNEL ? Real(0) : fresnelDielectric(cosFresnel, eta);
+    Real oneMinusF = RENDER_FAULT == RENDER_FAULT_NO_FRESNEL ? Real(1) : fresnelDielectricTransmittance(cosFresnel, eta);
+    // cos theta_t = sqrt(1 - sin^2 theta_o / eta^2), from cos theta_o.
+    Real cosThetaT = sqrt(etaSquaredMinusSinSquared(eta, thetaO)) / eta;
     Real3 opticalDepth = sigmaA * (Real(2) * cos(gammaT) / cosThetaT);
     Real3 t = exp(-opticalDepth);
     Real3 oneMinusT = Real3(-expm1Accurate(-opticalDepth.x), -expm1Accurate(-opticalDepth.y),
                             -expm1Accurate(-opticalDepth.z));
-    Real oneMinusF = Real(1) - f;
 
     HairAttenuation a;
     // chain = (1-F) F^(p-1) T^p for lobe p >= 1: A_p = (1-F) chain.

@@ -5,12 +5,14 @@
 // problem, out.exr as it was and no other new file.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -350,6 +352,417 @@ TEST(BadRenderInput, GoodSceneRendersAndAnOutputDirectoryIsAnError) {
   EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << "refused before any work: " << run.err;
   EXPECT_TRUE(fs::is_directory(directoryOutput));
   EXPECT_EQ(filesIn(directory.path()), before);
+}
+
+// ---------------------------------------------------------------------------
+// Hostile input to every command (docs/robustness.md, "Hostile input to
+// every command"): each row sets up files in a fresh directory and gives
+// hairvk's arguments. hairvk must finish within 60 s (no read that blocks,
+// no endless file), exit 2 with a message that starts "hairvk: error: " and
+// holds the row's problem, do no work first (no pass, no reference render
+// printed) and leave every file of the directory as it was.
+
+using Setup = std::function<std::vector<std::string>(const fs::path& dir)>;
+
+struct HostileInput {
+  const char* name;
+  Setup setup;          // writes the files, returns the arguments after `hairvk`
+  const char* problem;  // in the message
+};
+
+void PrintTo(const HostileInput& bad, std::ostream* out) { *out << bad.name; }
+
+// The good scene at `path`, its output a 4x4 image.
+std::string scene(const fs::path& path) {
+  writeScene(path, goodScene());
+  return path.string();
+}
+
+// A render of the good scene by the hairvk binary, spp 1.
+std::string render(const fs::path& dir, const std::string& name, uint32_t seed, const std::string& resolution = "4x4") {
+  const fs::path scenePath = dir / "render scene.json";
+  if (!fs::exists(scenePath)) writeScene(scenePath, goodScene());
+  const std::string out = (dir / name).string();
+  test::TemporaryDirectory logs;
+  const test::RunResult run = test::runCommand(
+      HAIRVK_BINARY, {"render", scenePath.string(), "-o", out, "--seed", std::to_string(seed), "--res", resolution}, {},
+      logs);
+  if (run.status != 0) throw std::runtime_error("the good render failed: " + run.err);
+  return out;
+}
+
+// An EXR as merge takes it (the scene hash of `render`'s scene) with the
+// given changes.
+std::string exrWith(const fs::path& dir, const std::string& name, const std::function<void(ExrFile&)>& edit) {
+  ExrFile file = readExr(render(dir, ".template.exr", 99));
+  fs::remove(dir / ".template.exr");
+  edit(file);
+  writeImage((dir / name).string(), file.image, file.metadata);
+  return (dir / name).string();
+}
+
+std::string fifo(const fs::path& path) {
+  if (::mkfifo(path.c_str(), 0644) != 0) throw std::runtime_error("mkfifo failed: " + path.string());
+  return path.string();
+}
+
+std::string symlinkLoop(const fs::path& path) {
+  fs::create_symlink(path.filename(), path);
+  return path.string();
+}
+
+std::string tooLongName(const fs::path& dir, const std::string& extension) {
+  return (dir / (std::string(300, 'n') + extension)).string();
+}
+
+// The good scene naming `file` for a hair object.
+std::vector<std::string> renderWithHairFile(const fs::path& dir, const std::string& file) {
+  json s = goodScene();
+  s["objects"][0] = {{"type", "hair"}, {"file", file}, {"material", "hair"}};
+  writeScene(dir / "scene.json", s);
+  return {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()};
+}
+
+std::vector<std::string> renderWithMap(const fs::path& dir, const std::string& map) {
+  json s = goodScene();
+  s["lights"][0] = {{"type", "environment"}, {"map", map}};
+  writeScene(dir / "scene.json", s);
+  return {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()};
+}
+
+std::vector<std::string> renderWithMesh(const fs::path& dir, const std::string& mesh) {
+  json s = goodScene();
+  s["objects"].push_back({{"type", "mesh"}, {"file", mesh}, {"material", "floor"}});
+  writeScene(dir / "scene.json", s);
+  return {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()};
+}
+
+std::vector<std::string> renderArgs(const fs::path& dir, std::vector<std::string> extra) {
+  std::vector<std::string> args = {"render", scene(dir / "scene.json"), "-o", (dir / "out.exr").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+std::vector<std::string> mergeArgs(const fs::path& dir, std::vector<std::string> inputs) {
+  std::vector<std::string> args = {"merge"};
+  args.insert(args.end(), inputs.begin(), inputs.end());
+  args.insert(args.end(), {"-o", (dir / "merged.exr").string()});
+  return args;
+}
+
+const std::string kQueryHeader = "h,beta_m,beta_n,alpha_deg,eta,sigma_a_r,sigma_a_g,sigma_a_b,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n";
+
+const HostileInput kHostileInputs[] = {
+    // Reads that would block or never end.
+    {"scene_fifo", [](const fs::path& d) { return std::vector<std::string>{"render", fifo(d / "scene.json")}; },
+     "scene.json: cannot open the scene file: not a regular file (a FIFO)"},
+    {"scene_dev_zero", [](const fs::path&) { return std::vector<std::string>{"render", "/dev/zero"}; },
+     "/dev/zero: cannot open the scene file: not a regular file (a character device)"},
+    {"hair_fifo", [](const fs::path& d) { return renderWithHairFile(d, fifo(d / "model.hair")); },
+     "objects[0].file: not a regular file (a FIFO): "},
+    {"map_dev_zero", [](const fs::path& d) { return renderWithMap(d, "/dev/zero"); },
+     "lights[0].map: not a regular file (a character device): /dev/zero"},
+    {"merge_input_fifo", [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), fifo(d / "b.exr")}); },
+     "b.exr: cannot open the EXR file: not a regular file (a FIFO)"},
+    {"merge_input_dev_zero", [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), "/dev/zero"}); },
+     "/dev/zero: cannot open the EXR file: not a regular file (a character device)"},
+    {"bsdf_in_fifo",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"bsdf", "--in", fifo(d / "q.csv"), "--out", (d / "r.csv").string()};
+     },
+     "q.csv: cannot open the CSV file: not a regular file (a FIFO)"},
+
+    // Filesystem errors: bad input naming the path, never an internal error.
+    {"scene_symlink_loop", [](const fs::path& d) { return std::vector<std::string>{"render", symlinkLoop(d / "loop.json")}; },
+     "loop.json: cannot open the scene file: Too many levels of symbolic links"},
+    {"scene_name_too_long", [](const fs::path& d) { return std::vector<std::string>{"render", tooLongName(d, ".json")}; },
+     ".json: cannot open the scene file: File name too long"},
+    {"hair_symlink_loop", [](const fs::path& d) { return renderWithHairFile(d, symlinkLoop(d / "loop.hair")); },
+     "objects[0].file: Too many levels of symbolic links: "},
+    {"hair_name_too_long", [](const fs::path& d) { return renderWithHairFile(d, tooLongName(d, ".hair")); },
+     "objects[0].file: File name too long: "},
+    {"obj_symlink_loop", [](const fs::path& d) { return renderWithMesh(d, symlinkLoop(d / "loop.obj")); },
+     "objects[1].file: Too many levels of symbolic links: "},
+    {"map_name_too_long", [](const fs::path& d) { return renderWithMap(d, tooLongName(d, ".exr")); },
+     "lights[0].map: File name too long: "},
+    {"merge_input_symlink_loop",
+     [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), symlinkLoop(d / "loop.exr")}); },
+     "loop.exr: cannot open the EXR file: Too many levels of symbolic links"},
+    {"merge_input_name_too_long",
+     [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), tooLongName(d, ".exr")}); },
+     ".exr: cannot open the EXR file: File name too long"},
+    {"output_name_too_long", [](const fs::path& d) { return renderArgs(d, {"-o", tooLongName(d, ".exr")}); },
+     ": the file name is 304 bytes, more than the 255 its directory allows"},
+
+    // Outputs that are the same file as an input, by identity, not spelling.
+    {"output_is_the_scene",
+     [](const fs::path& d) {
+       const std::string s = scene(d / "scene.exr");
+       return std::vector<std::string>{"render", s, "-o", (d / "." / "scene.exr").string()};
+     },
+     "the output is the same file as the input "},
+    {"film_output_names_the_scene",
+     [](const fs::path& d) {
+       json s = goodScene();
+       s["film"]["output"] = (d / "scene.exr").string();
+       writeScene(d / "scene.exr", s);
+       return std::vector<std::string>{"render", (d / "scene.exr").string()};
+     },
+     "the output is the same file as the input "},
+    {"output_is_the_environment_map",
+     [](const fs::path& d) {
+       writeImage((d / "sky.exr").string(), skyWithTexel(glm::vec3(1)), {});
+       std::vector<std::string> args = renderWithMap(d, "sky.exr");
+       args[3] = (d / "sky.exr").string();
+       return args;
+     },
+     "the output is the same file as the input "},
+    {"output_is_a_hard_link_of_the_hair_file",
+     [](const fs::path& d) {
+       test::writeFile(d / "model.hair", test::hairFileBytes(test::twoStrandHair()));
+       fs::create_hard_link(d / "model.hair", d / "link.exr");
+       std::vector<std::string> args = renderWithHairFile(d, "model.hair");
+       args[3] = (d / "link.exr").string();
+       return args;
+     },
+     "the output is the same file as the input "},
+    {"tradeoff_output_is_the_scene",
+     [](const fs::path& d) {
+       const std::string s = scene(d / "scene.json");
+       return std::vector<std::string>{"tradeoff", s, "--knobs", "spp", "-o", s};
+     },
+     "the output is the same file as the input "},
+    {"merge_output_is_an_input",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 1), b = render(d, "b.exr", 2);
+       return std::vector<std::string>{"merge", a, b, "-o", a};
+     },
+     "the output is the same file as the input "},
+    {"bsdf_out_is_in",
+     [](const fs::path& d) {
+       test::writeFile(d / "q.csv", kQueryHeader + "0.3,0.3,0.3,2,1.55,0.5,0.5,0.5,0.3,0.5,0.8,-0.2,0.1,0.9\n");
+       return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "." / "q.csv").string()};
+     },
+     "the output is the same file as the input "},
+
+    // Integers that would wrap.
+    {"res_width_wraps", [](const fs::path& d) { return renderArgs(d, {"--res", "4294967312x16"}); },
+     "--res = '4294967312x16' is not WxH with W and H in [1, 16384]"},
+    {"res_height_wraps", [](const fs::path& d) { return renderArgs(d, {"--res", "16x4294967297"}); },
+     "--res = '16x4294967297' is not WxH with W and H in [1, 16384]"},
+    {"res_over_64_bits", [](const fs::path& d) { return renderArgs(d, {"--res", "99999999999999999999x4"}); },
+     "is not WxH with W and H in [1, 16384]"},
+    {"res_with_space", [](const fs::path& d) { return renderArgs(d, {"--res", "4x 4"}); },
+     "--res = '4x 4' is not WxH"},
+    {"seed_over_32_bits", [](const fs::path& d) { return renderArgs(d, {"--seed", "4294967296"}); },
+     "--seed = '4294967296' is not an integer in [0, 4294967295]"},
+    {"spp_with_plus_sign", [](const fs::path& d) { return renderArgs(d, {"--spp", "+4"}); },
+     "--spp = '+4' is not an integer in [1, 16777216]"},
+    {"spp_with_leading_space", [](const fs::path& d) { return renderArgs(d, {"--spp", " 4"}); },
+     "--spp = ' 4' is not an integer in [1, 16777216]"},
+    {"threads_negative", [](const fs::path& d) { return renderArgs(d, {"--threads", "-1"}); },
+     "--threads = '-1' is not an integer in [0, 1024]"},
+
+    // merge trusts nothing in its inputs.
+    {"merge_spp_negative",
+     [](const fs::path& d) {
+       return mergeArgs(d, {render(d, "a.exr", 1), exrWith(d, "b.exr", [](ExrFile& f) {
+                              f.metadata.spp = 0xFFFFFFFFu;  // written as the int -1
+                              f.metadata.seeds = {2};
+                            })});
+     },
+     "b.exr: attribute \"spp\" is -1, not a sample count >= 1"},
+    {"merge_spp_sum_overflows",
+     [](const fs::path& d) {
+       const auto big = [](uint32_t seed) {
+         return [seed](ExrFile& f) {
+           f.metadata.spp = 0x7FFFFFFFu;
+           f.metadata.seeds = {seed};
+         };
+       };
+       return mergeArgs(d, {exrWith(d, "a.exr", big(1)), exrWith(d, "b.exr", big(2))});
+     },
+     "b.exr: the inputs' spp sum to 4294967294 with this one, more than 2147483647"},
+    {"merge_red_channel_only",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 1);
+       test::writeFile(d / "b.exr", test::readFile(render(d, "b.exr", 2)));
+       // "B" and "G" renamed in the channel list: an image of channels R, X, Y.
+       std::string bytes = test::readFile(d / "b.exr");
+       const size_t list = bytes.find(std::string("channels\0chlist\0", 16));
+       bytes[list + 16 + 4] = 'X';
+       bytes[list + 16 + 4 + 18] = 'Y';
+       test::writeFile(d / "b.exr", bytes);
+       return mergeArgs(d, {a, (d / "b.exr").string()});
+     },
+     "b.exr: has the channels R, X, Y but no G; expected R, G and B"},
+    {"merge_different_scenes",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 1);
+       json other = goodScene();
+       other["lights"][0]["radiance"] = {2, 2, 2};
+       writeScene(d / "render scene.json", other);
+       return mergeArgs(d, {a, render(d, "b.exr", 2)});
+     },
+     "b.exr: a render of another scene: its hairvk:sceneHash"},
+    {"merge_different_sizes",
+     [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), render(d, "b.exr", 2, "4x2")}); },
+     "b.exr: a render of another scene"},  // the resolution is part of the scene hash
+    {"merge_same_file_twice",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 1);
+       return mergeArgs(d, {a, render(d, "b.exr", 2), (d / "." / "a.exr").string()});
+     },
+     "a.exr: the same file as "},
+    {"merge_repeated_seed",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 7);
+       fs::copy_file(a, d / "copy.exr");
+       return mergeArgs(d, {a, (d / "copy.exr").string()});
+     },
+     "copy.exr: seed 7 is also in "},
+    {"merge_seed_repeated_through_an_earlier_merge",
+     [](const fs::path& d) {
+       const std::string a = render(d, "a.exr", 1), b = render(d, "b.exr", 2);
+       test::TemporaryDirectory logs;
+       test::runCommand(HAIRVK_BINARY, {"merge", a, b, "-o", (d / "ab.exr").string()}, {}, logs);
+       return mergeArgs(d, {(d / "ab.exr").string(), render(d, "c.exr", 2)});
+     },
+     "c.exr: seed 2 is also in "},
+    {"merge_without_scene_hash",
+     [](const fs::path& d) {
+       return mergeArgs(d, {render(d, "a.exr", 1), exrWith(d, "b.exr", [](ExrFile& f) {
+                              f.metadata.sceneHash.clear();
+                              f.metadata.seeds = {2};
+                            })});
+     },
+     "b.exr: no hairvk:sceneHash attribute"},
+    {"merge_non_finite_pixel",
+     [](const fs::path& d) {
+       return mergeArgs(d, {render(d, "a.exr", 1), exrWith(d, "b.exr", [](ExrFile& f) {
+                              f.image.pixels[5] = glm::vec3(kInf);
+                              f.metadata.seeds = {2};
+                            })});
+     },
+     "b.exr: pixel (1, 1) is not finite"},
+
+    // Silent wrong data.
+    {"map_luminance_only",
+     [](const fs::path& d) {
+       writeImage((d / "sky.exr").string(), skyWithTexel(glm::vec3(1)), {});
+       std::string bytes = test::readFile(d / "sky.exr");
+       const size_t list = bytes.find(std::string("channels\0chlist\0", 16));
+       for (int channel = 0; channel < 3; ++channel) bytes[list + 16 + 4 + 18 * channel] = "YZW"[channel];
+       test::writeFile(d / "sky.exr", bytes);
+       return renderWithMap(d, "sky.exr");
+     },
+     "sky.exr: has the channels W, Y, Z but no R; expected R, G and B"},
+    {"file_name_with_nul",
+     [](const fs::path& d) {
+       test::writeFile(d / "good.hair", test::hairFileBytes(test::twoStrandHair()));
+       return renderWithHairFile(d, std::string("good.hair\0.junk", 15));
+     },
+     "objects[0].file: the file name contains a NUL byte"},
+    {"bsdf_number_with_nul",
+     [](const fs::path& d) {
+       test::writeFile(d / "q.csv", kQueryHeader + std::string("0.3,0.3,0.3,2,1.55,0.5,0.5,0.5,0.3,0.5,0.8,-0.2,0.1,0.1\0" "9\n", 57));
+       return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string()};
+     },
+     "column 'wi_z': '0.1"},
+
+    // Outputs checked before any work.
+    {"tradeoff_output_directory_missing",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"tradeoff", scene(d / "scene.json"), "--knobs", "spp", "-o",
+                                       (d / "missing" / "t.csv").string()};
+     },
+     "missing/t.csv: the output directory does not exist"},
+    {"merge_output_directory_missing",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"merge", render(d, "a.exr", 1), render(d, "b.exr", 2), "-o",
+                                       (d / "missing" / "m.exr").string()};
+     },
+     "missing/m.exr: the output directory does not exist"},
+    {"output_is_a_directory",
+     [](const fs::path& d) {
+       fs::create_directory(d / "taken.exr");
+       return renderArgs(d, {"-o", (d / "taken.exr").string()});
+     },
+     "taken.exr: is a directory, expected an output file name"},
+};
+
+// A listing of every file under `dir` with its contents (a FIFO's are not
+// read), to see that a failed command changed nothing.
+std::map<fs::path, std::string> contentsOf(const fs::path& dir) {
+  std::map<fs::path, std::string> contents;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const fs::file_status status = fs::symlink_status(entry.path());
+    contents[entry.path()] = fs::is_regular_file(status) ? test::readFile(entry.path()) : "(not a regular file)";
+  }
+  return contents;
+}
+
+class HostileInputTest : public ::testing::TestWithParam<HostileInput> {};
+
+TEST_P(HostileInputTest, ExitsTwoNamingTheProblemBeforeAnyWorkAndChangesNothing) {
+  const HostileInput& bad = GetParam();
+  test::TemporaryDirectory directory;
+  const fs::path dir = directory.path() / "à tester";
+  fs::create_directory(dir);
+  std::vector<std::string> args = bad.setup(dir);
+  const std::map<fs::path, std::string> before = contentsOf(directory.path());
+  args.insert(args.begin(), {"-k", "5", "60", HAIRVK_BINARY});
+  const test::RunResult run = test::runCommand("timeout", args, {}, directory);
+  RecordProperty("message", run.err);
+  EXPECT_EQ(run.status, 2) << "(124: it hung) " << run.err;
+  EXPECT_EQ(run.err.rfind("hairvk: error: ", 0), 0u) << run.err;
+  EXPECT_NE(run.err.find(bad.problem), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << "rendered before refusing: " << run.err;
+  EXPECT_EQ(run.err.find("tradeoff: reference"), std::string::npos) << "rendered before refusing: " << run.err;
+  EXPECT_EQ(contentsOf(directory.path()), before) << "the failed command changed a file";
+}
+
+INSTANTIATE_TEST_SUITE_P(Rows, HostileInputTest, ::testing::ValuesIn(kHostileInputs),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The controls of that table. A seed above 2^31 is stored as the unsigned
+// number it is; renders of one scene with different seeds merge (their
+// spp summed, their seeds listed), and a merged image merges on with a
+// render of a new seed; a legal output name of 255 bytes renders (its
+// temporary name, shortened, fits too) and leaves no temporary file.
+TEST(HostileInputControls, SeedsAreUnsignedAndRendersOfOneSceneMerge) {
+  test::TemporaryDirectory directory;
+  const fs::path dir = directory.path();
+  const ExrFile a = readExr(render(dir, "a.exr", 3'000'000'000u));
+  EXPECT_EQ(a.metadata.seed, 3'000'000'000u);
+  EXPECT_EQ(a.metadata.seeds, std::vector<uint32_t>{3'000'000'000u});
+  EXPECT_EQ(a.metadata.sceneHash.rfind("fnv1a64:", 0), 0u) << a.metadata.sceneHash;
+  EXPECT_TRUE(a.metadataProblem.empty()) << a.metadataProblem;
+  render(dir, "b.exr", 2);
+  test::RunResult run = test::runCommand(
+      HAIRVK_BINARY, {"merge", (dir / "a.exr").string(), (dir / "b.exr").string(), "-o", (dir / "ab.exr").string()}, {},
+      directory);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const ExrFile ab = readExr((dir / "ab.exr").string());
+  EXPECT_EQ(ab.metadata.spp, 2u);
+  EXPECT_EQ(ab.metadata.seeds, (std::vector<uint32_t>{3'000'000'000u, 2}));
+  EXPECT_EQ(ab.metadata.sceneHash, a.metadata.sceneHash);
+  render(dir, "c.exr", 5);
+  run = test::runCommand(
+      HAIRVK_BINARY, {"merge", (dir / "ab.exr").string(), (dir / "c.exr").string(), "-o", (dir / "abc.exr").string()},
+      {}, directory);
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(readExr((dir / "abc.exr").string()).metadata.spp, 3u);
+
+  const std::string longName = std::string(251, 'l') + ".exr";
+  ASSERT_EQ(longName.size(), 255u);
+  const std::set<fs::path> before = filesIn(dir);
+  run = test::runCommand(HAIRVK_BINARY, {"render", (dir / "render scene.json").string(), "-o", (dir / longName).string()},
+                         {}, directory);
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::set<fs::path> expected = before;
+  expected.insert(dir / longName);
+  EXPECT_EQ(filesIn(dir), expected) << "no temporary file left";
 }
 
 }  // namespace

@@ -167,13 +167,16 @@ TEST(RenderCommand, GpuWritesAnExrWithKernelTimes) {
   EXPECT_FALSE(fs::exists(dir / "none.exr"));
 }
 
-// A render of 10^6 passes gets SIGINT after a few passes (the third on the
-// CPU; the GPU's passes hold up to 64 samples, so its first): it exits 0
-// and writes an image whose spp is the number of samples it reported.
+// A render of 10^6 passes gets SIGINT (or SIGTERM) after a few passes (the
+// third on the CPU; the GPU's passes hold up to 64 samples, so its first):
+// it writes an image whose spp is the number of samples it reported and
+// exits 128 + the signal (130, 143), so a scheduler does not take a
+// preempted render for a finished one.
 struct SigintCase {
   const char* device;
-  const char* waitFor;  // in stderr before SIGINT
+  const char* waitFor;  // in stderr before the signal
   uint32_t leastSamples;
+  int signal = SIGINT;
 };
 
 class RenderSigint : public ::testing::TestWithParam<SigintCase> {};
@@ -195,12 +198,12 @@ TEST_P(RenderSigint, WritesThePassesDone) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (test::readText(err).find(GetParam().waitFor) == std::string::npos && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(kill(pid, GetParam().signal), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   const std::string log = test::readText(err);
   ASSERT_TRUE(WIFEXITED(status)) << log;
-  EXPECT_EQ(WEXITSTATUS(status), 0) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + GetParam().signal) << log;
   std::smatch match;
   ASSERT_TRUE(std::regex_search(log, match, std::regex("stopped by a signal after (\\d+) of 1000000"))) << log;
   const uint32_t done = uint32_t(std::stoul(match[1]));
@@ -211,8 +214,11 @@ TEST_P(RenderSigint, WritesThePassesDone) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Devices, RenderSigint,
-                         ::testing::Values(SigintCase{"cpu", "pass 3/", 3}, SigintCase{"gpu", "pass ", 1}),
-                         [](const auto& info) { return std::string(info.param.device); });
+                         ::testing::Values(SigintCase{"cpu", "pass 3/", 3}, SigintCase{"gpu", "pass ", 1},
+                                           SigintCase{"cpu", "pass 3/", 3, SIGTERM}),
+                         [](const auto& info) {
+                           return std::string(info.param.device) + (info.param.signal == SIGTERM ? "_sigterm" : "");
+                         });
 
 // hairvk tradeoff on a few knobs at a tiny size: one CSV row per setting
 // with finite, positive figures, and the error falling with spp (8 spp

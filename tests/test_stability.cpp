@@ -21,8 +21,12 @@
 #include <string>
 #include <vector>
 
+#include <random>
+
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "bsdf_float_error_bound.h"
+#include "bsdf_probe.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
@@ -339,6 +343,109 @@ INSTANTIATE_TEST_SUITE_P(Cases, Stability,
                                            StabilityCase{"BlackHair", blackHair, 128},
                                            StabilityCase{"DenseModel", denseModel, 64}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The hair BSDF along the fibre (issue 16): wo and wi at 1e-3 to 1e-7 rad
+// from the tangent (+-x), at h = +-1, eta 1.001 to 2.5, beta_m and beta_n
+// 0.01 to 1, sigma_a 0 and 0.5, tilt 2 degrees and -5. There cos theta is
+// tiny while sin theta rounds to +-1, F -> 1 and the residual lobe's Mp
+// reaches 1e3-1e4, so a float 1 - sin^2 or 1 - F turns an exact 4.6e-12
+// into 2.84. Every query (exact floats; azimuths from a seeded generator,
+// seed 16) must agree with the double reference within floatErrorBound
+// (tests/bsdf_float_error_bound.h), in the CPU's float build of the shared
+// math and in the GPU kernel.
+std::vector<BsdfQuery> nearTangentQueries() {
+  std::mt19937 random(16);
+  std::uniform_real_distribution<double> azimuth(0, 2 * 3.14159265358979323846);
+  const auto nearTangent = [&](double offset, double along) {
+    const double phi = azimuth(random);
+    return glm::dvec3(glm::vec3(along * std::cos(offset), std::sin(offset) * std::cos(phi),
+                                std::sin(offset) * std::sin(phi)));
+  };
+  std::vector<BsdfQuery> queries;
+  const double degree = 3.14159265358979323846 / 180;
+  for (double h : {-1.0, 1.0})
+    for (double eta : {1.001, 1.55, 2.5})
+      for (double betaM : {0.01, 0.1, 1.0})
+        for (double betaN : {0.01, 0.3, 1.0})
+          for (double sigmaA : {0.0, 0.5})
+            for (double alpha : {2 * degree, -5 * degree})
+              for (double offsetO : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7})
+                for (double offsetI : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7})
+                  for (double alongO : {-1.0, 1.0})
+                    for (double alongI : {-1.0, 1.0}) {
+                      BsdfQuery q;
+                      q.h = h;
+                      q.eta = double(float(eta));
+                      q.betaM = double(float(betaM));
+                      q.betaN = double(float(betaN));
+                      q.alpha = double(float(alpha));
+                      q.sigmaA = glm::dvec3(double(float(sigmaA)));
+                      q.wo = nearTangent(offsetO, alongO);
+                      q.wi = nearTangent(offsetI, alongI);
+                      queries.push_back(q);
+                    }
+  return queries;
+}
+
+// The number of queries whose f or pdf is outside the bound; prints the first few.
+size_t outsideTheFloatBound(const std::vector<BsdfQuery>& queries, const std::vector<BsdfResult>& floats,
+                            const std::vector<BsdfResult>& doubles, const char* label) {
+  size_t outside = 0;
+  double worstRatio = 0;
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const test::ErrorBound bound = test::floatErrorBound(queries[i]);
+    double ratio = std::abs(floats[i].pdf - doubles[i].pdf) / bound.pdf;
+    for (int k = 0; k < 3; ++k) ratio = std::max(ratio, std::abs(floats[i].f[k] - doubles[i].f[k]) / bound.f[k]);
+    worstRatio = std::max(worstRatio, ratio);
+    if (!(ratio <= 1) && outside++ < 5) {
+      const BsdfQuery& q = queries[i];
+      std::printf("%s outside the bound: h=%g eta=%.9g beta_m=%.9g beta_n=%.9g alpha=%.9g sigma_a=%g wo=(%.9g, %.9g, %.9g) "
+                  "wi=(%.9g, %.9g, %.9g): f %.6g (double %.6g, bound %.3g), pdf %.6g (double %.6g, bound %.3g)\n",
+                  label, q.h, q.eta, q.betaM, q.betaN, q.alpha, q.sigmaA.x, q.wo.x, q.wo.y, q.wo.z, q.wi.x, q.wi.y,
+                  q.wi.z, floats[i].f.x, doubles[i].f.x, bound.f.x, floats[i].pdf, doubles[i].pdf, bound.pdf);
+    }
+  }
+  std::printf("%s: %zu queries along the fibre, %zu outside the bound, worst error / bound %.3g\n", label,
+              queries.size(), outside, worstRatio);
+  return outside;
+}
+
+TEST(BsdfNearTangent, CpuFloatAgreesWithDoubleWithinTheFloatErrorBound) {
+  const std::vector<BsdfQuery> queries = nearTangentQueries();
+  const std::vector<BsdfResult> doubles = probeBsdfCpu(queries, ProbeMode::Evaluate, Precision::Double);
+  const std::vector<BsdfResult> floats = probeBsdfCpu(queries, ProbeMode::Evaluate, Precision::Float);
+  EXPECT_EQ(outsideTheFloatBound(queries, floats, doubles, "CPU float"), 0u);
+}
+
+using BsdfNearTangentGpu = test::VulkanTest;
+
+TEST_F(BsdfNearTangentGpu, GpuAgreesWithDoubleWithinTheFloatErrorBound) {
+  const std::vector<BsdfQuery> queries = nearTangentQueries();
+  const std::vector<BsdfResult> doubles = probeBsdfCpu(queries, ProbeMode::Evaluate, Precision::Double);
+  const std::vector<BsdfResult> gpu = probeBsdfGpu(ctx(), queries, ProbeMode::Evaluate);
+  EXPECT_EQ(outsideTheFloatBound(queries, gpu, doubles, "GPU"), 0u);
+}
+
+// The example of issue 16, exactly: h = -1, beta_m 0.01, beta_n 1, alpha 2
+// degrees, eta 2.5, sigma_a 0, wo and wi about 8e-5 and 6e-5 rad from the
+// tangent. The double reference gives f = 4.586e-12 and pdf 7.11e-17 (only
+// R reaches wi; F = 1 exactly at h = -1); float gave 2.84 and 4.4e-5.
+TEST(BsdfNearTangent, IssueExampleIsRightInFloat) {
+  BsdfQuery q;
+  q.h = -1;
+  q.betaM = double(0.01f);
+  q.betaN = 1;
+  q.alpha = double(float(2 * 3.14159265358979323846 / 180));
+  q.eta = 2.5;
+  q.wo = glm::dvec3(glm::vec3(-1, -7.84e-5f, -2.67e-5f));
+  q.wi = glm::dvec3(glm::vec3(1, -5.91e-5f, -1.55e-5f));
+  const std::vector<BsdfQuery> queries = {q};
+  const BsdfResult exact = probeBsdfCpu(queries, ProbeMode::Evaluate, Precision::Double)[0];
+  const BsdfResult single = probeBsdfCpu(queries, ProbeMode::Evaluate, Precision::Float)[0];
+  EXPECT_NEAR(exact.f.x, 4.586e-12, 1e-15);
+  EXPECT_NEAR(single.f.x / exact.f.x, 1, 1e-3);
+  EXPECT_NEAR(single.pdf / exact.pdf, 1, 1e-3);
+}
 
 }  // namespace
 }  // namespace hairvk

@@ -38,7 +38,8 @@ const char* kRenderHelp =
     "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
     "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
     "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
-    "SIGTERM finishes the current pass and writes the image with the samples done; a Vulkan failure\n"
+    "SIGTERM finishes the current pass, writes the image with the samples done and exits 130 / 143\n"
+    "(128 + the signal); every EXR carries the hairvk:sceneHash merge compares. A Vulkan failure\n"
     "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
 
 std::atomic<bool> gStopRequested{false};
@@ -185,8 +186,8 @@ int runRenderCommand(const Args& allArgs) {
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
   const int stopSignal = gStopSignal.load();
   if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
-    std::fprintf(stderr, "render: stopped by signal %d (%s) after %u of %u samples per pixel\n", stopSignal,
-                 strsignal(stopSignal), film.samplesPerPixel, scene.film.spp);
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel (%s; exit status %d)\n",
+                 film.samplesPerPixel, scene.film.spp, strsignal(stopSignal), exitStatusForSignal(stopSignal));
   if (film.samplesPerPixel == 0) {
     std::fprintf(stderr, "hairvk: error: render: stopped before the first pass; nothing written\n");
     return stopSignal ? exitStatusForSignal(stopSignal) : 2;
