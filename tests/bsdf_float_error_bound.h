@@ -8,8 +8,8 @@
 #include <array>
 #include <cmath>
 
-#include "bsdf_probe.h"
-#include "shader_math.h"
+#include "shading/bsdf_probe.h"
+#include "math/shader_math.h"
 
 namespace hairvk::test {
 

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "input_file.h"
+#include "io/input_file.h"
 
 namespace hairvk::test {
 

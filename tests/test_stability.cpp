@@ -26,11 +26,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bsdf_float_error_bound.h"
-#include "bsdf_probe.h"
+#include "shading/bsdf_probe.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
-#include "render/scene.h"
+#include "io/scene.h"
 #include "render_test_support.h"
 #include "vk_test_fixture.h"
 

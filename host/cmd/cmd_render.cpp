@@ -1,0 +1,232 @@
+// hairvk render: a scene file to an image on the CPU reference renderer or
+// the GPU wavefront renderer.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cmd/cli.h"
+#include "cmd/commands.h"
+#include "errors.h"
+#include "io/output_file.h"
+#include "render/cpu_renderer.h"
+#include "render/gpu_renderer.h"
+#include "io/image_io.h"
+#include "render/render_scene.h"
+#include "io/scene.h"
+#include "io/scene_hash.h"
+
+namespace hairvk {
+
+namespace {
+
+const char* kRenderHelp =
+    "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
+    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
+    "                     [--stats]\n"
+    "\n"
+    "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
+    "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
+    "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
+    "reference renderer in --precision float (default) or double; gpu runs the wavefront renderer in\n"
+    "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
+    "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
+    "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
+    "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
+    "SIGTERM finishes the current pass, writes the image with the samples done and exits 130 / 143\n"
+    "(128 + the signal); every EXR carries the hairvk:sceneHash merge compares. A Vulkan failure\n"
+    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n";
+
+std::atomic<bool> gStopRequested{false};
+std::atomic<int> gStopSignal{0};
+
+extern "C" void requestStop(int signal) {
+  gStopSignal.store(signal);
+  gStopRequested.store(true);
+}
+
+// SIGINT and SIGTERM set gStopRequested while this lives.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    gStopRequested.store(false);
+    gStopSignal.store(0);
+    struct sigaction action {};
+    action.sa_handler = requestStop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previousInt_);
+    sigaction(SIGTERM, &action, &previousTerm_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &previousInt_, nullptr);
+    sigaction(SIGTERM, &previousTerm_, nullptr);
+  }
+
+ private:
+  struct sigaction previousInt_ {};
+  struct sigaction previousTerm_ {};
+};
+
+// The line a pass ends with on a terminal: redrawn in place (\r, then clear
+// to the end of the line) so a long render shows one line, not thousands.
+void printProgressLine(uint32_t samplesDone, uint32_t spp, uint64_t pixels, double seconds) {
+  constexpr int kBarWidth = 10;
+  const int filled = int(uint64_t(kBarWidth) * samplesDone / spp);
+  const double samplesPerSecond = double(samplesDone) * double(pixels) / seconds;
+  const double etaSeconds = seconds / samplesDone * (spp - samplesDone);
+  std::fprintf(stderr, "\rrender: [%s%s] %u/%u spp, %.2f Msamples/s, ETA %.1f s\033[K",
+               std::string(filled, '#').c_str(), std::string(kBarWidth - filled, '.').c_str(), samplesDone, spp,
+               samplesPerSecond * 1e-6, etaSeconds);
+}
+
+// A render stopped by SIGINT or SIGTERM exits as the shell reports a
+// process the signal ended, 128 + its number (130, 143), after writing the
+// samples done, so a scheduler does not count a preempted job as finished.
+int exitStatusForSignal(int signal) { return 128 + signal; }
+
+}  // namespace
+
+int runRenderCommand(const Args& allArgs) {
+  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("render", allArgs, kRenderHelp);
+  if (!parsed) return 0;
+  const std::string& scenePath = parsed->scene;
+  Options options("render", parsed->options,
+                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool"},
+                  {"--stats"});
+  const std::string device = options.get("--device", "cpu");
+  const Precision precision =
+      options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
+  const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
+  const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
+  options.resolution("--res", {});
+  options.unsignedValue("--spp", 1, 1, 1u << 24);
+  options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
+  if (options.has("-o")) imageFormatOf(options.get("-o", ""));
+  if (device != "cpu" && precision == Precision::Double)
+    throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
+  if (device == "cpu" && options.has("--pool"))
+    throw InputError("render: --pool sizes the GPU renderer's path pool; it has no meaning with --device cpu");
+  if (device != "cpu" && options.has("--threads"))
+    throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
+
+  Scene scene = loadScene(scenePath);
+  const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+  scene.camera.width = resolution.width;
+  scene.camera.height = resolution.height;
+  scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
+  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+  const std::string output = options.get("-o", scene.film.output);
+  imageFormatOf(output);
+  // Before hours of rendering go into it.
+  checkOutput(output, filesReadBy(scene));
+
+  const RenderScene renderScene = buildRenderScene(scene);
+  // After the loaders, which name what is wrong with a file.
+  const std::string hash = sceneHash(scene);
+  const bool tty = ::isatty(STDERR_FILENO);
+  auto onPass = [&](uint32_t done, const RenderStats& stats) {
+    if (tty)
+      printProgressLine(done, scene.film.spp, uint64_t(scene.camera.width) * scene.camera.height, stats.seconds);
+    else
+      std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
+    std::fflush(stderr);
+  };
+  std::optional<vk::Context> context;
+  Film film;
+  RenderStats stats;
+  vk::StageTimings kernelMilliseconds;
+  uint64_t peakDeviceBytes = 0, plannedPeakDeviceBytes = 0;
+  double longestDispatchMs = 0;
+  uint32_t largestChunkPaths = 0;
+  std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
+  {
+    StopOnSignal stopOnSignal;
+    if (device == "cpu") {
+      CpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.seed = scene.film.seed;
+      renderOptions.precision = precision;
+      renderOptions.threads = threads;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      CpuRender render = renderCpu(renderScene, scene.camera, scene.integrator, renderOptions);
+      film = std::move(render.film);
+      stats = render.stats;
+    } else {
+      context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
+      GpuRenderOptions renderOptions;
+      renderOptions.spp = scene.film.spp;
+      renderOptions.settings.seed = scene.film.seed;
+      renderOptions.settings.poolSize = poolSize;
+      renderOptions.stop = &gStopRequested;
+      renderOptions.onPass = onPass;
+      GpuRender render;
+      try {
+        render = renderGpu(*context, renderScene, scene.camera, scene.integrator, renderOptions);
+      } catch (const GpuRenderFailure& failure) {
+        render = failure.finished;
+        deviceFailure = failure.what();
+      }
+      film = std::move(render.film);
+      stats = render.stats;
+      kernelMilliseconds = std::move(render.kernelMilliseconds);
+      peakDeviceBytes = render.peakDeviceBytes;
+      plannedPeakDeviceBytes = render.plannedPeakDeviceBytes;
+      longestDispatchMs = render.longestDispatchMs;
+      largestChunkPaths = render.largestChunkPaths;
+    }
+  }
+  if (tty) std::fputc('\n', stderr);
+  if (deviceFailure && film.samplesPerPixel == 0)
+    throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
+  const int stopSignal = gStopSignal.load();
+  if (!deviceFailure && film.samplesPerPixel < scene.film.spp)
+    std::fprintf(stderr, "render: stopped by a signal after %u of %u samples per pixel (%s; exit status %d)\n",
+                 film.samplesPerPixel, scene.film.spp, strsignal(stopSignal), exitStatusForSignal(stopSignal));
+  if (film.samplesPerPixel == 0) {
+    std::fprintf(stderr, "hairvk: error: render: stopped before the first pass; nothing written\n");
+    return stopSignal ? exitStatusForSignal(stopSignal) : 2;
+  }
+  // Validation messages make the run a failure, which must not replace a good output.
+  const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
+  if (status != 0) return status;
+
+  ImageMetadata metadata;
+  metadata.spp = film.samplesPerPixel;
+  metadata.seed = scene.film.seed;
+  metadata.renderSeconds = stats.seconds;
+  metadata.scene = scenePath;
+  metadata.sceneHash = hash;
+  writeImage(output, film.mean(), metadata);
+  if (deviceFailure)
+    throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(film.samplesPerPixel) + " of " +
+                          std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
+
+  if (options.has("--stats")) {
+    std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
+    std::printf("resolution      %ux%u\n", film.width, film.height);
+    std::printf("spp             %u\n", film.samplesPerPixel);
+    std::printf("segments        %zu\n", renderScene.hairCurves.segmentCount());
+    std::printf("render seconds  %.3f\n", stats.seconds);
+    std::printf("paths           %llu\n", (unsigned long long)stats.paths);
+    std::printf("rays            %llu (%.3f M/s)\n", (unsigned long long)stats.rays, stats.rays / stats.seconds * 1e-6);
+    std::printf("shadow rays     %llu (%.3f M/s)\n", (unsigned long long)stats.shadowRays,
+                stats.shadowRays / stats.seconds * 1e-6);
+    std::printf("rays per path   %.2f\n", double(stats.rays) / double(stats.paths));
+    for (const auto& [kernel, ms] : kernelMilliseconds) std::printf("kernel %-12s %.3f ms\n", kernel.c_str(), ms);
+    if (context) {
+      std::printf("peak device memory %s (%llu bytes; planned %llu bytes)\n", vk::formatBytes(peakDeviceBytes).c_str(),
+                  (unsigned long long)peakDeviceBytes, (unsigned long long)plannedPeakDeviceBytes);
+      std::printf("longest dispatch %.3f ms (at most %u paths a dispatch; --pool bounds it)\n", longestDispatchMs,
+                  largestChunkPaths);
+    }
+  }
+  return film.samplesPerPixel < scene.film.spp && stopSignal ? exitStatusForSignal(stopSignal) : 0;
+}
+
+}  // namespace hairvk
