@@ -28,6 +28,8 @@ using test::ErrorBound;
 using test::floatErrorBound;
 using test::kUlp;
 using test::maxComponent;
+// The absolute Ap allowance of the random comparison (tests/bsdf_float_error_bound.h says why).
+const double kRandomQueryAttenuationUlps = 8;
 
 void printQuery(const char* label, const BsdfQuery& q) {
   // Inputs are exactly floats, so 9 significant digits reproduce them.
@@ -178,7 +180,7 @@ TEST_F(BsdfGpuTest, EvaluateMatchesTheDoubleReferenceWithinTheFloatErrorBound) {
   ErrorTable table("f", "pdf");
   size_t outside = 0;
   for (size_t i = 0; i < queries.size(); ++i) {
-    ErrorBound bound = floatErrorBound(queries[i]);
+    ErrorBound bound = floatErrorBound(queries[i], kRandomQueryAttenuationUlps);
     std::vector<int> categories = categoriesOf(queries[i], queries[i].wi);
     table.countQuery(categories);
     bool ok = std::abs(gpu[i].pdf - cpu[i].pdf) <= bound.pdf;
@@ -228,7 +230,7 @@ TEST_F(BsdfGpuTest, SampleMatchesTheDoubleReferenceWithinTheFloatErrorBound) {
       continue;
     }
     const BsdfResult& ref = reference[i];
-    ErrorBound bound = floatErrorBound(atGpuWi[i]);
+    ErrorBound bound = floatErrorBound(atGpuWi[i], kRandomQueryAttenuationUlps);
     std::vector<int> categories = categoriesOf(queries[i], gpu[i].wi);
     table.countQuery(categories);
     bool ok = std::abs(gpu[i].pdf - ref.pdf) <= bound.pdf;

@@ -393,7 +393,7 @@ size_t outsideTheFloatBound(const std::vector<BsdfQuery>& queries, const std::ve
   size_t outside = 0;
   double worstRatio = 0;
   for (size_t i = 0; i < queries.size(); ++i) {
-    const test::ErrorBound bound = test::floatErrorBound(queries[i]);
+    const test::ErrorBound bound = test::floatErrorBound(queries[i], 0);
     double ratio = std::abs(floats[i].pdf - doubles[i].pdf) / bound.pdf;
     for (int k = 0; k < 3; ++k) ratio = std::max(ratio, std::abs(floats[i].f[k] - doubles[i].f[k]) / bound.f[k]);
     worstRatio = std::max(worstRatio, ratio);
