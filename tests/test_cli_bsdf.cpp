@@ -422,7 +422,7 @@ TEST_F(BsdfCommandRejects, MissingOut) {
 TEST_F(BsdfCommandRejects, OutInAMissingDirectory) {
   writeFile(path("in.csv"), goodCsvWith("h", "0").text());
   expectRejected({"bsdf", "--in", path("in.csv").string(), "--out", path("nodir/out.csv").string()},
-                 {"nodir/out.csv", "cannot open for writing"});
+                 {"nodir/out.csv", "the output directory does not exist"});
 }
 
 // The command line outside `bsdf`.
