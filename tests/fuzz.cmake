@@ -22,6 +22,7 @@ add_library(hairvk_fuzz_loaders STATIC
   host/io/scene.cpp
   host/shading/hair_params.cpp
   host/io/output_file.cpp
+  host/io/input_file.cpp
 )
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})
