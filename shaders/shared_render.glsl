@@ -8,3 +8,4 @@
 #include "render/scene_intersect.glsl"
 #include "render/environment_map.glsl"
 #include "render/path_shade.glsl"
+#include "render/pass_order.glsl"

@@ -10,6 +10,7 @@ function(hairvk_add_gtest name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE hairvk_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
+    HAIRVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HAIRVK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     HAIRVK_BINARY="$<TARGET_FILE:hairvk>")
   add_dependencies(${name} hairvk)
@@ -24,6 +25,7 @@ include(geometry.cmake)
 include(render.cmake)
 include(preview.cmake)
 include(stability.cmake)  # GPU float against CPU double at the extremes (docs/stability.md)
+include(tools.cmake)      # the Python tools: Blender/Cycles, USD (skipped without blender / usd-core)
 
 # No include runs up a layer of host/ or shaders/ (docs/conventions.md "Layout").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -14,6 +14,7 @@
 
 #include "errors.h"
 #include "preview/look_dev.h"
+#include "preview/pass_preview.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"
@@ -104,6 +105,87 @@ TEST(PreviewWindow, SavedImageAgreesWithTheBatchRender) {
   std::printf("preview vs render: %s\n", (std::ostringstream() << comparison).str().c_str());
 }
 
+// The first frames: `hairvk preview --frames 2 --save` at 512x512 saves the
+// image after two frames, a few thousand paths of a 262144-pixel pass on
+// lavapipe, which must nonetheless cover the whole picture: no row of the
+// saved image is unrendered (all black; the scene's environment is never
+// black), and no more than 1% of its pixels are black.
+TEST(PreviewWindow, FirstFramesCoverTheWholeImage) {
+  const std::string xvfbRun = findOnPath("xvfb-run");
+  if (xvfbRun.empty())
+    GTEST_SKIP() << "xvfb-run not found (Debian: xvfb, xauth; tools/install-deps.sh installs them, CI must have them)";
+  test::TemporaryDirectory dir;
+  const fs::path saved = dir.path() / "first.exr";
+  const test::RunResult run = test::runCommand(
+      xvfbRun,
+      {"-a", "-s", "-screen 0 640x640x24", HAIRVK_BINARY, "preview", kFurball, "--res", "512x512", "--frames", "2",
+       "--save", saved.string()},
+      {{"HAIRVK_VALIDATION", "1"}}, dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const ExrFile first = readExr(saved.string());
+  ASSERT_EQ(first.image.width, 512u);
+  ASSERT_EQ(first.image.height, 512u);
+  size_t blackPixels = 0, unrenderedRows = 0;
+  for (uint32_t y = 0; y < first.image.height; ++y) {
+    size_t blackInRow = 0;
+    for (uint32_t x = 0; x < first.image.width; ++x)
+      blackInRow += first.image.pixels[size_t(y) * first.image.width + x] == glm::vec3(0);
+    blackPixels += blackInRow;
+    unrenderedRows += blackInRow == first.image.width;
+  }
+  EXPECT_EQ(unrenderedRows, 0u) << "at " << first.metadata.spp << " spp\n" << run.err;
+  EXPECT_LE(blackPixels, first.image.pixels.size() / 100) << run.err;
+  std::printf("first frames: %u spp, %zu black pixels, %zu unrendered rows\n", first.metadata.spp, blackPixels,
+              unrenderedRows);
+}
+
+// previewImage during a pass: the pixels that hold a sample show their mean;
+// each other pixel shows the nearest of them in its row (rows where the
+// pass has reached a pixel), or a value some reached pixel has.
+class PassPreviewTest : public test::VulkanTest {};
+
+TEST_F(PassPreviewTest, PixelsNotReachedShowTheirNearestReachedNeighbour) {
+  Scene scene = loadScene(kFurball);
+  scene.camera.width = 40;
+  scene.camera.height = 24;
+  GpuRendererSettings settings;
+  settings.poolSize = 70;  // the 8-grid (15 pixels), the 4-grid (60) and 10 of the 2-grid's
+  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+  renderer.advance(1);
+  ASSERT_EQ(renderer.passPixelsDone(), 70u);
+  const RgbImage mean = renderer.meanImage();
+  const RgbImage shown = previewImage(renderer);
+  const uint32_t w = mean.width;
+  size_t reached = 0;
+  for (size_t i = 0; i < mean.pixels.size(); ++i) {
+    if (renderer.pixelSamples(i) > 0) {
+      ++reached;
+      EXPECT_EQ(shown.pixels[i], mean.pixels[i]);
+      continue;
+    }
+    const size_t y = i / w, x = i % w;
+    size_t nearest = SIZE_MAX, distance = SIZE_MAX;
+    for (size_t other = 0; other < w; ++other) {
+      const size_t d = other > x ? other - x : x - other;
+      if (renderer.pixelSamples(y * w + other) > 0 && d < distance) {
+        nearest = y * w + other;
+        distance = d;
+      }
+    }
+    if (nearest != SIZE_MAX) {
+      EXPECT_EQ(shown.pixels[i], mean.pixels[nearest]) << "pixel " << x << ", " << y;
+    } else {
+      bool anyReached = false;
+      for (size_t other = 0; other < mean.pixels.size(); ++other)
+        anyReached = anyReached || (renderer.pixelSamples(other) > 0 && shown.pixels[i] == mean.pixels[other]);
+      EXPECT_TRUE(anyReached) << "pixel " << x << ", " << y;
+    }
+  }
+  EXPECT_EQ(reached, 70u);
+  for (int i = 0; i < 20 && renderer.film().samplesPerPixel == 0; ++i) renderer.advance(1);
+  EXPECT_EQ(previewImage(renderer).pixels, renderer.meanImage().pixels) << "a finished pass shows as it is";
+}
+
 // Through applyLookDev, what the panel calls on a change: the film restarts
 // at 0 samples, the image then differs from the one before (by the same
 // comparison, which must now disagree) and agrees with a new renderer made
@@ -116,7 +198,8 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   constexpr uint32_t kSpp = 64;
   GpuRendererSettings settings;
   settings.seed = 3;
-  GpuRenderer renderer(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+  RenderScene render = buildRenderScene(scene);
+  GpuRenderer renderer(ctx(), render, scene.camera, scene.integrator, settings);
   renderer.addSamples(kSpp);
   const Film before = renderer.film();
 
@@ -124,13 +207,13 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   ASSERT_EQ(scene.materials[lookDev.material].name, "ginger");
   LookDev refused = lookDev;
   refused.betaM = 5;
-  EXPECT_THROW(applyLookDev(scene, refused, renderer), InputError);
+  EXPECT_THROW(applyLookDev(scene, render, refused, renderer), InputError);
   EXPECT_EQ(renderer.film().samplesPerPixel, kSpp) << "a refused change must leave the accumulation alone";
   EXPECT_EQ(scene.materials[lookDev.material].betaM, 0.25);
 
   lookDev.absorption = AbsorptionSource::Color;
   lookDev.absorptionValues = {0.2, 0.3, 0.9};  // ginger to blue
-  applyLookDev(scene, lookDev, renderer);
+  applyLookDev(scene, render, lookDev, renderer);
   EXPECT_EQ(renderer.film().samplesPerPixel, 0u);
   EXPECT_EQ(renderer.passPixelsDone(), 0u);
   for (const glm::vec3& p : renderer.meanImage().pixels) ASSERT_EQ(p, glm::vec3(0)) << "accumulation restarted";
@@ -147,6 +230,48 @@ TEST_F(LookDevTest, ChangeRestartsTheAccumulationAndRendersTheEditedScene) {
   const test::ImageComparison same = test::compareImages(after, fresh.film());
   ASSERT_GT(same.noisyChannels, after.sum.size()) << "the fur ball should cover much of the image";
   EXPECT_TRUE(same.agrees()) << same;
+}
+
+// A look-development edit touches the shading only: through applyLookDev no
+// geometry is built (no .hair file read, no generator run, no curves), no
+// host BVH and no environment map read, and the renderer then renders,
+// bit for bit at the same seed, what a renderer made from scratch for the
+// edited scene renders. Each of the panel's edits: the fur ball's hair
+// colour, BSDF and sphere light (its direction moves the sphere); the white
+// furnace's environment map (its intensity).
+TEST_F(LookDevTest, EditRebuildsNoGeometryAndRendersAsAFreshRenderer) {
+  for (const bool furnace : {false, true}) {
+    SCOPED_TRACE(furnace ? "furnace with an environment map" : "fur ball");
+    Scene scene = furnace ? test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", true, test::freshTestDirectory())
+                          : loadScene(kFurball);
+    scene.camera.width = scene.camera.height = 12;
+    GpuRendererSettings settings;
+    settings.seed = 5;
+    RenderScene render = buildRenderScene(scene);
+    GpuRenderer renderer(ctx(), render, scene.camera, scene.integrator, settings);
+    renderer.addSamples(2);
+
+    LookDev lookDev = lookDevOf(scene);
+    lookDev.absorption = AbsorptionSource::Melanin;
+    lookDev.absorptionValues = {0.8, 0.2, 0};
+    lookDev.betaM = 0.4;
+    lookDev.alphaDeg = 3;
+    lookDev.lightIntensity *= 0.5;
+    lookDev.lightDirection = glm::normalize(glm::dvec3(1, 2, 1));
+    ASSERT_EQ(lightHasDirection(scene.lights[lookDev.light]), !furnace);
+    const RenderSceneBuildCounts before = renderSceneBuildCounts();
+    applyLookDev(scene, render, lookDev, renderer);
+    const RenderSceneBuildCounts after = renderSceneBuildCounts();
+    EXPECT_EQ(after.geometry, before.geometry) << "the edit rebuilt the geometry";
+    EXPECT_EQ(after.hostBvh, before.hostBvh) << "the edit built a host BVH";
+    EXPECT_EQ(after.environmentMaps, before.environmentMaps) << "the edit reread the environment map";
+    renderer.addSamples(4);
+
+    GpuRenderer fresh(ctx(), buildRenderScene(scene), scene.camera, scene.integrator, settings);
+    fresh.addSamples(4);
+    EXPECT_EQ(renderer.film().sum, fresh.film().sum);
+    EXPECT_EQ(renderer.film().sumSquares, fresh.film().sumSquares);
+  }
 }
 
 // No display: exit 2 with a message that `hairvk render` works headless,

@@ -1,6 +1,8 @@
-// The CPU renderer: the white furnace converges to the environment in every
-// pixel; every scene in scenes/ renders without NaN or Inf; images survive
-// the trip through EXR and PNG files.
+// The CPU renderer alone: the fibre frame against a cylinder, the light
+// strategies and segment splitting agree, light and environment-map
+// sampling are consistent, and images survive the trip through EXR and PNG
+// files. The furnace and finite-pixel checks every engine passes are in
+// test_render_engines.cpp.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -19,63 +21,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct FurnaceCase {
+// The white furnace (test::expectFurnaceConverges) with each sampler and
+// pixel filter other than the defaults test_render_engines.cpp renders with:
+// no filter or sampler may bias the image.
+struct FurnaceSamplingCase {
   const char* name;
-  Precision precision;
-  uint32_t spp;
-  bool environmentMap;  // the white environment as a constant 8x4 EXR map
-  PixelSampling sampling = {};
+  PixelSampling sampling;
 };
 
-// The white furnace (test::expectFurnaceConverges) in each precision.
-class WhiteFurnace : public ::testing::TestWithParam<FurnaceCase> {};
+class WhiteFurnaceSampling : public ::testing::TestWithParam<FurnaceSamplingCase> {};
 
-TEST_P(WhiteFurnace, EveryPixelConvergesToTheEnvironment) {
-  Scene scene =
-      test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", GetParam().environmentMap, test::freshTestDirectory());
+TEST_P(WhiteFurnaceSampling, EveryPixelConvergesToTheEnvironment) {
+  Scene scene = test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", false, test::freshTestDirectory());
   scene.camera.sampling = GetParam().sampling;
   const RenderScene renderScene = buildRenderScene(scene);
   CpuRenderOptions options;
-  options.spp = GetParam().spp;
+  options.spp = 96;
   options.seed = 12345;
-  options.precision = GetParam().precision;
+  options.precision = Precision::Float;
   const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
   ASSERT_EQ(film.samplesPerPixel, options.spp);
   test::expectFurnaceConverges(film);
 }
 
-INSTANTIATE_TEST_SUITE_P(Precisions, WhiteFurnace,
-                         ::testing::Values(FurnaceCase{"Float", Precision::Float, 256, false},
-                                           FurnaceCase{"Double", Precision::Double, 96, false},
-                                           FurnaceCase{"FloatEnvironmentMap", Precision::Float, 96, true},
-                                           FurnaceCase{"FloatBoxFilter", Precision::Float, 96, false,
-                                                       {SamplerKind::Sobol, PixelFilterKind::Box, 1.0}},
-                                           FurnaceCase{"FloatGaussianFilter", Precision::Float, 96, false,
-                                                       {SamplerKind::Sobol, PixelFilterKind::Gaussian, 3.0}},
-                                           FurnaceCase{"FloatIndependentSampler", Precision::Float, 96, false,
-                                                       {SamplerKind::Independent, PixelFilterKind::BlackmanHarris, 1.5}}),
-                         [](const auto& info) { return std::string(info.param.name); });
-
-// Every scene of scenes/ at 16x16, 2 spp: all pixels finite and >= 0.
-TEST(SceneRenders, EveryShippedSceneIsFinite) {
-  size_t scenes = 0;
-  for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR)) {
-    if (entry.path().extension() != ".json") continue;
-    ++scenes;
-    Scene scene = loadScene(entry.path().string());
-    scene.camera.width = scene.camera.height = 16;
-    const RenderScene renderScene = buildRenderScene(scene);
-    CpuRenderOptions options;
-    options.spp = 2;
-    options.seed = 3;
-    const Film film = renderCpu(renderScene, scene.camera, scene.integrator, options).film;
-    size_t bad = 0;
-    for (const glm::dvec3& s : film.sum)
-      for (int c = 0; c < 3; ++c) bad += !(std::isfinite(s[c]) && s[c] >= 0);
-    EXPECT_EQ(bad, 0u) << entry.path();
-  }
-  EXPECT_GE(scenes, 4u);
-}
+INSTANTIATE_TEST_SUITE_P(
+    Samplings, WhiteFurnaceSampling,
+    ::testing::Values(FurnaceSamplingCase{"FloatBoxFilter", {SamplerKind::Sobol, PixelFilterKind::Box, 1.0}},
+                      FurnaceSamplingCase{"FloatGaussianFilter", {SamplerKind::Sobol, PixelFilterKind::Gaussian, 3.0}},
+                      FurnaceSamplingCase{"FloatIndependentSampler",
+                                          {SamplerKind::Independent, PixelFilterKind::BlackmanHarris, 1.5}}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // The fibre frame against the geometry of a cylinder: a ray down -z passing
 // a fibre along x at y = +r/2 meets the surface where the normal is
@@ -91,14 +66,13 @@ TEST_P(FibreFrame, ReflectionLobeMirrorsTheCylinder) {
   model.radii = {0.1f, 0.1f};
   model.strandFirstPoint = {0, 2};
   RenderScene scene;
-  scene.hairCurves = makeHairCurves(model, GetParam());
-  scene.hairBvh = buildLbvh(curveView(scene.hairCurves));
-  scene.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
+  scene.geometry.hairCurves = makeHairCurves(model, GetParam());
+  scene.shading.hairShading = {HairShadingRecord{glm::vec3(0.5f), 0}};
   MaterialRecord material{};
   material.type = f64::MATERIAL_HAIR;
   material.eta = 1.55f;
-  material.betaM = material.betaN = 0.05f;
-  scene.materials = {material};
+  material.betaM = material.betaN = material.betaR = 0.05f;
+  scene.shading.materials = {material};
   const RenderSceneView view = scene.view();
 
   const glm::dvec3 dir(0, 0, -1);
@@ -252,7 +226,15 @@ RgbImage gradientImage() {
 TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
   const fs::path dir = test::freshTestDirectory();
   const RgbImage image = gradientImage();
-  ImageMetadata metadata{17, 42, 1.25, "scenes/x.json", "sobol", "gaussian 2"};
+  ImageMetadata metadata;
+  metadata.spp = 17;
+  metadata.seed = 42;
+  metadata.renderSeconds = 1.25;
+  metadata.scene = "scenes/x.json";
+  metadata.sceneHash = "fnv1a64:0123456789abcdef";
+  metadata.seeds = {42};
+  metadata.sampler = "sobol";
+  metadata.pixelFilter = "gaussian 2";
   writeImage((dir / "a.exr").string(), image, metadata);
   const ExrFile back = readExr((dir / "a.exr").string());
   EXPECT_EQ(back.image.width, image.width);

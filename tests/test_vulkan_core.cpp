@@ -2,6 +2,7 @@
 // here), with the validation layer on.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
@@ -260,6 +261,35 @@ TEST_F(VulkanTest, AddressedBuffersBindOnlyToKernelsReadingByAddress) {
                      "arrays bound");
 }
 
+// A kernel's texel bindings take only StorageAndTexel buffers (their
+// texel view), refused by name before submission otherwise; such a buffer
+// is a whole number of RGBA32UI texels and still a storage buffer.
+TEST_F(VulkanTest, TexelBindingsTakeOnlyBuffersWithTexelViews) {
+  // The traversal built to read its nodes (binding 0) as texels.
+  const std::span<const uint32_t> spirv = embeddedShader("trace_rays__model_reads_texel");
+  constexpr uint32_t kTracePushBytes = 12;
+  Kernel trace(ctx(), "trace_rays", spirv, 5, kTracePushBytes, {{0, 64}}, ModelArrays::Bound, {0});
+  EXPECT_TRUE(trace.texelBinding(0));
+  EXPECT_FALSE(trace.texelBinding(1));
+  EXPECT_THROW(Kernel(ctx(), "past its bindings", spirv, 5, kTracePushBytes, {}, ModelArrays::Bound, {5}),
+               std::invalid_argument);
+  Buffer texels(ctx(), "texels", 32, MemoryKind::DeviceLocal, BufferUsage::StorageAndTexel), x(ctx(), "x", 16);
+  EXPECT_NE(texels.texelView(), VK_NULL_HANDLE);
+  EXPECT_EQ(x.texelView(), VK_NULL_HANDLE);
+  const std::vector<float> values{1, 2, 3, 4, 5, 6, 7, 8};
+  texels.upload(values);
+  EXPECT_EQ(texels.download<float>(8), values);
+  const std::string message =
+      errorMessage([&] { Buffer(ctx(), "odd texels", 20, MemoryKind::DeviceLocal, BufferUsage::StorageAndTexel); });
+  EXPECT_EQ(message, "buffer 'odd texels' of 20 bytes is read as texels of 16 bytes, so needs a multiple of that");
+  const std::array<uint32_t, 3> push{0, 0, 0};
+  const std::string refused = errorMessage([&] {
+    ctx().run([&](CommandList& cmd) { cmd.dispatch(trace, {&x, &x, &x, &x, &x}, pushConstants(push), 1); });
+  });
+  EXPECT_EQ(refused, "kernel 'trace_rays' reads buffer 'x' as texels, but it has no texel view "
+                     "(BufferUsage::StorageAndTexel)");
+}
+
 TEST(VulkanCore, GroupCountRoundsUp) {
   EXPECT_EQ(groupCountFor(0, 64), 0u);
   EXPECT_EQ(groupCountFor(64, 64), 1u);
@@ -294,6 +324,39 @@ TEST(VulkanCore, SubmissionTimeoutThrowsAndBreaksTheContext) {
   EXPECT_NE(message.find("did not finish within 1 ms"), std::string::npos) << message;
   EXPECT_TRUE(ctx.isBroken());
   EXPECT_THROW(ctx.run([](CommandList&) {}), VulkanError);
+  // The spin still runs (lavapipe may still be compiling it); exit's static
+  // destructors must not run under it (a crash at exit about one run in
+  // five under load before this wait).
+  EXPECT_TRUE(ctx.waitForAbandonedWork(std::chrono::seconds(120)));
+}
+
+// The product's side of that race: a broken context destroyed while the
+// work it gave up on still runs, beyond kAbandonedWorkGrace, marks the
+// process, so that hairvk's main() leaves with _Exit instead of running
+// exit's static destructors. In a child process (a death test), which
+// leaves the spin running.
+TEST(VulkanCoreDeathTest, ContextDestroyedWhileItsWorkStillRunsMarksTheProcess) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        {
+          Context ctx;
+          Kernel spin(ctx, "selftest_spin", embeddedShader("selftest_spin"), 1, sizeof(uint32_t));
+          Buffer state(ctx, "spin state", sizeof(uint32_t));
+          // About 140 ms per 128 groups of 50,000 steps on lavapipe (which
+          // caps steps at 65535): 128 times that, several times the grace.
+          try {
+            ctx.run([&](CommandList& cmd) { cmd.dispatch(spin, {&state}, pushConstants(50'000u), 128 * 128); },
+                    std::chrono::milliseconds(1));
+          } catch (const VulkanError&) {
+          }
+          std::fprintf(stderr, "before: %d\n", int(abandonedWorkMayStillRun()));
+        }
+        std::fprintf(stderr, "after: %d\n", int(abandonedWorkMayStillRun()));
+        std::fflush(stderr);
+        std::_Exit(0);
+      },
+      testing::ExitedWithCode(0), "before: 0\nafter: 1");
 }
 
 // The loader is opened once per process, so this runs where it was not yet:

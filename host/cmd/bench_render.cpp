@@ -173,10 +173,16 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   std::fprintf(stderr, "bench render: %s: reference, CPU double, %u spp\n", name.c_str(), referenceSpp);
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
-  if (!cached.empty())
-    writeImage(cached, image,
-               {referenceSpp, 0x5EF0u, reference.seconds, scene.path, samplerName(scene.camera.sampling.sampler),
-                pixelFilterDescription(scene.camera.sampling)});
+  if (!cached.empty()) {
+    ImageMetadata metadata;
+    metadata.spp = referenceSpp;
+    metadata.seed = 0x5EF0u;
+    metadata.renderSeconds = reference.seconds;
+    metadata.scene = scene.path;
+    metadata.sampler = samplerName(scene.camera.sampling.sampler);
+    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+    writeImage(cached, image, metadata);
+  }
   return image;
 }
 

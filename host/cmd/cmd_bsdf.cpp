@@ -8,6 +8,7 @@
 #include "cmd/commands.h"
 #include "io/csv.h"
 #include "errors.h"
+#include "io/output_file.h"
 #include "shading/hair_params.h"
 #include "vk/context.h"
 
@@ -117,6 +118,7 @@ int runBsdfCommand(const Args& args) {
   if (device != "cpu" && precision == "double")
     throw InputError("bsdf: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
 
+  checkOutput(outPath, {inPath});
   CsvTable table = readCsv(inPath);
   std::vector<BsdfQuery> queries = queriesFromTable(table, inPath);
 

@@ -14,7 +14,7 @@ int runBenchBsdfCommand(const Args& args);   // host/cmd/bench_bsdf.cpp
 int runBenchTraceCommand(const Args& args);  // host/cmd/bench_trace.cpp
 int runBenchRenderCommand(const Args& args); // host/cmd/bench_render.cpp
 int runRenderCommand(const Args& args);      // host/cmd/cmd_render.cpp
-int runMergeCommand(const Args& args);       // host/cmd/cmd_render.cpp
+int runMergeCommand(const Args& args);       // host/cmd/cmd_merge.cpp
 int runTradeoffCommand(const Args& args);    // host/cmd/cmd_tradeoff.cpp
 int runPreviewCommand(const Args& args);     // host/cmd/cmd_preview.cpp
 

@@ -8,6 +8,7 @@ set(HAIRVK_COMMAND_SOURCES
   host/cmd/bench_bsdf.cpp
   host/cmd/bench_trace.cpp
   host/cmd/cmd_render.cpp
+  host/cmd/cmd_merge.cpp
   host/cmd/bench_render.cpp
   host/cmd/cmd_tradeoff.cpp
   host/cmd/cmd_preview.cpp

@@ -3,13 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "io/input_file.h"
 #include "shading/hair_params.h"
 
 namespace hairvk {
@@ -230,9 +230,12 @@ IntegratorDesc readIntegrator(const Field& f) {
 }
 
 std::string resolveFile(const Field& f, const fs::path& sceneDir) {
-  fs::path p(f.string());
+  const std::string name = f.string();
+  // A JSON string may hold "\u0000"; the system would read the name up to it.
+  if (name.find('\0') != std::string::npos) f.fail("the file name contains a NUL byte");
+  fs::path p(name);
   if (p.is_relative()) p = sceneDir / p;
-  if (!fs::is_regular_file(p)) f.fail((fs::exists(p) ? "not a regular file: " : "no such file: ") + p.string());
+  if (const std::string problem = regularFileProblem(p.string()); !problem.empty()) f.fail(problem + ": " + p.string());
   return p.string();
 }
 
@@ -270,11 +273,52 @@ LightDesc readLight(const Field& f, const fs::path& sceneDir) {
   return l;
 }
 
+// Blender's Principled Hair BSDF under its input names in snake_case; every
+// input may be given whatever the parametrization, as Blender keeps them all.
+void readPrincipledHair(ObjectReader& r, MaterialDesc& m) {
+  PrincipledHair p;
+  r.optional("parametrization", [&](const Field& v) {
+    const std::string name = choice(v, {"melanin", "absorption", "color"});
+    p.parametrization = name == "melanin"      ? HairParametrization::Melanin
+                        : name == "absorption" ? HairParametrization::Absorption
+                                               : HairParametrization::Color;
+  });
+  auto number = [&](const char* key, double& to) { r.optional(key, [&](const Field& v) { to = v.number(); }); };
+  auto triple = [&](const char* key, glm::dvec3& to) { r.optional(key, [&](const Field& v) { to = v.vec3(); }); };
+  triple("color", p.color);
+  number("melanin", p.melanin);
+  number("melanin_redness", p.melaninRedness);
+  triple("tint", p.tint);
+  triple("absorption_coefficient", p.absorptionCoefficient);
+  number("roughness", p.roughness);
+  number("radial_roughness", p.radialRoughness);
+  number("coat", p.coat);
+  number("ior", p.ior);
+  number("offset_deg", p.offsetDeg);
+  number("random_color", p.randomColor);
+  number("random_roughness", p.randomRoughness);
+  r.optional("random", [&](const Field& v) { p.random = v.number(); });
+  checkPrincipledHair(p, r.field().file + ": " + r.field().path);
+  r.finish();
+  const ChiangHair c = chiangFromPrincipled(p, 0.5);
+  m.eta = c.eta;
+  m.betaM = c.betaM;
+  m.betaN = c.betaN;
+  m.alphaDeg = c.alphaDeg;
+  m.sigmaA = c.sigmaA;
+  m.principled = p;
+}
+
 MaterialDesc readMaterial(const Field& f, const std::string& name) {
   MaterialDesc m;
   m.name = name;
   ObjectReader r(f);
-  std::string type = choice(r.required("type"), {"hair", "diffuse"});
+  std::string type = choice(r.required("type"), {"hair", "principled_hair", "diffuse"});
+  if (type == "principled_hair") {
+    m.type = MaterialType::Hair;
+    readPrincipledHair(r, m);
+    return m;
+  }
   if (type == "diffuse") {
     m.type = MaterialType::Diffuse;
     r.optional("reflectance", [&](const Field& v) {
@@ -448,13 +492,7 @@ json parseJson(std::string_view text, const std::string& path) {
 }  // namespace
 
 Scene loadScene(const std::string& path) {
-  // A directory opens and reads as empty.
-  if (fs::is_directory(path)) throw InputError(path + ": is a directory, expected a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScene(text.str(), path);
+  return parseScene(readInputFile(path, "the scene file", kMaxSceneFileBytes), path);
 }
 
 const char* lightSelectionName(LightSelection selection) {

@@ -62,6 +62,7 @@ Scene sceneWithLookDev(const Scene& scene, const LookDev& lookDev) {
   m.betaN = lookDev.betaN;
   m.alphaDeg = lookDev.alphaDeg;
   m.eta = lookDev.eta;
+  m.principled.reset();  // the panel edits pbrt-v3's parameters, which now stand alone
   checkHairParams(HairParamInput{0, m.betaM, m.betaN, m.alphaDeg, m.eta, m.sigmaA}, where);
 
   LightDesc& light = out.lights[lookDev.light];
@@ -84,9 +85,11 @@ Scene sceneWithLookDev(const Scene& scene, const LookDev& lookDev) {
   return out;
 }
 
-void applyLookDev(Scene& scene, const LookDev& lookDev, GpuRenderer& renderer) {
+void applyLookDev(Scene& scene, RenderScene& render, const LookDev& lookDev, GpuRenderer& renderer) {
   Scene edited = sceneWithLookDev(scene, lookDev);
-  renderer.updateShading(buildRenderScene(edited));
+  RenderShading shading = buildRenderShading(edited, render.geometry, &render.shading);
+  renderer.updateShading(shading);
+  render.shading = std::move(shading);
   scene = std::move(edited);
 }
 

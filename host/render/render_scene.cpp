@@ -1,11 +1,16 @@
 #include "render/render_scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <stdexcept>
 
 #include "errors.h"
 #include "io/hair_file.h"
+#include "io/pbrt_curves.h"
 #include "shading/hair_params.h"
 #include "io/obj_file.h"
 #include "math/render_math.h"
@@ -20,6 +25,16 @@ glm::vec3 transformPoint(const glm::dmat4& m, glm::dvec3 p) { return glm::vec3(m
 double radiusScaleOf(const glm::dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
 
 HairModel loadHairObject(const ObjectDesc& object) {
+  if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
+    PbrtCurves curves = loadPbrtCurves(object.file);
+    if (!curves.skipped.empty()) {
+      std::string list;
+      for (const std::string& s : curves.skipped) list += (list.empty() ? "" : ", ") + s;
+      std::fprintf(stderr, "hairvk: warning: %s: skipped what hairvk does not read: %s\n", object.file.c_str(),
+                   list.c_str());
+    }
+    return std::move(curves.model);
+  }
   if (!object.file.empty()) return loadHairFile(object.file);
   switch (object.generator) {
     case HairGenerator::FurBall: return generateFurBall(object.generatorParams);
@@ -27,58 +42,6 @@ HairModel loadHairObject(const ObjectDesc& object) {
     case HairGenerator::Curly: return generateCurlyHair(object.generatorParams);
   }
   return {};
-}
-
-void addHair(HairModel& merged, std::vector<HairShadingRecord>& shading, const Scene& scene,
-             const ObjectDesc& object) {
-  HairModel model = loadHairObject(object);
-  const MaterialDesc& material = scene.materials[object.material];
-  if (material.useStrandColor && model.strandColor.empty())
-    throw InputError(object.where + ": material \"" + material.name +
-                     "\" has use_strand_color but the hair has no strand colours");
-  // To world space first: the split compares lengths with the final radii.
-  const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
-  for (size_t i = 0; i < model.points.size(); ++i) {
-    model.points[i] = transformPoint(object.transform, glm::dvec3(model.points[i]));
-    model.radii[i] = float(object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale);
-  }
-  if (object.maxSegmentLengthRadii > 0) model = splitLongSegments(model, object.maxSegmentLengthRadii);
-  const uint32_t pointBase = uint32_t(merged.points.size());
-  if (merged.strandFirstPoint.empty()) merged.strandFirstPoint.push_back(0);
-  merged.points.insert(merged.points.end(), model.points.begin(), model.points.end());
-  merged.radii.insert(merged.radii.end(), model.radii.begin(), model.radii.end());
-  for (size_t strand = 0; strand < model.strandCount(); ++strand) {
-    merged.strandFirstPoint.push_back(pointBase + model.strandFirstPoint[strand + 1]);
-    glm::dvec3 sigmaA = material.sigmaA;
-    if (material.useStrandColor) {
-      // The colour inversion needs reflectances in (0, 1]; .hair colours may be 0.
-      glm::dvec3 color = glm::clamp(glm::dvec3(model.strandColor[strand]), glm::dvec3(1e-3), glm::dvec3(1));
-      sigmaA = sigmaAFromSource(AbsorptionSource::Color, color, material.betaN, object.where + ": strand colour");
-    }
-    const size_t segments = model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand] - 1;
-    for (size_t k = 0; k < segments; ++k) shading.push_back(HairShadingRecord{glm::vec3(sigmaA), object.material});
-  }
-}
-
-void addMesh(RenderScene& out, const ObjectDesc& object) {
-  TriangleMesh mesh = loadObjFile(object.file);
-  for (const glm::uvec3& tri : mesh.triangles) {
-    TriangleRecord r{};
-    r.p0 = transformPoint(object.transform, mesh.positions[tri.x]);
-    r.p1 = transformPoint(object.transform, mesh.positions[tri.y]);
-    r.p2 = transformPoint(object.transform, mesh.positions[tri.z]);
-    r.material = object.material;
-    out.triangles.push_back(r);
-  }
-}
-
-RgbImage loadEnvironmentImage(const std::string& path) {
-  RgbImage image = readExr(path).image;
-  for (size_t i = 0; i < image.pixels.size(); ++i)
-    if (!(std::isfinite(image.pixels[i].x) && std::isfinite(image.pixels[i].y) && std::isfinite(image.pixels[i].z)))
-      throw InputError(path + ": environment map texel (" + std::to_string(i % image.width) + ", " +
-                       std::to_string(i / image.width) + ") is not finite");
-  return image;
 }
 
 MaterialRecord materialRecord(const MaterialDesc& m) {
@@ -92,9 +55,102 @@ MaterialRecord materialRecord(const MaterialDesc& m) {
   r.eta = float(m.eta);
   r.betaM = float(m.betaM);
   r.betaN = float(m.betaN);
+  r.betaR = float(m.principled ? chiangFromPrincipled(*m.principled, 0.5).betaR : m.betaM);
   r.alpha = float(glm::radians(m.alphaDeg));
   r.color = glm::vec3(m.sigmaA);
   return r;
+}
+
+// The record of a principled_hair strand whose roughness the random value
+// varies: the material's own when it matches, else the last one appended
+// when that does (a fixed random value), else a new one.
+uint32_t strandMaterialIndex(std::vector<MaterialRecord>& materials, uint32_t base, const ChiangHair& strand) {
+  MaterialRecord r = materials[base];
+  r.betaM = float(strand.betaM);
+  r.betaN = float(strand.betaN);
+  r.betaR = float(strand.betaR);
+  auto same = [&](const MaterialRecord& m) { return m.betaM == r.betaM && m.betaN == r.betaN && m.betaR == r.betaR; };
+  if (same(materials[base])) return base;
+  if (materials.size() > base + 1 && same(materials.back())) return uint32_t(materials.size() - 1);
+  materials.push_back(r);
+  return uint32_t(materials.size() - 1);
+}
+
+// Counts of renderSceneBuildCounts.
+std::atomic<uint64_t> gGeometryBuilds{0}, gHostBvhBuilds{0}, gEnvironmentMapReads{0};
+
+void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const ObjectDesc& object) {
+  HairModel model = loadHairObject(object);
+  // To world space first: the split compares lengths with the final radii.
+  const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
+  for (size_t i = 0; i < model.points.size(); ++i) {
+    model.points[i] = transformPoint(object.transform, glm::dvec3(model.points[i]));
+    model.radii[i] = float(object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale);
+  }
+  if (object.maxSegmentLengthRadii > 0) model = splitLongSegments(model, object.maxSegmentLengthRadii);
+  const uint32_t pointBase = uint32_t(merged.points.size());
+  if (merged.strandFirstPoint.empty()) merged.strandFirstPoint.push_back(0);
+  merged.points.insert(merged.points.end(), model.points.begin(), model.points.end());
+  merged.radii.insert(merged.radii.end(), model.radii.begin(), model.radii.end());
+  HairObjectStrands strands;
+  strands.object = objectIndex;
+  strands.strandColor = model.strandColor;
+  for (size_t strand = 0; strand < model.strandCount(); ++strand) {
+    merged.strandFirstPoint.push_back(pointBase + model.strandFirstPoint[strand + 1]);
+    strands.strandSegments.push_back(model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand] - 1);
+  }
+  out.hairObjects.push_back(std::move(strands));
+}
+
+// One record per segment of `strands`, with the absorption of the object's
+// material (or of each strand's colour).
+void addHairShading(RenderShading& out, const Scene& scene, const HairObjectStrands& strands) {
+  if (strands.object >= scene.objects.size() || scene.objects[strands.object].type != ObjectType::Hair)
+    throw std::invalid_argument("buildRenderShading: the geometry was not built from this scene's objects");
+  const ObjectDesc& object = scene.objects[strands.object];
+  const MaterialDesc& material = scene.materials[object.material];
+  if (material.useStrandColor && strands.strandColor.empty())
+    throw InputError(object.where + ": material \"" + material.name +
+                     "\" has use_strand_color but the hair has no strand colours");
+  for (size_t strand = 0; strand < strands.strandSegments.size(); ++strand) {
+    glm::dvec3 sigmaA = material.sigmaA;
+    uint32_t materialIndex = object.material;
+    if (material.principled) {
+      // Cycles' curve random: the curve's index within its object.
+      const double random = material.principled->random.value_or(curveRandom(uint32_t(strand)));
+      const ChiangHair converted = chiangFromPrincipled(*material.principled, random);
+      sigmaA = converted.sigmaA;
+      materialIndex = strandMaterialIndex(out.materials, object.material, converted);
+    } else if (material.useStrandColor) {
+      // The colour inversion needs reflectances in (0, 1]; .hair colours may be 0.
+      glm::dvec3 color = glm::clamp(glm::dvec3(strands.strandColor[strand]), glm::dvec3(1e-3), glm::dvec3(1));
+      sigmaA = sigmaAFromSource(AbsorptionSource::Color, color, material.betaN, object.where + ": strand colour");
+    }
+    out.hairShading.insert(out.hairShading.end(), strands.strandSegments[strand],
+                           HairShadingRecord{glm::vec3(sigmaA), materialIndex});
+  }
+}
+
+void addMesh(RenderGeometry& out, const ObjectDesc& object) {
+  TriangleMesh mesh = loadObjFile(object.file);
+  for (const glm::uvec3& tri : mesh.triangles) {
+    TriangleRecord r{};
+    r.p0 = transformPoint(object.transform, mesh.positions[tri.x]);
+    r.p1 = transformPoint(object.transform, mesh.positions[tri.y]);
+    r.p2 = transformPoint(object.transform, mesh.positions[tri.z]);
+    r.material = object.material;
+    out.triangles.push_back(r);
+  }
+}
+
+RgbImage loadEnvironmentImage(const std::string& path) {
+  ++gEnvironmentMapReads;
+  RgbImage image = readExr(path).image;
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    if (!(std::isfinite(image.pixels[i].x) && std::isfinite(image.pixels[i].y) && std::isfinite(image.pixels[i].z)))
+      throw InputError(path + ": environment map texel (" + std::to_string(i % image.width) + ", " +
+                       std::to_string(i / image.width) + ") is not finite");
+  return image;
 }
 
 }  // namespace
@@ -105,12 +161,10 @@ EnvironmentMap buildEnvironmentMap(const RgbImage& image) {
   std::vector<double> rowWeight(h, 0.0);
   std::vector<double> columnCdf(size_t(h) * (w + 1), 0.0);
   for (uint32_t row = 0; row < h; ++row) {
-    const double sinTheta = std::sin((row + 0.5) / h * M_PI);
     double sum = 0;
     for (uint32_t column = 0; column < w; ++column) {
-      const glm::dvec3 texel = glm::max(glm::dvec3(image.pixels[size_t(row) * w + column]), glm::dvec3(0));
       columnCdf[size_t(row) * (w + 1) + column] = sum;
-      sum += f64::luminance(texel) * sinTheta;
+      sum += f64::environmentTexelSamplingWeight(glm::dvec3(image.pixels[size_t(row) * w + column]), row, h);
     }
     columnCdf[size_t(row) * (w + 1) + w] = sum;
     rowWeight[row] = sum;
@@ -158,16 +212,16 @@ namespace {
 
 // The radius of a sphere about the centre of the bounds of the scene's
 // geometry (hair, meshes, spheres that are not lights); 1 without any.
-double sceneBoundingRadius(const RenderScene& scene) {
+double sceneBoundingRadius(const RenderGeometry& geometry, const RenderShading& shading) {
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
   auto add = [&](glm::dvec3 p, double r) {
     lo = glm::min(lo, p - r);
     hi = glm::max(hi, p + r);
   };
-  for (const glm::vec4& p : scene.hairCurves.pointRadius) add(glm::dvec3(p), p.w);
-  for (const SphereRecord& s : scene.spheres)
+  for (const glm::vec4& p : geometry.hairCurves.pointRadius) add(glm::dvec3(p), p.w);
+  for (const SphereRecord& s : shading.spheres)
     if (s.light == f32::NO_LIGHT) add(glm::dvec3(s.center), s.radius);
-  for (const TriangleRecord& t : scene.triangles) {
+  for (const TriangleRecord& t : geometry.triangles) {
     add(glm::dvec3(t.p0), 0);
     add(glm::dvec3(t.p1), 0);
     add(glm::dvec3(t.p2), 0);
@@ -180,10 +234,10 @@ double sceneBoundingRadius(const RenderScene& scene) {
 // lights at infinity by their irradiance (a sun's; the environment's
 // radiance integrated over directions) over the scene's cross-section
 // pi R^2, a sphere light by the power it emits, 4 pi^2 r^2 L.
-double lightPowerEstimate(const LightDesc& light, const RenderScene& scene, double crossSection) {
+double lightPowerEstimate(const LightDesc& light, const RenderShading& shading, double crossSection) {
   if (light.type == LightType::Directional) return f64::luminance(light.irradiance) * crossSection;
   if (light.type == LightType::Sphere) return 4 * M_PI * M_PI * light.radius * light.radius * f64::luminance(light.radiance);
-  const double integrated = light.mapFile.empty() ? 4 * M_PI : scene.environment.integratedLuminance;
+  const double integrated = light.mapFile.empty() ? 4 * M_PI : shading.environment.integratedLuminance;
   return f64::luminance(light.radiance) * integrated * crossSection;
 }
 
@@ -191,8 +245,8 @@ double lightPowerEstimate(const LightDesc& light, const RenderScene& scene, doub
 // every light with power equally likely, or in proportion to
 // lightPowerEstimate (scene.integrator.lightSelection); a light without
 // power is never chosen, unless no light has power, when all share evenly.
-void assignLightSelection(RenderScene& out, const Scene& scene) {
-  const double radius = sceneBoundingRadius(out);
+void assignLightSelection(RenderShading& out, const RenderGeometry& geometry, const Scene& scene) {
+  const double radius = sceneBoundingRadius(geometry, out);
   std::vector<double> weight;
   double total = 0;
   for (const LightDesc& light : scene.lights) {
@@ -212,23 +266,34 @@ void assignLightSelection(RenderScene& out, const Scene& scene) {
 
 }  // namespace
 
-RenderScene buildRenderScene(const Scene& scene) {
-  RenderScene out;
+RenderGeometry buildRenderGeometry(const Scene& scene) {
+  ++gGeometryBuilds;
+  RenderGeometry out;
   HairModel merged;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const ObjectDesc& object = scene.objects[i];
+    if (object.type == ObjectType::Hair) addHair(merged, out, uint32_t(i), object);
+    else if (object.type == ObjectType::Mesh) addMesh(out, object);
+  }
+  const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                 [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
+  out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
+  out.curveFlattening = scene.integrator.curveFlattening;
+  return out;
+}
+
+RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geometry, const RenderShading* previous) {
+  RenderShading out;
   for (const MaterialDesc& m : scene.materials) out.materials.push_back(materialRecord(m));
+  for (const HairObjectStrands& strands : geometry.hairObjects) addHairShading(out, scene, strands);
   for (const ObjectDesc& object : scene.objects) {
-    if (object.type == ObjectType::Hair) {
-      addHair(merged, out.hairShading, scene, object);
-    } else if (object.type == ObjectType::Mesh) {
-      addMesh(out, object);
-    } else {
-      SphereRecord s{};
-      s.center = glm::vec3(object.center);
-      s.radius = float(object.radius);
-      s.material = object.material;
-      s.light = f32::NO_LIGHT;
-      out.spheres.push_back(s);
-    }
+    if (object.type != ObjectType::Sphere) continue;
+    SphereRecord s{};
+    s.center = glm::vec3(object.center);
+    s.radius = float(object.radius);
+    s.material = object.material;
+    s.light = f32::NO_LIGHT;
+    out.spheres.push_back(s);
   }
   for (const LightDesc& light : scene.lights) {
     LightRecord r{};
@@ -237,7 +302,12 @@ RenderScene buildRenderScene(const Scene& scene) {
     } else if (light.type == LightType::Environment) {
       r.type = light.mapFile.empty() ? f32::LIGHT_ENVIRONMENT : f32::LIGHT_ENVIRONMENT_MAP;
       r.radiance = glm::vec3(light.radiance);
-      if (!light.mapFile.empty()) out.environment = buildEnvironmentMap(loadEnvironmentImage(light.mapFile));
+      if (!light.mapFile.empty()) {
+        out.environment = previous && previous->environmentFile == light.mapFile
+                              ? previous->environment
+                              : buildEnvironmentMap(loadEnvironmentImage(light.mapFile));
+        out.environmentFile = light.mapFile;
+      }
     } else {
       r.type = f32::LIGHT_SPHERE;
       r.radiance = glm::vec3(light.radiance);
@@ -251,13 +321,40 @@ RenderScene buildRenderScene(const Scene& scene) {
     }
     out.lights.push_back(r);
   }
-  const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                 [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
-  out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
-  out.curveFlattening = scene.integrator.curveFlattening;
-  out.hairBvh = buildLbvh(curveView(out.hairCurves));
-  assignLightSelection(out, scene);
+  assignLightSelection(out, geometry, scene);
   return out;
+}
+
+RenderScene buildRenderScene(const Scene& scene) {
+  RenderScene out;
+  out.geometry = buildRenderGeometry(scene);
+  out.shading = buildRenderShading(scene, out.geometry);
+  return out;
+}
+
+RenderSceneBuildCounts renderSceneBuildCounts() {
+  return {gGeometryBuilds.load(), gHostBvhBuilds.load(), gEnvironmentMapReads.load()};
+}
+
+LazyBvh::LazyBvh(const LazyBvh& other) {
+  const std::lock_guard<std::mutex> lock(other.mutex_);
+  bvh_ = other.bvh_;
+}
+
+LazyBvh& LazyBvh::operator=(const LazyBvh& other) {
+  if (this == &other) return *this;
+  std::scoped_lock lock(mutex_, other.mutex_);
+  bvh_ = other.bvh_;
+  return *this;
+}
+
+const Bvh& LazyBvh::get(const HairCurves& curves) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!bvh_) {
+    ++gHostBvhBuilds;
+    bvh_ = buildLbvh(curveView(curves));
+  }
+  return *bvh_;
 }
 
 namespace {
@@ -270,27 +367,32 @@ uint64_t bytesOf(const std::vector<T>& values) {
 }  // namespace
 
 uint64_t RenderScene::recordBytes() const {
-  return bytesOf(hairCurves.pointRadius) + bytesOf(hairCurves.segmentFirstPoint) + bytesOf(hairBvh.nodes) +
-         bytesOf(hairShading) + bytesOf(spheres) + bytesOf(triangles) + bytesOf(lights) + bytesOf(materials) +
-         bytesOf(environment.texels) + bytesOf(environment.rowCdf) + bytesOf(environment.columnCdf);
+  const RenderGeometry& g = geometry;
+  const RenderShading& s = shading;
+  return bytesOf(g.hairCurves.pointRadius) + bytesOf(g.hairCurves.segmentFirstPoint) + bytesOf(g.hostBvh().nodes) +
+         bytesOf(s.hairShading) + bytesOf(s.spheres) + bytesOf(g.triangles) + bytesOf(s.lights) +
+         bytesOf(s.materials) + bytesOf(s.environment.texels) + bytesOf(s.environment.rowCdf) +
+         bytesOf(s.environment.columnCdf);
 }
 
 RenderSceneView RenderScene::view() const {
+  const RenderGeometry& g = geometry;
+  const RenderShading& s = shading;
   RenderSceneView v{};
-  v.hair = makeBvhView(hairBvh, curveView(hairCurves, curveFlattening));
-  v.hairShading = hairShading.data();
-  v.sphereCount = uint32_t(spheres.size());
-  v.spheres = spheres.data();
-  v.triangleCount = uint32_t(triangles.size());
-  v.triangles = triangles.data();
-  v.lightCount = uint32_t(lights.size());
-  v.lights = lights.data();
-  v.materials = materials.data();
-  v.environmentWidth = environment.width;
-  v.environmentHeight = environment.height;
-  v.environmentTexels = environment.texels.data();
-  v.environmentRowCdf = environment.rowCdf.data();
-  v.environmentColumnCdf = environment.columnCdf.data();
+  v.hair = makeBvhView(g.hostBvh(), curveView(g.hairCurves, g.curveFlattening));
+  v.hairShading = s.hairShading.data();
+  v.sphereCount = uint32_t(s.spheres.size());
+  v.spheres = s.spheres.data();
+  v.triangleCount = uint32_t(g.triangles.size());
+  v.triangles = g.triangles.data();
+  v.lightCount = uint32_t(s.lights.size());
+  v.lights = s.lights.data();
+  v.materials = s.materials.data();
+  v.environmentWidth = s.environment.width;
+  v.environmentHeight = s.environment.height;
+  v.environmentTexels = s.environment.texels.data();
+  v.environmentRowCdf = s.environment.rowCdf.data();
+  v.environmentColumnCdf = s.environment.columnCdf.data();
   return v;
 }
 

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Evaluates or samples the hair BSDF for a batch of queries (hairvk bsdf,
-// tests, bench bsdf). Record layouts mirror host/bsdf_probe.h.
+// tests, bench bsdf). Record layouts mirror host/shading/bsdf_probe.h.
 
 #include "common/glsl_prelude.glsl"
 #include "shared_math.glsl"
@@ -10,7 +10,7 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const bool SAMPLE_MODE = false;  // sample wi from u instead of evaluating wi
 
 struct BsdfQueryRecord {
-    float h, betaM, betaN, alpha, eta;
+    float h, betaM, betaN, alpha, eta, betaR;
     float sigmaA[3];
     float wo[3];
     float wi[3];
@@ -41,6 +41,7 @@ void main() {
     params.eta = q.eta;
     params.betaM = q.betaM;
     params.betaN = q.betaN;
+    params.betaR = q.betaR;
     params.alpha = q.alpha;
     params.sigmaA = vec3(q.sigmaA[0], q.sigmaA[1], q.sigmaA[2]);
     params.explicitLobes = q.explicitLobes;
@@ -57,7 +58,7 @@ void main() {
         wi = vec3(q.wi[0], q.wi[1], q.wi[2]);
         HairEvaluation e = hairBsdfEvaluate(bsdf, wo, wi);
         f = e.f; pdf = e.pdf;
-        weight = pdf > 0.0 ? f * abs(wi.z) / pdf : vec3(0.0);
+        weight = hairEvaluationWeight(e, wi);
     }
 
     BsdfResultRecord r;

@@ -5,7 +5,7 @@
 // bvhNodeAt over a read-only wide-node buffer there.
 // A kernel that reads segments defines SEGMENT_POINTS_BINDING and
 // SEGMENT_FIRST_POINT_BINDING first; it then gets bvhSegmentAt,
-// bvhCubicCurveAt and bvhStrandNeighbour over those buffers. The points
+// bvhCubicCurveAt and bvhSegmentFirstPointAt over those buffers. The points
 // buffer holds what the view's curve mode reads: for linear segments one
 // vec4 per strand point, for cubic curves four Bezier control points per
 // curve (host/geometry/cubic_curves.h HairCurves). The node and point
@@ -105,14 +105,15 @@ BvhBinaryNode bvhBinaryNodeAt(BinaryBvhView view, uint nodeIndex) {
 
 #ifdef BVH_NODES_BINDING
 // Read as four uvec4 words (BvhNodeRecord's layout): vector loads, much
-// faster than the member-by-member loads of the struct on lavapipe.
-MODEL_ARRAY(BVH_NODES_BINDING, readonly, uvec4, nodeWords)
+// faster than the member-by-member loads of the struct on lavapipe; texel
+// fetches in a MODEL_READS_TEXEL build (model_arrays.glsl).
+MODEL_WORD_ARRAY(BVH_NODES_BINDING, nodeWord)
 
 BvhWideNode bvhNodeAt(BvhView view, uint nodeIndex) {
-  uvec4 header = nodeWords.at[4u * nodeIndex];
-  uvec4 quantLo = nodeWords.at[4u * nodeIndex + 1u];
-  uvec4 quantHi = nodeWords.at[4u * nodeIndex + 2u];
-  uvec4 child = nodeWords.at[4u * nodeIndex + 3u];
+  uvec4 header = nodeWord(4u * nodeIndex);
+  uvec4 quantLo = nodeWord(4u * nodeIndex + 1u);
+  uvec4 quantHi = nodeWord(4u * nodeIndex + 2u);
+  uvec4 child = nodeWord(4u * nodeIndex + 3u);
   BvhWideNode node;
   node.origin = uintBitsToFloat(header.xyz);
   node.scaleExponents = header.w;
@@ -153,14 +154,8 @@ CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
   return curve;
 }
 
-uint bvhStrandNeighbour(BvhView view, uint segmentIndex, int step) {
-  int neighbour = int(segmentIndex) + step;
-  if (neighbour < 0 || neighbour >= int(view.segmentCount)) {
-    return CURVE_NO_SEGMENT;
-  }
-  // Segments of a strand are consecutive and share their middle points.
-  bool sameStrand = segmentFirstPoint[neighbour] == segmentFirstPoint[segmentIndex] + uint(step);
-  return sameStrand ? uint(neighbour) : CURVE_NO_SEGMENT;
+uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex) {
+  return segmentFirstPoint[segmentIndex];
 }
 #endif
 

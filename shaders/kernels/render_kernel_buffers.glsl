@@ -7,7 +7,8 @@
 // The path pool is structure-of-arrays: each PathState field group is its
 // own vec4 array indexed by pool slot, so a kernel reads only the fields it
 // uses. Slots live for one chunk of (pixel, sample) pairs: slot
-// s * pixelCount + i traces pixel firstPixel + i, sample firstSample + s.
+// s * pixelCount + i traces sample firstSample + s of the pixel at pass
+// position firstPixel + i (pass_order.glsl).
 //
 // Include after glsl_prelude.glsl; this file includes the shared math.
 layout(local_size_x_id = 0) in;
@@ -121,6 +122,8 @@ struct MaterialRecord {
   float betaN;
   vec3 color;
   float alpha;
+  float betaR;
+  float reserved[3];
 };
 
 struct SurfaceHitRecord {
@@ -185,6 +188,8 @@ layout(push_constant) uniform Push {
   uint firstSample;
   uint sampleCount;
   uint round;
+  // passPixel's order of the pass's pixels; firstPixel is a position in it.
+  uint pixelOrder;
 };
 
 RenderSceneView renderSceneView() {
@@ -281,6 +286,7 @@ Material sceneMaterialAt(RenderSceneView view, uint index) {
   m.eta = r.eta;
   m.betaM = r.betaM;
   m.betaN = r.betaN;
+  m.betaR = r.betaR;
   m.alpha = (SCENE_FEATURES & FEATURE_TILT) != 0u ? r.alpha : 0.0;
   m.color = r.color;
   return m;
