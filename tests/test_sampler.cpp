@@ -251,10 +251,10 @@ Scene threeLightScene(LightSelection selection) {
 TEST(LightSelection, UniformGivesEveryLightTheSameProbability) {
   EXPECT_EQ(Scene().integrator.lightSelection, LightSelection::Uniform);
   const RenderScene render = buildRenderScene(threeLightScene(LightSelection::Uniform));
-  ASSERT_EQ(render.lights.size(), 3u);
+  ASSERT_EQ(render.shading.lights.size(), 3u);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(render.lights[i].selectionProbability, 1.0 / 3, 1e-7) << i;
-    EXPECT_NEAR(render.lights[i].selectionCdf, i / 3.0, 1e-7) << i;
+    EXPECT_NEAR(render.shading.lights[i].selectionProbability, 1.0 / 3, 1e-7) << i;
+    EXPECT_NEAR(render.shading.lights[i].selectionCdf, i / 3.0, 1e-7) << i;
   }
   const RenderSceneView view = render.view();
   EXPECT_EQ(f64::selectLight(view, 0.0), 0u);
@@ -267,21 +267,21 @@ TEST(LightSelection, UniformGivesEveryLightTheSameProbability) {
 // E : 4 pi L, a sphere light 4 pi^2 r^2 L; the intervals tile [0, 1).
 TEST(LightSelection, ProbabilitiesFollowPower) {
   const RenderScene render = buildRenderScene(threeLightScene(LightSelection::Power));
-  ASSERT_EQ(render.lights.size(), 3u);
+  ASSERT_EQ(render.shading.lights.size(), 3u);
   // The floor quad scaled by 100: a bounding sphere of radius 100 sqrt(2).
   const double crossSection = M_PI * 2 * 100 * 100;
   const double power[3] = {2 * crossSection, 4 * M_PI * 0.25 * crossSection, 4 * M_PI * M_PI * 0.25 * 3};
   const double total = power[0] + power[1] + power[2];
   double below = 0;
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(render.lights[i].selectionProbability, power[i] / total, 1e-6 * power[i] / total + 1e-12) << i;
-    EXPECT_NEAR(render.lights[i].selectionCdf, below, 1e-6) << i;
+    EXPECT_NEAR(render.shading.lights[i].selectionProbability, power[i] / total, 1e-6 * power[i] / total + 1e-12) << i;
+    EXPECT_NEAR(render.shading.lights[i].selectionCdf, below, 1e-6) << i;
     below += power[i] / total;
   }
   const RenderSceneView view = render.view();
   EXPECT_EQ(f64::selectLight(view, 0.0), 0u);
-  EXPECT_EQ(f64::selectLight(view, std::nextafter(render.lights[1].selectionCdf, 0.0)), 0u);
-  EXPECT_EQ(f64::selectLight(view, render.lights[1].selectionCdf), 1u);
+  EXPECT_EQ(f64::selectLight(view, std::nextafter(render.shading.lights[1].selectionCdf, 0.0)), 0u);
+  EXPECT_EQ(f64::selectLight(view, render.shading.lights[1].selectionCdf), 1u);
   EXPECT_EQ(f64::selectLight(view, 1 - 1e-12), 2u);
 }
 
@@ -293,21 +293,21 @@ TEST_P(DarkLights, AreNeverChosen) {
   Scene scene = threeLightScene(GetParam());
   scene.lights[1].radiance = glm::dvec3(0);
   const RenderScene render = buildRenderScene(scene);
-  EXPECT_GT(render.lights[0].selectionProbability, 0.0f);
-  EXPECT_EQ(render.lights[1].selectionProbability, 0.0f);
-  EXPECT_GT(render.lights[2].selectionProbability, 0.0f);
-  EXPECT_NEAR(render.lights[0].selectionProbability + render.lights[2].selectionProbability, 1.0, 1e-6);
+  EXPECT_GT(render.shading.lights[0].selectionProbability, 0.0f);
+  EXPECT_EQ(render.shading.lights[1].selectionProbability, 0.0f);
+  EXPECT_GT(render.shading.lights[2].selectionProbability, 0.0f);
+  EXPECT_NEAR(render.shading.lights[0].selectionProbability + render.shading.lights[2].selectionProbability, 1.0, 1e-6);
   if (GetParam() == LightSelection::Uniform) {
-    EXPECT_EQ(render.lights[0].selectionProbability, 0.5f);
+    EXPECT_EQ(render.shading.lights[0].selectionProbability, 0.5f);
   }
-  EXPECT_NE(f64::selectLight(render.view(), render.lights[1].selectionCdf), 1u);
+  EXPECT_NE(f64::selectLight(render.view(), render.shading.lights[1].selectionCdf), 1u);
   scene.lights[2].radiance = glm::dvec3(0);
   const RenderScene sunOnly = buildRenderScene(scene);
-  EXPECT_EQ(sunOnly.lights[0].selectionProbability, 1.0f);
+  EXPECT_EQ(sunOnly.shading.lights[0].selectionProbability, 1.0f);
   EXPECT_EQ(f64::selectLight(sunOnly.view(), 1 - 1e-12), 0u);
   scene.lights[0].irradiance = glm::dvec3(0);
   const RenderScene dark = buildRenderScene(scene);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(dark.lights[i].selectionProbability, 1.0f / 3) << i;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(dark.shading.lights[i].selectionProbability, 1.0f / 3) << i;
 }
 
 INSTANTIATE_TEST_SUITE_P(Selections, DarkLights, ::testing::Values(LightSelection::Uniform, LightSelection::Power),
