@@ -252,6 +252,7 @@ class RenderFarmBadFlags : public ::testing::TestWithParam<BadFarmFlags> {};
 TEST_P(RenderFarmBadFlags, ExitTwoAndLeaveTheOutputAlone) {
   const fs::path dir = test::freshTestDirectory();
   ASSERT_EQ(runHairvk({"render", kFurnace, "-o", "part.exr", "--spp", "4", "--res", "8x8", "--seed", "7"}, dir).status, 0);
+  ASSERT_EQ(runHairvk({"render", kFurball, "-o", "other.exr", "--spp", "4", "--res", "8x8", "--seed", "7"}, dir).status, 0);
   writeImage((dir / "plain.exr").string(), RgbImage{8, 8, std::vector<glm::vec3>(64, glm::vec3(1))}, {});
   const std::string kOld = "the previous render";
   test::writeText(dir / "out.exr", kOld);
@@ -274,6 +275,7 @@ const BadFarmFlags kBadFarmFlags[] = {
     {"resume_other_seed", {"--resume", "part.exr", "--spp", "8", "--seed", "8"},
      "render: --seed differs from part.exr's seed 7"},
     {"resume_spp_reached", {"--resume", "part.exr", "--spp", "4"}, "render: part.exr already holds 4 spp"},
+    {"resume_other_scene", {"--resume", "other.exr", "--spp", "8"}, "render: other.exr is a render of another scene"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Flags, RenderFarmBadFlags, ::testing::ValuesIn(kBadFarmFlags),
