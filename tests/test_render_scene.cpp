@@ -290,12 +290,34 @@ TEST_P(BadSceneField, IsAnInputErrorNamingFileFieldAndExpectation) {
 INSTANTIATE_TEST_SUITE_P(Fields, BadSceneField, ::testing::ValuesIn(kBadFields),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// Errors inside a file a scene names come from that file's reader and name it.
-TEST_F(SceneFileTest, UnreadableEnvironmentMapNamesTheMap) {
+// Errors inside a file a scene names come from that file's reader and name
+// it, after the field that names the file.
+TEST_F(SceneFileTest, UnreadableEnvironmentMapNamesTheFieldAndTheMap) {
   json scene = fullScene();
   scene["lights"][0] = json::parse(R"({"type": "environment", "map": "fake.exr", "scale": 2})");
   const std::string message = errorOf(scene);
-  EXPECT_EQ(message.rfind((dir_ / "fake.exr").string() + ": cannot read the EXR file", 0), 0u) << message;
+  EXPECT_EQ(message.rfind((dir_ / "scene.json").string() + ": lights[0].map: " + (dir_ / "fake.exr").string() +
+                              ": cannot read the EXR file",
+                          0),
+            0u)
+      << message;
+}
+
+TEST_F(SceneFileTest, BadHairAndMeshFilesNameTheirFields) {
+  test::writeText(dir_ / "empty.hair", "");
+  test::writeText(dir_ / "faceless.obj", "v 0 0 0\n");
+  json scene = fullScene();
+  scene["objects"][1] = json::parse(R"({"type": "hair", "file": "empty.hair", "material": "red"})");
+  std::string message = errorOf(scene);
+  EXPECT_EQ(message.rfind((dir_ / "scene.json").string() + ": objects[1].file: hair file '" +
+                              (dir_ / "empty.hair").string() + "': truncated header",
+                          0),
+            0u)
+      << message;
+  scene = fullScene();
+  scene["objects"][3]["file"] = "faceless.obj";
+  message = errorOf(scene);
+  EXPECT_EQ(message, (dir_ / "scene.json").string() + ": objects[3].file: " + (dir_ / "faceless.obj").string() + ": no faces");
 }
 
 TEST_F(SceneFileTest, MissingFileIsAnInputError) {

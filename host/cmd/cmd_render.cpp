@@ -2,7 +2,9 @@
 // the GPU wavefront renderer.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -29,6 +31,7 @@ const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
     "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
     "                     [--stats] [--checkpoint SECONDS] [--time-limit SECONDS] [--resume CHECKPOINT.exr]\n"
+    "                     [--max-host-memory GIB]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
@@ -47,7 +50,9 @@ const char* kRenderHelp =
     "that hairvk render wrote (a checkpoint, a stopped render) up to --spp samples in all: the new\n"
     "samples continue its sample indices with its seed, so they are independent of the ones it holds\n"
     "and the result is the render an uninterrupted run would have made; a checkpoint of another scene\n"
-    "(its hairvk:sceneHash) is refused.\n";
+    "(its hairvk:sceneHash) is refused. --max-host-memory GIB (default 8) is the host memory the scene's\n"
+    "geometry may plan (docs/robustness.md); a scene planned over it is refused before anything is loaded.\n"
+    "A film with a non-finite pixel is never written: render exits 2 instead.\n";
 
 std::atomic<bool> gStopRequested{false};
 std::atomic<int> gStopSignal{0};
@@ -105,6 +110,21 @@ struct ResumedSamples {
   std::string sceneHash;  // the checkpoint's hairvk:sceneHash
 };
 
+// Why `image` must not be written: its first pixel that is not finite ("" if
+// none). The scene's values are checked against the float renderer's range
+// (kMaxEmission), so this is the last guard, never an image with NaN or inf.
+std::string nonFinitePixel(const RgbImage& image, uint32_t spp) {
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    const glm::vec3 p = image.pixels[i];
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+    return "render: pixel (" + std::to_string(i % image.width) + ", " + std::to_string(i / image.width) +
+           ") is not finite after " + std::to_string(spp) +
+           " samples per pixel; nothing written (a value of the scene or of --resume's image beyond the float "
+           "renderer's range)";
+  }
+  return "";
+}
+
 // The checkpoint's samples and the film's new ones, weighted by their counts.
 RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
   if (resumed.spp == 0) return film.mean();
@@ -147,7 +167,7 @@ int runRenderCommand(const Args& allArgs) {
   const std::string& scenePath = parsed->scene;
   Options options("render", parsed->options,
                   {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool", "--checkpoint",
-                   "--time-limit", "--resume"},
+                   "--time-limit", "--resume", "--max-host-memory"},
                   {"--stats"});
   const std::string device = options.get("--device", "cpu");
   const Precision precision =
@@ -156,6 +176,8 @@ int runRenderCommand(const Args& allArgs) {
   const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
   const double checkpointSeconds = options.positiveNumber("--checkpoint", 0);
   const double timeLimitSeconds = options.positiveNumber("--time-limit", 0);
+  const double maxHostMemoryGib =
+      std::min(options.positiveNumber("--max-host-memory", double(kDefaultHostMemoryLimit >> 30)), double(1 << 30));
   options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
@@ -170,6 +192,7 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
 
   Scene scene = loadScene(scenePath);
+  scene.hostMemoryLimit = uint64_t(maxHostMemoryGib * double(uint64_t(1) << 30));
   scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
   ResumedSamples resumed;
   if (options.has("--resume")) {
@@ -194,6 +217,7 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: " + options.get("--resume", "") + " is a render of another scene (hairvk:sceneHash " +
                      (resumed.sceneHash.empty() ? std::string("missing") : resumed.sceneHash) + ", this scene's " +
                      hash + "); cannot resume it");
+  for (const std::string& warning : scene.warnings) std::fprintf(stderr, "hairvk: warning: %s\n", warning.c_str());
   const bool tty = ::isatty(STDERR_FILENO);
   auto metadataFor = [&](const Film& film, double seconds) {
     ImageMetadata metadata;
@@ -208,6 +232,7 @@ int runRenderCommand(const Args& allArgs) {
   };
   double lastCheckpointSeconds = 0;
   bool timeLimitReached = false;
+  std::string nonFinite;  // why the film may not be written; stops the render
   auto onPass = [&](const Film& film, const RenderStats& stats) {
     const uint32_t done = resumed.spp + film.samplesPerPixel;
     if (tty)
@@ -215,9 +240,12 @@ int runRenderCommand(const Args& allArgs) {
     else
       std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
+    const RgbImage image = combinedMean(resumed, film);
+    nonFinite = nonFinitePixel(image, done);
+    if (!nonFinite.empty()) return false;
     if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
         done < scene.film.spp) {
-      writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
+      writeImage(output, image, metadataFor(film, stats.seconds));
       lastCheckpointSeconds = stats.seconds;
     }
     timeLimitReached = timeLimitSeconds > 0 && stats.seconds >= timeLimitSeconds;
@@ -275,6 +303,7 @@ int runRenderCommand(const Args& allArgs) {
     }
   }
   if (tty) std::fputc('\n', stderr);
+  if (!nonFinite.empty()) throw InputError(nonFinite);
   const uint32_t sppDone = resumed.spp + film.samplesPerPixel;
   if (deviceFailure && film.samplesPerPixel == 0)
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
@@ -293,7 +322,9 @@ int runRenderCommand(const Args& allArgs) {
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
 
-  writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
+  const RgbImage image = combinedMean(resumed, film);
+  if (const std::string problem = nonFinitePixel(image, sppDone); !problem.empty()) throw InputError(problem);
+  writeImage(output, image, metadataFor(film, stats.seconds));
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +
                           std::to_string(scene.film.spp) + " samples per pixel finished to " + output);

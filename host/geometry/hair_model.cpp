@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hairvk {
 
@@ -20,6 +21,28 @@ SegmentBuffers makeSegmentBuffers(const HairModel& model) {
   return buffers;
 }
 
+namespace {
+
+// The pieces splitLongSegments cuts the segment a-b into (inf or NaN for a
+// zero radius).
+double piecesOf(glm::dvec3 a, glm::dvec3 b, double radiusA, double radiusB, double maxLengthInRadii) {
+  return std::max(1.0, std::ceil(glm::length(b - a) / (maxLengthInRadii * std::max(radiusA, radiusB))));
+}
+
+}  // namespace
+
+double splitSegmentCount(const HairModel& model, double maxLengthInRadii) {
+  double count = 0;
+  for (std::size_t strand = 0; strand < model.strandCount(); ++strand)
+    for (uint32_t k = model.strandFirstPoint[strand] + 1; k < model.strandFirstPoint[strand + 1]; ++k) {
+      const double pieces = piecesOf(glm::dvec3(model.points[k - 1]), glm::dvec3(model.points[k]), model.radii[k - 1],
+                                     model.radii[k], maxLengthInRadii);
+      if (!std::isfinite(pieces)) return std::numeric_limits<double>::infinity();
+      count += pieces;
+    }
+  return count;
+}
+
 HairModel splitLongSegments(const HairModel& model, double maxLengthInRadii) {
   HairModel split;
   split.strandColor = model.strandColor;
@@ -29,8 +52,7 @@ HairModel splitLongSegments(const HairModel& model, double maxLengthInRadii) {
     for (uint32_t k = first; k < end; ++k) {
       if (k > first) {
         const glm::dvec3 a(model.points[k - 1]), b(model.points[k]);
-        const double radius = std::max(model.radii[k - 1], model.radii[k]);
-        const double pieces = std::ceil(glm::length(b - a) / (maxLengthInRadii * radius));
+        const double pieces = piecesOf(a, b, model.radii[k - 1], model.radii[k], maxLengthInRadii);
         for (double i = 1; i < pieces; ++i) {
           const double t = i / pieces;
           split.points.push_back(glm::vec3(glm::mix(a, b, t)));

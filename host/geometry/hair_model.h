@@ -38,4 +38,9 @@ SegmentBuffers makeSegmentBuffers(const HairModel& model);
 // of long, oblique segments get tighter: the speed knob "segment splitting".
 HairModel splitLongSegments(const HairModel& model, double maxLengthInRadii);
 
+// The segments splitLongSegments would make, counted without making them
+// (infinite when a segment's radii round to 0), so a split too large to
+// hold is refused before it is allocated.
+double splitSegmentCount(const HairModel& model, double maxLengthInRadii);
+
 }  // namespace hairvk

@@ -1,6 +1,9 @@
 #include "io/scene.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -19,21 +22,91 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+double largest(glm::dvec3 v) { return std::max({v.x, v.y, v.z}); }
+
 std::string formatNumber(double x) {
   std::ostringstream s;
   s << x;
   return s.str();
 }
 
+// Where a scene's problems gather while it is read: every field is read
+// even after another failed, so one run names all of them.
+struct SceneReading {
+  std::string file;
+  std::vector<std::string> errors;
+  std::set<std::string> unreadMaterials;  // materials whose fields failed: references to them are not errors too
+};
+
+// Runs `read`; an InputError it throws is recorded and reading goes on.
+// False when it threw.
+template <class Read>
+bool attempt(SceneReading& reading, Read read) {
+  try {
+    read();
+    return true;
+  } catch (const InputError& e) {
+    reading.errors.push_back(e.what());
+    return false;
+  }
+}
+
+// Edits (insert, delete, substitute, swap two neighbours) between a and b,
+// ignoring case.
+size_t editDistance(const std::string& a, const std::string& b) {
+  auto lower = [](char c) { return char(std::tolower(static_cast<unsigned char>(c))); };
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i)
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const bool same = lower(a[i - 1]) == lower(b[j - 1]);
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same ? 0 : 1)});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// How far `word` is from `candidate`, doubled: twice the edit distance, or
+// one more than twice that to a word of the candidate plus one ("fov" is
+// near "vfov_deg"; "strand" nearer "strands" than "points_per_strand").
+size_t nameDistance(const std::string& word, const std::string& candidate) {
+  size_t best = 2 * editDistance(word, candidate);
+  size_t begin = 0;
+  while (begin < candidate.size()) {
+    size_t end = candidate.find_first_of("_-", begin);
+    if (end == std::string::npos) end = candidate.size();
+    if (end - begin >= 3) best = std::min(best, 2 * (1 + editDistance(word, candidate.substr(begin, end - begin))) + 1);
+    begin = end + 1;
+  }
+  return best;
+}
+
+// "; did you mean \"vfov_deg\"?" for the nearest of `candidates` close
+// enough to be a typo of `word` (2 edits, or a third of its letters), else "".
+std::string didYouMean(const std::string& word, const std::set<std::string>& candidates) {
+  const size_t threshold = 2 * std::max<size_t>(2, word.size() / 3) + 1;
+  size_t best = threshold + 1;
+  std::string nearest;
+  for (const std::string& c : candidates) {
+    const size_t distance = nameDistance(word, c);
+    if (distance < best) best = distance, nearest = c;
+  }
+  return nearest.empty() ? "" : "; did you mean \"" + nearest + "\"?";
+}
+
 // One JSON value and where it is: file and path ("lights[1].irradiance").
 struct Field {
   const json& value;
   std::string path;
-  const std::string& file;
+  SceneReading& reading;
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file + ": " + (path.empty() ? "" : path + ": ") + what);
-  }
+  // "FILE: PATH", what messages about this field start with.
+  std::string where() const { return reading.file + (path.empty() ? "" : ": " + path); }
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(where() + ": " + what); }
+  void record(const std::string& what) const { reading.errors.push_back(where() + ": " + what); }
 
   std::string got() const {
     if (value.is_number()) return "got " + formatNumber(value.get<double>());
@@ -42,7 +115,7 @@ struct Field {
     return std::string(value.is_object() || value.is_array() ? "got an " : "got a ") + value.type_name();
   }
 
-  Field element(size_t i) const { return Field{value[i], path + "[" + std::to_string(i) + "]", file}; }
+  Field element(size_t i) const { return Field{value[i], path + "[" + std::to_string(i) + "]", reading}; }
 
   double number() const {
     if (!value.is_number()) fail("expected a number, " + got());
@@ -88,6 +161,17 @@ struct Field {
     return glm::dvec3(element(0).nonNegative(), element(1).nonNegative(), element(2).nonNegative());
   }
 
+  // A colour of light: RGB >= 0 whose components the float renderer can
+  // carry through a path (kMaxEmission, scene.h).
+  glm::dvec3 emission() const {
+    const glm::dvec3 c = color();
+    for (int i = 0; i < 3; ++i)
+      if (c[i] > kMaxEmission)
+        element(size_t(i)).fail("expected at most " + formatNumber(kMaxEmission) +
+                                " (the float renderer's limit for light), " + element(size_t(i)).got());
+    return c;
+  }
+
   glm::dvec3 direction() const {
     glm::dvec3 d = vec3();
     double len = glm::length(d);
@@ -96,34 +180,56 @@ struct Field {
   }
 };
 
-// A JSON object whose fields are taken one by one; finish() rejects the rest.
+// A JSON object whose fields are taken one by one; finish() reports the
+// rest as unknown, each with the nearest field it knows.
 class ObjectReader {
  public:
-  explicit ObjectReader(const Field& field) : field_(field) {
+  explicit ObjectReader(const Field& field) : field_(field), errorsBefore_(field.reading.errors.size()) {
     if (!field.value.is_object()) field.fail("expected an object, " + field.got());
   }
 
-  bool has(const std::string& key) const { return field_.value.contains(key); }
-
-  // The field, which must be present.
-  Field required(const std::string& key) {
-    if (!has(key)) field_.fail("missing field \"" + key + "\"");
-    return take(key);
+  // Whether the field is there; either way, `key` is a field this object knows.
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return field_.value.contains(key);
   }
 
   Field take(const std::string& key) {
+    known_.insert(key);
     taken_.insert(key);
-    return Field{field_.value.at(key), childPath(key), field_.file};
+    return Field{field_.value.at(key), childPath(key), field_.reading};
   }
 
+  // Reads the field with `read` when it is there; a problem in it is
+  // recorded. True when it was there and read.
   template <class Read>
-  void optional(const std::string& key, Read read) {
-    if (has(key)) read(take(key));
+  bool optional(const std::string& key, Read read) {
+    if (!has(key)) return false;
+    const Field f = take(key);
+    return attempt(field_.reading, [&] { read(f); });
   }
+
+  // The same for a field that must be there.
+  template <class Read>
+  bool required(const std::string& key, Read read) {
+    if (!has(key)) {
+      record("missing field \"" + key + "\"");
+      return false;
+    }
+    return optional(key, read);
+  }
+
+  // A problem of the object as a whole, recorded.
+  void record(const std::string& what) const { field_.record(what); }
+
+  // No problem recorded since the object was opened (in it or its fields).
+  bool clean() const { return field_.reading.errors.size() == errorsBefore_; }
 
   void finish() const {
     for (auto it = field_.value.begin(); it != field_.value.end(); ++it)
-      if (!taken_.count(it.key())) throw InputError(field_.file + ": " + childPath(it.key()) + ": unknown field");
+      if (!taken_.count(it.key()))
+        field_.reading.errors.push_back(field_.reading.file + ": " + childPath(it.key()) + ": unknown field" +
+                                        didYouMean(it.key(), known_));
   }
 
   const Field& field() const { return field_; }
@@ -132,6 +238,8 @@ class ObjectReader {
   std::string childPath(const std::string& key) const { return field_.path.empty() ? key : field_.path + "." + key; }
 
   Field field_;
+  size_t errorsBefore_;
+  std::set<std::string> known_;
   std::set<std::string> taken_;
 };
 
@@ -141,23 +249,26 @@ std::string choice(const Field& f, const std::vector<std::string>& choices) {
     if (f.value.is_string() && value == c) return value;
   std::string list;
   for (const std::string& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
-  f.fail("expected one of " + list + ", " + f.got());
+  f.fail("expected one of " + list + ", " + f.got() +
+         (f.value.is_string() ? didYouMean(value, std::set<std::string>(choices.begin(), choices.end())) : ""));
 }
 
 CameraDesc readCamera(const Field& f) {
   CameraDesc c;
   ObjectReader r(f);
-  {
-    ObjectReader look(r.required("look_at"));
-    c.eye = look.required("eye").vec3();
-    c.target = look.required("target").vec3();
-    Field up = look.required("up");
-    c.up = up.direction();
-    if (!(glm::length(c.target - c.eye) > 0)) look.field().fail("expected target != eye");
-    if (!(glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) > 1e-6))
-      up.fail("expected a direction not parallel to target - eye");
+  r.required("look_at", [&](const Field& v) {
+    ObjectReader look(v);
+    look.required("eye", [&](const Field& e) { c.eye = e.vec3(); });
+    look.required("target", [&](const Field& t) { c.target = t.vec3(); });
+    look.required("up", [&](const Field& up) {
+      c.up = up.direction();
+      if (look.clean() && glm::length(c.target - c.eye) > 0 &&
+          !(glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) > 1e-6))
+        up.fail("expected a direction not parallel to target - eye");
+    });
+    if (look.clean() && !(glm::length(c.target - c.eye) > 0)) look.record("expected target != eye");
     look.finish();
-  }
+  });
   r.optional("vfov_deg", [&](const Field& v) { c.vfovDeg = v.numberIn("(0, 180)", [](double x) { return x > 0 && x < 180; }); });
   r.optional("resolution", [&](const Field& v) {
     if (!v.value.is_array() || v.value.size() != 2) v.fail("expected [width, height], " + v.got());
@@ -196,8 +307,10 @@ FilmDesc readFilm(const Field& f, PixelSampling& sampling) {
       return;
     }
     ObjectReader filter(v);
-    sampling.filter = pixelFilterNamed(filter.required("type"));
-    sampling.filterWidth = sampling.filter == PixelFilterKind::Box ? 1.0 : 1.5;
+    filter.required("type", [&](const Field& t) {
+      sampling.filter = pixelFilterNamed(t);
+      sampling.filterWidth = sampling.filter == PixelFilterKind::Box ? 1.0 : 1.5;
+    });
     filter.optional("width", [&](const Field& w) {
       sampling.filterWidth = w.numberIn("(0, 16] pixels", [](double x) { return x > 0 && x <= 16; });
     });
@@ -239,33 +352,57 @@ std::string resolveFile(const Field& f, const fs::path& sceneDir) {
   return p.string();
 }
 
+// A directional light's radiance over its cone, E / (pi sin^2(d / 2)), must
+// stay within kMaxEmission, and the cone's 1 - cos must be a normal float.
+void checkSunCone(const ObjectReader& r, const LightDesc& l) {
+  if (!(l.angularDiameterDeg > 0)) return;
+  const double halfAngle = 0.5 * glm::radians(l.angularDiameterDeg);
+  const double oneMinusCos = 2 * std::pow(std::sin(0.5 * halfAngle), 2);
+  const double radiance = largest(l.irradiance) / (M_PI * std::pow(std::sin(halfAngle), 2));
+  if (!(oneMinusCos >= std::numeric_limits<float>::min()))
+    r.record("angular_diameter_deg " + formatNumber(l.angularDiameterDeg) +
+             " is too small for the float renderer's cone (expected 0 for a delta light, or at least 1e-16)");
+  else if (!(radiance <= kMaxEmission))
+    r.record("irradiance " + formatNumber(largest(l.irradiance)) + " over angular_diameter_deg " +
+             formatNumber(l.angularDiameterDeg) + " is a radiance of " + formatNumber(radiance) + ", more than " +
+             formatNumber(kMaxEmission) + ", the float renderer's limit for light");
+}
+
 LightDesc readLight(const Field& f, const fs::path& sceneDir) {
   LightDesc l;
+  l.where = f.where();
   ObjectReader r(f);
-  std::string type = choice(r.required("type"), {"directional", "sphere", "environment"});
+  std::string type;
+  if (!r.required("type", [&](const Field& v) { type = choice(v, {"directional", "sphere", "environment"}); })) return l;
   if (type == "directional") {
     l.type = LightType::Directional;
-    l.direction = r.required("direction").direction();
-    l.irradiance = r.required("irradiance").color();
+    r.required("direction", [&](const Field& v) { l.direction = v.direction(); });
+    r.required("irradiance", [&](const Field& v) { l.irradiance = v.emission(); });
     r.optional("angular_diameter_deg", [&](const Field& v) {
       l.angularDiameterDeg = v.numberIn("[0, 180)", [](double x) { return x >= 0 && x < 180; });
     });
+    if (r.clean()) checkSunCone(r, l);
   } else if (type == "sphere") {
     l.type = LightType::Sphere;
-    l.center = r.required("center").vec3();
-    l.radius = r.required("radius").positive();
-    l.radiance = r.required("radiance").color();
+    r.required("center", [&](const Field& v) { l.center = v.vec3(); });
+    r.required("radius", [&](const Field& v) { l.radius = v.positive(); });
+    r.required("radiance", [&](const Field& v) { l.radiance = v.emission(); });
   } else {
     l.type = LightType::Environment;
-    if (r.has("radiance") == r.has("map")) f.fail("expected exactly one of \"radiance\", \"map\"");
-    if (r.has("radiance")) {
-      l.radiance = r.take("radiance").color();
+    if (r.has("radiance") == r.has("map")) {
+      r.record("expected exactly one of \"radiance\", \"map\"");
+    } else if (r.has("radiance")) {
+      r.optional("radiance", [&](const Field& v) { l.radiance = v.emission(); });
     } else {
-      Field map = r.take("map");
-      l.mapFile = resolveFile(map, sceneDir);
-      if (fs::path(l.mapFile).extension() != ".exr") map.fail("expected an .exr file, " + map.got());
+      r.optional("map", [&](const Field& map) {
+        l.mapFile = resolveFile(map, sceneDir);
+        if (fs::path(l.mapFile).extension() != ".exr") map.fail("expected an .exr file, " + map.got());
+      });
       r.optional("scale", [&](const Field& v) {
         l.radiance = v.value.is_number() ? glm::dvec3(v.nonNegative()) : v.color();
+        if (largest(l.radiance) > kMaxEmission)
+          v.fail("expected at most " + formatNumber(kMaxEmission) + " (the float renderer's limit for light), " +
+                 v.got());
       });
     }
   }
@@ -298,8 +435,9 @@ void readPrincipledHair(ObjectReader& r, MaterialDesc& m) {
   number("random_color", p.randomColor);
   number("random_roughness", p.randomRoughness);
   r.optional("random", [&](const Field& v) { p.random = v.number(); });
-  checkPrincipledHair(p, r.field().file + ": " + r.field().path);
   r.finish();
+  if (!r.clean()) return;
+  checkPrincipledHair(p, r.field().where());
   const ChiangHair c = chiangFromPrincipled(p, 0.5);
   m.eta = c.eta;
   m.betaM = c.betaM;
@@ -309,11 +447,43 @@ void readPrincipledHair(ObjectReader& r, MaterialDesc& m) {
   m.principled = p;
 }
 
+// A hair material's absorption: exactly one of sigma_a, melanin, color and
+// use_strand_color true (the strands' own colours, turned into sigma_a per
+// strand when the geometry is built).
+void readHairAbsorption(ObjectReader& r, MaterialDesc& m) {
+  const std::string where = r.field().where();
+  r.optional("use_strand_color", [&](const Field& v) { m.useStrandColor = v.boolean(); });
+  const int sources = int(r.has("sigma_a")) + int(r.has("melanin")) + int(r.has("color")) + int(m.useStrandColor);
+  if (sources != 1) {
+    r.record(std::string("expected exactly one of \"sigma_a\", \"melanin\", \"color\" or \"use_strand_color\": true") +
+             (sources > 1 && m.useStrandColor ? " (use_strand_color takes the absorption from the hair's colours)" : ""));
+    for (const char* key : {"sigma_a", "melanin", "color"})
+      if (r.has(key)) r.take(key);
+    return;
+  }
+  r.optional("sigma_a", [&](const Field& v) {
+    m.sigmaA = sigmaAFromSource(AbsorptionSource::SigmaA, v.vec3(), m.betaN, where + ".sigma_a");
+  });
+  r.optional("melanin", [&](const Field& v) {
+    ObjectReader melanin(v);
+    glm::dvec3 values(0);
+    melanin.optional("eumelanin", [&](const Field& e) { values.x = e.number(); });
+    melanin.optional("pheomelanin", [&](const Field& p) { values.y = p.number(); });
+    melanin.finish();
+    if (melanin.clean()) m.sigmaA = sigmaAFromSource(AbsorptionSource::Melanin, values, m.betaN, where + ".melanin");
+  });
+  r.optional("color", [&](const Field& v) {
+    m.sigmaA = sigmaAFromSource(AbsorptionSource::Color, v.vec3(), m.betaN, where + ".color");
+  });
+}
+
 MaterialDesc readMaterial(const Field& f, const std::string& name) {
   MaterialDesc m;
   m.name = name;
   ObjectReader r(f);
-  std::string type = choice(r.required("type"), {"hair", "principled_hair", "diffuse"});
+  std::string type;
+  if (!r.required("type", [&](const Field& v) { type = choice(v, {"hair", "principled_hair", "diffuse"}); }))
+    return m;
   if (type == "principled_hair") {
     m.type = MaterialType::Hair;
     readPrincipledHair(r, m);
@@ -335,30 +505,17 @@ MaterialDesc readMaterial(const Field& f, const std::string& name) {
   r.optional("beta_m", [&](const Field& v) { params.betaM = v.number(); });
   r.optional("beta_n", [&](const Field& v) { params.betaN = v.number(); });
   r.optional("alpha_deg", [&](const Field& v) { params.alphaDeg = v.number(); });
-  const std::string where = f.file + ": " + f.path;
-  checkHairParams(params, where);
-  m.eta = params.eta;
-  m.betaM = params.betaM;
-  m.betaN = params.betaN;
-  m.alphaDeg = params.alphaDeg;
-
-  int sources = int(r.has("sigma_a")) + int(r.has("melanin")) + int(r.has("color"));
-  if (sources != 1) f.fail("expected exactly one of \"sigma_a\", \"melanin\", \"color\"");
-  if (r.has("sigma_a")) {
-    Field v = r.take("sigma_a");
-    m.sigmaA = sigmaAFromSource(AbsorptionSource::SigmaA, v.vec3(), m.betaN, where + ".sigma_a");
-  } else if (r.has("melanin")) {
-    ObjectReader melanin(r.take("melanin"));
-    glm::dvec3 values(0);
-    melanin.optional("eumelanin", [&](const Field& v) { values.x = v.number(); });
-    melanin.optional("pheomelanin", [&](const Field& v) { values.y = v.number(); });
-    melanin.finish();
-    m.sigmaA = sigmaAFromSource(AbsorptionSource::Melanin, values, m.betaN, where + ".melanin");
+  if (r.clean() && attempt(f.reading, [&] { checkHairParams(params, f.where()); })) {
+    m.eta = params.eta;
+    m.betaM = params.betaM;
+    m.betaN = params.betaN;
+    m.alphaDeg = params.alphaDeg;
+    readHairAbsorption(r, m);
   } else {
-    Field v = r.take("color");
-    m.sigmaA = sigmaAFromSource(AbsorptionSource::Color, v.vec3(), m.betaN, where + ".color");
+    // The absorption depends on beta_n; its fields are not read, but they are known.
+    for (const char* key : {"sigma_a", "melanin", "color", "use_strand_color"})
+      if (r.has(key)) r.take(key);
   }
-  r.optional("use_strand_color", [&](const Field& v) { m.useStrandColor = v.boolean(); });
   r.finish();
   return m;
 }
@@ -369,12 +526,13 @@ glm::dmat4 readTransform(const Field& f) {
   ObjectReader r(f);
   glm::dmat4 m(1);
   if (r.has("matrix")) {
-    Field v = r.take("matrix");
-    if (!v.value.is_array() || v.value.size() != 16) v.fail("expected an array of 16 numbers (row-major), " + v.got());
-    for (int row = 0; row < 4; ++row)
-      for (int col = 0; col < 4; ++col) m[col][row] = v.element(size_t(row * 4 + col)).number();
+    r.optional("matrix", [&](const Field& v) {
+      if (!v.value.is_array() || v.value.size() != 16) v.fail("expected an array of 16 numbers (row-major), " + v.got());
+      for (int row = 0; row < 4; ++row)
+        for (int col = 0; col < 4; ++col) m[col][row] = v.element(size_t(row * 4 + col)).number();
+    });
     for (const char* other : {"translate", "scale", "rotate"})
-      if (r.has(other)) r.take(other).fail("expected either \"matrix\" or translate/rotate/scale, not both");
+      if (r.has(other)) r.take(other).record("expected either \"matrix\" or translate/rotate/scale, not both");
   } else {
     glm::dvec3 translate(0), scale(1);
     glm::dmat4 rotate(1);
@@ -389,8 +547,10 @@ glm::dmat4 readTransform(const Field& f) {
     });
     r.optional("rotate", [&](const Field& v) {
       ObjectReader rot(v);
-      glm::dvec3 axis = rot.required("axis").direction();
-      double angle = glm::radians(rot.required("angle_deg").number());
+      glm::dvec3 axis(0, 0, 1);
+      double angle = 0;
+      rot.required("axis", [&](const Field& a) { axis = a.direction(); });
+      rot.required("angle_deg", [&](const Field& a) { angle = glm::radians(a.number()); });
       rot.finish();
       double c = std::cos(angle), s = std::sin(angle);
       glm::dmat3 k(0, axis.z, -axis.y, -axis.z, 0, axis.x, axis.y, -axis.x, 0);  // cross-product matrix
@@ -402,14 +562,16 @@ glm::dmat4 readTransform(const Field& f) {
   }
   r.finish();
   double det = glm::determinant(glm::dmat3(m));
-  if (!(std::abs(det) > 0) || !std::isfinite(det)) f.fail("expected an invertible transform");
+  if (r.clean() && (!(std::abs(det) > 0) || !std::isfinite(det))) f.fail("expected an invertible transform");
   return m;
 }
 
 HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
   ObjectReader r(f);
-  std::string name = choice(r.required("type"), {"furball", "straight", "curly"});
-  type = name == "furball" ? HairGenerator::FurBall : name == "straight" ? HairGenerator::Straight : HairGenerator::Curly;
+  r.required("type", [&](const Field& v) {
+    const std::string name = choice(v, {"furball", "straight", "curly"});
+    type = name == "furball" ? HairGenerator::FurBall : name == "straight" ? HairGenerator::Straight : HairGenerator::Curly;
+  });
   HairGeneratorParams p;
   r.optional("strands", [&](const Field& v) { p.strandCount = v.integer(1, 10'000'000); });
   r.optional("points_per_strand", [&](const Field& v) { p.pointsPerStrand = v.integer(2, 1000); });
@@ -420,13 +582,14 @@ HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
     p.randomness = float(v.numberIn("[0, 1]", [](double x) { return x >= 0 && x <= 1; }));
   });
   r.optional("seed", [&](const Field& v) { p.seed = v.integer(0, 0xFFFFFFFFu); });
-  if (!(p.rootRadius > 0 || p.tipRadius > 0)) f.fail("expected root_radius or tip_radius > 0");
+  if (r.clean() && !(p.rootRadius > 0 || p.tipRadius > 0)) r.record("expected root_radius or tip_radius > 0");
   r.finish();
   return p;
 }
 
 uint32_t materialIndex(const Field& f, const std::vector<MaterialDesc>& materials, MaterialType wanted) {
   std::string name = f.string();
+  if (f.reading.unreadMaterials.count(name)) return 0;  // its own errors are reported
   for (size_t i = 0; i < materials.size(); ++i) {
     if (materials[i].name != name) continue;
     if (materials[i].type != wanted)
@@ -434,35 +597,39 @@ uint32_t materialIndex(const Field& f, const std::vector<MaterialDesc>& material
              name + "\" is " + (wanted == MaterialType::Hair ? "diffuse" : "hair"));
     return uint32_t(i);
   }
-  f.fail("expected the name of a material in \"materials\", got \"" + name + "\"");
+  std::set<std::string> names;
+  for (const MaterialDesc& m : materials) names.insert(m.name);
+  f.fail("expected the name of a material in \"materials\", got \"" + name + "\"" + didYouMean(name, names));
 }
-
 
 ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials, const fs::path& sceneDir) {
   ObjectDesc o;
-  o.where = f.file + ": " + f.path;
+  o.where = f.where();
   ObjectReader r(f);
-  std::string type = choice(r.required("type"), {"hair", "sphere", "mesh"});
+  std::string type;
+  if (!r.required("type", [&](const Field& v) { type = choice(v, {"hair", "sphere", "mesh"}); })) return o;
   if (type == "sphere") {
     o.type = ObjectType::Sphere;
-    o.center = r.required("center").vec3();
-    o.radius = r.required("radius").positive();
-    o.material = materialIndex(r.required("material"), materials, MaterialType::Diffuse);
+    r.required("center", [&](const Field& v) { o.center = v.vec3(); });
+    r.required("radius", [&](const Field& v) { o.radius = v.positive(); });
+    r.required("material", [&](const Field& v) { o.material = materialIndex(v, materials, MaterialType::Diffuse); });
     r.finish();
     return o;
   }
   r.optional("transform", [&](const Field& v) { o.transform = readTransform(v); });
   if (type == "mesh") {
     o.type = ObjectType::Mesh;
-    o.file = resolveFile(r.required("file"), sceneDir);
-    o.material = materialIndex(r.required("material"), materials, MaterialType::Diffuse);
+    r.required("file", [&](const Field& v) { o.file = resolveFile(v, sceneDir); });
+    r.required("material", [&](const Field& v) { o.material = materialIndex(v, materials, MaterialType::Diffuse); });
     r.finish();
     return o;
   }
   o.type = ObjectType::Hair;
-  if (r.has("file") == r.has("generator")) f.fail("expected exactly one of \"file\", \"generator\"");
-  if (r.has("file")) o.file = resolveFile(r.take("file"), sceneDir);
-  r.optional("generator", [&](const Field& v) { o.generatorParams = readGenerator(v, o.generator); });
+  if (r.has("file") == r.has("generator")) r.record("expected exactly one of \"file\", \"generator\"");
+  else if (r.has("file")) r.optional("file", [&](const Field& v) { o.file = resolveFile(v, sceneDir); });
+  else r.optional("generator", [&](const Field& v) { o.generatorParams = readGenerator(v, o.generator); });
+  for (const char* key : {"file", "generator"})
+    if (r.has(key)) r.take(key);
   r.optional("curve_mode", [&](const Field& v) {
     const std::string mode = choice(v, {"linear", "cubic", "catmull-rom", "bspline"});
     o.curveMode = mode == "linear" ? CurveMode::Linear : mode == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;
@@ -471,22 +638,95 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
     o.maxSegmentLengthRadii = v.numberIn("[1, inf)", [](double x) { return x >= 1 && std::isfinite(x); });
   });
   if (o.maxSegmentLengthRadii > 0 && o.curveMode != CurveMode::Linear)
-    f.fail("expected \"split_segments\" only with curve_mode \"linear\" (cubic curves are flattened adaptively)");
+    r.record("expected \"split_segments\" only with curve_mode \"linear\" (cubic curves are flattened adaptively)");
   r.optional("radius_scale", [&](const Field& v) { o.radiusScale = v.positive(); });
   r.optional("radius", [&](const Field& v) { o.radiusOverride = v.positive(); });
-  o.material = materialIndex(r.required("material"), materials, MaterialType::Hair);
+  r.required("material", [&](const Field& v) { o.material = materialIndex(v, materials, MaterialType::Hair); });
   r.finish();
   return o;
 }
 
 json parseJson(std::string_view text, const std::string& path) {
   try {
-    return json::parse(text);
+    // Comments (// and /* */) are allowed: scenes are written by hand.
+    return json::parse(text, nullptr, true, true);
   } catch (const json::exception& e) {
     // A syntax error (e.what() names the line and column) or a number out of
     // double's range (out_of_range).
     throw InputError(path + ": malformed JSON: " + e.what());
   }
+}
+
+// One message of every problem, one a line; past kMaxReportedErrors the
+// rest are counted.
+constexpr size_t kMaxReportedErrors = 50;
+
+std::string joinErrors(const std::vector<std::string>& errors) {
+  std::string message;
+  for (size_t i = 0; i < errors.size() && i < kMaxReportedErrors; ++i) message += (i ? "\n" : "") + errors[i];
+  if (errors.size() > kMaxReportedErrors)
+    message += "\n... and " + std::to_string(errors.size() - kMaxReportedErrors) + " more errors";
+  return message;
+}
+
+void readLights(const Field& v, const fs::path& sceneDir, Scene& scene) {
+  if (!v.value.is_array()) v.fail("expected an array, " + v.got());
+  bool haveEnvironment = false;
+  for (size_t i = 0; i < v.value.size(); ++i) {
+    LightDesc light;
+    if (!attempt(v.reading, [&] { light = readLight(v.element(i), sceneDir); })) continue;
+    scene.lights.push_back(light);
+    if (light.type != LightType::Environment) continue;
+    if (haveEnvironment) v.element(i).record("expected at most one environment light");
+    haveEnvironment = true;
+  }
+}
+
+void readMaterials(const Field& v, Scene& scene) {
+  if (!v.value.is_object()) v.fail("expected an object of named materials, " + v.got());
+  for (auto it = v.value.begin(); it != v.value.end(); ++it) {
+    const size_t errorsBefore = v.reading.errors.size();
+    MaterialDesc material;
+    material.name = it.key();
+    attempt(v.reading, [&] { material = readMaterial(Field{it.value(), v.path + "." + it.key(), v.reading}, it.key()); });
+    if (v.reading.errors.size() != errorsBefore) v.reading.unreadMaterials.insert(it.key());
+    scene.materials.push_back(material);
+  }
+}
+
+void readObjects(const Field& v, const fs::path& sceneDir, Scene& scene) {
+  if (!v.value.is_array()) v.fail("expected an array, " + v.got());
+  std::vector<bool> read;  // without errors, so that its curve mode is known
+  for (size_t i = 0; i < v.value.size(); ++i) {
+    const size_t errorsBefore = v.reading.errors.size();
+    ObjectDesc object;
+    attempt(v.reading, [&] { object = readObject(v.element(i), scene.materials, sceneDir); });
+    read.push_back(v.reading.errors.size() == errorsBefore);
+    scene.objects.push_back(object);
+  }
+  // All hair shares one BVH, whose leaves are of one curve mode.
+  const size_t none = scene.objects.size();
+  size_t firstHair = none;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (!read[i] || scene.objects[i].type != ObjectType::Hair) continue;
+    if (firstHair == none) firstHair = i;
+    else if (scene.objects[i].curveMode != scene.objects[firstHair].curveMode)
+      v.element(i).record("expected the curve_mode of " + v.element(firstHair).path + " (\"" +
+                          curveModeName(scene.objects[firstHair].curveMode) + "\"): every hair object uses the same one");
+  }
+}
+
+// Scenes that render but not as their writer likely meant.
+std::vector<std::string> sceneWarnings(const Scene& scene) {
+  std::vector<std::string> warnings;
+  const bool lit = std::any_of(scene.lights.begin(), scene.lights.end(), [](const LightDesc& l) {
+    return largest(l.type == LightType::Directional ? l.irradiance : l.radiance) > 0;
+  });
+  if (!lit)
+    warnings.push_back(scene.path + ": " +
+                       (scene.lights.empty() ? std::string("the scene has no light") : "every light of the scene is black") +
+                       ": the image will be black (add one to \"lights\", docs/scene-format.md)");
+  return warnings;
 }
 
 }  // namespace
@@ -516,42 +756,20 @@ Scene parseScene(std::string_view text, const std::string& path) {
   Scene scene;
   scene.path = path;
   const fs::path sceneDir = fs::path(path).parent_path();
-  ObjectReader r(Field{root, "", path});
-  r.optional("comment", [](const Field& v) { v.string(); });
-  scene.camera = readCamera(r.required("camera"));
-  r.optional("film", [&](const Field& v) { scene.film = readFilm(v, scene.camera.sampling); });
-  r.optional("integrator", [&](const Field& v) { scene.integrator = readIntegrator(v); });
-  r.optional("lights", [&](const Field& v) {
-    if (!v.value.is_array()) v.fail("expected an array, " + v.got());
-    bool haveEnvironment = false;
-    for (size_t i = 0; i < v.value.size(); ++i) {
-      scene.lights.push_back(readLight(v.element(i), sceneDir));
-      if (scene.lights.back().type != LightType::Environment) continue;
-      if (haveEnvironment) v.element(i).fail("expected at most one environment light");
-      haveEnvironment = true;
-    }
+  SceneReading reading{path, {}, {}};
+  attempt(reading, [&] {
+    ObjectReader r(Field{root, "", reading});
+    r.optional("comment", [](const Field& v) { v.string(); });
+    r.required("camera", [&](const Field& v) { scene.camera = readCamera(v); });
+    r.optional("film", [&](const Field& v) { scene.film = readFilm(v, scene.camera.sampling); });
+    r.optional("integrator", [&](const Field& v) { scene.integrator = readIntegrator(v); });
+    r.optional("lights", [&](const Field& v) { readLights(v, sceneDir, scene); });
+    r.optional("materials", [&](const Field& v) { readMaterials(v, scene); });
+    r.optional("objects", [&](const Field& v) { readObjects(v, sceneDir, scene); });
+    r.finish();
   });
-  r.optional("materials", [&](const Field& v) {
-    if (!v.value.is_object()) v.fail("expected an object of named materials, " + v.got());
-    for (auto it = v.value.begin(); it != v.value.end(); ++it)
-      scene.materials.push_back(readMaterial(Field{it.value(), v.path + "." + it.key(), path}, it.key()));
-  });
-  r.optional("objects", [&](const Field& v) {
-    if (!v.value.is_array()) v.fail("expected an array, " + v.got());
-    for (size_t i = 0; i < v.value.size(); ++i)
-      scene.objects.push_back(readObject(v.element(i), scene.materials, sceneDir));
-    // All hair shares one BVH, whose leaves are of one curve mode.
-    const size_t none = scene.objects.size();
-    size_t firstHair = none;
-    for (size_t i = 0; i < scene.objects.size(); ++i) {
-      if (scene.objects[i].type != ObjectType::Hair) continue;
-      if (firstHair == none) firstHair = i;
-      else if (scene.objects[i].curveMode != scene.objects[firstHair].curveMode)
-        v.element(i).fail("expected the curve_mode of " + v.element(firstHair).path + " (\"" +
-                          curveModeName(scene.objects[firstHair].curveMode) + "\"): every hair object uses the same one");
-    }
-  });
-  r.finish();
+  if (!reading.errors.empty()) throw InputError(joinErrors(reading.errors));
+  scene.warnings = sceneWarnings(scene);
   return scene;
 }
 

@@ -72,7 +72,15 @@ struct IntegratorDesc {
 
 enum class LightType { Directional, Sphere, Environment };
 
+// The most radiance or irradiance (per channel) a light may have, and the
+// most an environment map's scale times its texels may give: float's
+// largest value, 3.4e38, divided by what a path multiplies emission by
+// (light selection and sampling pdfs, BSDF weights, up to 1e11 together)
+// and by the 2^24 samples a pixel's sum may add, with room to spare.
+constexpr double kMaxEmission = 1e20;
+
 struct LightDesc {
+  std::string where;  // "FILE: lights[i]", for messages about the light's data
   LightType type = LightType::Environment;
   glm::dvec3 direction{0, 1, 0};  // directional: unit, towards the light
   glm::dvec3 irradiance{1};       // directional
@@ -121,8 +129,17 @@ struct ObjectDesc {
   uint32_t material = 0;      // index into Scene::materials
 };
 
+// The host memory a scene's geometry may plan (host/render/host_memory_plan.h)
+// unless the command raises it (hairvk render --max-host-memory).
+constexpr uint64_t kDefaultHostMemoryLimit = uint64_t(8) << 30;
+
 struct Scene {
   std::string path;
+  // What renders but likely not as meant ("FILE: the scene has no light: ..."),
+  // for the commands to print.
+  std::vector<std::string> warnings;
+  // Building the render scene refuses a plan over this many bytes.
+  uint64_t hostMemoryLimit = kDefaultHostMemoryLimit;
   CameraDesc camera;
   FilmDesc film;
   IntegratorDesc integrator;
@@ -133,7 +150,10 @@ struct Scene {
 
 // Throws InputError "<file>: <json path>: expected ..." for a missing or
 // malformed file, a field of the wrong type or outside its range, an
-// unknown field or a reference to a material that is not there.
+// unknown field (with the nearest known one: "did you mean") or a reference
+// to a material that is not there. Every problem of the file is found: the
+// message has one line per problem (at most 50, then a count). JSON comments
+// (// and /* */) are allowed.
 Scene loadScene(const std::string& path);
 
 // The same for a scene file's text already in memory; `path` is the file

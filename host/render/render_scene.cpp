@@ -13,6 +13,7 @@
 #include "io/pbrt_curves.h"
 #include "shading/hair_params.h"
 #include "io/obj_file.h"
+#include "render/host_memory_plan.h"
 #include "math/render_math.h"
 
 namespace hairvk {
@@ -24,9 +25,20 @@ glm::vec3 transformPoint(const glm::dmat4& m, glm::dvec3 p) { return glm::vec3(m
 // Radii scale with the transform's mean linear scale, cbrt|det|.
 double radiusScaleOf(const glm::dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
 
+// A problem inside a file the scene names, with the field that names it
+// first: "scene.json: objects[0].file: model.hair: truncated header".
+template <class Load>
+auto loadNamedFile(const std::string& field, Load load) {
+  try {
+    return load();
+  } catch (const InputError& e) {
+    throw InputError(field + ": " + e.what());
+  }
+}
+
 HairModel loadHairObject(const ObjectDesc& object) {
   if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
-    PbrtCurves curves = loadPbrtCurves(object.file);
+    PbrtCurves curves = loadNamedFile(object.where + ".file", [&] { return loadPbrtCurves(object.file); });
     if (!curves.skipped.empty()) {
       std::string list;
       for (const std::string& s : curves.skipped) list += (list.empty() ? "" : ", ") + s;
@@ -35,7 +47,7 @@ HairModel loadHairObject(const ObjectDesc& object) {
     }
     return std::move(curves.model);
   }
-  if (!object.file.empty()) return loadHairFile(object.file);
+  if (!object.file.empty()) return loadNamedFile(object.where + ".file", [&] { return loadHairFile(object.file); });
   switch (object.generator) {
     case HairGenerator::FurBall: return generateFurBall(object.generatorParams);
     case HairGenerator::Straight: return generateStraightHair(object.generatorParams);
@@ -79,7 +91,8 @@ uint32_t strandMaterialIndex(std::vector<MaterialRecord>& materials, uint32_t ba
 // Counts of renderSceneBuildCounts.
 std::atomic<uint64_t> gGeometryBuilds{0}, gHostBvhBuilds{0}, gEnvironmentMapReads{0};
 
-void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const ObjectDesc& object) {
+void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const ObjectDesc& object,
+             HostMemoryPlan& plan, uint64_t hostMemoryLimit) {
   HairModel model = loadHairObject(object);
   // To world space first: the split compares lengths with the final radii.
   const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
@@ -87,7 +100,11 @@ void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const
     model.points[i] = transformPoint(object.transform, glm::dvec3(model.points[i]));
     model.radii[i] = float(object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale);
   }
-  if (object.maxSegmentLengthRadii > 0) model = splitLongSegments(model, object.maxSegmentLengthRadii);
+  if (object.maxSegmentLengthRadii > 0) {
+    plan.items.push_back(splitSegmentsItem(object, model));
+    checkHostMemoryPlan(plan, hostMemoryLimit);
+    model = splitLongSegments(model, object.maxSegmentLengthRadii);
+  }
   const uint32_t pointBase = uint32_t(merged.points.size());
   if (merged.strandFirstPoint.empty()) merged.strandFirstPoint.push_back(0);
   merged.points.insert(merged.points.end(), model.points.begin(), model.points.end());
@@ -132,7 +149,7 @@ void addHairShading(RenderShading& out, const Scene& scene, const HairObjectStra
 }
 
 void addMesh(RenderGeometry& out, const ObjectDesc& object) {
-  TriangleMesh mesh = loadObjFile(object.file);
+  TriangleMesh mesh = loadNamedFile(object.where + ".file", [&] { return loadObjFile(object.file); });
   for (const glm::uvec3& tri : mesh.triangles) {
     TriangleRecord r{};
     r.p0 = transformPoint(object.transform, mesh.positions[tri.x]);
@@ -143,14 +160,29 @@ void addMesh(RenderGeometry& out, const ObjectDesc& object) {
   }
 }
 
-RgbImage loadEnvironmentImage(const std::string& path) {
+// The light's map, its texels finite and, times the light's scale, within
+// the float renderer's limit for light (kMaxEmission).
+RgbImage loadEnvironmentImage(const LightDesc& light) {
   ++gEnvironmentMapReads;
-  RgbImage image = readExr(path).image;
-  for (size_t i = 0; i < image.pixels.size(); ++i)
-    if (!(std::isfinite(image.pixels[i].x) && std::isfinite(image.pixels[i].y) && std::isfinite(image.pixels[i].z)))
-      throw InputError(path + ": environment map texel (" + std::to_string(i % image.width) + ", " +
-                       std::to_string(i / image.width) + ") is not finite");
-  return image;
+  return loadNamedFile(light.where + ".map", [&] {
+    const std::string& path = light.mapFile;
+    RgbImage image = readExr(path).image;
+    const double scale = std::max({light.radiance.x, light.radiance.y, light.radiance.z});
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+      const glm::vec3 t = image.pixels[i];
+      const std::string texel =
+          "environment map texel (" + std::to_string(i % image.width) + ", " + std::to_string(i / image.width) + ")";
+      if (!(std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.z))) throw InputError(path + ": " + texel + " is not finite");
+      const double radiance = scale * std::max({double(t.x), double(t.y), double(t.z)});
+      if (radiance > kMaxEmission) {
+        char value[96];
+        std::snprintf(value, sizeof value, " of %g times the scale %g is %g, more than %g", std::max({t.x, t.y, t.z}),
+                      scale, radiance, kMaxEmission);
+        throw InputError(path + ": " + texel + value + ", the float renderer's limit for light");
+      }
+    }
+    return image;
+  });
 }
 
 }  // namespace
@@ -268,11 +300,14 @@ void assignLightSelection(RenderShading& out, const RenderGeometry& geometry, co
 
 RenderGeometry buildRenderGeometry(const Scene& scene) {
   ++gGeometryBuilds;
+  // Before anything is loaded or generated.
+  HostMemoryPlan plan = planHostMemory(scene);
+  checkHostMemoryPlan(plan, scene.hostMemoryLimit);
   RenderGeometry out;
   HairModel merged;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const ObjectDesc& object = scene.objects[i];
-    if (object.type == ObjectType::Hair) addHair(merged, out, uint32_t(i), object);
+    if (object.type == ObjectType::Hair) addHair(merged, out, uint32_t(i), object, plan, scene.hostMemoryLimit);
     else if (object.type == ObjectType::Mesh) addMesh(out, object);
   }
   const auto hair = std::find_if(scene.objects.begin(), scene.objects.end(),
@@ -305,7 +340,7 @@ RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geome
       if (!light.mapFile.empty()) {
         out.environment = previous && previous->environmentFile == light.mapFile
                               ? previous->environment
-                              : buildEnvironmentMap(loadEnvironmentImage(light.mapFile));
+                              : buildEnvironmentMap(loadEnvironmentImage(light));
         out.environmentFile = light.mapFile;
       }
     } else {

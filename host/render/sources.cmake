@@ -3,6 +3,7 @@
 # and its kernels, and the measurements bench render and tradeoff share.
 set(HAIRVK_RENDER_SOURCES
   host/render/render_scene.cpp
+  host/render/host_memory_plan.cpp
   host/render/film.cpp
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp

@@ -1,0 +1,113 @@
+#include "render/host_memory_plan.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "errors.h"
+
+namespace hairvk {
+
+namespace {
+
+uint64_t fileBytes(const std::string& path) {
+  struct stat status {};
+  return ::stat(path.c_str(), &status) == 0 ? uint64_t(status.st_size) : 0;
+}
+
+std::string formatBytes(double bytes) {
+  char text[64];
+  if (bytes >= double(uint64_t(1) << 30)) std::snprintf(text, sizeof text, "%.1f GiB", bytes / double(uint64_t(1) << 30));
+  else std::snprintf(text, sizeof text, "%.1f MiB", bytes / double(uint64_t(1) << 20));
+  return text;
+}
+
+// Saturates rather than wrapping: a plan past 2^64 is refused all the same.
+uint64_t bytesOf(double bytes) {
+  return bytes < 1.8e19 ? uint64_t(bytes) : std::numeric_limits<uint64_t>::max();
+}
+
+uint64_t hairBytes(double strands, double points, double segments, CurveMode mode) {
+  const double perSegment = mode == CurveMode::Linear ? kHostBytesPerHairSegment : kHostBytesPerCubicSegment;
+  return bytesOf(strands * kHostBytesPerStrand + points * kHostBytesPerHairPoint + segments * perSegment);
+}
+
+HostMemoryItem hairItem(const ObjectDesc& object) {
+  if (object.file.empty()) {
+    const HairGeneratorParams& p = object.generatorParams;
+    const double strands = p.strandCount, points = double(p.strandCount) * p.pointsPerStrand;
+    return {object.where + ".generator",
+            std::to_string(p.strandCount) + " strands of " + std::to_string(p.pointsPerStrand) + " points",
+            hairBytes(strands, points, points - strands, object.curveMode)};
+  }
+  const uint64_t size = fileBytes(object.file);
+  // A .hair point takes 12 bytes of positions at least, and the loader
+  // reads thickness, transparency and colour (20 bytes a point) beside it; a
+  // pbrt point is three numbers of two characters at least, read as tokens.
+  const bool pbrt = std::filesystem::path(object.file).extension() == ".pbrt";
+  const double points = pbrt ? double(size) / 6 : double(size) / 12;
+  const double loader = pbrt ? double(size) * 32 : double(size) + points * 20;
+  return {object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")",
+          bytesOf(double(hairBytes(points, points, points, object.curveMode)) + loader)};
+}
+
+// An OBJ line "v 0 0 0" (8 bytes) is a vertex of 24 bytes; each corner past
+// the second of a face ("1 ", 2 bytes) a triangle of 12 index and 48 record
+// bytes; the text is held twice while parsed.
+HostMemoryItem meshItem(const ObjectDesc& object) {
+  const uint64_t size = fileBytes(object.file);
+  return {object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")",
+          bytesOf(double(size) * (2 + 24.0 / 8 + 60.0 / 2))};
+}
+
+}  // namespace
+
+uint64_t HostMemoryPlan::total() const {
+  uint64_t sum = 0;
+  for (const HostMemoryItem& item : items) sum = item.bytes > ~0ull - sum ? ~0ull : sum + item.bytes;
+  return sum;
+}
+
+HostMemoryPlan planHostMemory(const Scene& scene) {
+  HostMemoryPlan plan;
+  for (const ObjectDesc& object : scene.objects) {
+    if (object.type == ObjectType::Hair) plan.items.push_back(hairItem(object));
+    else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object));
+  }
+  return plan;
+}
+
+void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit) {
+  const uint64_t total = plan.total();
+  if (total <= limit || plan.items.empty()) return;
+  const HostMemoryItem& largest = *std::max_element(
+      plan.items.begin(), plan.items.end(), [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; });
+  throw InputError(largest.field + ": " + largest.what + " plan " +
+                   (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
+                   " of host memory; the scene's geometry would need " +
+                   (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
+                   ", more than the limit of " + formatBytes(double(limit)) +
+                   " (hairvk render --max-host-memory GIB raises it)");
+}
+
+HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& model) {
+  const double pieces = splitSegmentCount(model, object.maxSegmentLengthRadii);
+  const double added = pieces - double(model.segmentCount());
+  char what[160];
+  if (std::isfinite(pieces))
+    std::snprintf(what, sizeof what, "split %zu segments into %.0f pieces", model.segmentCount(), pieces);
+  else
+    std::snprintf(what, sizeof what, "split %zu segments into infinitely many pieces (a radius rounds to 0 in float)",
+                  model.segmentCount());
+  // Each added piece is a point and a segment, and the split holds a second
+  // copy of the object's points (16 bytes each) while it is made.
+  const double bytes = added * double(kHostBytesPerHairPoint + kHostBytesPerHairSegment) +
+                       (double(model.points.size()) + added) * 16;
+  return {object.where + ".split_segments", what, std::isfinite(bytes) ? bytesOf(bytes) : ~0ull};
+}
+
+}  // namespace hairvk
