@@ -6,12 +6,17 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "errors.h"
+#include "fuzz/hair_file_bytes.h"
+#include "geometry/generators.h"
 #include "io/image_io.h"
 #include "io/obj_file.h"
+#include "render/cpu_renderer.h"
+#include "render/host_memory_plan.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
 #include "render_test_support.h"
@@ -318,6 +323,297 @@ TEST_F(SceneFileTest, BadHairAndMeshFilesNameTheirFields) {
   scene["objects"][3]["file"] = "faceless.obj";
   message = errorOf(scene);
   EXPECT_EQ(message, (dir_ / "scene.json").string() + ": objects[3].file: " + (dir_ / "faceless.obj").string() + ": no faces");
+}
+
+// The lines of a message.
+std::vector<std::string> linesOf(const std::string& message) {
+  std::vector<std::string> lines;
+  std::istringstream in(message);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// One run names every problem of a scene, each on its line with the file
+// and the field's path, in the order of the file's sections; a material
+// whose fields are wrong is not also "not a material" where an object
+// names it.
+TEST_F(SceneFileTest, EveryErrorOfTheSceneIsReportedAtOnceWithItsPath) {
+  json scene = fullScene();
+  scene["camera"]["vfov_deg"] = 200;
+  scene["film"]["spp"] = 0;
+  scene["lights"][0]["radiance"] = json::parse("[1, -1, 1]");
+  scene["lights"][2]["radius"] = 0;
+  scene["materials"]["blond"]["beta_m"] = 2;
+  scene["objects"][0]["generator"]["strands"] = 0;
+  scene["objects"][2]["material"] = "platinum";
+  scene["lihgts"] = json::array();
+  const std::string file = (dir_ / "scene.json").string();
+  const std::vector<std::string> expected = {
+      file + ": camera.vfov_deg: expected a number in (0, 180), got 200",
+      file + ": film.spp: expected an integer in [1, 16777216], got 0",
+      file + ": lights[0].radiance[1]: expected a number in [0, inf), got -1",
+      file + ": lights[2].radius: expected a number in (0, inf), got 0",
+      file + ": materials.blond: beta_m = 2 is outside [0.01, 1]",
+      file + ": objects[0].generator.strands: expected an integer in [1, 10000000], got 0",
+      file + ": objects[2].material: expected the name of a material in \"materials\", got \"platinum\"",
+      file + ": lihgts: unknown field; did you mean \"lights\"?",
+  };
+  EXPECT_EQ(linesOf(errorOf(scene)), expected);
+}
+
+TEST_F(SceneFileTest, ManyErrorsAreCountedPastFifty) {
+  json scene = fullScene();
+  for (int i = 0; i < 60; ++i) scene["objects"].push_back({{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", -1}, {"material", "floor"}});
+  const std::vector<std::string> lines = linesOf(errorOf(scene));
+  ASSERT_EQ(lines.size(), 51u);
+  EXPECT_EQ(lines.back(), "... and 10 more errors");
+}
+
+struct Misspelling {
+  const char* name;
+  const char* jsonPointer;
+  const char* value;
+  const char* expected;
+};
+
+// Unknown fields, names of choices and material names get the nearest
+// known one, where it is near enough to be a typo; a word like none gets
+// no guess.
+const Misspelling kMisspellings[] = {
+    {"fov", "/camera/fov", "30", "camera.fov: unknown field; did you mean \"vfov_deg\"?"},
+    {"resolutoin", "/camera/resolutoin", "[4, 4]", "camera.resolutoin: unknown field; did you mean \"resolution\"?"},
+    {"strand", "/objects/0/generator/strand", "4", "objects[0].generator.strand: unknown field; did you mean \"strands\"?"},
+    {"sphere_light_irradiance", "/lights/2/irradiance", "[1, 1, 1]",
+     "lights[2].irradiance: unknown field; did you mean \"radiance\"?"},
+    {"betam", "/materials/blond/betam", "0.3", "materials.blond.betam: unknown field; did you mean \"beta_m\"?"},
+    {"use_strand_colour", "/materials/red/use_strand_colour", "true",
+     "materials.red.use_strand_colour: unknown field; did you mean \"use_strand_color\"?"},
+    {"no_guess", "/camera/zoom", "2", "camera.zoom: unknown field"},
+    {"filter_choice", "/film/filter", "\"blackman_harris\"",
+     "film.filter: expected one of \"box\", \"gaussian\", \"blackman-harris\", got \"blackman_harris\"; did you mean "
+     "\"blackman-harris\"?"},
+    {"material_name", "/objects/0/material", "\"blnd\"",
+     "objects[0].material: expected the name of a material in \"materials\", got \"blnd\"; did you mean \"blond\"?"},
+};
+
+class MisspelledSceneField : public SceneFileTest, public ::testing::WithParamInterface<Misspelling> {};
+
+TEST_P(MisspelledSceneField, NamesTheNearestKnownOne) {
+  json scene = fullScene();
+  scene[json::json_pointer(GetParam().jsonPointer)] = json::parse(GetParam().value);
+  const std::string message = errorOf(scene);
+  EXPECT_EQ(message, (dir_ / "scene.json").string() + ": " + GetParam().expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fields, MisspelledSceneField, ::testing::ValuesIn(kMisspellings),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST_F(SceneFileTest, CommentsAreAllowed) {
+  const std::string file = (dir_ / "scene.json").string();
+  test::writeText(file, "// a scene written by hand\n{\n  /* the camera */ \"camera\": {\"look_at\": {\"eye\": [0, 0, 1], "
+                        "\"target\": [0, 0, 0], \"up\": [0, 1, 0]}}, // trailing\n  \"film\": {\"spp\": 3}\n}\n");
+  EXPECT_EQ(loadScene(file).film.spp, 3u);
+}
+
+// No light, or only black ones: the scene loads (and renders) with a
+// warning; one light with power is enough to silence it.
+TEST_F(SceneFileTest, ASceneWithoutLightWarns) {
+  json scene = fullScene();
+  EXPECT_TRUE(loadScene(write(scene)).warnings.empty());
+  scene["lights"] = json::array();
+  std::vector<std::string> warnings = loadScene(write(scene)).warnings;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind((dir_ / "scene.json").string() + ": the scene has no light: the image will be black", 0), 0u)
+      << warnings[0];
+  scene["lights"] = json::parse(R"([{"type": "environment", "radiance": [0, 0, 0]},
+                                    {"type": "directional", "direction": [0, 1, 0], "irradiance": [0, 0, 0]}])");
+  warnings = loadScene(write(scene)).warnings;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("every light of the scene is black"), std::string::npos) << warnings[0];
+  scene["lights"][1]["irradiance"] = json::parse("[0, 0, 1]");
+  EXPECT_TRUE(loadScene(write(scene)).warnings.empty());
+}
+
+// Lights and maps whose values the float renderer would carry to inf
+// (kMaxEmission) are refused with the limit.
+TEST_F(SceneFileTest, EmissionBeyondTheFloatRangeIsRefused) {
+  struct Case {
+    const char* pointer;
+    const char* value;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"/lights/1/irradiance", "[1e300, 1, 1]", "lights[1].irradiance[0]: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
+      {"/lights/2/radiance", "[1, 1, 3e38]", "lights[2].radiance[2]: expected at most 1e+20 (the float renderer's limit for light), got 3e+38"},
+      {"/lights/0/radiance", "[1e21, 0, 0]", "lights[0].radiance[0]: expected at most 1e+20"},
+      {"/lights/1/angular_diameter_deg", "1e-9", "lights[1]: irradiance 3 over angular_diameter_deg 1e-09 is a radiance of 1.25394e+22, more than 1e+20"},
+      {"/lights/1/angular_diameter_deg", "1e-30", "lights[1]: angular_diameter_deg 1e-30 is too small for the float renderer's cone"},
+  };
+  for (const Case& c : cases) {
+    json scene = fullScene();
+    scene[json::json_pointer(c.pointer)] = json::parse(c.value);
+    const std::string message = errorOf(scene);
+    EXPECT_EQ(message.rfind((dir_ / "scene.json").string() + ": " + c.expected, 0), 0u) << c.pointer << ": " << message;
+  }
+  // The limit itself is accepted.
+  json scene = fullScene();
+  scene["lights"][1]["irradiance"] = json::parse("[1e20, 1, 1]");
+  scene["lights"][1]["angular_diameter_deg"] = 0;
+  EXPECT_EQ(errorOf(scene), "");
+}
+
+TEST_F(SceneFileTest, EnvironmentScaleAndTexelsBeyondTheFloatRangeAreRefused) {
+  RgbImage sky{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))};
+  writeImage((dir_ / "sky.exr").string(), sky, {});
+  sky.pixels[9] = glm::vec3(0, 3e38f, 0);
+  writeImage((dir_ / "bright.exr").string(), sky, {});
+  json scene = fullScene();
+  scene["lights"][0] = json::parse(R"({"type": "environment", "map": "sky.exr", "scale": 1e300})");
+  EXPECT_EQ(errorOf(scene), (dir_ / "scene.json").string() +
+                                ": lights[0].scale: expected at most 1e+20 (the float renderer's limit for light), got 1e+300");
+  scene["lights"][0] = json::parse(R"({"type": "environment", "map": "sky.exr", "scale": 1e20})");
+  EXPECT_EQ(errorOf(scene), "");
+  scene["lights"][0] = json::parse(R"({"type": "environment", "map": "bright.exr"})");
+  EXPECT_EQ(errorOf(scene), (dir_ / "scene.json").string() + ": lights[0].map: " + (dir_ / "bright.exr").string() +
+                                ": environment map texel (1, 1) of 3e+38 times the scale 1 is 3e+38, more than 1e+20, the "
+                                "float renderer's limit for light");
+  // A map within the limit, whose scale takes it past it.
+  scene["lights"][0] = json::parse(R"({"type": "environment", "map": "sky.exr", "scale": [1, 2e20, 1]})");
+  EXPECT_NE(errorOf(scene).find("lights[0].scale: expected at most 1e+20"), std::string::npos);
+}
+
+// The host memory plan refuses what would not fit before building
+// anything, naming the field; a larger limit lets the same plan pass.
+TEST_F(SceneFileTest, HostMemoryPlanRefusesGeneratorsAndSplitsNamingTheField) {
+  json scene = fullScene();
+  scene["objects"][0]["generator"]["strands"] = 10'000'000;
+  scene["objects"][0]["generator"]["points_per_strand"] = 400;
+  Scene loaded = loadScene(write(scene));
+  const RenderSceneBuildCounts before = renderSceneBuildCounts();
+  const std::string file = (dir_ / "scene.json").string();
+  try {
+    buildRenderGeometry(loaded);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file + ": objects[0].generator: 10000000 strands of 400 points plan ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"),
+              std::string::npos)
+        << e.what();
+  }
+  const HostMemoryPlan plan = planHostMemory(loaded);
+  EXPECT_GE(plan.total(), uint64_t(4e9) * kHostBytesPerHairPoint);
+  EXPECT_NO_THROW(checkHostMemoryPlan(plan, plan.total()));
+  EXPECT_THROW(checkHostMemoryPlan(plan, plan.total() - 1), InputError);
+  EXPECT_EQ(renderSceneBuildCounts().geometry, before.geometry + 1) << "one build, refused";
+
+  // Splits into pieces of radius 1e-300 (0 in float), 1e-9, or radii scaled to 1e-300.
+  for (const char* edit : {R"({"radius": 1e-300})", R"({"radius": 1e-9})", R"({"radius_scale": 1e-300})"}) {
+    scene = fullScene();
+    scene["objects"][1].erase("radius");
+    scene["objects"][1].update(json::parse(edit));
+    scene["objects"][1]["split_segments"] = 1;
+    const std::string message = errorOf(scene);
+    EXPECT_EQ(message.rfind(file + ": objects[1].split_segments: split 45 segments into ", 0), 0u) << edit << ": " << message;
+    EXPECT_NE(message.find("more than the limit of 8.0 GiB"), std::string::npos) << message;
+  }
+  // A small limit refuses a small scene; the same scene builds under the default.
+  loaded = loadScene(write(fullScene()));
+  loaded.hostMemoryLimit = 1000;
+  EXPECT_THROW(buildRenderGeometry(loaded), InputError);
+  loaded.hostMemoryLimit = kDefaultHostMemoryLimit;
+  EXPECT_NO_THROW(buildRenderGeometry(loaded));
+}
+
+// A hair material takes its absorption from exactly one of sigma_a,
+// melanin, color and use_strand_color: true (the .hair file's colours,
+// each strand's through the colour inversion). Rendered, hair whose every
+// strand has colour C is, bit for bit, the same hair under a "color": C
+// material, and a file of another colour renders otherwise.
+class StrandColorTest : public SceneFileTest {
+ protected:
+  // The furball generator's strands as a .hair file of one colour.
+  void writeColouredHair(const std::string& name, glm::vec3 color) {
+    HairGeneratorParams params;
+    params.strandCount = 200;
+    params.pointsPerStrand = 5;
+    params.rootRadius = 0.02f;
+    params.tipRadius = 0.01f;
+    const HairModel model = generateFurBall(params);
+    test::HairFileContents c;
+    c.strandCount = uint32_t(model.strandCount());
+    c.pointCount = uint32_t(model.points.size());
+    c.arrays = 0x01 | 0x02 | 0x04 | 0x10;
+    for (size_t s = 0; s < model.strandCount(); ++s)
+      c.segments.push_back(uint16_t(model.strandFirstPoint[s + 1] - model.strandFirstPoint[s] - 1));
+    for (size_t i = 0; i < model.points.size(); ++i) {
+      c.points.insert(c.points.end(), {model.points[i].x, model.points[i].y, model.points[i].z});
+      c.thickness.push_back(2 * model.radii[i]);
+      c.colors.insert(c.colors.end(), {color.x, color.y, color.z});
+    }
+    test::writeText(dir_ / name, test::hairFileBytes(c));
+  }
+
+  json sceneOf(const std::string& hairFile, const json& material) {
+    json scene = json::parse(R"({
+      "camera": {"look_at": {"eye": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0]}, "resolution": [16, 16]},
+      "lights": [{"type": "environment", "radiance": [1, 1, 1]}],
+      "objects": [{"type": "hair", "material": "hair"}]
+    })");
+    scene["objects"][0]["file"] = hairFile;
+    scene["materials"]["hair"] = material;
+    return scene;
+  }
+
+  RgbImage render(const json& file) {
+    const Scene scene = loadScene(write(file));
+    CpuRenderOptions options;
+    options.spp = 2;
+    options.seed = 5;
+    options.threads = 1;
+    return renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film.mean();
+  }
+};
+
+TEST_F(StrandColorTest, StrandColoursRenderAsTheSameColourMaterial) {
+  // Dyadic colours: every strand's mean colour is exactly the points' colour.
+  writeColouredHair("ginger.hair", glm::vec3(0.75f, 0.5f, 0.25f));
+  writeColouredHair("blue.hair", glm::vec3(0.25f, 0.5f, 0.75f));
+  const json strandColor = {{"type", "hair"}, {"use_strand_color", true}};
+  const RgbImage fromStrands = render(sceneOf("ginger.hair", strandColor));
+  const RgbImage fromMaterial = render(sceneOf("ginger.hair", {{"type", "hair"}, {"color", {0.75, 0.5, 0.25}}}));
+  const RgbImage blueStrands = render(sceneOf("blue.hair", strandColor));
+  ASSERT_EQ(fromStrands.pixels.size(), 256u);
+  EXPECT_EQ(std::memcmp(fromStrands.pixels.data(), fromMaterial.pixels.data(), 256 * sizeof(glm::vec3)), 0);
+  double rb = 0, rbBlue = 0;  // red minus blue over the image: ginger hair is red, blue hair blue
+  for (size_t i = 0; i < 256; ++i) {
+    rb += fromStrands.pixels[i].x - fromStrands.pixels[i].z;
+    rbBlue += blueStrands.pixels[i].x - blueStrands.pixels[i].z;
+  }
+  EXPECT_GT(rb, 0);
+  EXPECT_LT(rbBlue, 0);
+}
+
+TEST_F(StrandColorTest, UseStrandColorIsTheOneAbsorptionSource) {
+  writeColouredHair("ginger.hair", glm::vec3(0.75f, 0.5f, 0.25f));
+  const std::string file = (dir_ / "scene.json").string();
+  // Beside another source it is an error, not silently one or the other.
+  for (const char* other : {"melanin", "color", "sigma_a"}) {
+    json material = {{"type", "hair"}, {"use_strand_color", true}};
+    material[other] = std::string(other) == "melanin" ? json::parse(R"({"eumelanin": 1})") : json::parse("[0.5, 0.5, 0.5]");
+    EXPECT_EQ(errorOf(sceneOf("ginger.hair", material)),
+              file + ": materials.hair: expected exactly one of \"sigma_a\", \"melanin\", \"color\" or "
+                     "\"use_strand_color\": true (use_strand_color takes the absorption from the hair's colours)")
+        << other;
+  }
+  // false is the default: another source is then needed.
+  EXPECT_EQ(errorOf(sceneOf("ginger.hair", {{"type", "hair"}, {"use_strand_color", false}})),
+            file + ": materials.hair: expected exactly one of \"sigma_a\", \"melanin\", \"color\" or \"use_strand_color\": true");
+  EXPECT_EQ(errorOf(sceneOf("ginger.hair", {{"type", "hair"}, {"use_strand_color", false}, {"color", {0.5, 0.5, 0.5}}})), "");
+  // Hair without colours (a generator) cannot take them.
+  json generated = sceneOf("ginger.hair", {{"type", "hair"}, {"use_strand_color", true}});
+  generated["objects"][0].erase("file");
+  generated["objects"][0]["generator"] = {{"type", "furball"}, {"strands", 4}};
+  EXPECT_EQ(errorOf(generated), file + ": objects[0]: material \"hair\" has use_strand_color but the hair has no strand colours");
 }
 
 TEST_F(SceneFileTest, MissingFileIsAnInputError) {
