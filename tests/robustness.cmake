@@ -18,3 +18,8 @@ hairvk_add_gtest(test_device_faults test_device_faults.cpp)
 # anything is allocated.
 hairvk_add_gtest(test_device_memory test_device_memory.cpp)
 target_compile_definitions(test_device_memory PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# Scenes whose numbers together exhaust host memory or the float range
+# (issue 16 classes 3 and 8), the film's non-finite guard, and the scene
+# errors and warnings as the command line prints them.
+hairvk_add_gtest(test_scene_limits test_scene_limits.cpp)

@@ -1,0 +1,241 @@
+// Scenes of numbers that each look valid but together exhaust the machine
+// or the float range (issue 16 classes 3 and 8, docs/robustness.md): the
+// hairvk binary refuses each before any work, exit 2, naming the field and
+// the limit, every file of its directory unchanged; a film that would hold
+// a non-finite pixel is never written; and the scene-writing aids (every
+// error at once, the no-light warning) as the command line shows them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/image_io.h"
+#include "run_command.h"
+
+namespace hairvk {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A scene that renders in a moment: a small fur ball under a white sky.
+json goodScene() {
+  return json::parse(R"({
+    "camera": {"look_at": {"eye": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0]}, "resolution": [4, 4]},
+    "film": {"spp": 1},
+    "lights": [{"type": "environment", "radiance": [1, 1, 1]},
+               {"type": "directional", "direction": [0, 1, 0], "irradiance": [1, 1, 1]},
+               {"type": "sphere", "center": [3, 3, 3], "radius": 0.5, "radiance": [1, 1, 1]}],
+    "materials": {"hair": {"type": "hair", "sigma_a": [0.5, 0.5, 0.5]}},
+    "objects": [{"type": "hair", "generator": {"type": "furball", "strands": 16, "points_per_strand": 4,
+                                               "root_radius": 0.01}, "material": "hair"}]
+  })");
+}
+
+// Writes the scene's files into `dir`; returns hairvk's arguments.
+using Setup = std::function<std::vector<std::string>(const fs::path& dir)>;
+
+struct LimitCase {
+  const char* name;
+  Setup setup;
+  const char* problem;  // in the message
+};
+
+void PrintTo(const LimitCase& c, std::ostream* out) { *out << c.name; }
+
+std::vector<std::string> renderOf(const fs::path& dir, const json& scene, std::vector<std::string> extra = {}) {
+  test::writeFile(dir / "scene.json", scene.dump(2));
+  std::vector<std::string> args = {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// The good scene with `patch` (a JSON merge patch, RFC 7386) applied.
+Setup patched(const char* patch, std::vector<std::string> extra = {}) {
+  return [=](const fs::path& dir) {
+    json scene = goodScene();
+    scene.merge_patch(json::parse(patch));
+    return renderOf(dir, scene, extra);
+  };
+}
+
+// The good scene with the field at `pointer` set to `value` (JSON text).
+Setup withField(const char* pointer, const char* value) {
+  return [=](const fs::path& dir) {
+    json scene = goodScene();
+    scene[json::json_pointer(pointer)] = json::parse(value);
+    return renderOf(dir, scene);
+  };
+}
+
+// The hair object split at one radius, with `fields` added to it.
+Setup split(const char* fields) {
+  return [=](const fs::path& dir) {
+    json scene = goodScene();
+    scene["objects"][0].update(json::parse(fields));
+    scene["objects"][0]["split_segments"] = 1;
+    return renderOf(dir, scene);
+  };
+}
+
+// The good scene lit by an 8x4 map whose texel (1, 1) is `texel`.
+Setup map(float texel, const char* scale) {
+  return [=](const fs::path& dir) {
+    RgbImage sky{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))};
+    sky.pixels[9] = glm::vec3(texel);
+    writeImage((dir / "sky.exr").string(), sky, {});
+    json scene = goodScene();
+    scene["lights"][0] = {{"type", "environment"}, {"map", "sky.exr"}, {"scale", json::parse(scale)}};
+    return renderOf(dir, scene);
+  };
+}
+
+const LimitCase kLimitCases[] = {
+    // Class 3: allocations that each field allows but together are unbounded.
+    {"generator_of_1e7_strands_of_400_points",
+     patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
+                 "points_per_strand": 400}, "material": "hair"}]})"),
+     "scene.json: objects[0].generator: 10000000 strands of 400 points plan 848.0 GiB of host memory; the scene's "
+     "geometry would need 848.0 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+    {"generator_over_a_raised_limit",
+     patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
+                 "points_per_strand": 400}, "material": "hair"}]})",
+             {"--max-host-memory", "500"}),
+     "more than the limit of 500.0 GiB"},
+    {"small_scene_under_a_lowered_limit", patched("{}", {"--max-host-memory", "0.000001"}),
+     "scene.json: objects[0].generator: 16 strands of 4 points plan 0.0 MiB of host memory"},
+    {"split_radius_1e_minus_300", split(R"({"radius": 1e-300})"),
+     "scene.json: objects[0].split_segments: split 48 segments into infinitely many pieces (a radius rounds to 0 in "
+     "float) plan more than 2^64 bytes of host memory"},
+    {"split_radius_scale_1e_minus_300", split(R"({"radius_scale": 1e-300})"),
+     "objects[0].split_segments: split 48 segments into infinitely many pieces"},
+    {"split_radius_1e_minus_9", split(R"({"radius": 1e-9})"), "objects[0].split_segments: split 48 segments into "},
+    // Class 8: emission whose products overflow float.
+    {"directional_irradiance_1e300", withField("/lights/1/irradiance", "[1e300, 1e300, 1e300]"),
+     "scene.json: lights[1].irradiance[0]: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
+    {"sphere_radiance_1e300", withField("/lights/2/radiance", "[1, 1e300, 1]"),
+     "scene.json: lights[2].radiance[1]: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
+    {"environment_radiance_3e38", withField("/lights/0/radiance", "[3e38, 3e38, 3e38]"),
+     "scene.json: lights[0].radiance[0]: expected at most 1e+20"},
+    {"sun_cone_radiance_overflows", withField("/lights/1/angular_diameter_deg", "1e-12"),
+     "scene.json: lights[1]: irradiance 1 over angular_diameter_deg 1e-12 is a radiance of "},
+    {"environment_scale_1e300", map(1, "1e300"),
+     "scene.json: lights[0].scale: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
+    {"environment_texels_3e38", map(3e38f, "1"),
+     "scene.json: lights[0].map: "},
+    {"environment_texels_times_scale", map(1e19f, "[1, 100, 1]"),
+     "sky.exr: environment map texel (1, 1) of 1e+19 times the scale 100 is 1e+21, more than 1e+20, the float "
+     "renderer's limit for light"},
+};
+
+// A listing of every file under `dir` with its contents.
+std::map<fs::path, std::string> contentsOf(const fs::path& dir) {
+  std::map<fs::path, std::string> contents;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) contents[entry.path()] = test::readFile(entry.path());
+  return contents;
+}
+
+test::RunResult runHairvk(const test::TemporaryDirectory& directory, std::vector<std::string> args) {
+  args.insert(args.begin(), {"-k", "5", "60", HAIRVK_BINARY});
+  return test::runCommand("timeout", args, {}, directory);
+}
+
+class SceneLimit : public ::testing::TestWithParam<LimitCase> {};
+
+TEST_P(SceneLimit, IsRefusedBeforeAnyWorkNamingTheFieldAndTheLimit) {
+  test::TemporaryDirectory directory;
+  const fs::path dir = directory.path() / "à tester";
+  fs::create_directory(dir);
+  const std::vector<std::string> args = GetParam().setup(dir);
+  test::writeFile(dir / "out.exr", "the previous render");
+  const std::map<fs::path, std::string> before = contentsOf(directory.path());
+  const test::RunResult run = runHairvk(directory, args);
+  RecordProperty("message", run.err);
+  EXPECT_EQ(run.status, 2) << "(124: it hung; 4: it ran out of memory) " << run.err;
+  EXPECT_EQ(run.err.rfind("hairvk: error: ", 0), 0u) << run.err;
+  EXPECT_NE(run.err.find(GetParam().problem), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << "rendered before refusing: " << run.err;
+  EXPECT_EQ(contentsOf(directory.path()), before) << "the failed command changed a file";
+}
+
+INSTANTIATE_TEST_SUITE_P(Rows, SceneLimit, ::testing::ValuesIn(kLimitCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The controls: the good scene renders (exit 0, finite pixels) under the
+// default limit and with the limit raised, and at the emission limit itself.
+TEST(SceneLimitControls, TheGoodSceneAndTheLimitsThemselvesRender) {
+  for (const std::vector<std::string>& extra :
+       std::vector<std::vector<std::string>>{{}, {"--max-host-memory", "64"}}) {
+    test::TemporaryDirectory directory;
+    json scene = goodScene();
+    scene["lights"][1]["irradiance"] = json::parse("[1e20, 1e20, 1e20]");
+    const test::RunResult run = runHairvk(directory, renderOf(directory.path(), scene, extra));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const RgbImage image = readExr((directory.path() / "out.exr").string()).image;
+    for (const glm::vec3& p : image.pixels) EXPECT_TRUE(std::isfinite(p.x + p.y + p.z));
+  }
+}
+
+// The last guard: a film holding a non-finite pixel is never written. A
+// checkpoint with an infinite pixel, resumed, makes one; render exits 2
+// and leaves the checkpoint and the output as they were, with or without
+// --checkpoint (which would write it after every pass).
+TEST(SceneLimitControls, AFilmWithANonFinitePixelIsNeverWritten) {
+  for (const std::vector<std::string>& extra :
+       std::vector<std::vector<std::string>>{{}, {"--checkpoint", "0.000001"}}) {
+    test::TemporaryDirectory directory;
+    const fs::path dir = directory.path();
+    std::vector<std::string> args = renderOf(dir, goodScene());
+    test::RunResult run = runHairvk(directory, args);
+    ASSERT_EQ(run.status, 0) << run.err;
+    ExrFile checkpoint = readExr((dir / "out.exr").string());
+    checkpoint.image.pixels[5] = glm::vec3(0, std::numeric_limits<float>::infinity(), 0);
+    writeImage((dir / "checkpoint.exr").string(), checkpoint.image, checkpoint.metadata);
+    for (const std::string& output : {"out.exr", "checkpoint.exr"}) {
+      const std::map<fs::path, std::string> before = contentsOf(dir);
+      std::vector<std::string> resume = {"render", (dir / "scene.json").string(), "-o", (dir / output).string(),
+                                         "--resume", (dir / "checkpoint.exr").string(), "--spp", "3"};
+      resume.insert(resume.end(), extra.begin(), extra.end());
+      run = runHairvk(directory, resume);
+      EXPECT_EQ(run.status, 2) << run.err;
+      EXPECT_NE(run.err.find("hairvk: error: render: pixel (1, 1) is not finite after 2 samples per pixel; nothing written"),
+                std::string::npos)
+          << run.err;
+      EXPECT_EQ(contentsOf(dir), before) << output << " written";
+    }
+  }
+}
+
+// Every error of a scene in one run, one a line; a scene without light
+// warns and renders.
+TEST(SceneAuthoring, ErrorsAllAtOnceAndTheNoLightWarning) {
+  test::TemporaryDirectory directory;
+  json scene = goodScene();
+  scene["camera"]["fov"] = 30;
+  scene["film"]["spp"] = 0;
+  scene["objects"][0]["material"] = "hiar";
+  test::RunResult run = runHairvk(directory, renderOf(directory.path(), scene));
+  const std::string file = (directory.path() / "scene.json").string();
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.err, "hairvk: error: " + file + ": camera.fov: unknown field; did you mean \"vfov_deg\"?\n" + file +
+                         ": film.spp: expected an integer in [1, 16777216], got 0\n" + file +
+                         ": objects[0].material: expected the name of a material in \"materials\", got \"hiar\"; did "
+                         "you mean \"hair\"?\n");
+
+  scene = goodScene();
+  scene.erase("lights");
+  run = runHairvk(directory, renderOf(directory.path(), scene));
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.err.rfind("hairvk: warning: " + file + ": the scene has no light: the image will be black", 0), 0u) << run.err;
+  EXPECT_TRUE(fs::exists(directory.path() / "out.exr"));
+}
+
+}  // namespace
+}  // namespace hairvk
