@@ -8,3 +8,8 @@ add_test(NAME tools.cycles_render COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_
 add_test(NAME tools.usd_round_trip COMMAND ${HAIRVK_USD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/usd_round_trip.py)
 set_tests_properties(tools.cycles_render tools.usd_round_trip PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(tools.cycles_render PROPERTIES TIMEOUT 600)
+
+# docs/scene.schema.json: every shipped scene valid; edits of a good scene
+# judged valid or not by the schema as hairvk render judges them.
+add_test(NAME tools.scene_schema COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_scene_schema.py
+         ${PROJECT_SOURCE_DIR}/docs/scene.schema.json ${PROJECT_SOURCE_DIR}/scenes $<TARGET_FILE:hairvk>)

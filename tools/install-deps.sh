@@ -1,11 +1,13 @@
 #!/bin/sh
 # Installs hairvk's build and test dependencies from Debian 12 packages
 # (libembree-dev for the optional Embree comparison of `hairvk bench trace`;
-# clang and its sanitizer runtimes for tools/fuzz.sh's libFuzzer targets).
+# clang and its sanitizer runtimes for tools/fuzz.sh's libFuzzer targets;
+# python3-jsonschema for the test that checks docs/scene.schema.json against
+# the scenes, tools.scene_schema).
 set -eu
 packages="cmake ninja-build g++ pkg-config libglm-dev libvulkan-dev vulkan-validationlayers
   mesa-vulkan-drivers glslang-tools spirv-tools libglfw3-dev libopenexr-dev zlib1g-dev nlohmann-json3-dev libgtest-dev
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-jsonschema
   libembree-dev
   libimgui-dev xvfb xauth
   clang libclang-rt-14-dev"
