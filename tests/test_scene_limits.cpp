@@ -5,8 +5,10 @@
 // a non-finite pixel is never written; and the scene-writing aids (every
 // error at once, the no-light warning) as the command line shows them.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -17,6 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include "io/image_io.h"
+#include "io/scene.h"
+#include "geometry/generators.h"
+#include "render/host_memory_plan.h"
 #include "run_command.h"
 
 namespace hairvk {
@@ -180,6 +185,51 @@ TEST(SceneLimitControls, TheGoodSceneAndTheLimitsThemselvesRender) {
     ASSERT_EQ(run.status, 0) << run.err;
     const RgbImage image = readExr((directory.path() / "out.exr").string()).image;
     for (const glm::vec3& p : image.pixels) EXPECT_TRUE(std::isfinite(p.x + p.y + p.z));
+  }
+}
+
+// The plan bounds what the build takes: hairvk render's peak resident
+// memory (getrusage of the finished child) above that of a scene without
+// geometry is at most the planned bytes, for linear and cubic curves and a
+// split, on the CPU renderer (which also builds the host BVH).
+TEST(SceneLimitControls, ThePlanBoundsTheMeasuredPeak) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine are not the renderer's";
+#endif
+  auto peakKib = [](const test::TemporaryDirectory& directory, const json& scene) {
+    test::writeFile(directory.path() / "scene.json", scene.dump());
+    // Python's own memory is not among its children's (RUSAGE_CHILDREN).
+    const test::RunResult run = test::runCommand(
+        "python3",
+        {"-c",
+         "import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True, stderr=subprocess.DEVNULL); "
+         "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)",
+         HAIRVK_BINARY, "render", (directory.path() / "scene.json").string(), "-o", (directory.path() / "out.exr").string(),
+         "--threads", "1"},
+        {}, directory);
+    EXPECT_EQ(run.status, 0) << run.err;
+    return std::stod(run.out.empty() ? "0" : run.out);
+  };
+  test::TemporaryDirectory directory;
+  json empty = goodScene();
+  empty.erase("objects");
+  const double baselineKib = peakKib(directory, empty);
+  for (const char* variant : {R"({"curve_mode": "linear"})", R"({"curve_mode": "bspline"})", R"({"split_segments": 4})"}) {
+    json scene = goodScene();
+    scene["camera"]["resolution"] = json::parse("[8, 8]");
+    scene["objects"][0]["generator"] = json::parse(R"({"type": "furball", "strands": 50000, "points_per_strand": 16})");
+    scene["objects"][0].update(json::parse(variant));
+    const double measured = (peakKib(directory, scene) - baselineKib) * 1024;
+    Scene loaded = loadScene((directory.path() / "scene.json").string());
+    HostMemoryPlan plan = planHostMemory(loaded);
+    if (loaded.objects[0].maxSegmentLengthRadii > 0) {
+      // The split's item, as the build adds it, from the generated model.
+      plan.items.push_back(splitSegmentsItem(loaded.objects[0], generateFurBall(loaded.objects[0].generatorParams)));
+    }
+    RecordProperty(std::string("measured_") + variant, std::to_string(measured));
+    std::printf("%s: measured %.1f MiB, planned %.1f MiB\n", variant, measured / 1048576, double(plan.total()) / 1048576);
+    EXPECT_GT(measured, 0.3 * double(plan.total())) << variant << ": the plan is far from what the build takes";
+    EXPECT_LE(measured, double(plan.total())) << variant << ": the build took more than planned";
   }
 }
 
