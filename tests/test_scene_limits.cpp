@@ -115,7 +115,8 @@ const LimitCase kLimitCases[] = {
              {"--max-host-memory", "500"}),
      "more than the limit of 500.0 GiB"},
     {"small_scene_under_a_lowered_limit", patched("{}", {"--max-host-memory", "0.000001"}),
-     "scene.json: objects[0].generator: 16 strands of 4 points plan 0.0 MiB of host memory"},
+     "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene's geometry would "
+     "need 12.0 KiB, more than the limit of 1.0 KiB"},
     {"split_radius_1e_minus_300", split(R"({"radius": 1e-300})"),
      "scene.json: objects[0].split_segments: split 48 segments into infinitely many pieces (a radius rounds to 0 in "
      "float) plan more than 2^64 bytes of host memory"},

@@ -22,7 +22,9 @@ uint64_t fileBytes(const std::string& path) {
 std::string formatBytes(double bytes) {
   char text[64];
   if (bytes >= double(uint64_t(1) << 30)) std::snprintf(text, sizeof text, "%.1f GiB", bytes / double(uint64_t(1) << 30));
-  else std::snprintf(text, sizeof text, "%.1f MiB", bytes / double(uint64_t(1) << 20));
+  else if (bytes >= double(1 << 20)) std::snprintf(text, sizeof text, "%.1f MiB", bytes / double(1 << 20));
+  else if (bytes >= 1024) std::snprintf(text, sizeof text, "%.1f KiB", bytes / 1024);
+  else std::snprintf(text, sizeof text, "%.0f B", bytes);
   return text;
 }
 
