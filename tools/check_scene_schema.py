@@ -65,6 +65,7 @@ DELETE = object()
 # (name, [(path, value), ...], valid): edits of scenes/furball.json.
 EDITS = [
     ("unchanged", [], True),
+    ("schema_named", [(("$schema",), "../docs/scene.schema.json")], True),
     ("principled_hair", [(("materials", "ginger"), {"type": "principled_hair", "parametrization": "melanin",
                                                      "melanin": 0.5, "random_roughness": 0.2})], True),
     ("use_strand_color_with_color_false", [(("materials", "ginger", "use_strand_color"), False)], True),

@@ -760,6 +760,8 @@ Scene parseScene(std::string_view text, const std::string& path) {
   attempt(reading, [&] {
     ObjectReader r(Field{root, "", reading});
     r.optional("comment", [](const Field& v) { v.string(); });
+    // Where editors find the scene's JSON Schema (docs/scene.schema.json).
+    r.optional("$schema", [](const Field& v) { v.string(); });
     r.required("camera", [&](const Field& v) { scene.camera = readCamera(v); });
     r.optional("film", [&](const Field& v) { scene.film = readFilm(v, scene.camera.sampling); });
     r.optional("integrator", [&](const Field& v) { scene.integrator = readIntegrator(v); });
