@@ -1,7 +1,7 @@
 // Data from outside the repository (../shared beside the checkout: the real
 // hair models) that some tests read. A clone has none; those tests
-// GTEST_SKIP with the reason. `.ci/run` runs the suite once more from a copy
-// with no ../shared beside it (docs/robustness.md).
+// GTEST_SKIP with the reason. `.ci/run` runs the suite from a copy
+// with no ../shared beside it, then the skipped tests again with it.
 #pragma once
 
 #include <fstream>
