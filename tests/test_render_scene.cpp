@@ -516,6 +516,21 @@ TEST_F(SceneFileTest, HostMemoryPlanRefusesGeneratorsAndSplitsNamingTheField) {
     EXPECT_EQ(message.rfind(file + ": objects[1].split_segments: split 45 segments into ", 0), 0u) << edit << ": " << message;
     EXPECT_NE(message.find("more than the limit of 8.0 GiB"), std::string::npos) << message;
   }
+  // Past 2^32 - 1 points the curves cannot index the hair, whatever the limit.
+  scene = fullScene();
+  scene["objects"][1]["radius"] = 1e-10;  // 1.5e10 pieces
+  scene["objects"][1]["split_segments"] = 1;
+  loaded = loadScene(write(scene));
+  loaded.hostMemoryLimit = ~0ull;
+  try {
+    buildRenderGeometry(loaded);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("objects[1].split_segments: split 45 segments into "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("take the scene's hair past 2^32 - 1 points, the most its curves can index"),
+              std::string::npos)
+        << e.what();
+  }
   // A small limit refuses a small scene; the same scene builds under the default.
   loaded = loadScene(write(fullScene()));
   loaded.hostMemoryLimit = 1000;

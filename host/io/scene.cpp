@@ -86,6 +86,7 @@ size_t nameDistance(const std::string& word, const std::string& candidate) {
 // "; did you mean \"vfov_deg\"?" for the nearest of `candidates` close
 // enough to be a typo of `word` (2 edits, or a third of its letters), else "".
 std::string didYouMean(const std::string& word, const std::set<std::string>& candidates) {
+  if (word.size() > 64) return "";  // no field name is this long, and the distance costs its length squared
   const size_t threshold = 2 * std::max<size_t>(2, word.size() / 3) + 1;
   size_t best = threshold + 1;
   std::string nearest;

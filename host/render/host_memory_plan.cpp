@@ -44,7 +44,7 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
     const double strands = p.strandCount, points = double(p.strandCount) * p.pointsPerStrand;
     return {object.where + ".generator",
             std::to_string(p.strandCount) + " strands of " + std::to_string(p.pointsPerStrand) + " points",
-            hairBytes(strands, points, points - strands, object.curveMode)};
+            hairBytes(strands, points, points - strands, object.curveMode), points};
   }
   const uint64_t size = fileBytes(object.file);
   // A .hair point takes 12 bytes of positions at least, and the loader
@@ -54,7 +54,7 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
   const double points = pbrt ? double(size) / 6 : double(size) / 12;
   const double loader = pbrt ? double(size) * 32 : double(size) + points * 20;
   return {object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")",
-          bytesOf(double(hairBytes(points, points, points, object.curveMode)) + loader)};
+          bytesOf(double(hairBytes(points, points, points, object.curveMode)) + loader), points};
 }
 
 // An OBJ line "v 0 0 0" (8 bytes) is a vertex of 24 bytes; each corner past
@@ -85,15 +85,23 @@ HostMemoryPlan planHostMemory(const Scene& scene) {
 
 void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit) {
   const uint64_t total = plan.total();
-  if (total <= limit || plan.items.empty()) return;
-  const HostMemoryItem& largest = *std::max_element(
-      plan.items.begin(), plan.items.end(), [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; });
-  throw InputError(largest.field + ": " + largest.what + " plan " +
-                   (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
-                   " of host memory; the scene's geometry would need " +
-                   (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
-                   ", more than the limit of " + formatBytes(double(limit)) +
-                   " (hairvk render --max-host-memory GIB raises it)");
+  if (total > limit && !plan.items.empty()) {
+    const HostMemoryItem& largest = *std::max_element(plan.items.begin(), plan.items.end(),
+        [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; });
+    throw InputError(largest.field + ": " + largest.what + " plan " +
+                     (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
+                     " of host memory; the scene's geometry would need " +
+                     (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
+                     ", more than the limit of " + formatBytes(double(limit)) +
+                     " (hairvk render --max-host-memory GIB raises it)");
+  }
+  double points = 0;
+  for (const HostMemoryItem& item : plan.items) {
+    points += item.points;
+    if (!(points <= double(std::numeric_limits<uint32_t>::max())))
+      throw InputError(item.field + ": " + item.what + " take the scene's hair past 2^32 - 1 points, the most its "
+                       "curves can index");
+  }
 }
 
 HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& model) {
@@ -109,7 +117,7 @@ HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& mode
   // copy of the object's points (16 bytes each) while it is made.
   const double bytes = added * double(kHostBytesPerHairPoint + kHostBytesPerHairSegment) +
                        (double(model.points.size()) + added) * 16;
-  return {object.where + ".split_segments", what, std::isfinite(bytes) ? bytesOf(bytes) : ~0ull};
+  return {object.where + ".split_segments", what, std::isfinite(bytes) ? bytesOf(bytes) : ~0ull, added};
 }
 
 }  // namespace hairvk

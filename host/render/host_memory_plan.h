@@ -28,6 +28,7 @@ struct HostMemoryItem {
   std::string field;  // "FILE: objects[0].generator", what the message names
   std::string what;   // "10000000 strands of 400 points"
   uint64_t bytes = 0;
+  double points = 0;  // hair points it adds (the curves index them in 32 bits)
 };
 
 struct HostMemoryPlan {
@@ -41,7 +42,8 @@ struct HostMemoryPlan {
 HostMemoryPlan planHostMemory(const Scene& scene);
 
 // Throws InputError naming the largest item's field when the plan's total
-// exceeds `limit` bytes.
+// exceeds `limit` bytes, or the one that takes the hair past 2^32 - 1
+// points, which the curves cannot index whatever the limit.
 void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit);
 
 // The item for splitting `model` (an object's hair, as loaded) at
