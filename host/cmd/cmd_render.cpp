@@ -110,29 +110,37 @@ struct ResumedSamples {
   std::string sceneHash;  // the checkpoint's hairvk:sceneHash
 };
 
-// Why `image` must not be written: its first pixel that is not finite ("" if
-// none). The scene's values are checked against the float renderer's range
-// (kMaxEmission), so this is the last guard, never an image with NaN or inf.
-std::string nonFinitePixel(const RgbImage& image, uint32_t spp) {
-  for (size_t i = 0; i < image.pixels.size(); ++i) {
-    const glm::vec3 p = image.pixels[i];
+// Pixel i of the checkpoint's samples and the film's new ones, weighted by
+// their counts.
+glm::vec3 combinedPixel(const ResumedSamples& resumed, const Film& film, size_t i) {
+  if (resumed.spp == 0)
+    return film.samplesPerPixel > 0 ? glm::vec3(film.sum[i] / double(film.samplesPerPixel)) : glm::vec3(0);
+  const double spp = double(resumed.spp) + film.samplesPerPixel;
+  return glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+}
+
+RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
+  RgbImage image{film.width, film.height, {}};
+  image.pixels.reserve(film.sum.size());
+  for (size_t i = 0; i < film.sum.size(); ++i) image.pixels.push_back(combinedPixel(resumed, film, i));
+  return image;
+}
+
+// Why the image of `resumed` and `film` must not be written: its first pixel
+// that is not finite ("" if none). The scene's values are checked against
+// the float renderer's range (kMaxEmission), so this is the last guard:
+// never an image with NaN or inf. Checked after every pass, without a copy
+// of the image.
+std::string nonFinitePixel(const ResumedSamples& resumed, const Film& film) {
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    const glm::vec3 p = combinedPixel(resumed, film, i);
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
-    return "render: pixel (" + std::to_string(i % image.width) + ", " + std::to_string(i / image.width) +
-           ") is not finite after " + std::to_string(spp) +
+    return "render: pixel (" + std::to_string(i % film.width) + ", " + std::to_string(i / film.width) +
+           ") is not finite after " + std::to_string(resumed.spp + film.samplesPerPixel) +
            " samples per pixel; nothing written (a value of the scene or of --resume's image beyond the float "
            "renderer's range)";
   }
   return "";
-}
-
-// The checkpoint's samples and the film's new ones, weighted by their counts.
-RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
-  if (resumed.spp == 0) return film.mean();
-  const double spp = double(resumed.spp) + film.samplesPerPixel;
-  RgbImage image = resumed.mean;
-  for (size_t i = 0; i < image.pixels.size(); ++i)
-    image.pixels[i] = glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
-  return image;
 }
 
 // Reads --resume's checkpoint and makes the render continue it: its size and
@@ -240,12 +248,11 @@ int runRenderCommand(const Args& allArgs) {
     else
       std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
-    const RgbImage image = combinedMean(resumed, film);
-    nonFinite = nonFinitePixel(image, done);
+    nonFinite = nonFinitePixel(resumed, film);
     if (!nonFinite.empty()) return false;
     if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
         done < scene.film.spp) {
-      writeImage(output, image, metadataFor(film, stats.seconds));
+      writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
       lastCheckpointSeconds = stats.seconds;
     }
     timeLimitReached = timeLimitSeconds > 0 && stats.seconds >= timeLimitSeconds;
@@ -322,9 +329,8 @@ int runRenderCommand(const Args& allArgs) {
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
 
-  const RgbImage image = combinedMean(resumed, film);
-  if (const std::string problem = nonFinitePixel(image, sppDone); !problem.empty()) throw InputError(problem);
-  writeImage(output, image, metadataFor(film, stats.seconds));
+  if (const std::string problem = nonFinitePixel(resumed, film); !problem.empty()) throw InputError(problem);
+  writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +
                           std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
