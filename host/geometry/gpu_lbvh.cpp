@@ -24,19 +24,6 @@ static_assert(f32::RADIX_PASSES % 2 == 0, "the sort's ping-pong must end in the 
 // Keys in a block are numbered in 16 bits inside lbvh_radix_scatter.comp.
 static_assert(kRadixBlockSize <= 65536);
 
-struct SegmentBoxRecord {
-  glm::vec4 lo, hi;
-};
-
-// shaders/kernels/bvh_kernel_buffers.glsl BvhLevelRecord; its first three words are
-// vkCmdDispatchIndirect arguments.
-struct LevelRecord {
-  uint32_t groupsX, groupsY, groupsZ;
-  uint32_t nodeCount;
-  uint32_t firstSlot;
-};
-static_assert(sizeof(LevelRecord) == 20, "std430 stride of BvhLevelRecord");
-
 struct RadixPassPush {
   uint32_t keyCount;
   uint32_t radixPass;
@@ -100,7 +87,7 @@ BuildScratch buildScratch(uint64_t segments, vk::ModelArrays arrays) {
           {"centroid bounds", 6 * sizeof(uint32_t)},
           {"morton keys", segments * 4},
           {"sorted segments", segments * 4},
-          {"bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(LevelRecord)},
+          {"bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(BvhLevelRecord)},
           {"bvh nodes by level", binaryNodes * 4},
           {"bvh wide-node index", (binaryNodes + 1) * 4}};
 }
@@ -158,9 +145,9 @@ class RadixSorter {
 
 // The level records before lbvh_node_levels.comp's first dispatch: the
 // root (node 0) alone at level 0, no nodes below it yet.
-std::vector<LevelRecord> rootLevelRecords() {
-  std::vector<LevelRecord> levels(f32::BVH_MAX_INTERNAL_LEVELS, LevelRecord{0, 1, 1, 0, 0});
-  levels[0] = LevelRecord{1, 1, 1, 1, 0};
+std::vector<BvhLevelRecord> rootLevelRecords() {
+  std::vector<BvhLevelRecord> levels(f32::BVH_MAX_INTERNAL_LEVELS, BvhLevelRecord{0, 1, 1, 0, 0});
+  levels[0] = BvhLevelRecord{1, 1, 1, 1, 0};
   return levels;
 }
 
@@ -312,19 +299,19 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
     // The deepest level's nodes have only leaves, so none lists below it.
     for (uint32_t level = 0; level + 1 < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
       cmd.dispatchIndirect(nodeLevels, {&binaryNodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
-                           level * sizeof(LevelRecord));
+                           level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("node levels");
     for (uint32_t level = f32::BVH_MAX_INTERNAL_LEVELS; level-- > 0;) {
       cmd.dispatchIndirect(nodeBoxes, {&segmentBoxes, &binaryNodes, &levels, &levelNodes}, vk::pushConstants(level),
-                           levels, level * sizeof(LevelRecord));
+                           levels, level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("bottom-up boxes");
     for (uint32_t level = 0; level < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
       cmd.dispatchIndirect(wideMarks, {&binaryNodes, &levels, &levelNodes, &wideIndex}, vk::pushConstants(level),
-                           levels, level * sizeof(LevelRecord));
+                           levels, level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
     cmd.dispatch(scan, {&wideIndex}, vk::pushConstants(binaryNodeCount + 1), 1);

@@ -1,41 +1,35 @@
-// The BVH's records as the GPU stores them (std430) and the non-owning views
-// the shared geometry math reads them through in C++
-// (math/geometry_access.h); kernel side: shaders/geometry/bvh_node.glsl and
-// shaders/kernels/bvh_kernel_view.glsl.
+// The BVH's records as the GPU stores them (std430,
+// shaders/geometry/bvh_records.glsl) and the non-owning views the shared
+// geometry math reads them through in C++ (math/geometry_access.h; kernel
+// side: shaders/kernels/bvh_kernel_view.glsl).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <glm/glm.hpp>
 
+#include "math/glsl_prelude.h"
+
 namespace hairvk {
 
-// The build's binary node (std430, 64 bytes; shaders/geometry/bvh_node.glsl).
-// child* carry BVH_LEAF_BIT for a segment.
-struct BvhBinaryNodeRecord {
-  glm::vec3 lo0;
-  uint32_t child0;
-  glm::vec3 hi0;
-  uint32_t child1;
-  glm::vec3 lo1;
-  uint32_t parent;  // 0xFFFFFFFF for the root
-  glm::vec3 hi1;
-  uint32_t reserved;  // keeps the record 64 bytes
-};
-static_assert(sizeof(BvhBinaryNodeRecord) == 64, "BvhBinaryNodeRecord must match the std430 node");
+// The records of shaders/geometry/bvh_records.glsl, compiled once as C++.
+namespace records {
+using namespace ::hairvk::glsl;
+#include "geometry/bvh_records.glsl"
+}  // namespace records
+using records::BvhBinaryNodeRecord;
+using records::BvhLevelRecord;
+using records::BvhNodeRecord;
+using records::SegmentBoxRecord;
 
-// The traversal's wide node with quantised child boxes, as the GPU reads
-// it (std430, 64 bytes; layout in shaders/geometry/bvh_node.glsl).
-struct BvhNodeRecord {
-  glm::vec3 origin;
-  uint32_t scaleExponents;
-  glm::uvec3 quantLo;
-  uint32_t reserved0;
-  glm::uvec3 quantHi;
-  uint32_t reserved1;
-  glm::uvec4 child;  // BVH_LEAF_BIT | segment, a node, or BVH_NO_CHILD
-};
-static_assert(sizeof(BvhNodeRecord) == 64, "BvhNodeRecord must match the std430 node");
+// The C++ layout is the std430 one the kernels read.
+static_assert(sizeof(BvhBinaryNodeRecord) == 64 && offsetof(BvhBinaryNodeRecord, hi0) == 16 &&
+              offsetof(BvhBinaryNodeRecord, lo1) == 32 && offsetof(BvhBinaryNodeRecord, hi1) == 48);
+static_assert(sizeof(BvhNodeRecord) == 64 && offsetof(BvhNodeRecord, quantLo) == 16 &&
+              offsetof(BvhNodeRecord, quantHi) == 32 && offsetof(BvhNodeRecord, child) == 48);
+static_assert(sizeof(SegmentBoxRecord) == 32);
+static_assert(sizeof(BvhLevelRecord) == 20, "std430 array stride of a struct of 5 uints");
 
 // The GLSL views' C++ twins (kernel side: shaders/kernels/bvh_kernel_view.glsl).
 // curveMode is BVH_CURVE_LINEAR (0) or BVH_CURVE_CUBIC (1); pointRadius

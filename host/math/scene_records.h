@@ -1,66 +1,42 @@
 // The renderer's scene as the shared path-tracing math reads it
-// (shaders/render/scene_intersect.glsl): flat records in std430 layout, so the GPU
-// renderer can upload the same arrays, and the non-owning view the C++
-// accessors (render/scene_access.h) read them through.
+// (shaders/render/scene_intersect.glsl): the flat std430 records of
+// shaders/render/scene_records.glsl, which the GPU renderer uploads as they
+// are, and the non-owning view the C++ accessors (math/scene_access.h)
+// read them through.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <glm/glm.hpp>
 
 #include "math/bvh_records.h"
+#include "math/glsl_prelude.h"
 
 namespace hairvk {
 
-struct MaterialRecord {
-  int32_t type;  // MATERIAL_HAIR or MATERIAL_DIFFUSE
-  float eta;
-  float betaM;
-  float betaN;
-  glm::vec3 color;  // hair: sigma_a per unit radius; diffuse: reflectance
-  float alpha;      // hair: cuticle tilt, radians
-  float betaR;      // hair: lobe R's longitudinal roughness (Cycles' coat; betaM otherwise)
-  float reserved[3];
-};
-static_assert(sizeof(MaterialRecord) == 48);
+// The records of shaders/render/scene_records.glsl, compiled once as C++
+// (shared by both precisions of the math). Its include guard keeps the
+// shared render math (render_math.h) from declaring them again inside
+// hairvk::f32 / hairvk::f64.
+namespace records {
+using namespace ::hairvk::glsl;
+#include "render/scene_records.glsl"
+}  // namespace records
+using records::HairShadingRecord;
+using records::LightRecord;
+using records::MaterialRecord;
+using records::SphereRecord;
+using records::TriangleRecord;
 
-struct HairShadingRecord {
-  glm::vec3 sigmaA;
-  uint32_t material;
-};
+// The C++ layout is the std430 one the kernels read.
+static_assert(sizeof(MaterialRecord) == 48 && offsetof(MaterialRecord, color) == 16 &&
+              offsetof(MaterialRecord, betaR) == 32);
 static_assert(sizeof(HairShadingRecord) == 16);
-
-struct SphereRecord {
-  glm::vec3 center;
-  float radius;
-  uint32_t material;
-  uint32_t light;  // NO_LIGHT, or the sphere light this sphere is
-  uint32_t reserved[2];
-};
-static_assert(sizeof(SphereRecord) == 32);
-
-struct TriangleRecord {
-  glm::vec3 p0;
-  uint32_t material;
-  glm::vec3 p1;
-  float reserved0;
-  glm::vec3 p2;
-  float reserved1;
-};
-static_assert(sizeof(TriangleRecord) == 48);
-
-struct LightRecord {
-  glm::vec3 radiance;
-  int32_t type;  // LIGHT_DIRECTIONAL, LIGHT_SPHERE, LIGHT_ENVIRONMENT, LIGHT_ENVIRONMENT_MAP (radiance = scale)
-  glm::vec3 direction;
-  float oneMinusCosMax;
-  glm::vec3 center;
-  float radius;
-  float selectionProbability;  // next-event estimation's choice (shaders/render/lights.glsl)
-  float selectionCdf;
-  float reserved[2];
-};
-static_assert(sizeof(LightRecord) == 64);
+static_assert(sizeof(SphereRecord) == 32 && offsetof(SphereRecord, material) == 16);
+static_assert(sizeof(TriangleRecord) == 48 && offsetof(TriangleRecord, p1) == 16 && offsetof(TriangleRecord, p2) == 32);
+static_assert(sizeof(LightRecord) == 64 && offsetof(LightRecord, direction) == 16 &&
+              offsetof(LightRecord, center) == 32 && offsetof(LightRecord, selectionProbability) == 48);
 
 struct RenderSceneView {
   BvhView hair;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <array>
 #include <chrono>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,64 +36,43 @@ constexpr uint32_t kMaxSamplesPerChunk = 64;
 // its last path.
 constexpr uint32_t kRoundsPerSubmission = 16;
 
-// std430 twins of shaders/kernels/render_kernel_buffers.glsl.
-struct RenderConstantsRecord {
-  glm::vec4 cameraEye;
-  glm::vec4 cameraForward;
-  glm::vec4 cameraRight;
-  glm::vec4 cameraUp;
-  uint32_t nodeCount;
-  uint32_t segmentCount;
-  uint32_t sphereCount;
-  uint32_t triangleCount;
-  uint32_t lightCount;
-  uint32_t environmentWidth;
-  uint32_t environmentHeight;
-  uint32_t poolSize;
-  uint32_t filmWidth;
-  uint32_t filmHeight;
-  uint32_t maxDepth;
-  uint32_t rouletteStartDepth;
-  uint32_t seed;
-  float clampRadiance;
-  uint32_t samplerKind;
-  uint32_t pixelFilter;
-  float pixelFilterWidth;
-  uint32_t reserved0;
-  uint32_t reserved1;
-  uint32_t reserved2;
-};
-static_assert(sizeof(RenderConstantsRecord) == 144);
+// The kernels' interface (shaders/kernels/render_kernel_records.glsl),
+// compiled as C++: bindings, specialization-constant ids, records.
+namespace render_kernel {
+using namespace ::hairvk::glsl;
+#include "kernels/render_kernel_records.glsl"
+}  // namespace render_kernel
+using namespace render_kernel;
 
-struct RenderQueueRecord {
-  uint32_t pathGroupsX;
-  uint32_t pathGroupsY;
-  uint32_t pathGroupsZ;
-  uint32_t pathCount;
-  uint32_t shadowGroupsX;
-  uint32_t shadowGroupsY;
-  uint32_t shadowGroupsZ;
-  uint32_t shadowCount;
-};
+// The C++ layout is the std430 one the kernels read.
+static_assert(sizeof(RenderConstantsRecord) == 144 && offsetof(RenderConstantsRecord, nodeCount) == 64);
 static_assert(sizeof(RenderQueueRecord) == 32);
+static_assert(sizeof(RenderPushRecord) == 24);
+static_assert(sizeof(SurfaceHitRecord) == 64 && offsetof(SurfaceHitRecord, kind) == 48);
 constexpr VkDeviceSize kShadowArgsOffset = offsetof(RenderQueueRecord, shadowGroupsX);
 
-struct RenderPush {
-  uint32_t firstPixel;  // a pass position (shaders/pass_order.glsl)
-  uint32_t pixelCount;
-  uint32_t firstSample;
-  uint32_t sampleCount;
-  uint32_t round;
-  uint32_t pixelOrder = f32::PASS_ORDER_ROW_MAJOR;  // of positions to pixels (shaders/pass_order.glsl)
+// The pool's arrays as their field lists declare them: a binding, a name,
+// bytes per pool slot.
+struct PoolArray {
+  uint32_t binding;
+  const char* name;
+  VkDeviceSize bytesPerSlot;
 };
+#define POOL_VEC3_SCALAR_ARRAY(bindingIndex, array, vec3Field, scalarField) {bindingIndex, #array, sizeof(glm::uvec4)},
+#define POOL_VEC3_ARRAY(bindingIndex, array, vec3Field) {bindingIndex, #array, sizeof(glm::uvec4)},
+#define POOL_UINT2_ARRAY(bindingIndex, array, xField, yField) {bindingIndex, #array, sizeof(glm::uvec2)},
+constexpr PoolArray kPoolArrays[] = {
+    RENDER_PATH_POOL(POOL_VEC3_SCALAR_ARRAY, POOL_VEC3_SCALAR_ARRAY, POOL_VEC3_ARRAY, POOL_UINT2_ARRAY)
+        RENDER_SHADOW_POOL(POOL_VEC3_SCALAR_ARRAY, POOL_VEC3_SCALAR_ARRAY, POOL_VEC3_ARRAY, POOL_UINT2_ARRAY)};
+#undef POOL_VEC3_SCALAR_ARRAY
+#undef POOL_VEC3_ARRAY
+#undef POOL_UINT2_ARRAY
 
-// The bindings of render_kernel_buffers.glsl, in order.
-enum Binding : uint32_t {
-  kNodes, kPointRadius, kSegmentFirstPoint, kConstants, kHairShading, kSpheres, kTriangles, kLights, kMaterials,
-  kEnvironmentTexels, kEnvironmentRowCdf, kEnvironmentColumnCdf, kPathOriginDepth, kPathDirectionPdf,
-  kPathThroughputFlags, kPathRadianceIgnore, kPathPixelSample, kHits, kShadowOriginTMax, kShadowDirectionIgnore,
-  kShadowContribution, kPathQueues, kShadowQueue, kQueues, kChunkSums, kChunkSquaredDeviations, kBindingCount
-};
+// The BVH's buffers (GpuBvh) take the first bindings; the renderer makes
+// the rest.
+constexpr uint32_t kFirstRendererBinding = RENDER_CONSTANTS_BINDING;
+static_assert(RENDER_NODES_BINDING < kFirstRendererBinding && RENDER_POINT_RADIUS_BINDING < kFirstRendererBinding &&
+              RENDER_SEGMENT_FIRST_POINT_BINDING < kFirstRendererBinding);
 
 // Bounce rounds of a chunk: shadePath ends every path at depth maxDepth.
 uint32_t roundsFor(const IntegratorDesc& integrator) { return integrator.maxDepth + 1; }
@@ -101,42 +82,32 @@ vk::PlannedBuffer recordsBuffer(std::string name, const std::vector<T>& records)
   return {std::move(name), records.size() * sizeof(T)};
 }
 
-// The buffers of the shading records, which updateShading replaces.
-struct ShadingRecordBuffers {
-  vk::PlannedBuffer hairShading, spheres, lights, materials;
-  vk::PlannedBuffer environmentTexels, environmentRowCdf, environmentColumnCdf;
-};
+// A plan for each binding, indexed by binding.
+using BindingPlans = std::array<vk::PlannedBuffer, RENDER_BINDING_COUNT>;
 
-ShadingRecordBuffers shadingRecordBuffers(const RenderShading& shading) {
-  return {recordsBuffer("hair shading", shading.hairShading),
-          recordsBuffer("spheres", shading.spheres),
-          recordsBuffer("lights", shading.lights),
-          recordsBuffer("materials", shading.materials),
-          recordsBuffer("environment texels", shading.environment.texels),
-          recordsBuffer("environment row cdf", shading.environment.rowCdf),
-          recordsBuffer("environment column cdf", shading.environment.columnCdf)};
+// Calls f(binding, name, records) for each of the shading's record arrays,
+// which updateShading replaces.
+template <class F>
+void forEachShadingArray(const RenderShading& shading, F&& f) {
+  f(RENDER_HAIR_SHADING_BINDING, "hair shading", shading.hairShading);
+  f(RENDER_SPHERES_BINDING, "spheres", shading.spheres);
+  f(RENDER_LIGHTS_BINDING, "lights", shading.lights);
+  f(RENDER_MATERIALS_BINDING, "materials", shading.materials);
+  f(RENDER_ENVIRONMENT_TEXELS_BINDING, "environment texels", shading.environment.texels);
+  f(RENDER_ENVIRONMENT_ROW_CDF_BINDING, "environment row cdf", shading.environment.rowCdf);
+  f(RENDER_ENVIRONMENT_COLUMN_CDF_BINDING, "environment column cdf", shading.environment.columnCdf);
 }
 
 // Every device buffer a GpuRenderer makes, with the size it makes it with.
 struct RendererBuffers {
   vk::ModelArrays modelArrays;  // as the BVH is built with
   LbvhBuildBuffers bvh;
-  vk::PlannedBuffer constants, triangles;
-  ShadingRecordBuffers records;
-  // The path pool, and a chunk's queues and sums.
-  vk::PlannedBuffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
-  vk::PlannedBuffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue, queues;
-  vk::PlannedBuffer chunkSums, chunkSquaredDeviations;
+  BindingPlans bindings;  // from kFirstRendererBinding; the BVH's are bvh.bvh()
 
   // The BVH build's scratch is freed before the rest is made.
   std::vector<vk::MemoryPhase> phases() const {
     std::vector<vk::PlannedBuffer> building = bvh.building(), rendering = bvh.bvh();
-    rendering.insert(rendering.end(),
-                     {constants, records.hairShading, records.spheres, triangles, records.lights,
-                      records.materials, records.environmentTexels, records.environmentRowCdf,
-                      records.environmentColumnCdf, pathOriginDepth, pathDirectionPdf, pathThroughputFlags,
-                      pathRadianceIgnore, pathPixelSample, hits, shadowOriginTMax, shadowDirectionIgnore,
-                      shadowContribution, pathQueues, shadowQueue, queues, chunkSums, chunkSquaredDeviations});
+    rendering.insert(rendering.end(), bindings.begin() + kFirstRendererBinding, bindings.end());
     return {{"device memory while building the BVH", building}, {"device memory while rendering", rendering}};
   }
 };
@@ -147,39 +118,26 @@ RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& 
   const uint64_t segments = scene.geometry.hairCurves.segmentCount(),
                  points = scene.geometry.hairCurves.pointRadius.size();
   const vk::ModelArrays arrays = settings.modelArrays.value_or(lbvhModelArrays(limits, segments, points));
-  return {arrays,
-          lbvhBuildBuffers(segments, points, kMostWideNodes, arrays),
-          {"render constants", sizeof(RenderConstantsRecord)},
-          recordsBuffer("triangles", scene.geometry.triangles),
-          shadingRecordBuffers(scene.shading),
-          {"path origins", pool * 16},
-          {"path directions", pool * 16},
-          {"path throughputs", pool * 16},
-          {"path radiances", pool * 16},
-          {"path pixels", pool * 8},
-          {"path hits", pool * 64},
-          {"shadow origins", pool * 16},
-          {"shadow directions", pool * 16},
-          {"shadow contributions", pool * 16},
-          {"path queues", pool * 2 * 4},
-          {"shadow queue", pool * 4},
-          {"render queues", uint64_t(roundsFor(integrator) + 1) * sizeof(RenderQueueRecord)},
-          // A chunk holds at most the pool's paths, so at most that many
-          // pixels whatever the camera becomes.
-          {"chunk sums", pool * 16},
-          {"chunk squared deviations", pool * 16}};
-}
-
-template <class T>
-vk::Buffer uploadedBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned, const std::vector<T>& values) {
-  vk::Buffer buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal);
-  buffer.upload(values);
-  return buffer;
-}
-
-vk::Buffer deviceBuffer(vk::Context& ctx, const vk::PlannedBuffer& planned,
-                        vk::BufferUsage usage = vk::BufferUsage::Storage) {
-  return vk::Buffer(ctx, planned.name, planned.bytes, vk::MemoryKind::DeviceLocal, usage);
+  RendererBuffers buffers{arrays, lbvhBuildBuffers(segments, points, kMostWideNodes, arrays), {}};
+  BindingPlans& plans = buffers.bindings;
+  plans[RENDER_CONSTANTS_BINDING] = {"render constants", sizeof(RenderConstantsRecord)};
+  plans[RENDER_TRIANGLES_BINDING] = recordsBuffer("triangles", scene.geometry.triangles);
+  forEachShadingArray(scene.shading, [&](uint32_t binding, const char* name, const auto& records) {
+    plans[binding] = recordsBuffer(name, records);
+  });
+  for (const PoolArray& array : kPoolArrays) plans[array.binding] = {array.name, pool * array.bytesPerSlot};
+  plans[RENDER_HITS_BINDING] = {"path hits", pool * sizeof(SurfaceHitRecord)};
+  plans[RENDER_PATH_QUEUES_BINDING] = {"path queues", pool * 2 * sizeof(uint32_t)};
+  plans[RENDER_SHADOW_QUEUE_BINDING] = {"shadow queue", pool * sizeof(uint32_t)};
+  plans[RENDER_QUEUES_BINDING] = {"render queues", uint64_t(roundsFor(integrator) + 1) * sizeof(RenderQueueRecord)};
+  // A chunk holds at most the pool's paths, so at most that many pixels
+  // whatever the camera becomes.
+  plans[RENDER_CHUNK_SUMS_BINDING] = {"chunk sums", pool * sizeof(glm::vec4)};
+  plans[RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING] = {"chunk squared deviations", pool * sizeof(glm::vec4)};
+  for (uint32_t binding = kFirstRendererBinding; binding < RENDER_BINDING_COUNT; ++binding)
+    if (plans[binding].name.empty())
+      throw std::logic_error("GPU renderer: binding " + std::to_string(binding) + " has no buffer planned");
+  return buffers;
 }
 
 void addTimings(vk::StageTimings& total, const vk::StageTimings& run) {
@@ -308,44 +266,19 @@ struct GpuRenderer::State {
         bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays, settings.modelReads)),
         geometryFeatures(geometryFeaturesOf(scene.geometry)),
         features(settings.specialize ? sceneFeaturesOf(geometryFeatures, scene.shading) : SceneFeatures{}),
-        constants(deviceBuffer(context, buffers.constants)),
-        triangles(uploadedBuffer(context, buffers.triangles, scene.geometry.triangles)),
-        hairShading(uploadedBuffer(context, buffers.records.hairShading, scene.shading.hairShading)),
-        spheres(uploadedBuffer(context, buffers.records.spheres, scene.shading.spheres)),
-        lights(uploadedBuffer(context, buffers.records.lights, scene.shading.lights)),
-        materials(uploadedBuffer(context, buffers.records.materials, scene.shading.materials)),
-        environmentTexels(
-            uploadedBuffer(context, buffers.records.environmentTexels, scene.shading.environment.texels)),
-        environmentRowCdf(
-            uploadedBuffer(context, buffers.records.environmentRowCdf, scene.shading.environment.rowCdf)),
-        environmentColumnCdf(
-            uploadedBuffer(context, buffers.records.environmentColumnCdf, scene.shading.environment.columnCdf)),
-        pathOriginDepth(deviceBuffer(context, buffers.pathOriginDepth)),
-        pathDirectionPdf(deviceBuffer(context, buffers.pathDirectionPdf)),
-        pathThroughputFlags(deviceBuffer(context, buffers.pathThroughputFlags)),
-        pathRadianceIgnore(deviceBuffer(context, buffers.pathRadianceIgnore)),
-        pathPixelSample(deviceBuffer(context, buffers.pathPixelSample)),
-        hits(deviceBuffer(context, buffers.hits)),
-        shadowOriginTMax(deviceBuffer(context, buffers.shadowOriginTMax)),
-        shadowDirectionIgnore(deviceBuffer(context, buffers.shadowDirectionIgnore)),
-        shadowContribution(deviceBuffer(context, buffers.shadowContribution)),
-        pathQueues(deviceBuffer(context, buffers.pathQueues)),
-        shadowQueue(deviceBuffer(context, buffers.shadowQueue)),
-        queues(deviceBuffer(context, buffers.queues, vk::BufferUsage::StorageAndIndirectArgs)),
-        chunkSums(deviceBuffer(context, buffers.chunkSums)),
-        chunkSquaredDeviations(deviceBuffer(context, buffers.chunkSquaredDeviations)),
         generate(kernel("render_generate")),
         extend(traversalKernel("render_extend")),
         shade(kernel("render_shade")),
         connect(traversalKernel("render_connect")),
         accumulate(kernel("render_accumulate")) {
-    // In the order of render_kernel_buffers.glsl (enum Binding).
-    bindings = {&bvh.nodes, &bvh.pointRadius, &bvh.segmentFirstPoint, &constants, &hairShading, &spheres, &triangles,
-                &lights, &materials, &environmentTexels, &environmentRowCdf, &environmentColumnCdf, &pathOriginDepth,
-                &pathDirectionPdf, &pathThroughputFlags, &pathRadianceIgnore, &pathPixelSample, &hits,
-                &shadowOriginTMax, &shadowDirectionIgnore, &shadowContribution, &pathQueues, &shadowQueue, &queues,
-                &chunkSums, &chunkSquaredDeviations};
-    static_assert(kBindingCount == 26);
+    bindings[RENDER_NODES_BINDING] = &bvh.nodes;
+    bindings[RENDER_POINT_RADIUS_BINDING] = &bvh.pointRadius;
+    bindings[RENDER_SEGMENT_FIRST_POINT_BINDING] = &bvh.segmentFirstPoint;
+    for (uint32_t binding = kFirstRendererBinding; binding < RENDER_BINDING_COUNT; ++binding) makeBuffer(binding);
+    buffer(RENDER_TRIANGLES_BINDING).upload(scene.geometry.triangles);
+    forEachShadingArray(scene.shading, [&](uint32_t binding, const char*, const auto& records) {
+      buffer(binding).upload(records);
+    });
     // Planned with the most wide nodes the build could make; now exact.
     buffers.bvh =
         lbvhBuildBuffers(bvh.segmentCount, scene.geometry.hairCurves.pointRadius.size(), bvh.nodeCount,
@@ -353,9 +286,32 @@ struct GpuRenderer::State {
     setCameraConstants(constantsRecord, camera);
     setGeometryConstants(constantsRecord, scene.geometry, bvh);
     setShadingConstants(constantsRecord, scene.shading, integrator, settings);
-    constants.upload(&constantsRecord, sizeof(constantsRecord));
+    uploadConstants();
     clearFilm();
   }
+
+  vk::Buffer& buffer(uint32_t binding) { return *owned[binding]; }
+
+  // Makes the buffer of `binding` as planned (and binds it in place of the
+  // one it had).
+  vk::Buffer& makeBuffer(uint32_t binding) {
+    const vk::PlannedBuffer& plan = buffers.bindings[binding];
+    const vk::BufferUsage usage =
+        binding == RENDER_QUEUES_BINDING ? vk::BufferUsage::StorageAndIndirectArgs : vk::BufferUsage::Storage;
+    owned[binding] = vk::Buffer(ctx, plan.name, plan.bytes, vk::MemoryKind::DeviceLocal, usage);
+    bindings[binding] = &*owned[binding];
+    return *owned[binding];
+  }
+
+  // New buffers for another shading's records.
+  void replaceShading(const RenderShading& shading) {
+    forEachShadingArray(shading, [&](uint32_t binding, const char* name, const auto& records) {
+      buffers.bindings[binding] = recordsBuffer(name, records);
+      makeBuffer(binding).upload(records);
+    });
+  }
+
+  void uploadConstants() { buffer(RENDER_CONSTANTS_BINDING).upload(&constantsRecord, sizeof(constantsRecord)); }
 
   // The kernels of the current features, rebuilt when updateShading
   // changes them.
@@ -368,23 +324,25 @@ struct GpuRenderer::State {
   }
 
   // The extension and shadow kernels, which traverse the hair BVH, read its
-  // nodes as the BVH says (binding 0, a texel buffer for ModelReads::Texel).
+  // nodes as the BVH says (a texel buffer for ModelReads::Texel).
   vk::Kernel traversalKernel(const char* name) const { return kernel(name, bvh.modelReads); }
 
   vk::Kernel kernel(const char* name, vk::ModelReads reads = vk::ModelReads::Storage) const {
     const f32::RenderSettings renderSettings = f32::settingsFor(integrator, settings.seed);
-    const vk::Specialization specialization{{0, kRenderLocalSize},
-                                            {1, bvh.curveMode},
-                                            {2, bvh.flattening.maxDepth},
-                                            {3, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
-                                            {4, settings.fault},
-                                            {5, uint32_t(renderSettings.hairExplicitLobes)},
-                                            {6, renderSettings.lightStrategy},
-                                            {7, features.mask},
-                                            {8, uint32_t(features.soleMaterialType)},
-                                            {9, uint32_t(features.soleLightType)}};
-    return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays, reads)), kBindingCount,
-                      sizeof(RenderPush), specialization, bvh.modelArrays, traversalTexelBindings(reads, 0));
+    const vk::Specialization specialization{
+        {RENDER_LOCAL_SIZE_ID, kRenderLocalSize},
+        {RENDER_CURVE_MODE_ID, bvh.curveMode},
+        {RENDER_FLATTENING_MAX_DEPTH_ID, bvh.flattening.maxDepth},
+        {RENDER_FLATTENING_TOLERANCE_ID, std::bit_cast<uint32_t>(bvh.flattening.tolerance)},
+        {RENDER_FAULT_ID, settings.fault},
+        {RENDER_HAIR_EXPLICIT_LOBES_ID, uint32_t(renderSettings.hairExplicitLobes)},
+        {RENDER_LIGHT_STRATEGY_ID, renderSettings.lightStrategy},
+        {RENDER_SCENE_FEATURES_ID, features.mask},
+        {RENDER_SOLE_MATERIAL_TYPE_ID, uint32_t(features.soleMaterialType)},
+        {RENDER_SOLE_LIGHT_TYPE_ID, uint32_t(features.soleLightType)}};
+    return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays, reads)), RENDER_BINDING_COUNT,
+                      sizeof(RenderPushRecord), specialization, bvh.modelArrays,
+                      traversalTexelBindings(reads, RENDER_NODES_BINDING));
   }
 
   uint32_t pixelCount() const { return camera.width * camera.height; }
@@ -421,17 +379,18 @@ struct GpuRenderer::State {
   // One chunk's samples, downloaded: per pixel of the chunk, the sum S
   // and the squared deviations M2 of its k samples.
   struct ChunkSums {
-    RenderPush push;
+    RenderPushRecord push;
     std::vector<glm::vec4> sums, squaredDeviations;
   };
 
   // One chunk: paths from generation to their end, then their sums.
-  ChunkSums traceChunk(RenderPush push) {
+  ChunkSums traceChunk(RenderPushRecord push) {
     const uint32_t paths = push.pixelCount * push.sampleCount;
     largestChunkPaths = std::max(largestChunkPaths, paths);
     std::vector<RenderQueueRecord> initial(rounds + 1, RenderQueueRecord{0, 1, 1, 0, 0, 1, 1, 0});
     initial[0].pathGroupsX = vk::groupCountFor(paths, kRenderLocalSize);
     initial[0].pathCount = paths;
+    vk::Buffer& queues = buffer(RENDER_QUEUES_BINDING);
     queues.upload(initial);
     for (uint32_t first = 0; first < rounds; first += kRoundsPerSubmission) {
       const uint32_t end = std::min(rounds, first + kRoundsPerSubmission);
@@ -460,8 +419,8 @@ struct GpuRenderer::State {
       cmd.dispatch(accumulate, bindings, vk::pushConstants(push), vk::groupCountFor(push.pixelCount, kRenderLocalSize));
       cmd.timestamp("accumulate");
     }));
-    ChunkSums chunk{push, chunkSums.download<glm::vec4>(push.pixelCount),
-                    chunkSquaredDeviations.download<glm::vec4>(push.pixelCount)};
+    ChunkSums chunk{push, buffer(RENDER_CHUNK_SUMS_BINDING).download<glm::vec4>(push.pixelCount),
+                    buffer(RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING).download<glm::vec4>(push.pixelCount)};
     for (const RenderQueueRecord& q : queues.download<RenderQueueRecord>(rounds + 1)) {
       stats.rays += q.pathCount;
       stats.shadowRays += q.shadowCount;
@@ -498,16 +457,10 @@ struct GpuRenderer::State {
   const uint32_t geometryFeatures;  // geometryFeaturesOf the scene it was made with
   SceneFeatures features;
   RenderConstantsRecord constantsRecord{};
-  vk::Buffer constants;
-  const vk::Buffer triangles;
-  vk::Buffer hairShading, spheres, lights, materials;
-  vk::Buffer environmentTexels, environmentRowCdf, environmentColumnCdf;
-  const vk::Buffer pathOriginDepth, pathDirectionPdf, pathThroughputFlags, pathRadianceIgnore, pathPixelSample, hits;
-  const vk::Buffer shadowOriginTMax, shadowDirectionIgnore, shadowContribution, pathQueues, shadowQueue;
-  vk::Buffer queues;
-  const vk::Buffer chunkSums, chunkSquaredDeviations;
+  // The buffers of the bindings from kFirstRendererBinding on.
+  std::array<std::optional<vk::Buffer>, RENDER_BINDING_COUNT> owned;
   vk::Kernel generate, extend, shade, connect, accumulate;
-  std::vector<const vk::Buffer*> bindings;
+  std::vector<const vk::Buffer*> bindings = std::vector<const vk::Buffer*>(RENDER_BINDING_COUNT);
 
   Film film;
   uint32_t passPixelsDone = 0;
@@ -528,7 +481,7 @@ void GpuRenderer::setCamera(const CameraDesc& camera) {
   State& s = *state_;
   s.camera = camera;
   setCameraConstants(s.constantsRecord, camera);
-  s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
+  s.uploadConstants();
   s.restart();
 }
 
@@ -538,16 +491,9 @@ void GpuRenderer::updateShading(const RenderShading& shading) {
     throw std::invalid_argument("GpuRenderer::updateShading: " + std::to_string(shading.hairShading.size()) +
                                 " hair shading records for the renderer's " + std::to_string(s.bvh.segmentCount) +
                                 " segments: not its geometry's shading");
-  const ShadingRecordBuffers records = shadingRecordBuffers(shading);
-  s.hairShading = uploadedBuffer(s.ctx, records.hairShading, shading.hairShading);
-  s.spheres = uploadedBuffer(s.ctx, records.spheres, shading.spheres);
-  s.lights = uploadedBuffer(s.ctx, records.lights, shading.lights);
-  s.materials = uploadedBuffer(s.ctx, records.materials, shading.materials);
-  s.environmentTexels = uploadedBuffer(s.ctx, records.environmentTexels, shading.environment.texels);
-  s.environmentRowCdf = uploadedBuffer(s.ctx, records.environmentRowCdf, shading.environment.rowCdf);
-  s.environmentColumnCdf = uploadedBuffer(s.ctx, records.environmentColumnCdf, shading.environment.columnCdf);
+  s.replaceShading(shading);
   setShadingConstants(s.constantsRecord, shading, s.integrator, s.settings);
-  s.constants.upload(&s.constantsRecord, sizeof(s.constantsRecord));
+  s.uploadConstants();
   const SceneFeatures features = sceneFeaturesOf(s.geometryFeatures, shading);
   if (s.settings.specialize && features != s.features) {
     s.features = features;
@@ -571,7 +517,8 @@ void GpuRenderer::addSamples(uint32_t samples) {
     std::vector<State::ChunkSums> pass;
     for (uint32_t firstPixel = 0; firstPixel < pixels; firstPixel += pixelsPerChunk)
       pass.push_back(s.traceChunk(
-          RenderPush{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel), s.settings.firstSample + s.film.samplesPerPixel, batch, 0}));
+          RenderPushRecord{firstPixel, std::min(pixelsPerChunk, pixels - firstPixel),
+                           s.settings.firstSample + s.film.samplesPerPixel, batch, 0, f32::PASS_ORDER_ROW_MAJOR}));
     for (const State::ChunkSums& chunk : pass) s.addToFilm(chunk, false);
     s.film.samplesPerPixel += batch;
     done += batch;
@@ -587,7 +534,8 @@ void GpuRenderer::advance(uint64_t pathBudget) {
       // The whole image fits a chunk: as many whole samples as the budget allows.
       const uint64_t affordable = std::max<uint64_t>(1, (pathBudget - traced) / pixels);
       const uint32_t batch = uint32_t(std::min<uint64_t>(s.samplesPerChunk(), affordable));
-      s.addToFilm(s.traceChunk(RenderPush{0, pixels, s.settings.firstSample + s.film.samplesPerPixel, batch, 0}), false);
+      s.addToFilm(s.traceChunk(RenderPushRecord{0, pixels, s.settings.firstSample + s.film.samplesPerPixel, batch, 0,
+                                                 f32::PASS_ORDER_ROW_MAJOR}), false);
       s.film.samplesPerPixel += batch;
       traced += uint64_t(pixels) * batch;
       continue;
@@ -595,7 +543,7 @@ void GpuRenderer::advance(uint64_t pathBudget) {
     const uint32_t count = std::min(s.pixelsPerChunk(), pixels - s.passPixelsDone);
     // Coarse to fine, so that the whole image shows while the pass is in
     // progress.
-    const RenderPush push{s.passPixelsDone, count, s.settings.firstSample + s.film.samplesPerPixel, 1, 0,
+    const RenderPushRecord push{s.passPixelsDone, count, s.settings.firstSample + s.film.samplesPerPixel, 1, 0,
                           f32::PASS_ORDER_COARSE_TO_FINE};
     s.addToFilm(s.traceChunk(push), true);
     traced += count;

@@ -1,5 +1,5 @@
-// Buffer records and accessors of the BVH kernels (kernel side only; the
-// C++ twins are host/geometry/lbvh.h BvhNodeRecord, BinaryNodeRecord and
+// Buffers and accessors of the BVH kernels over the records of
+// geometry/bvh_records.glsl (the C++ accessors over the same records are
 // host/math/geometry_access.h). Include after shared_geometry.glsl.
 // A kernel that traverses defines BVH_NODES_BINDING first; it then gets
 // bvhNodeAt over a read-only wide-node buffer there.
@@ -15,28 +15,7 @@
 
 #include "kernels/model_arrays.glsl"
 
-// std430 nodes, 64 bytes each: the build's binary node and the
-// traversal's wide node (layouts in bvh_node.glsl).
-struct BvhBinaryNodeRecord {
-  vec3 lo0;
-  uint child0;
-  vec3 hi0;
-  uint child1;
-  vec3 lo1;
-  uint parent;
-  vec3 hi1;
-  uint reserved;
-};
-
-struct BvhNodeRecord {
-  vec3 origin;
-  uint scaleExponents;
-  uvec3 quantLo;
-  uint reserved0;
-  uvec3 quantHi;
-  uint reserved1;
-  uvec4 child;
-};
+#include "geometry/bvh_records.glsl"
 
 BvhNodeRecord bvhNodeRecordFrom(BvhWideNode node) {
   BvhNodeRecord record;
@@ -51,24 +30,6 @@ BvhNodeRecord bvhNodeRecordFrom(BvhWideNode node) {
 }
 
 const uint BVH_NO_PARENT = 0xFFFFFFFFu;
-
-// A segment's box between passes; w unused.
-struct SegmentBoxRecord {
-  vec4 lo;
-  vec4 hi;
-};
-
-// One depth of the tree's internal nodes for the bottom-up box pass
-// (lbvh_node_levels.comp): the vkCmdDispatchIndirect group counts over the
-// level's nodes, then which nodes, levelNodes[firstSlot .. firstSlot +
-// nodeCount - 1]. C++ twin in host/geometry/gpu_lbvh.cpp.
-struct BvhLevelRecord {
-  uint groupsX;
-  uint groupsY;
-  uint groupsZ;
-  uint nodeCount;
-  uint firstSlot;
-};
 
 // Floats as uints whose unsigned order is the floats' order (sign bit
 // flipped for positives, all bits for negatives), so atomicMin/atomicMax on

@@ -9,17 +9,17 @@
 #include "kernels/render_kernel_buffers.glsl"
 
 vec3 sampleRadiance(uint sampleInChunk, uint index) {
-  return uintBitsToFloat(pathRadianceIgnore[sampleInChunk * pixelCount + index].xyz);
+  return uintBitsToFloat(pathRadianceIgnore[sampleInChunk * push.pixelCount + index].xyz);
 }
 
 void main() {
   uint index = gl_GlobalInvocationID.x;
-  if (index >= pixelCount) return;
+  if (index >= push.pixelCount) return;
   vec3 sum = vec3(0.0);
-  for (uint s = 0u; s < sampleCount; ++s) sum += sampleRadiance(s, index);
-  vec3 mean = sum / float(sampleCount);
+  for (uint s = 0u; s < push.sampleCount; ++s) sum += sampleRadiance(s, index);
+  vec3 mean = sum / float(push.sampleCount);
   vec3 squaredDeviations = vec3(0.0);
-  for (uint s = 0u; s < sampleCount; ++s) {
+  for (uint s = 0u; s < push.sampleCount; ++s) {
     vec3 deviation = sampleRadiance(s, index) - mean;
     squaredDeviations += deviation * deviation;
   }

@@ -7,7 +7,7 @@
 
 void main() {
   uint index = gl_GlobalInvocationID.x;
-  if (index >= queues[round].shadowCount) return;
+  if (index >= queues[push.round].shadowCount) return;
   uint slot = shadowQueue[index];
   ShadowRequest ray = loadShadowRequest(slot);
   bool occluded = sceneOccluded(renderSceneView(), ray.origin, ray.dir, ray.tMax, ray.ignorePrimitive);

@@ -7,7 +7,7 @@
 
 void main() {
   uint index = gl_GlobalInvocationID.x;
-  if (index >= queues[round].pathCount) return;
+  if (index >= queues[push.round].pathCount) return;
   uint slot = queuedPathSlot(index);
   PathState s = loadPathState(slot);
   storeSurfaceHit(slot, sceneClosestHit(renderSceneView(), s.origin, s.dir, REAL_MAX, s.ignorePrimitive));

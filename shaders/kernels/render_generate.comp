@@ -8,11 +8,11 @@
 
 void main() {
   uint slot = gl_GlobalInvocationID.x;
-  if (slot >= pixelCount * sampleCount) return;
+  if (slot >= push.pixelCount * push.sampleCount) return;
   uvec2 resolution = uvec2(constants.filmWidth, constants.filmHeight);
-  uint pixel = passPixel(firstPixel + slot % pixelCount, resolution, pixelOrder);
+  uint pixel = passPixel(push.firstPixel + slot % push.pixelCount, resolution, push.pixelOrder);
   uvec2 pixelXY = uvec2(pixel % resolution.x, pixel / resolution.x);
-  storePathState(slot, pathStart(renderCamera(), pixelXY, resolution, firstSample + slot / pixelCount,
+  storePathState(slot, pathStart(renderCamera(), pixelXY, resolution, push.firstSample + slot / push.pixelCount,
                                  renderSettings()));
   pathQueues[slot] = slot;
 }

@@ -8,20 +8,20 @@
 
 void main() {
   uint index = gl_GlobalInvocationID.x;
-  if (index >= queues[round].pathCount) return;
+  if (index >= queues[push.round].pathCount) return;
   uint slot = queuedPathSlot(index);
   ShadeResult result = shadePath(renderSceneView(), renderSettings(), loadPathState(slot), loadSurfaceHit(slot));
   storePathState(slot, result.state);
   uint groupSize = gl_WorkGroupSize.x;
   if ((result.state.flags & PATH_ACTIVE) != 0u) {
-    uint next = atomicAdd(queues[round + 1u].pathCount, 1u);
-    pathQueues[((round + 1u) % 2u) * constants.poolSize + next] = slot;
-    atomicMax(queues[round + 1u].pathGroupsX, next / groupSize + 1u);
+    uint next = atomicAdd(queues[push.round + 1u].pathCount, 1u);
+    pathQueues[((push.round + 1u) % 2u) * constants.poolSize + next] = slot;
+    atomicMax(queues[push.round + 1u].pathGroupsX, next / groupSize + 1u);
   }
   if (result.shadow.requested) {
     storeShadowRequest(slot, result.shadow);
-    uint shadow = atomicAdd(queues[round].shadowCount, 1u);
+    uint shadow = atomicAdd(queues[push.round].shadowCount, 1u);
     shadowQueue[shadow] = slot;
-    atomicMax(queues[round].shadowGroupsX, shadow / groupSize + 1u);
+    atomicMax(queues[push.round].shadowGroupsX, shadow / groupSize + 1u);
   }
 }

@@ -8,6 +8,8 @@
 // a hair segment index, or a sphere or triangle index with its kind in the
 // top two bits.
 
+#include "render/scene_records.glsl"
+
 const uint PRIMITIVE_NONE = 0xFFFFFFFFu;
 const uint PRIMITIVE_KIND_MASK = 0xC0000000u;
 const uint PRIMITIVE_HAIR = 0x00000000u;
@@ -55,6 +57,58 @@ struct HairShading {
     uint material;
     Real3 sigmaA;
 };
+
+// The stored records (scene_records.glsl) as the shading math reads them;
+// the accessors below return these, on the GPU and on the CPU.
+SHARED_FN Material materialFromRecord(MaterialRecord r) {
+    Material m;
+    m.type = r.type;
+    m.eta = Real(r.eta);
+    m.betaM = Real(r.betaM);
+    m.betaN = Real(r.betaN);
+    m.betaR = Real(r.betaR);
+    m.alpha = Real(r.alpha);
+    m.color = Real3(r.color);
+    return m;
+}
+
+SHARED_FN HairShading hairShadingFromRecord(HairShadingRecord r) {
+    HairShading s;
+    s.material = r.material;
+    s.sigmaA = Real3(r.sigmaA);
+    return s;
+}
+
+SHARED_FN SceneSphere sphereFromRecord(SphereRecord r) {
+    SceneSphere s;
+    s.center = Real3(r.center);
+    s.radius = Real(r.radius);
+    s.material = r.material;
+    s.light = r.light;
+    return s;
+}
+
+SHARED_FN SceneTriangle triangleFromRecord(TriangleRecord r) {
+    SceneTriangle t;
+    t.p0 = Real3(r.p0);
+    t.p1 = Real3(r.p1);
+    t.p2 = Real3(r.p2);
+    t.material = r.material;
+    return t;
+}
+
+SHARED_FN Light lightFromRecord(LightRecord r) {
+    Light l;
+    l.type = r.type;
+    l.radiance = Real3(r.radiance);
+    l.direction = Real3(r.direction);
+    l.oneMinusCosMax = Real(r.oneMinusCosMax);
+    l.center = Real3(r.center);
+    l.radius = Real(r.radius);
+    l.selectionProbability = Real(r.selectionProbability);
+    l.selectionCdf = Real(r.selectionCdf);
+    return l;
+}
 
 SHARED_FN BvhView sceneHairBvh(RenderSceneView view);
 SHARED_FN HairShading sceneHairShadingAt(RenderSceneView view, uint segment);
