@@ -13,7 +13,8 @@ layer; folders on one line are siblings that must not include each other):
 shaders/: common/ < bsdf/, geometry/ < render/; the include lists at the top
 (shared_*.glsl) may include any of these; kernels/ (entry points and their
 bindings) may include anything. Shared math files include nothing but what
-those rules allow.
+those rules allow. C++ includes shaders only through the include lists and
+the records both sides declare once (*_records.glsl).
 
 Usage: check_layers.py [ROOT]; prints each violation and exits 1 if any.
 check_layers.py --self-test: checks that planted violations are found.
@@ -59,9 +60,10 @@ def check(root):
                 else:
                     continue  # a generated header or a file beside the includer
                 if other_tree != tree:
-                    # C++ compiles the shared math through the include lists;
-                    # shaders never include C++.
-                    if tree == "shaders" or not name.startswith("shared_"):
+                    # C++ compiles the shared math through the include lists
+                    # and the records files; shaders never include C++.
+                    shared = name.startswith("shared_") or name.endswith("_records.glsl")
+                    if tree == "shaders" or not shared:
                         problems.append(f"{path.relative_to(root)}: includes {other_tree}/{name} from {tree}/")
                     continue
                 target = folder_of(name)
@@ -84,6 +86,8 @@ def self_test():
         "shaders/bsdf/g.glsl": "",
         "shaders/shared_h.glsl": '#include "render/f.glsl"\n', # allowed: a list
         "host/cmd/i.cpp": '#include "shared_h.glsl"\n',        # allowed: a list
+        "shaders/render/j_records.glsl": "",
+        "host/math/k.h": '#include "render/j_records.glsl"\n', # allowed: records
     }
     with tempfile.TemporaryDirectory() as directory:
         root = pathlib.Path(directory)
