@@ -88,8 +88,8 @@ std::vector<TraceHit> EmbreeCurves::trace(std::span<const TraceRay> rays) const 
     rayHit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rayHit);
     hits[i] = rayHit.hit.geomID == RTC_INVALID_GEOMETRY_ID
-                  ? TraceHit{std::numeric_limits<float>::max(), kNoSegment, 0.0f, 0.0f}
-                  : TraceHit{rayHit.ray.tfar, rayHit.hit.primID, rayHit.hit.u, 0.0f};
+                  ? TraceHit{{std::numeric_limits<float>::max(), kNoSegment, 0.0f, 0.0f}}
+                  : TraceHit{{rayHit.ray.tfar, rayHit.hit.primID, rayHit.hit.u, 0.0f}};
   });
   return hits;
 }

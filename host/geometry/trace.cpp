@@ -15,30 +15,24 @@ namespace {
 
 constexpr uint32_t kTraceLocalSize = 64;
 
-struct TracePush {
-  uint32_t rayCount;
-  uint32_t nodeCount;
-  uint32_t segmentCount;
-};
-
 TraceHit toTraceHit(const f32::CurveHit& hit) {
-  return TraceHit{hit.t, hit.segment, hit.u, hit.h};
+  return TraceHit{{hit.t, hit.segment, hit.u, hit.h}};
 }
 
 }  // namespace
 
 std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<const TraceRay> rays, TraceMode mode,
                                  double* kernelMs) {
-  // Binding 0, the nodes, is a texel buffer in the MODEL_READS_TEXEL build.
+  // The nodes are a texel buffer in the MODEL_READS_TEXEL build.
   const vk::Kernel kernel(ctx, "trace_rays",
-                          embeddedShader(vk::kernelVariant("trace_rays", bvh.modelArrays, bvh.modelReads)), 5,
-                          sizeof(TracePush),
-                          {{0, kTraceLocalSize},
-                           {1, mode == TraceMode::AnyHit ? 1u : 0u},
-                           {2, bvh.curveMode},
-                           {3, bvh.flattening.maxDepth},
-                           {4, std::bit_cast<uint32_t>(bvh.flattening.tolerance)}},
-                          bvh.modelArrays, traversalTexelBindings(bvh.modelReads, 0));
+                          embeddedShader(vk::kernelVariant("trace_rays", bvh.modelArrays, bvh.modelReads)),
+                          records::TRACE_BINDING_COUNT, sizeof(records::TracePushRecord),
+                          {{records::TRACE_LOCAL_SIZE_ID, kTraceLocalSize},
+                           {records::TRACE_ANY_HIT_ID, mode == TraceMode::AnyHit ? 1u : 0u},
+                           {records::TRACE_CURVE_MODE_ID, bvh.curveMode},
+                           {records::TRACE_FLATTENING_MAX_DEPTH_ID, bvh.flattening.maxDepth},
+                           {records::TRACE_FLATTENING_TOLERANCE_ID, std::bit_cast<uint32_t>(bvh.flattening.tolerance)}},
+                          bvh.modelArrays, traversalTexelBindings(bvh.modelReads, records::TRACE_NODES_BINDING));
   // Batches fit one storage-buffer range and one dispatch's workgroup count.
   const uint64_t byRange = ctx.limits().maxStorageBufferRange / sizeof(TraceRay);
   const uint64_t byGroups = uint64_t(ctx.limits().maxComputeWorkGroupCount[0]) * kTraceLocalSize;
@@ -51,9 +45,15 @@ std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<
   for (size_t begin = 0; begin < rays.size(); begin += batch) {
     const uint32_t count = uint32_t(std::min(batch, rays.size() - begin));
     rayBuffer.upload(rays.data() + begin, count * sizeof(TraceRay));
-    const TracePush push{count, bvh.nodeCount, bvh.segmentCount};
+    const records::TracePushRecord push{count, bvh.nodeCount, bvh.segmentCount};
     const vk::StageTimings stages = ctx.run([&](vk::CommandList& cmd) {
-      cmd.dispatch(kernel, {&bvh.nodes, &bvh.pointRadius, &bvh.segmentFirstPoint, &rayBuffer, &hitBuffer},
+      std::vector<const vk::Buffer*> bindings(records::TRACE_BINDING_COUNT);
+      bindings[records::TRACE_NODES_BINDING] = &bvh.nodes;
+      bindings[records::TRACE_POINT_RADIUS_BINDING] = &bvh.pointRadius;
+      bindings[records::TRACE_SEGMENT_FIRST_POINT_BINDING] = &bvh.segmentFirstPoint;
+      bindings[records::TRACE_RAYS_BINDING] = &rayBuffer;
+      bindings[records::TRACE_HITS_BINDING] = &hitBuffer;
+      cmd.dispatch(kernel, bindings,
                    vk::pushConstants(push), vk::groupCountFor(count, kTraceLocalSize));
       cmd.timestamp("trace_rays");
     });

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "math/glsl_prelude.h"
 
 #include "geometry/gpu_lbvh.h"
 #include "geometry/lbvh.h"
@@ -22,28 +25,27 @@ namespace hairvk {
 
 inline constexpr uint32_t kNoSegment = 0xFFFFFFFFu;  // CURVE_NO_SEGMENT
 
-// std430 record of shaders/kernels/trace_rays.comp, 48 bytes. Hits have
-// tMin < t < tMax; a ray continuing from a hit passes the hit segment as
-// ignoreSegment (see bvh_traverse.glsl, "Continuing rays").
-struct TraceRay {
-  glm::vec3 origin;
-  float tMin = 0.0f;
-  glm::vec3 dir;  // unit length
-  float tMax = std::numeric_limits<float>::max();
-  uint32_t ignoreSegment = kNoSegment;
-  uint32_t reserved[3] = {0, 0, 0};
-};
-static_assert(sizeof(TraceRay) == 48, "TraceRay must match shaders/kernels/trace_rays.comp");
+// The trace kernel's records (shaders/kernels/trace_kernel_records.glsl),
+// compiled as C++.
+namespace records {
+using namespace ::hairvk::glsl;
+#include "kernels/trace_kernel_records.glsl"
+}  // namespace records
 
-// std430 record, 16 bytes; segment = kNoSegment (and t = FLT_MAX) for a miss.
-struct TraceHit {
-  float t;
-  uint32_t segment;
-  float u;  // along the segment (curve)
-  float h;  // across the fibre, [-1, 1]
+// A ray as the trace kernel reads it: by default the whole line ahead of
+// its origin, leaving no segment.
+struct TraceRay : records::TraceRayRecord {
+  TraceRay() : TraceRayRecord{glm::vec3(0.0f), 0.0f, glm::vec3(0.0f), std::numeric_limits<float>::max(), kNoSegment, {}} {}
+};
+static_assert(sizeof(TraceRay) == 48 && offsetof(TraceRay, dir) == 16 && offsetof(TraceRay, ignoreSegment) == 32,
+              "TraceRay must be the std430 TraceRayRecord");
+
+// A hit as the trace kernel writes it; segment = kNoSegment (and t =
+// FLT_MAX) for a miss.
+struct TraceHit : records::TraceHitRecord {
   bool hit() const { return segment != kNoSegment; }
 };
-static_assert(sizeof(TraceHit) == 16, "TraceHit must match shaders/kernels/trace_rays.comp");
+static_assert(sizeof(TraceHit) == 16, "TraceHit must be the std430 TraceHitRecord");
 
 enum class TraceMode {
   ClosestHit,

@@ -84,26 +84,15 @@ std::vector<BsdfResult> probeBsdfCpu(std::span<const BsdfQuery> queries, ProbeMo
 
 namespace {
 
-// std430 records of shaders/kernels/bsdf_probe.comp.
-struct BsdfQueryRecord {
-  float h, betaM, betaN, alpha, eta, betaR;
-  float sigmaA[3];
-  float wo[3];
-  float wi[3];
-  float u[4];
-  int32_t explicitLobes;
-};
+// The probe kernel's records (shaders/kernels/bsdf_probe_records.glsl),
+// compiled as C++.
+namespace probe_kernel {
+using namespace ::hairvk::glsl;
+#include "kernels/bsdf_probe_records.glsl"
+}  // namespace probe_kernel
+using namespace probe_kernel;
 static_assert(sizeof(BsdfQueryRecord) == 80);
 static_assert(BsdfQuery{}.explicitLobes == f32::HAIR_DEFAULT_EXPLICIT_LOBES);
-
-struct BsdfResultRecord {
-  float f[3];
-  float pdf;
-  float wi[3];
-  float weight[3];
-  float lobe;
-  float pad;
-};
 static_assert(sizeof(BsdfResultRecord) == 48);
 
 BsdfQueryRecord toRecord(const BsdfQuery& q) {
@@ -140,8 +129,10 @@ constexpr uint32_t kProbeLocalSize = 64;
 
 std::vector<BsdfResult> probeBsdfGpu(vk::Context& context, std::span<const BsdfQuery> queries, ProbeMode mode,
                                      GpuProbeTiming* timing) {
-  vk::Kernel kernel(context, "bsdf_probe", embeddedShader("bsdf_probe"), 2, sizeof(uint32_t),
-                    {{0, kProbeLocalSize}, {1, mode == ProbeMode::Sample ? 1u : 0u}});
+  vk::Kernel kernel(context, "bsdf_probe", embeddedShader("bsdf_probe"), BSDF_PROBE_BINDING_COUNT,
+                    sizeof(BsdfProbePushRecord),
+                    {{BSDF_PROBE_LOCAL_SIZE_ID, kProbeLocalSize},
+                     {BSDF_PROBE_SAMPLE_MODE_ID, mode == ProbeMode::Sample ? 1u : 0u}});
   // Batches fit one storage-buffer range and one dispatch's workgroup count.
   uint64_t byRange = context.limits().maxStorageBufferRange / sizeof(BsdfQueryRecord);
   uint64_t byGroups = uint64_t(context.limits().maxComputeWorkGroupCount[0]) * kProbeLocalSize;
@@ -158,7 +149,11 @@ std::vector<BsdfResult> probeBsdfGpu(vk::Context& context, std::span<const BsdfQ
     for (uint32_t i = 0; i < count; ++i) records[i] = toRecord(queries[begin + i]);
     in.upload(records);
     vk::StageTimings stages = context.run([&](vk::CommandList& cmd) {
-      cmd.dispatch(kernel, {&in, &out}, vk::pushConstants(count), vk::groupCountFor(count, kProbeLocalSize));
+      std::vector<const vk::Buffer*> bindings(BSDF_PROBE_BINDING_COUNT);
+      bindings[BSDF_PROBE_QUERIES_BINDING] = &in;
+      bindings[BSDF_PROBE_RESULTS_BINDING] = &out;
+      cmd.dispatch(kernel, bindings, vk::pushConstants(BsdfProbePushRecord{count}),
+                   vk::groupCountFor(count, kProbeLocalSize));
       cmd.timestamp("bsdf_probe");
     });
     if (timing)

@@ -1,35 +1,18 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Evaluates or samples the hair BSDF for a batch of queries (hairvk bsdf,
-// tests, bench bsdf). Record layouts mirror host/shading/bsdf_probe.h.
+// tests, bench bsdf). Records, ids and bindings: bsdf_probe_records.glsl.
 
 #include "common/glsl_prelude.glsl"
 #include "shared_math.glsl"
+#include "kernels/bsdf_probe_records.glsl"
 
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const bool SAMPLE_MODE = false;  // sample wi from u instead of evaluating wi
+layout(local_size_x_id = BSDF_PROBE_LOCAL_SIZE_ID) in;
+layout(constant_id = BSDF_PROBE_SAMPLE_MODE_ID) const bool SAMPLE_MODE = false;  // sample wi from u instead of evaluating wi
 
-struct BsdfQueryRecord {
-    float h, betaM, betaN, alpha, eta, betaR;
-    float sigmaA[3];
-    float wo[3];
-    float wi[3];
-    float u[4];
-    int explicitLobes;
-};
-
-struct BsdfResultRecord {
-    float f[3];
-    float pdf;
-    float wi[3];
-    float weight[3];
-    float lobe;
-    float pad;
-};
-
-layout(std430, set = 0, binding = 0) readonly buffer Queries { BsdfQueryRecord queries[]; };
-layout(std430, set = 0, binding = 1) writeonly buffer Results { BsdfResultRecord results[]; };
-layout(push_constant) uniform Push { uint count; } push;
+layout(std430, binding = BSDF_PROBE_QUERIES_BINDING) readonly buffer Queries { BsdfQueryRecord queries[]; };
+layout(std430, binding = BSDF_PROBE_RESULTS_BINDING) writeonly buffer Results { BsdfResultRecord results[]; };
+layout(push_constant) uniform BsdfProbePush { BsdfProbePushRecord push; };
 
 void main() {
     uint i = gl_GlobalInvocationID.x;

@@ -2,57 +2,39 @@
 #extension GL_GOOGLE_include_directive : require
 // One traversal per ray through the shared BVH traversal
 // (bvh_traverse.glsl): the closest hit, or with TRACE_ANY_HIT any hit (the
-// first found, not necessarily the closest: shadow rays). Records as in
-// host/geometry/trace.h.
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const bool TRACE_ANY_HIT = false;
+// first found, not necessarily the closest: shadow rays). Records, ids and
+// bindings: trace_kernel_records.glsl.
+#include "kernels/trace_kernel_records.glsl"
+
+layout(local_size_x_id = TRACE_LOCAL_SIZE_ID) in;
+layout(constant_id = TRACE_ANY_HIT_ID) const bool TRACE_ANY_HIT = false;
 // The BVH's leaves (bvh_traverse.glsl "Curve modes") and, for cubic
 // curves, their flattening (CubicFlattening); constants, so the mode branch
 // folds away.
-layout(constant_id = 2) const uint CURVE_MODE = 0u;
-layout(constant_id = 3) const uint FLATTENING_MAX_DEPTH = 5u;
-layout(constant_id = 4) const float FLATTENING_TOLERANCE = 0.0625;
+layout(constant_id = TRACE_CURVE_MODE_ID) const uint CURVE_MODE = 0u;
+layout(constant_id = TRACE_FLATTENING_MAX_DEPTH_ID) const uint FLATTENING_MAX_DEPTH = 5u;
+layout(constant_id = TRACE_FLATTENING_TOLERANCE_ID) const float FLATTENING_TOLERANCE = 0.0625;
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
-#define BVH_NODES_BINDING 0
-#define SEGMENT_POINTS_BINDING 1
-#define SEGMENT_FIRST_POINT_BINDING 2
+#define BVH_NODES_BINDING TRACE_NODES_BINDING
+#define SEGMENT_POINTS_BINDING TRACE_POINT_RADIUS_BINDING
+#define SEGMENT_FIRST_POINT_BINDING TRACE_SEGMENT_FIRST_POINT_BINDING
 #include "kernels/bvh_kernel_buffers.glsl"
 
-struct TraceRayRecord {
-  vec3 origin;
-  float tMin;
-  vec3 dir;  // unit length
-  float tMax;
-  uint ignoreSegment;  // CURVE_NO_SEGMENT, or the segment the ray leaves
-  uint reserved[3];
-};
-
-struct TraceHitRecord {
-  float t;
-  uint segment;  // CURVE_NO_SEGMENT for a miss
-  float u;
-  float h;
-};
-
-layout(std430, binding = 3) readonly buffer Rays { TraceRayRecord rays[]; };
-layout(std430, binding = 4) writeonly buffer Hits { TraceHitRecord hits[]; };
-layout(push_constant) uniform Push {
-  uint rayCount;
-  uint nodeCount;
-  uint segmentCount;
-};
+layout(std430, binding = TRACE_RAYS_BINDING) readonly buffer Rays { TraceRayRecord rays[]; };
+layout(std430, binding = TRACE_HITS_BINDING) writeonly buffer Hits { TraceHitRecord hits[]; };
+layout(push_constant) uniform TracePush { TracePushRecord push; };
 
 void main() {
   uint index = gl_GlobalInvocationID.x;
-  if (index >= rayCount) {
+  if (index >= push.rayCount) {
     return;
   }
   BvhView view;
-  view.nodeCount = nodeCount;
-  view.segmentCount = segmentCount;
+  view.nodeCount = push.nodeCount;
+  view.segmentCount = push.segmentCount;
   view.curveMode = CURVE_MODE;
   view.cubicMaxDepth = FLATTENING_MAX_DEPTH;
   view.cubicTolerance = FLATTENING_TOLERANCE;
