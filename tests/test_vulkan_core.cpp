@@ -5,9 +5,11 @@
 #include <array>
 #include <bit>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -295,6 +297,18 @@ TEST(VulkanCore, GroupCountRoundsUp) {
   EXPECT_EQ(groupCountFor(64, 64), 1u);
   EXPECT_EQ(groupCountFor(65, 64), 2u);
   EXPECT_EQ(groupCountFor(0xffffffffu, 64), 0x4000000u);
+}
+
+TEST(VulkanCore, BuffersAtBindingsPlacesEachAtItsBindingAndRefusesGapsAndRepeats) {
+  // Only addresses are placed; nothing is dereferenced.
+  const Buffer* a = reinterpret_cast<const Buffer*>(uintptr_t(0x10));
+  const Buffer* b = reinterpret_cast<const Buffer*>(uintptr_t(0x20));
+  const Buffer* c = reinterpret_cast<const Buffer*>(uintptr_t(0x30));
+  EXPECT_EQ(buffersAtBindings(3, {{2, c}, {0, a}, {1, b}}), (std::vector<const Buffer*>{a, b, c}));
+  EXPECT_THROW(buffersAtBindings(3, {{0, a}, {2, c}}), std::logic_error);          // binding 1 left out
+  EXPECT_THROW(buffersAtBindings(2, {{0, a}, {0, b}}), std::logic_error);          // binding 0 twice
+  EXPECT_THROW(buffersAtBindings(2, {{0, a}, {2, b}}), std::logic_error);          // out of range
+  EXPECT_THROW(buffersAtBindings(2, {{0, a}, {1, nullptr}}), std::logic_error);    // no buffer
 }
 
 // Not a VulkanTest: this context is meant to collect a message.

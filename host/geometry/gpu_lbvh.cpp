@@ -14,6 +14,13 @@
 namespace hairvk {
 namespace {
 
+// The build kernels' ids and bindings (shaders/kernels/lbvh_kernel_records.glsl).
+namespace lbvh_kernel {
+using namespace ::hairvk::glsl;
+#include "kernels/lbvh_kernel_records.glsl"
+}  // namespace lbvh_kernel
+using namespace lbvh_kernel;
+
 // Invocations per workgroup of the one-invocation-per-element passes.
 constexpr uint32_t kElementLocalSize = 256;
 // A radix-sort block is one workgroup of RADIX_BUCKETS invocations, each
@@ -95,7 +102,7 @@ BuildScratch buildScratch(uint64_t segments, vk::ModelArrays arrays) {
 // A pass over model arrays, built for `arrays`.
 vk::Kernel elementKernel(vk::Context& ctx, const char* stem, vk::ModelArrays arrays, uint32_t bufferCount,
                          const vk::Specialization& more = {}) {
-  vk::Specialization specialization{{0, kElementLocalSize}};
+  vk::Specialization specialization{{LBVH_LOCAL_SIZE_ID, kElementLocalSize}};
   specialization.insert(specialization.end(), more.begin(), more.end());
   return vk::Kernel(ctx, stem, embeddedShader(vk::kernelVariant(stem, arrays)), bufferCount, sizeof(uint32_t),
                     specialization, arrays);
@@ -109,11 +116,11 @@ class RadixSorter {
   RadixSorter(vk::Context& ctx, uint32_t count)
       : count_(count),
         blocks_(groupsFor(ctx, count, kRadixBlockSize, "radix sort")),
-        histogram_(ctx, "lbvh_radix_histogram", embeddedShader("lbvh_radix_histogram"), 2, sizeof(RadixPassPush),
-                   {{0, kRadixItemsPerInvocation}}),
-        scan_(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t)),
-        scatter_(ctx, "lbvh_radix_scatter", embeddedShader("lbvh_radix_scatter"), 5, sizeof(RadixPassPush),
-                 {{0, kRadixItemsPerInvocation}}),
+        histogram_(ctx, "lbvh_radix_histogram", embeddedShader("lbvh_radix_histogram"), HISTOGRAM_BINDING_COUNT,
+                   sizeof(RadixPassPush), {{RADIX_ITEMS_PER_INVOCATION_ID, kRadixItemsPerInvocation}}),
+        scan_(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), SCAN_BINDING_COUNT, sizeof(uint32_t)),
+        scatter_(ctx, "lbvh_radix_scatter", embeddedShader("lbvh_radix_scatter"), SCATTER_BINDING_COUNT,
+                 sizeof(RadixPassPush), {{RADIX_ITEMS_PER_INVOCATION_ID, kRadixItemsPerInvocation}}),
         keysScratch_(deviceBuffer(ctx, radixScratch(count).keys)),
         valuesScratch_(deviceBuffer(ctx, radixScratch(count).values)),
         digitOffsets_(deviceBuffer(ctx, radixScratch(count).digitOffsets)) {}
@@ -126,11 +133,20 @@ class RadixSorter {
       const vk::Buffer* keysFrom = keysIn[pass % 2];
       const vk::Buffer* valuesFrom = valuesIn[pass % 2];
       const RadixPassPush push{count_, pass};
-      cmd.dispatch(histogram_, {keysFrom, &digitOffsets_}, vk::pushConstants(push), blocks_);
+      cmd.dispatch(histogram_,
+                   vk::buffersAtBindings(HISTOGRAM_BINDING_COUNT, {{HISTOGRAM_KEYS_BINDING, keysFrom},
+                                                                   {HISTOGRAM_DIGIT_COUNTS_BINDING, &digitOffsets_}}),
+                   vk::pushConstants(push), blocks_);
       cmd.barrier();
-      cmd.dispatch(scan_, {&digitOffsets_}, vk::pushConstants(entries), 1);
+      cmd.dispatch(scan_, vk::buffersAtBindings(SCAN_BINDING_COUNT, {{SCAN_VALUES_BINDING, &digitOffsets_}}),
+                   vk::pushConstants(entries), 1);
       cmd.barrier();
-      cmd.dispatch(scatter_, {keysFrom, valuesFrom, &digitOffsets_, keysIn[1 - pass % 2], valuesIn[1 - pass % 2]},
+      cmd.dispatch(scatter_,
+                   vk::buffersAtBindings(SCATTER_BINDING_COUNT, {{SCATTER_KEYS_IN_BINDING, keysFrom},
+                                                                 {SCATTER_VALUES_IN_BINDING, valuesFrom},
+                                                                 {SCATTER_DIGIT_OFFSETS_BINDING, &digitOffsets_},
+                                                                 {SCATTER_KEYS_OUT_BINDING, keysIn[1 - pass % 2]},
+                                                                 {SCATTER_VALUES_OUT_BINDING, valuesIn[1 - pass % 2]}}),
                    vk::pushConstants(push), blocks_);
       cmd.barrier();
     }
@@ -250,17 +266,19 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
 
   const uint32_t binaryNodeCount = count - 1;
   const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
-  const vk::Kernel bounds = elementKernel(ctx, "lbvh_segment_bounds", arrays, 4, {{1, curveMode}});
-  const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", arrays, 4);
-  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", arrays, 3);
-  const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", arrays, 3);
-  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", arrays, 4);
-  const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", arrays, 4);
-  const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", arrays, 3);
+  const vk::Kernel bounds =
+      elementKernel(ctx, "lbvh_segment_bounds", arrays, BOUNDS_BINDING_COUNT, {{LBVH_CURVE_MODE_ID, curveMode}});
+  const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", arrays, MORTON_BINDING_COUNT);
+  const vk::Kernel hierarchy = elementKernel(ctx, "lbvh_hierarchy", arrays, HIERARCHY_BINDING_COUNT);
+  const vk::Kernel nodeLevels = elementKernel(ctx, "lbvh_node_levels", arrays, LEVELS_BINDING_COUNT);
+  const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", arrays, BOXES_BINDING_COUNT);
+  const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", arrays, MARKS_BINDING_COUNT);
+  const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", arrays, WIDE_BINDING_COUNT);
   // The marks' exclusive scan; the sort's one-workgroup scan serves, as
   // its chunks stay short enough (a few thousand entries per invocation
   // for 4M segments).
-  const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), 1, sizeof(uint32_t));
+  const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), SCAN_BINDING_COUNT,
+                        sizeof(uint32_t));
   const RadixSorter sorter(ctx, count);
 
   const BuildScratch scratch = buildScratch(count, arrays);
@@ -278,43 +296,70 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   levels.upload(rootLevelRecords());
   levelNodes.upload(std::array<uint32_t, 1>{0});
 
+  // The per-level passes' buffers, the same for every level.
+  const auto levelsBindings = vk::buffersAtBindings(LEVELS_BINDING_COUNT, {{LEVELS_BINARY_NODES_BINDING, &binaryNodes},
+                                                                           {LEVELS_LEVELS_BINDING, &levels},
+                                                                           {LEVELS_LEVEL_NODES_BINDING, &levelNodes}});
+  const auto boxesBindings = vk::buffersAtBindings(BOXES_BINDING_COUNT, {{BOXES_SEGMENT_BOXES_BINDING, &segmentBoxes},
+                                                                         {BOXES_BINARY_NODES_BINDING, &binaryNodes},
+                                                                         {BOXES_LEVELS_BINDING, &levels},
+                                                                         {BOXES_LEVEL_NODES_BINDING, &levelNodes}});
+  const auto marksBindings = vk::buffersAtBindings(MARKS_BINDING_COUNT, {{MARKS_BINARY_NODES_BINDING, &binaryNodes},
+                                                                         {MARKS_LEVELS_BINDING, &levels},
+                                                                         {MARKS_LEVEL_NODES_BINDING, &levelNodes},
+                                                                         {MARKS_WIDE_INDEX_BINDING, &wideIndex}});
   vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
     cmd.fill(binaryNodes, 0);  // reserved words stay 0, as in buildLbvh
     cmd.fill(wideIndex, 0);
     cmd.barrier();
     const auto push = vk::pushConstants(count);
-    cmd.dispatch(bounds, {&points, &firstPoints, &segmentBoxes, &centroidBounds}, push, segmentGroups);
+    cmd.dispatch(bounds,
+                 vk::buffersAtBindings(BOUNDS_BINDING_COUNT, {{BOUNDS_POINTS_BINDING, &points},
+                                                              {BOUNDS_FIRST_POINTS_BINDING, &firstPoints},
+                                                              {BOUNDS_SEGMENT_BOXES_BINDING, &segmentBoxes},
+                                                              {BOUNDS_CENTROID_BOUNDS_BINDING, &centroidBounds}}),
+                 push, segmentGroups);
     cmd.barrier();
     cmd.timestamp("segment bounds");
-    cmd.dispatch(morton, {&segmentBoxes, &centroidBounds, &keys, &sortedSegments}, push, segmentGroups);
+    cmd.dispatch(morton,
+                 vk::buffersAtBindings(MORTON_BINDING_COUNT, {{MORTON_SEGMENT_BOXES_BINDING, &segmentBoxes},
+                                                              {MORTON_CENTROID_BOUNDS_BINDING, &centroidBounds},
+                                                              {MORTON_KEYS_BINDING, &keys},
+                                                              {MORTON_SEGMENTS_BINDING, &sortedSegments}}),
+                 push, segmentGroups);
     cmd.barrier();
     cmd.timestamp("morton codes");
     sorter.record(cmd, keys, sortedSegments);
     cmd.timestamp("radix sort");
-    cmd.dispatch(hierarchy, {&keys, &sortedSegments, &binaryNodes}, push, segmentGroups);
+    cmd.dispatch(hierarchy,
+                 vk::buffersAtBindings(HIERARCHY_BINDING_COUNT, {{HIERARCHY_KEYS_BINDING, &keys},
+                                                                 {HIERARCHY_SEGMENTS_BINDING, &sortedSegments},
+                                                                 {HIERARCHY_BINARY_NODES_BINDING, &binaryNodes}}),
+                 push, segmentGroups);
     cmd.barrier();
     cmd.timestamp("karras hierarchy");
     // A dispatch per possible level, those below the tree's depth empty: the
     // depth is known only on the device, and an empty dispatch costs little.
     // The deepest level's nodes have only leaves, so none lists below it.
     for (uint32_t level = 0; level + 1 < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
-      cmd.dispatchIndirect(nodeLevels, {&binaryNodes, &levels, &levelNodes}, vk::pushConstants(level), levels,
+      cmd.dispatchIndirect(nodeLevels, levelsBindings, vk::pushConstants(level), levels,
                            level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("node levels");
     for (uint32_t level = f32::BVH_MAX_INTERNAL_LEVELS; level-- > 0;) {
-      cmd.dispatchIndirect(nodeBoxes, {&segmentBoxes, &binaryNodes, &levels, &levelNodes}, vk::pushConstants(level),
-                           levels, level * sizeof(BvhLevelRecord));
+      cmd.dispatchIndirect(nodeBoxes, boxesBindings, vk::pushConstants(level), levels,
+                           level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
     cmd.timestamp("bottom-up boxes");
     for (uint32_t level = 0; level < f32::BVH_MAX_INTERNAL_LEVELS; ++level) {
-      cmd.dispatchIndirect(wideMarks, {&binaryNodes, &levels, &levelNodes, &wideIndex}, vk::pushConstants(level),
-                           levels, level * sizeof(BvhLevelRecord));
+      cmd.dispatchIndirect(wideMarks, marksBindings, vk::pushConstants(level), levels,
+                           level * sizeof(BvhLevelRecord));
       cmd.barrier();
     }
-    cmd.dispatch(scan, {&wideIndex}, vk::pushConstants(binaryNodeCount + 1), 1);
+    cmd.dispatch(scan, vk::buffersAtBindings(SCAN_BINDING_COUNT, {{SCAN_VALUES_BINDING, &wideIndex}}),
+                 vk::pushConstants(binaryNodeCount + 1), 1);
     cmd.barrier();
     cmd.timestamp("wide-node marks");
   });
@@ -323,7 +368,11 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount, arrays).nodes,
                                   lbvhNodeUsage(arrays, reads));
   const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
-    cmd.dispatch(wideNodes, {&binaryNodes, &wideIndex, &nodes}, vk::pushConstants(binaryNodeCount),
+    cmd.dispatch(wideNodes,
+                 vk::buffersAtBindings(WIDE_BINDING_COUNT, {{WIDE_BINARY_NODES_BINDING, &binaryNodes},
+                                                            {WIDE_WIDE_INDEX_BINDING, &wideIndex},
+                                                            {WIDE_NODES_BINDING, &nodes}}),
+                 vk::pushConstants(binaryNodeCount),
                  groupsFor(ctx, binaryNodeCount, kElementLocalSize, "wide nodes"));
     cmd.barrier();
     cmd.timestamp("wide nodes");

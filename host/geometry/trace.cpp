@@ -47,12 +47,12 @@ std::vector<TraceHit> traceOnGpu(vk::Context& ctx, const GpuBvh& bvh, std::span<
     rayBuffer.upload(rays.data() + begin, count * sizeof(TraceRay));
     const records::TracePushRecord push{count, bvh.nodeCount, bvh.segmentCount};
     const vk::StageTimings stages = ctx.run([&](vk::CommandList& cmd) {
-      std::vector<const vk::Buffer*> bindings(records::TRACE_BINDING_COUNT);
-      bindings[records::TRACE_NODES_BINDING] = &bvh.nodes;
-      bindings[records::TRACE_POINT_RADIUS_BINDING] = &bvh.pointRadius;
-      bindings[records::TRACE_SEGMENT_FIRST_POINT_BINDING] = &bvh.segmentFirstPoint;
-      bindings[records::TRACE_RAYS_BINDING] = &rayBuffer;
-      bindings[records::TRACE_HITS_BINDING] = &hitBuffer;
+      const auto bindings = vk::buffersAtBindings(records::TRACE_BINDING_COUNT,
+                                                  {{records::TRACE_NODES_BINDING, &bvh.nodes},
+                                                   {records::TRACE_POINT_RADIUS_BINDING, &bvh.pointRadius},
+                                                   {records::TRACE_SEGMENT_FIRST_POINT_BINDING, &bvh.segmentFirstPoint},
+                                                   {records::TRACE_RAYS_BINDING, &rayBuffer},
+                                                   {records::TRACE_HITS_BINDING, &hitBuffer}});
       cmd.dispatch(kernel, bindings,
                    vk::pushConstants(push), vk::groupCountFor(count, kTraceLocalSize));
       cmd.timestamp("trace_rays");

@@ -149,9 +149,8 @@ std::vector<BsdfResult> probeBsdfGpu(vk::Context& context, std::span<const BsdfQ
     for (uint32_t i = 0; i < count; ++i) records[i] = toRecord(queries[begin + i]);
     in.upload(records);
     vk::StageTimings stages = context.run([&](vk::CommandList& cmd) {
-      std::vector<const vk::Buffer*> bindings(BSDF_PROBE_BINDING_COUNT);
-      bindings[BSDF_PROBE_QUERIES_BINDING] = &in;
-      bindings[BSDF_PROBE_RESULTS_BINDING] = &out;
+      const auto bindings = vk::buffersAtBindings(
+          BSDF_PROBE_BINDING_COUNT, {{BSDF_PROBE_QUERIES_BINDING, &in}, {BSDF_PROBE_RESULTS_BINDING, &out}});
       cmd.dispatch(kernel, bindings, vk::pushConstants(BsdfProbePushRecord{count}),
                    vk::groupCountFor(count, kProbeLocalSize));
       cmd.timestamp("bsdf_probe");

@@ -104,4 +104,19 @@ Kernel::Kernel(Context& ctx, std::string name, std::span<const uint32_t> spirv,
   ctx.setObjectName(VK_OBJECT_TYPE_PIPELINE, uint64_t(pipeline), name_);
 }
 
+std::vector<const Buffer*> buffersAtBindings(uint32_t bindingCount,
+                                             std::initializer_list<std::pair<uint32_t, const Buffer*>> bound) {
+  std::vector<const Buffer*> buffers(bindingCount, nullptr);
+  for (const auto& [binding, buffer] : bound) {
+    if (binding >= bindingCount || buffers[binding] || !buffer)
+      throw std::logic_error("buffersAtBindings: binding " + std::to_string(binding) + " of " +
+                             std::to_string(bindingCount) + " out of range, given twice or without a buffer");
+    buffers[binding] = buffer;
+  }
+  for (uint32_t binding = 0; binding < bindingCount; ++binding)
+    if (!buffers[binding])
+      throw std::logic_error("buffersAtBindings: binding " + std::to_string(binding) + " has no buffer");
+  return buffers;
+}
+
 }  // namespace hairvk::vk

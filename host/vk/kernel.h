@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <string_view>
@@ -73,5 +74,12 @@ class Kernel {
   DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout> layout_;
   DeviceHandle<VkPipeline, vkDestroyPipeline> pipeline_;
 };
+
+class Buffer;
+// A dispatch's buffers in binding order, each placed at the binding the
+// kernel's records name (shaders/kernels/*_records.glsl); throws
+// std::logic_error for a binding out of range, given twice or left out.
+std::vector<const Buffer*> buffersAtBindings(uint32_t bindingCount,
+                                             std::initializer_list<std::pair<uint32_t, const Buffer*>> bound);
 
 }  // namespace hairvk::vk

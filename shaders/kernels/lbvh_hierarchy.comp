@@ -1,18 +1,19 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH pass 4 (shaders/geometry/bvh_build.glsl): the children of each internal node
 // (karrasInternalNode over the sorted keys), with leaves renamed from sorted
 // positions to segment indices, and every internal child's parent link.
-layout(local_size_x_id = 0) in;
+layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #include "kernels/bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 0) readonly buffer SortedKeys { uint sortedKeys[]; };
-layout(std430, binding = 1) readonly buffer SortedSegments { uint sortedSegments[]; };
-MODEL_ARRAY(2, , BvhBinaryNodeRecord, nodes)
+layout(std430, binding = HIERARCHY_KEYS_BINDING) readonly buffer SortedKeys { uint sortedKeys[]; };
+layout(std430, binding = HIERARCHY_SEGMENTS_BINDING) readonly buffer SortedSegments { uint sortedSegments[]; };
+MODEL_ARRAY(HIERARCHY_BINARY_NODES_BINDING, , BvhBinaryNodeRecord, nodes)
 layout(push_constant) uniform Push { uint segmentCount; };
 
 uint sortedKeyAt(SortedKeysView keys, uint index) {

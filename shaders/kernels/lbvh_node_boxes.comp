@@ -1,22 +1,23 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH pass 5b (shaders/geometry/bvh_build.glsl): boxes bottom-up, one dispatch per
 // level from the deepest to the root, over the level's nodes as
 // lbvh_node_levels.comp listed them. A node's internal children are one
 // level deeper, so their boxes were written by the previous dispatch and the
 // barrier between dispatches makes them visible: no in-shader fences, and
 // the same code on every device.
-layout(local_size_x_id = 0) in;
+layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #include "kernels/bvh_kernel_buffers.glsl"
 
-MODEL_ARRAY(0, readonly, SegmentBoxRecord, segmentBoxes)
-MODEL_ARRAY(1, , BvhBinaryNodeRecord, nodes)
-layout(std430, binding = 2) readonly buffer Levels { BvhLevelRecord levels[]; };
-layout(std430, binding = 3) readonly buffer LevelNodes { uint levelNodes[]; };
+MODEL_ARRAY(BOXES_SEGMENT_BOXES_BINDING, readonly, SegmentBoxRecord, segmentBoxes)
+MODEL_ARRAY(BOXES_BINARY_NODES_BINDING, , BvhBinaryNodeRecord, nodes)
+layout(std430, binding = BOXES_LEVELS_BINDING) readonly buffer Levels { BvhLevelRecord levels[]; };
+layout(std430, binding = BOXES_LEVEL_NODES_BINDING) readonly buffer LevelNodes { uint levelNodes[]; };
 layout(push_constant) uniform Push { uint level; };
 
 // The box of a child as its parent stores it.

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH pass 5a (shaders/geometry/bvh_build.glsl): sorts the internal nodes by depth
 // for the bottom-up box pass, one dispatch per level from the root down.
 // The dispatch of level `level` appends the internal children of that
@@ -7,17 +8,17 @@
 // + 1's indirect dispatch. Each dispatch only reads what earlier dispatches
 // wrote, so the barriers between dispatches order everything: no in-shader
 // fences, and the same code on every device.
-layout(local_size_x_id = 0) in;
+layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
 #include "kernels/bvh_kernel_buffers.glsl"
 
-MODEL_ARRAY(0, readonly, BvhBinaryNodeRecord, nodes)
+MODEL_ARRAY(LEVELS_BINARY_NODES_BINDING, readonly, BvhBinaryNodeRecord, nodes)
 // Level 0 holds the root; the others start with no nodes and no groups.
-layout(std430, binding = 1) buffer Levels { BvhLevelRecord levels[]; };
-layout(std430, binding = 2) buffer LevelNodes { uint levelNodes[]; };
+layout(std430, binding = LEVELS_LEVELS_BINDING) buffer Levels { BvhLevelRecord levels[]; };
+layout(std430, binding = LEVELS_LEVEL_NODES_BINDING) buffer LevelNodes { uint levelNodes[]; };
 layout(push_constant) uniform Push { uint level; };
 
 void appendChild(uint child, uint nextFirstSlot) {

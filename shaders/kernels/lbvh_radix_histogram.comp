@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH sort, pass a (shaders/geometry/bvh_build.glsl): how many keys of each block
 // have each digit. One workgroup per block of RADIX_BUCKETS *
 // RADIX_ITEMS_PER_INVOCATION keys; counts are stored digit-major,
@@ -10,10 +11,10 @@
 #include "shared_geometry.glsl"
 
 layout(local_size_x = RADIX_BUCKETS) in;
-layout(constant_id = 0) const uint RADIX_ITEMS_PER_INVOCATION = 16u;
+layout(constant_id = RADIX_ITEMS_PER_INVOCATION_ID) const uint RADIX_ITEMS_PER_INVOCATION = 16u;
 
-layout(std430, binding = 0) readonly buffer Keys { uint keys[]; };
-layout(std430, binding = 1) writeonly buffer BlockDigitCounts { uint blockDigitCounts[]; };
+layout(std430, binding = HISTOGRAM_KEYS_BINDING) readonly buffer Keys { uint keys[]; };
+layout(std430, binding = HISTOGRAM_DIGIT_COUNTS_BINDING) writeonly buffer BlockDigitCounts { uint blockDigitCounts[]; };
 layout(push_constant) uniform Push {
   uint keyCount;
   uint radixPass;

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH sort, pass b (shaders/geometry/bvh_build.glsl): exclusive prefix sum of the
 // (digit, block) counts, in place, by one workgroup: each invocation sums a
 // contiguous chunk, the workgroup scans the chunk sums, and each invocation
@@ -11,7 +12,7 @@ layout(local_size_x = SCAN_WORKGROUP_SIZE) in;
 #define WORKGROUP_SCAN_SIZE SCAN_WORKGROUP_SIZE
 #include "common/workgroup_scan.glsl"
 
-layout(std430, binding = 0) buffer BlockDigitCounts { uint blockDigitCounts[]; };
+layout(std430, binding = SCAN_VALUES_BINDING) buffer BlockDigitCounts { uint blockDigitCounts[]; };
 layout(push_constant) uniform Push { uint entryCount; };
 
 void main() {

@@ -1,5 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH sort, pass c (shaders/geometry/bvh_build.glsl): each block writes its keys
 // and values, in their order, from its scanned offset for their digit.
 // Stable ranks within the block come from sorting the block by digit in
@@ -13,15 +14,15 @@
 #include "shared_geometry.glsl"
 
 layout(local_size_x = RADIX_BUCKETS) in;
-layout(constant_id = 0) const uint RADIX_ITEMS_PER_INVOCATION = 16u;
+layout(constant_id = RADIX_ITEMS_PER_INVOCATION_ID) const uint RADIX_ITEMS_PER_INVOCATION = 16u;
 #define WORKGROUP_SCAN_SIZE RADIX_BUCKETS
 #include "common/workgroup_scan.glsl"
 
-layout(std430, binding = 0) readonly buffer KeysIn { uint keysIn[]; };
-layout(std430, binding = 1) readonly buffer ValuesIn { uint valuesIn[]; };
-layout(std430, binding = 2) readonly buffer DigitOffsets { uint digitOffsets[]; };
-layout(std430, binding = 3) writeonly buffer KeysOut { uint keysOut[]; };
-layout(std430, binding = 4) writeonly buffer ValuesOut { uint valuesOut[]; };
+layout(std430, binding = SCATTER_KEYS_IN_BINDING) readonly buffer KeysIn { uint keysIn[]; };
+layout(std430, binding = SCATTER_VALUES_IN_BINDING) readonly buffer ValuesIn { uint valuesIn[]; };
+layout(std430, binding = SCATTER_DIGIT_OFFSETS_BINDING) readonly buffer DigitOffsets { uint digitOffsets[]; };
+layout(std430, binding = SCATTER_KEYS_OUT_BINDING) writeonly buffer KeysOut { uint keysOut[]; };
+layout(std430, binding = SCATTER_VALUES_OUT_BINDING) writeonly buffer ValuesOut { uint valuesOut[]; };
 layout(push_constant) uniform Push {
   uint keyCount;
   uint radixPass;

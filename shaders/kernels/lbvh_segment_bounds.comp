@@ -1,25 +1,26 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 #extension GL_KHR_shader_subgroup_arithmetic : require
 // LBVH pass 1 (shaders/geometry/bvh_build.glsl): each segment's box (linear segment
 // or cubic curve, by CURVE_MODE: bvhPrimitiveBounds), and the box of
 // the boxes' centres reduced per subgroup, then per workgroup in shared
 // memory, then across workgroups with atomics on order-preserving uints
 // (min and max are exact, so the result does not depend on the order).
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint CURVE_MODE = 0u;  // BVH_CURVE_LINEAR / BVH_CURVE_CUBIC
+layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
+layout(constant_id = LBVH_CURVE_MODE_ID) const uint CURVE_MODE = 0u;  // BVH_CURVE_LINEAR / BVH_CURVE_CUBIC
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
-#define SEGMENT_POINTS_BINDING 0
-#define SEGMENT_FIRST_POINT_BINDING 1
+#define SEGMENT_POINTS_BINDING BOUNDS_POINTS_BINDING
+#define SEGMENT_FIRST_POINT_BINDING BOUNDS_FIRST_POINTS_BINDING
 #include "kernels/bvh_kernel_buffers.glsl"
 
-MODEL_ARRAY(2, writeonly, SegmentBoxRecord, segmentBoxes)
+MODEL_ARRAY(BOUNDS_SEGMENT_BOXES_BINDING, writeonly, SegmentBoxRecord, segmentBoxes)
 // Ordered uints (bvh_kernel_buffers.glsl): lo.xyz then hi.xyz; the host
 // sets them to the identities of min and max.
-layout(std430, binding = 3) buffer CentroidBounds { uint centroidBounds[6]; };
+layout(std430, binding = BOUNDS_CENTROID_BOUNDS_BINDING) buffer CentroidBounds { uint centroidBounds[6]; };
 layout(push_constant) uniform Push { uint segmentCount; };
 
 shared uint groupCentroidBounds[6];

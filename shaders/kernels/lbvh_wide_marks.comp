@@ -1,22 +1,23 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#include "kernels/lbvh_kernel_records.glsl"
 // LBVH pass 6a (shaders/geometry/bvh_build.glsl): marks the binary nodes that
 // become wide nodes, one dispatch per level from the root down, over the
 // level's nodes as lbvh_node_levels.comp listed them. A marked node's
 // internal wide children lie deeper, so they are marked before their level
 // is dispatched; the barriers between dispatches order the writes.
-layout(local_size_x_id = 0) in;
+layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 
 #include "common/glsl_prelude.glsl"
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_geometry.glsl"
-#define BVH_BINARY_NODES_BINDING 0
+#define BVH_BINARY_NODES_BINDING MARKS_BINARY_NODES_BINDING
 #include "kernels/bvh_kernel_buffers.glsl"
 
-layout(std430, binding = 1) readonly buffer Levels { BvhLevelRecord levels[]; };
-layout(std430, binding = 2) readonly buffer LevelNodes { uint levelNodes[]; };
+layout(std430, binding = MARKS_LEVELS_BINDING) readonly buffer Levels { BvhLevelRecord levels[]; };
+layout(std430, binding = MARKS_LEVEL_NODES_BINDING) readonly buffer LevelNodes { uint levelNodes[]; };
 // 1 for a wide node, by binary node; 0 before the pass.
-layout(std430, binding = 3) buffer WideMarks { uint wideMarks[]; };
+layout(std430, binding = MARKS_WIDE_INDEX_BINDING) buffer WideMarks { uint wideMarks[]; };
 layout(push_constant) uniform Push { uint level; };
 
 void main() {
