@@ -12,6 +12,7 @@
 #include "fuzz/hair_file_bytes.h"
 #include "math/shader_math.h"
 #include "io/hair_file.h"
+#include "geometry/generators.h"
 #include "geometry/lbvh.h"
 
 namespace hairvk {
@@ -28,7 +29,7 @@ struct HairFileSpec : test::HairFileContents {
   std::size_t extraBytes = 0;
 };
 
-std::string writeHairFile(const std::string& name, const HairFileSpec& spec) {
+std::string writeSpecFile(const std::string& name, const HairFileSpec& spec) {
   std::string bytes = test::hairFileBytes(spec);
   std::memcpy(bytes.data(), spec.magic, 4);
   bytes.resize(bytes.size() - spec.truncateBy + spec.extraBytes, '\0');
@@ -45,7 +46,7 @@ HairFileSpec fullSpec() {
 }
 
 void expectLoadError(const std::string& name, const HairFileSpec& spec, const std::string& problem) {
-  const std::string path = writeHairFile(name, spec);
+  const std::string path = writeSpecFile(name, spec);
   try {
     loadHairFile(path);
     ADD_FAILURE() << "no error for " << name;
@@ -57,7 +58,7 @@ void expectLoadError(const std::string& name, const HairFileSpec& spec, const st
 }
 
 TEST(HairFile, RoundTripEveryArray) {
-  const std::string path = writeHairFile("full", fullSpec());
+  const std::string path = writeSpecFile("full", fullSpec());
   const HairModel model = loadHairFile(path);
   std::filesystem::remove(path);
   ASSERT_EQ(model.strandCount(), 2u);
@@ -72,6 +73,41 @@ TEST(HairFile, RoundTripEveryArray) {
   EXPECT_NEAR(glm::length(model.strandColor[1] - glm::vec3(0.3f, 0.4f, 0.5f)), 0.0f, 1e-6f);
 }
 
+// A model written by writeHairFile reads back as it was: a generated fur
+// ball, with strand colours on every other run.
+TEST(HairFile, WrittenModelReadsBack) {
+  HairGeneratorParams params;
+  params.strandCount = 50;
+  params.pointsPerStrand = 9;
+  HairModel model = generateFurBall(params);
+  for (bool colours : {false, true}) {
+    if (colours)
+      for (size_t strand = 0; strand < model.strandCount(); ++strand)
+        model.strandColor.push_back(glm::vec3(0.25f, 0.5f, float(strand) / 64));
+    const std::string path = (std::filesystem::temp_directory_path() / "hairvk_test_written.hair").string();
+    writeHairFile(path, model);
+    const HairModel back = loadHairFile(path);
+    std::filesystem::remove(path);
+    EXPECT_EQ(back.strandFirstPoint, model.strandFirstPoint);
+    EXPECT_EQ(back.points, model.points);
+    EXPECT_EQ(back.radii, model.radii);
+    EXPECT_EQ(back.strandColor, model.strandColor);
+  }
+}
+
+TEST(HairFile, StrandTooLongForTheFormatIsRefused) {
+  HairModel model;
+  model.points.assign(70000, glm::vec3(0));
+  model.radii.assign(70000, 0.01f);
+  model.strandFirstPoint = {0, 70000};
+  try {
+    hairFileContentsOf(model);
+    ADD_FAILURE() << "a strand of 70,000 points was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("strand 0 has 70000 points"), std::string::npos) << e.what();
+  }
+}
+
 // Without the optional arrays: default segments and thickness, no colour.
 TEST(HairFile, DefaultsWithoutOptionalArrays) {
   HairFileSpec spec;
@@ -80,7 +116,7 @@ TEST(HairFile, DefaultsWithoutOptionalArrays) {
   spec.arrays = 0x2;
   spec.defaultSegments = 1;
   spec.points = {0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0};
-  const std::string path = writeHairFile("defaults", spec);
+  const std::string path = writeSpecFile("defaults", spec);
   const HairModel model = loadHairFile(path);
   std::filesystem::remove(path);
   EXPECT_EQ(model.strandFirstPoint, (std::vector<uint32_t>{0, 2, 4}));
@@ -94,7 +130,7 @@ TEST(HairFile, DegenerateButLegalLoadsAndTracesWithoutNaN) {
   HairFileSpec spec = fullSpec();
   spec.points = {0, 0, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0, 3, 0, 0};
   spec.thickness = {0.2f, 0.0f, 0.2f, 0.0f, 0.0f};
-  const std::string path = writeHairFile("degenerate", spec);
+  const std::string path = writeSpecFile("degenerate", spec);
   const HairModel model = loadHairFile(path);
   std::filesystem::remove(path);
   const SegmentBuffers buffers = makeSegmentBuffers(model);

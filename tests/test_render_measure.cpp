@@ -6,9 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "geometry/trace.h"
 #include "render/cpu_renderer.h"
+#include "render/cycles_peer.h"
 #include "render/render_measure.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
@@ -53,6 +58,43 @@ TEST(HairPixels, AreThoseWhoseCentreRayMeetsHairBeforeAnythingElse) {
 // bounding sphere of the hair as linear segments (the numbers `hairvk bench
 // trace MODEL --curve linear` prints), 30 degrees, z up.
 class BenchScenes : public ::testing::TestWithParam<const char*> {};
+
+TEST(SeedNoise, IsThePerPixelSpreadAcrossSeedsOverTheMaskedPixels) {
+  // Pixel 0: renders 1 and 3 (variance 2 in every channel); pixel 1 left
+  // out; pixel 2: 5, 5 and 5 in red only (variance 0).
+  auto image = [](float a, float b) {
+    RgbImage i;
+    i.width = 3;
+    i.height = 1;
+    i.pixels = {glm::vec3(a), glm::vec3(100), glm::vec3(b, 5, 5)};
+    return i;
+  };
+  const std::vector<bool> mask = {true, false, true};
+  EXPECT_DOUBLE_EQ(seedNoiseRmse({image(1, 5), image(3, 5)}, mask), std::sqrt((2.0 * 3 + 0) / 6));
+  EXPECT_THROW(seedNoiseRmse({image(1, 5)}, mask), std::invalid_argument);
+  RgbImage smaller = image(1, 5);
+  smaller.pixels.pop_back();
+  EXPECT_THROW(seedNoiseRmse({image(1, 5), smaller}, mask), std::invalid_argument);
+}
+
+// The times bench render reads from Blender 3.4's log (the lines as it
+// prints them, trimmed).
+TEST(CyclesLog, SamplingIsFromTheFirstSampleToTheEndAndRenderIsTheTotal) {
+  const std::string log =
+      "Fra:1 Mem:9.21M (Peak 9.21M) | Time:00:00.20 | Mem:0.01M, Peak:0.01M | Scene, ViewLayer | Updating Scene BVH\n"
+      "Fra:1 Mem:9.72M (Peak 9.97M) | Time:00:00.21 | Mem:0.80M, Peak:0.80M | Scene, ViewLayer | Sample 0/8\n"
+      "Fra:1 Mem:9.76M (Peak 9.97M) | Time:00:00.22 | Remaining:00:00.06 | Mem:0.83M | Scene, ViewLayer | Sample 1/8\n"
+      "Fra:1 Mem:9.80M (Peak 9.97M) | Time:01:02.37 | Mem:0.83M, Peak:0.83M | Scene, ViewLayer | Sample 8/8\n"
+      "Fra:1 Mem:9.80M (Peak 9.97M) | Time:01:02.37 | Mem:0.83M, Peak:0.83M | Scene, ViewLayer | Finished\n"
+      "Saved: '/tmp/out.exr'\n"
+      " Time: 01:02.38 (Saving: 00:00.00)\n";
+  const std::optional<CyclesLogTimes> times = cyclesLogTimes(log);
+  ASSERT_TRUE(times);
+  EXPECT_NEAR(times->samplingSeconds, 62.37 - 0.21, 1e-9);
+  EXPECT_NEAR(times->renderSeconds, 62.38, 1e-9);
+  EXPECT_FALSE(cyclesLogTimes("Fra:1 | Time:00:00.20 | Synchronizing\n Time: 00:00.38 (Saving: 00:00.00)\n"));
+  EXPECT_FALSE(cyclesLogTimes(""));
+}
 
 TEST_P(BenchScenes, CamerasFrameTheModelsBoundingSphereFromMinusY) {
   const char* name = GetParam();

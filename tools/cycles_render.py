@@ -18,9 +18,11 @@ takes hairvk's default. Generated hair (`generator`) is refused: write it to
 a `.hair` file first.
 
 Conventions that make the two renderers see the same scene:
-- Film: box pixel filter one pixel wide (hairvk jitters uniformly over the
-  pixel), Standard view transform, no clamping, no glossy filter, caustics
-  on, light sampling threshold 0: nothing hairvk does not do either.
+- Film: the scene's pixel filter (`film.filter`: box, gaussian or
+  blackman-harris and its width in pixels; hairvk's default, as Cycles',
+  Blackman-Harris 1.5 px) as Cycles' filter of that name and width,
+  Standard view transform, no clamping, no glossy filter, caustics on,
+  light sampling threshold 0: nothing hairvk does not do either.
 - Bounces: max_depth D (scattering events) as D - 1 of Cycles' bounces (it
   counts those after the first hit) for every kind; Russian roulette from
   rr_start as Cycles' min bounces ("min_light_bounces"); `--max-depth` is
@@ -318,6 +320,20 @@ def add_lights(lights, scene_dir):
         bpy.context.scene.collection.objects.link(obj)
 
 
+def pixel_filter(film):
+    """Cycles' filter type and width for the scene's film.filter (a name, or
+    {"type", "width"}), with hairvk's defaults."""
+    desc = film.get("filter", "blackman-harris")
+    name = desc if isinstance(desc, str) else desc.get("type")
+    types = {"box": "BOX", "gaussian": "GAUSSIAN", "blackman-harris": "BLACKMAN_HARRIS"}
+    if name not in types:
+        fail("film.filter: unknown pixel filter " + repr(name))
+    width = 1.0 if name == "box" else 1.5
+    if isinstance(desc, dict) and "width" in desc:
+        width = float(desc["width"])
+    return types[name], width
+
+
 def configure_cycles(scene_desc, args, width, height):
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
@@ -329,8 +345,7 @@ def configure_cycles(scene_desc, args, width, height):
     cycles.seed = args.seed if args.seed is not None else film.get("seed", 1)
     cycles.use_adaptive_sampling = False
     cycles.use_denoising = False
-    cycles.pixel_filter_type = "BOX"
-    cycles.filter_width = 1.0
+    cycles.pixel_filter_type, cycles.filter_width = pixel_filter(film)
     depth = args.max_depth if args.max_depth is not None else integrator.get("max_depth", 64)
     if depth < 1:
         fail("max_depth 0 (emitters only) has no Cycles counterpart")

@@ -1,14 +1,15 @@
 // hairvk bench render: each scene rendered on a Vulkan device by the GPU
 // wavefront renderer and on the CPU reference, as one table of paths and
 // rays per second and the device's time per kernel; with --time-to-error,
-// instead, each renderer's error over the hair pixels against a high-spp
-// reference times the square root of its sampling time, beside Cycles'
-// figures (docs/performance.md).
+// instead, each renderer's noise over the hair pixels (from renders with
+// several seeds) times the square root of its sampling time, beside
+// Blender Cycles rendering the same scene in the same run when it is
+// installed (docs/performance.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "cmd/commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
+#include "render/cycles_peer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
@@ -125,27 +127,21 @@ void printSpecializationTable(const std::vector<SpecializationRow>& rows) {
                 r.generalSeconds / r.specializedSeconds);
 }
 
-// Blender 3.4 Cycles on the CPU (Principled Hair, Chiang; 32 bounces,
-// 256x256) on the scenes of scenes/bench, as the performance issue reports
-// them for this machine kind: camera samples per second, and RMSE over the
-// hair pixels x sqrt(render seconds) against its own 1024-spp image.
-struct PeerFigures {
-  double samplesPerSecond;
-  double timeToError;
-};
-const std::map<std::string, PeerFigures> kCyclesFigures{
-    {"furball_peer", {0.22e6, 0.22}},
-    {"straight_peer", {0.24e6, 0.24}},
-};
-
+// One renderer on one scene: its renders with each seed, measured alike.
 struct TimeToErrorRow {
   std::string scene;
-  Engine engine;
+  std::string renderer;
   uint32_t spp;
-  Measured measured;
-  double rmse;
+  uint32_t width, height;
+  size_t seeds;
+  double samplingSeconds;  // mean per render
+  double setupSeconds;     // mean per render
   size_t hairPixels;
+  double noise;                      // seedNoiseRmse over the hair pixels
+  std::optional<double> rmseVsReference;  // hairvk's first seed against its reference, with --reference-spp
 };
+
+double timeToError(const TimeToErrorRow& r) { return r.noise * std::sqrt(r.samplingSeconds); }
 
 // The CPU double reference at `referenceSpp` (seed 0x5EF0, as tradeoff's),
 // read from `cacheDir` when an earlier run left it there (the file name
@@ -186,51 +182,74 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   return image;
 }
 
-void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, Resolution resolution, uint32_t referenceSpp) {
-  std::printf("time to error, %ux%u, reference CPU double at %u spp\n\n", resolution.width, resolution.height,
-              referenceSpp);
-  std::printf("| %-14s | %-9s | %5s | %10s | %7s | %16s | %9s | %11s | %11s | %10s | %14s | %9s | %11s |\n", "scene",
-              "renderer", "spp", "sampling s", "setup s", "camera samples/s", "Cycles", "ours/Cycles", "hair pixels",
-              "RMSE hair", "RMSE x sqrt(s)", "Cycles", "ours/Cycles");
-  std::printf("|----------------|-----------|-------|------------|---------|------------------|-----------|"
-              "-------------|-------------|------------|----------------|-----------|-------------|\n");
+void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, uint32_t referenceSpp) {
+  std::printf("time to error: noise over the hair pixels from renders with different seeds%s\n\n",
+              referenceSpp ? (", and hairvk's RMSE against its CPU double reference at " + std::to_string(referenceSpp) +
+                              " spp").c_str()
+                           : "");
+  std::printf("| %-14s | %-9s | %9s | %5s | %5s | %10s | %7s | %16s | %11s | %10s | %14s | %13s | %15s | %11s |\n",
+              "scene", "renderer", "size", "spp", "seeds", "sampling s", "setup s", "camera samples/s", "hair pixels",
+              "noise RMSE", "noise x sqrt(s)", "noise / Cycles", "time to error / Cycles", "RMSE vs ref");
+  std::printf("|----------------|-----------|-----------|-------|-------|------------|---------|------------------|"
+              "-------------|------------|-----------------|----------------|------------------------|-------------|\n");
   for (const TimeToErrorRow& r : rows) {
-    const double pixels = double(r.measured.film.width) * r.measured.film.height;
-    const double samplesPerSecond = pixels * r.spp / r.measured.seconds;
-    const double timeToError = r.rmse * std::sqrt(r.measured.seconds);
-    const auto peer = kCyclesFigures.find(r.scene);
-    char cycles[4][32] = {"-", "-", "-", "-"};
-    if (peer != kCyclesFigures.end()) {
-      std::snprintf(cycles[0], 32, "%.3f M", peer->second.samplesPerSecond * 1e-6);
-      std::snprintf(cycles[1], 32, "%.3fx", samplesPerSecond / peer->second.samplesPerSecond);
-      std::snprintf(cycles[2], 32, "%.3f", peer->second.timeToError);
-      std::snprintf(cycles[3], 32, "%.3fx", timeToError / peer->second.timeToError);
+    const auto cycles = std::find_if(rows.begin(), rows.end(), [&](const TimeToErrorRow& other) {
+      return other.scene == r.scene && other.renderer == "cycles";
+    });
+    char ratios[2][32] = {"-", "-"}, reference[32] = "-", size[32];
+    if (cycles != rows.end() && r.renderer != "cycles") {
+      std::snprintf(ratios[0], 32, "%.3fx", r.noise / cycles->noise);
+      std::snprintf(ratios[1], 32, "%.3fx", timeToError(r) / timeToError(*cycles));
     }
-    std::printf("| %-14s | %-9s | %5u | %10.3f | %7.2f | %14.3f M | %9s | %11s | %11zu | %10.4f | %14.4f | %9s | %11s |\n",
-                r.scene.c_str(), engineName(r.engine), r.spp, r.measured.seconds, r.measured.setupSeconds,
-                samplesPerSecond * 1e-6, cycles[0], cycles[1], r.hairPixels, r.rmse, timeToError, cycles[2], cycles[3]);
+    if (r.rmseVsReference) std::snprintf(reference, 32, "%.4f", *r.rmseVsReference);
+    std::snprintf(size, 32, "%ux%u", r.width, r.height);
+    const double samplesPerSecond = double(r.width) * r.height * r.spp / r.samplingSeconds;
+    std::printf("| %-14s | %-9s | %9s | %5u | %5zu | %10.3f | %7.2f | %14.3f M | %11zu | %10.4f | %15.4f | %14s | %22s | %11s |\n",
+                r.scene.c_str(), r.renderer.c_str(), size, r.spp, r.seeds, r.samplingSeconds, r.setupSeconds,
+                samplesPerSecond * 1e-6, r.hairPixels, r.noise, timeToError(r), ratios[0], ratios[1], reference);
   }
-  std::printf("\nsampling s: sampling alone, wall clock (GPU: timeSampling, after a warm-up sample); setup s: records, "
-              "BVH and on the GPU its upload and pipelines, not counted.\ncamera samples/s: width x height x spp over "
-              "sampling s (ours/Cycles >= 1 is faster).\nhair pixels: those whose camera ray through the pixel centre "
-              "meets hair first. RMSE hair: over their RGB channels, against the reference.\nRMSE x sqrt(s): "
-              "time to error, the same at any spp for an unbiased renderer (ours/Cycles <= 1 meets the target); "
-              "one seed, so a few percent of noise.\nCycles: Blender 3.4 on this machine kind (the performance "
-              "issue), for the scenes of scenes/bench.\n");
+  std::printf("\nsampling s, setup s: the mean per render, wall clock. hairvk: sampling alone (GPU: timeSampling, after "
+              "a warm-up sample); setup, the records, BVH and on the GPU its upload and pipelines. Cycles (Blender, "
+              "tools/cycles_render.py, all cores): from its first sample to its last, as its log times them; setup, "
+              "the rest of its render (scene sync, BVH), without Blender's start.\ncamera samples/s: width x height x "
+              "spp over sampling s.\nhair pixels: those whose camera ray through the pixel centre meets hair first "
+              "(hairvk's geometry, the same mask for every renderer).\nnoise RMSE: the root of the per-pixel variance "
+              "across the seeds' renders, over the hair pixels' RGB channels: one render's noise, bias left out, "
+              "measured the same way for both renderers.\nnoise x sqrt(s): time to error, the same at any spp for an "
+              "unbiased renderer; / Cycles <= 1 meets the target.\n");
+}
+
+// Which Blender renders the Cycles rows: `--cycles auto` (the default) the
+// one on PATH if any, `off` none, anything else the executable it names.
+std::optional<std::string> cyclesBlender(const Options& options) {
+  const std::string choice = options.get("--cycles", "auto");
+  if (choice == "off") return std::nullopt;
+  if (choice == "auto") {
+    std::optional<std::string> blender = blenderOnPath();
+    if (!blender) std::fprintf(stderr, "bench render: blender is not on PATH: no Cycles rows (apt-get install blender)\n");
+    return blender;
+  }
+  if (!fs::is_regular_file(choice))
+    throw InputError("bench render: --cycles = '" + choice + "' is neither auto, off nor a Blender executable");
+  return choice;
 }
 
 int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths) {
   const Resolution resolution = options.resolution("--res", {256, 256});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
-  const uint32_t referenceSpp = uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24));
+  const uint32_t seedCount = uint32_t(options.unsignedValue("--seeds", 4, 2, 64));
+  const uint32_t referenceSpp =
+      options.has("--reference-spp") ? uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24)) : 0;
   const std::string cacheDir = options.get("--reference-dir", "");
   if (!cacheDir.empty()) {
+    if (!referenceSpp) throw InputError("bench render: --reference-dir goes with --reference-spp");
     std::error_code error;
     fs::create_directories(cacheDir, error);
     if (!fs::is_directory(cacheDir))
       throw InputError("bench render: --reference-dir: " + cacheDir + " is not a directory that can be made" +
                        (error ? " (" + error.message() + ")" : ""));
   }
+  const std::optional<std::string> blender = cyclesBlender(options);
   vk::ContextOptions contextOptions;
   contextOptions.deviceSelector = options.get("--device", "");
   vk::Context context(contextOptions);
@@ -240,17 +259,37 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
     const std::string name = path.stem().string();
-    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir);
+    std::vector<uint32_t> seeds;
+    for (uint32_t k = 0; k < seedCount; ++k) seeds.push_back(scene.film.seed + k);
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
+    const std::optional<RgbImage> reference =
+        referenceSpp ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir)) : std::nullopt;
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
-      std::fprintf(stderr, "bench render: %s: %s, %u spp\n", name.c_str(), engineName(engine), spp);
-      Measured measured = measureRender(scene, engine, spp, scene.film.seed, &context);
-      const double rmse = rmseOver(measured.film.mean(), reference, hair);
-      rows.push_back({name, engine, spp, std::move(measured), rmse, hairPixels});
+      TimeToErrorRow row{name, engineName(engine), spp, resolution.width, resolution.height, seeds.size(), 0, 0,
+                         hairPixels, 0, std::nullopt};
+      std::vector<RgbImage> renders;
+      for (uint32_t seed : seeds) {
+        std::fprintf(stderr, "bench render: %s: %s, %u spp, seed %u\n", name.c_str(), engineName(engine), spp, seed);
+        const Measured measured = measureRender(scene, engine, spp, seed, &context);
+        row.samplingSeconds += measured.seconds / double(seeds.size());
+        row.setupSeconds += measured.setupSeconds / double(seeds.size());
+        renders.push_back(measured.film.mean());
+      }
+      row.noise = seedNoiseRmse(renders, hair);
+      if (reference) row.rmseVsReference = rmseOver(renders.front(), *reference, hair);
+      rows.push_back(std::move(row));
+    }
+    if (blender) {
+      std::fprintf(stderr, "bench render: %s: Cycles, %u spp, %u seeds\n", name.c_str(), spp, seedCount);
+      const CyclesRenders cycles =
+          renderInCycles(scene, spp, seeds, *blender, options.get("--cycles-script", "tools/cycles_render.py"));
+      rows.push_back({name, "cycles", spp, resolution.width, resolution.height, seeds.size(), cycles.samplingSeconds,
+                      cycles.renderSeconds - cycles.samplingSeconds, hairPixels, seedNoiseRmse(cycles.images, hair),
+                      std::nullopt});
     }
   }
-  printTimeToErrorTable(rows, resolution, referenceSpp);
+  printTimeToErrorTable(rows, referenceSpp);
   return exitStatusAfterValidation(context, 0);
 }
 
@@ -258,10 +297,12 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
 
 int runBenchRenderCommand(const Args& args) {
   const Options options("bench render", args,
-                        {"--res", "--spp", "--device", "--scene", "--scenes", "--reference-spp", "--reference-dir"},
+                        {"--res", "--spp", "--device", "--scene", "--scenes", "--reference-spp", "--reference-dir",
+                         "--seeds", "--cycles", "--cycles-script"},
                         {"--time-to-error"});
-  if (!options.has("--time-to-error") && (options.has("--reference-spp") || options.has("--reference-dir")))
-    throw InputError("bench render: --reference-spp and --reference-dir go with --time-to-error");
+  for (const char* flag : {"--reference-spp", "--reference-dir", "--seeds", "--cycles", "--cycles-script"})
+    if (!options.has("--time-to-error") && options.has(flag))
+      throw InputError(std::string("bench render: ") + flag + " goes with --time-to-error");
   const std::vector<fs::path> scenePaths = benchScenes(options);
   if (options.has("--time-to-error")) return runTimeToError(options, scenePaths);
   const Resolution resolution = options.resolution("--res", {128, 128});

@@ -9,6 +9,7 @@
 
 #include "errors.h"
 #include "io/input_file.h"
+#include "io/output_file.h"
 
 namespace hairvk {
 namespace {
@@ -177,6 +178,54 @@ HairModel parseHairFile(std::string_view bytes, const std::string& name) {
     }
   }
   return model;
+}
+
+namespace {
+
+template <typename T>
+void appendBytes(std::string& bytes, const std::vector<T>& values) {
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+}
+
+}  // namespace
+
+std::string hairFileBytes(const HairFileContents& c) {
+  std::string bytes = "HAIR";
+  appendBytes(bytes, std::vector<uint32_t>{c.strandCount, c.pointCount, c.arrays, c.defaultSegments});
+  appendBytes(bytes, std::vector<float>{c.defaultThickness, c.defaultTransparency, c.defaultColor[0],
+                                        c.defaultColor[1], c.defaultColor[2]});
+  bytes.resize(kHeaderBytes, '\0');  // the info text
+  appendBytes(bytes, c.segments);
+  appendBytes(bytes, c.points);
+  appendBytes(bytes, c.thickness);
+  appendBytes(bytes, c.transparency);
+  appendBytes(bytes, c.colors);
+  return bytes;
+}
+
+HairFileContents hairFileContentsOf(const HairModel& model) {
+  HairFileContents c;
+  c.strandCount = uint32_t(model.strandCount());
+  c.pointCount = uint32_t(model.points.size());
+  c.arrays = kHasSegments | kHasPoints | kHasThickness | (model.strandColor.empty() ? 0u : kHasColor);
+  for (std::size_t strand = 0; strand < model.strandCount(); ++strand) {
+    const uint32_t points = model.strandFirstPoint[strand + 1] - model.strandFirstPoint[strand];
+    if (points == 0 || points > 65536)
+      throw InputError("hair file: strand " + std::to_string(strand) + " has " + std::to_string(points) +
+                       " points; the .hair format stores 1 to 65,536 per strand");
+    c.segments.push_back(uint16_t(points - 1));
+  }
+  c.points.resize(3 * model.points.size());
+  std::memcpy(c.points.data(), model.points.data(), c.points.size() * sizeof(float));
+  for (float radius : model.radii) c.thickness.push_back(2.0f * radius);
+  for (std::size_t strand = 0; strand < model.strandColor.size(); ++strand)
+    for (uint32_t k = model.strandFirstPoint[strand]; k < model.strandFirstPoint[strand + 1]; ++k)
+      for (int channel = 0; channel < 3; ++channel) c.colors.push_back(model.strandColor[strand][channel]);
+  return c;
+}
+
+void writeHairFile(const std::string& path, const HairModel& model) {
+  writeFileAtomically(path, hairFileBytes(hairFileContentsOf(model)));
 }
 
 }  // namespace hairvk

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "render/gpu_renderer.h"
 #include "render/render_scene.h"
@@ -75,6 +77,27 @@ double rmseOver(const RgbImage& image, const RgbImage& reference, const std::vec
     if (!mask[i]) continue;
     const glm::dvec3 d = glm::dvec3(image.pixels[i]) - glm::dvec3(reference.pixels[i]);
     sum += glm::dot(d, d);
+    count += 3;
+  }
+  return count > 0 ? std::sqrt(sum / double(count)) : 0.0;
+}
+
+double seedNoiseRmse(const std::vector<RgbImage>& renders, const std::vector<bool>& mask) {
+  if (renders.size() < 2) throw std::invalid_argument("seedNoiseRmse: needs at least 2 renders");
+  for (const RgbImage& r : renders)
+    if (r.pixels.size() != mask.size())
+      throw std::invalid_argument("seedNoiseRmse: a render of " + std::to_string(r.pixels.size()) + " pixels for a mask of " +
+                                  std::to_string(mask.size()));
+  const double n = double(renders.size());
+  double sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    glm::dvec3 mean(0);
+    for (const RgbImage& r : renders) mean += glm::dvec3(r.pixels[i]) / n;
+    glm::dvec3 squares(0);
+    for (const RgbImage& r : renders) squares += (glm::dvec3(r.pixels[i]) - mean) * (glm::dvec3(r.pixels[i]) - mean);
+    sum += (squares.x + squares.y + squares.z) / (n - 1);
     count += 3;
   }
   return count > 0 ? std::sqrt(sum / double(count)) : 0.0;

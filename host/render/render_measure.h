@@ -45,4 +45,12 @@ double referenceNoise(const Film& reference);
 // selects (row-major, as the images), of the mean images.
 double rmseOver(const RgbImage& image, const RgbImage& reference, const std::vector<bool>& mask);
 
+// The noise of one render, from renders of one scene that differ only in
+// their seeds: the root of the per-pixel unbiased variance across them
+// (n - 1 in the denominator), averaged over the RGB channels of the pixels
+// `mask` selects. No reference is needed, so a renderer whose mean differs
+// (another renderer's physics) is measured the same way; bias is left out.
+// Throws std::invalid_argument for fewer than 2 renders or unequal sizes.
+double seedNoiseRmse(const std::vector<RgbImage>& renders, const std::vector<bool>& mask);
+
 }  // namespace hairvk

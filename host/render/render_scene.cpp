@@ -24,6 +24,8 @@ glm::vec3 transformPoint(const glm::dmat4& m, glm::dvec3 p) { return glm::vec3(m
 // Radii scale with the transform's mean linear scale, cbrt|det|.
 double radiusScaleOf(const glm::dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
 
+}  // namespace
+
 HairModel loadHairObject(const ObjectDesc& object) {
   if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
     PbrtCurves curves = loadPbrtCurves(object.file);
@@ -43,6 +45,8 @@ HairModel loadHairObject(const ObjectDesc& object) {
   }
   return {};
 }
+
+namespace {
 
 MaterialRecord materialRecord(const MaterialDesc& m) {
   MaterialRecord r{};

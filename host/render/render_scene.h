@@ -105,6 +105,10 @@ struct RenderScene {
 // for bad files.
 RenderGeometry buildRenderGeometry(const Scene& scene);
 
+// A hair object's strands as its file or generator gives them, in the
+// object's own space (before its transform and radius scale).
+HairModel loadHairObject(const ObjectDesc& object);
+
 // The shading of `scene` on `geometry` (built from a scene with the same
 // objects; std::invalid_argument otherwise). The environment map's tables
 // are taken from `previous` when it was built from the same map file, else

@@ -1,12 +1,14 @@
 # The renderer: the render scene built from a scene file, the shared path
 # tracer's C++ build, the CPU reference renderer, the GPU wavefront renderer
-# and its kernels, and the measurements bench render and tradeoff share.
+# and its kernels, the measurements bench render and tradeoff share, and
+# Blender Cycles run beside them.
 set(HAIRVK_RENDER_SOURCES
   host/render/render_scene.cpp
   host/render/film.cpp
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/render_measure.cpp
+  host/render/cycles_peer.cpp
 )
 set(HAIRVK_RENDER_KERNELS
   shaders/kernels/render_generate.comp
