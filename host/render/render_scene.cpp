@@ -36,6 +36,8 @@ auto loadNamedFile(const std::string& field, Load load) {
   }
 }
 
+}  // namespace
+
 HairModel loadHairObject(const ObjectDesc& object) {
   if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
     PbrtCurves curves = loadNamedFile(object.where + ".file", [&] { return loadPbrtCurves(object.file); });
@@ -55,6 +57,8 @@ HairModel loadHairObject(const ObjectDesc& object) {
   }
   return {};
 }
+
+namespace {
 
 MaterialRecord materialRecord(const MaterialDesc& m) {
   MaterialRecord r{};
