@@ -31,10 +31,15 @@ constexpr uint32_t kRenderLocalSize = 64;
 // Samples per pixel one chunk may hold: render_accumulate loops over them,
 // and lavapipe caps one invocation's loop iterations.
 constexpr uint32_t kMaxSamplesPerChunk = 64;
-// Bounce rounds recorded per submission: 3 timestamps each stay under a
-// command list's 256, and a chunk stops within this many empty rounds of
-// its last path.
-constexpr uint32_t kRoundsPerSubmission = 16;
+// Bounce rounds recorded per submission, at most: 3 timestamps each stay
+// under a command list's 256, and a chunk stops within this many empty
+// rounds of its last path.
+constexpr uint32_t kMostRoundsPerSubmission = 16;
+// Submissions are kept to about this long by halving or doubling their
+// rounds: far below the submit timeout (vk::kDefaultSubmitTimeout) on a
+// slow or shared device, where 16 rounds of a full pool can take minutes,
+// and short enough that Ctrl-C and the preview see progress.
+constexpr double kSubmissionTargetSeconds = 2.0;
 
 // The kernels' interface (shaders/kernels/render_kernel_records.glsl),
 // compiled as C++: bindings, specialization-constant ids, records.
@@ -383,6 +388,13 @@ struct GpuRenderer::State {
     std::vector<glm::vec4> sums, squaredDeviations;
   };
 
+  // After a submission of `submittedRounds` that took `seconds`.
+  void adaptRoundsPerSubmission(double seconds, uint32_t submittedRounds) {
+    if (seconds > kSubmissionTargetSeconds) roundsPerSubmission = std::max(1u, roundsPerSubmission / 2);
+    else if (seconds < kSubmissionTargetSeconds / 4 && submittedRounds == roundsPerSubmission)
+      roundsPerSubmission = std::min(kMostRoundsPerSubmission, roundsPerSubmission * 2);
+  }
+
   // One chunk: paths from generation to their end, then their sums.
   ChunkSums traceChunk(RenderPushRecord push) {
     const uint32_t paths = push.pixelCount * push.sampleCount;
@@ -392,8 +404,9 @@ struct GpuRenderer::State {
     initial[0].pathCount = paths;
     vk::Buffer& queues = buffer(RENDER_QUEUES_BINDING);
     queues.upload(initial);
-    for (uint32_t first = 0; first < rounds; first += kRoundsPerSubmission) {
-      const uint32_t end = std::min(rounds, first + kRoundsPerSubmission);
+    for (uint32_t first = 0, end = 0; first < rounds; first = end) {
+      end = std::min(rounds, first + roundsPerSubmission);
+      const auto submitted = std::chrono::steady_clock::now();
       noteTimings(ctx.run([&](vk::CommandList& cmd) {
         if (first == 0) {
           cmd.dispatch(generate, bindings, vk::pushConstants(push), vk::groupCountFor(paths, kRenderLocalSize));
@@ -413,6 +426,8 @@ struct GpuRenderer::State {
           cmd.timestamp("connect");
         }
       }));
+      adaptRoundsPerSubmission(std::chrono::duration<double>(std::chrono::steady_clock::now() - submitted).count(),
+                               end - first);
       if (queues.download<RenderQueueRecord>(1, end * sizeof(RenderQueueRecord))[0].pathCount == 0) break;
     }
     noteTimings(ctx.run([&](vk::CommandList& cmd) {
@@ -469,6 +484,7 @@ struct GpuRenderer::State {
   vk::StageTimings kernelMilliseconds;
   double longestDispatchMs = 0;
   uint32_t largestChunkPaths = 0;
+  uint32_t roundsPerSubmission = kMostRoundsPerSubmission;  // adaptRoundsPerSubmission
 };
 
 GpuRenderer::GpuRenderer(vk::Context& ctx, const RenderScene& scene, const CameraDesc& camera,
