@@ -19,6 +19,7 @@ add_library(hairvk_fuzz_loaders STATIC
   host/geometry/cubic_curves.cpp
   host/io/obj_file.cpp
   host/io/image_io.cpp
+  host/io/hdr_file.cpp
   host/io/scene.cpp
   host/shading/hair_params.cpp
   host/io/output_file.cpp
@@ -29,7 +30,7 @@ target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HA
 target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
 target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)
 
-foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves)
+foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves)
   add_executable(${target} tests/fuzz/${target}.cpp)
   target_link_libraries(${target} PRIVATE hairvk_fuzz_loaders)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -37,8 +38,8 @@ endforeach()
 target_compile_definitions(fuzz_scene PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
 # Seed corpora, one directory per target under corpus/: the project's own
-# scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair
-# and EXR files written by make_fuzz_seeds.
+# scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair,
+# EXR and HDR files written by make_fuzz_seeds.
 add_executable(make_fuzz_seeds tests/fuzz/make_fuzz_seeds.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE hairvk_fuzz_loaders)
 set(HAIRVK_FUZZ_CORPUS "${PROJECT_BINARY_DIR}/corpus")
@@ -52,4 +53,5 @@ add_custom_target(fuzz_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_PBRT_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
   COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
+          "${HAIRVK_FUZZ_CORPUS}/fuzz_hdr_file"
   COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

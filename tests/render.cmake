@@ -42,3 +42,6 @@ add_test(NAME test_farm_scripts
 # and filter.
 hairvk_add_gtest(test_sampler test_sampler.cpp)
 target_compile_definitions(test_sampler PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Environment maps: Radiance .hdr files, rotated maps (lookups, sampling, CPU and GPU).
+hairvk_add_gtest(test_environment_map test_environment_map.cpp)
+target_compile_definitions(test_environment_map PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -193,6 +193,7 @@ TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
   f64::Light light;
   light.type = f64::LIGHT_ENVIRONMENT_MAP;
   light.radiance = glm::dvec3(1);
+  light.mapRotation = glm::dvec4(0, 0, 0, 1);
 
   double exactPower = 0;  // sum of green * the texel's solid angle
   for (uint32_t y = 0; y < image.height; ++y)
@@ -205,10 +206,10 @@ TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
     const glm::dvec4 u(f64::uniform4(glm::uvec4(i, 1, 2, 3)));
     const f64::LightSample s = f64::sampleEnvironmentMap(view, light, glm::dvec3(u));
     ASSERT_GT(s.pdf, 0);
-    ASSERT_NEAR(f64::environmentMapPdf(view, s.wi) / s.pdf, 1, 1e-6) << i;
+    ASSERT_NEAR(f64::environmentMapPdf(view, light, s.wi) / s.pdf, 1, 1e-6) << i;
     ASSERT_EQ(f64::sceneLightRadianceAtInfinity(view, light, s.wi), s.radiance) << i;
     estimatedPower += s.radiance.y / s.pdf / n;
-    pdfIntegral += f64::environmentMapPdf(view, f64::sampleUniformSphere(glm::dvec2(u.w, u.x))) * 4 * M_PI / n;
+    pdfIntegral += f64::environmentMapPdf(view, light, f64::sampleUniformSphere(glm::dvec2(u.w, u.x))) * 4 * M_PI / n;
   }
   EXPECT_NEAR(pdfIntegral, 1, 0.02);
   EXPECT_NEAR(estimatedPower / exactPower, 1, 0.01);

@@ -29,8 +29,11 @@ Conventions that make the two renderers see the same scene:
   `linear` as poly curves (Blender 3.4 renders both as Catmull-Rom).
 - A sphere light of radius r and radiance L is a point light of that radius
   with power 4 pi^2 r^2 L, which Cycles spreads as that radiance.
-- Environment maps are refused for now (their orientation is not matched
-  yet); constant environments carry over.
+- Environment maps (EXR or Radiance HDR) are a Background of an
+  Environment Texture (closest texel, as hairvk's are constant) whose
+  lookup a Mapping node rotates so that Cycles finds the texel hairvk does
+  (HAIRVK_MAP_TO_CYCLES_MAP and the light's rotation_deg / transform);
+  constant environments carry over as they are.
 
 Axes: the scene is carried over as it is (x, y, z unchanged); hairvk scenes
 have no fixed up axis.
@@ -274,6 +277,51 @@ def add_camera(desc, width, height):
     scene.render.resolution_percentage = 100
 
 
+# hairvk looks a world direction up in its map's frame (the inverse of the
+# light's rotation), then at column atan2(z, x) / 2 pi with +y up; Cycles
+# looks a direction (a, b, c) up with +z up and the centre column at +x.
+# (x, y, z) -> (-x, z, y), a rotation, takes hairvk's map frame to the one
+# where Cycles finds the same texel (docs/scene-format.md, "Environment
+# maps and Blender").
+HAIRVK_MAP_TO_CYCLES_MAP = ((-1, 0, 0), (0, 0, 1), (0, 1, 0))
+
+
+def environment_map_rotation(light):
+    """The light's rotation (map directions to world ones) as hairvk reads it."""
+    if "rotation_deg" in light:
+        return mathutils.Matrix.Rotation(math.radians(light["rotation_deg"]), 3, "Y")
+    if "transform" in light:
+        t = light["transform"]
+        flat = [x for row in t for x in row] if isinstance(t[0], list) else list(t)
+        side = 3 if len(flat) == 9 else 4
+        return mathutils.Matrix([flat[r * side:r * side + 3] for r in range(3)])
+    return mathutils.Matrix.Identity(3)
+
+
+def add_environment_map(light, nodes, links, background, scene_dir):
+    texture = nodes.new("ShaderNodeTexEnvironment")
+    texture.image = bpy.data.images.load(os.path.join(scene_dir, light["map"]))
+    texture.image.colorspace_settings.name = "Linear"
+    texture.interpolation = "Closest"  # hairvk's texels are constant
+    texture.projection = "EQUIRECTANGULAR"
+    coordinates = nodes.new("ShaderNodeTexCoord")
+    mapping = nodes.new("ShaderNodeMapping")
+    mapping.vector_type = "VECTOR"
+    lookup = mathutils.Matrix(HAIRVK_MAP_TO_CYCLES_MAP) @ environment_map_rotation(light).transposed()
+    mapping.inputs["Rotation"].default_value = lookup.to_euler("XYZ")
+    links.new(coordinates.outputs["Generated"], mapping.inputs["Vector"])
+    links.new(mapping.outputs["Vector"], texture.inputs["Vector"])
+    scale = light.get("scale", 1)
+    scale = [scale] * 3 if isinstance(scale, (int, float)) else scale
+    multiply = nodes.new("ShaderNodeMixRGB")
+    multiply.blend_type = "MULTIPLY"
+    multiply.inputs["Fac"].default_value = 1
+    multiply.inputs["Color2"].default_value = (scale[0], scale[1], scale[2], 1)
+    links.new(texture.outputs["Color"], multiply.inputs["Color1"])
+    links.new(multiply.outputs["Color"], background.inputs["Color"])
+    background.inputs["Strength"].default_value = 1.0
+
+
 def add_lights(lights, scene_dir):
     world = bpy.data.worlds.new("world")
     world.use_nodes = True
@@ -308,7 +356,8 @@ def add_lights(lights, scene_dir):
             obj.location = light["center"]
         elif kind == "environment":
             if "map" in light:
-                fail("lights[%d]: environment maps are not carried over (their orientation is not yet matched)" % i)
+                add_environment_map(light, nodes, links, background, scene_dir)
+                continue
             r = light["radiance"]
             background.inputs["Color"].default_value = (r[0], r[1], r[2], 1)
             background.inputs["Strength"].default_value = 1.0

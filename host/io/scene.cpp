@@ -239,6 +239,41 @@ std::string resolveFile(const Field& f, const fs::path& sceneDir) {
   return p.string();
 }
 
+// An environment map's "transform": a rotation matrix, row-major, as 9 or
+// 16 numbers or as 3 or 4 rows (a 4x4's translation is ignored: the map is
+// at infinity). Scales, shears, reflections and projections are refused.
+glm::dmat3 readEnvironmentRotation(const Field& f) {
+  std::vector<Field> numbers;
+  if (f.value.is_array())
+    for (size_t i = 0; i < f.value.size(); ++i) {
+      const Field e = f.element(i);
+      if (!e.value.is_array()) numbers.push_back(e);
+      else
+        for (size_t j = 0; j < e.value.size(); ++j) numbers.push_back(e.element(j));
+    }
+  if (numbers.size() != 9 && numbers.size() != 16)
+    f.fail("expected a rotation matrix, row-major: 9 or 16 numbers, or 3 or 4 rows of them, " + f.got());
+  const size_t side = numbers.size() == 9 ? 3 : 4;
+  glm::dmat4 m(1);
+  for (size_t row = 0; row < side; ++row)
+    for (size_t column = 0; column < side; ++column) {
+      const Field& e = numbers[row * side + column];
+      m[column][row] = e.numberIn("(-inf, inf)", [](double) { return true; });
+    }
+  if (side == 4 && (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1))
+    f.fail("expected a 4x4 matrix whose last row is 0 0 0 1 (no projection)");
+  const glm::dmat3 rotation(m);
+  const glm::dmat3 gram = glm::transpose(rotation) * rotation;
+  double worst = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(gram[i][j] - (i == j ? 1.0 : 0.0)));
+  if (!(worst <= 1e-5))
+    f.fail("expected a rotation: its columns are not orthonormal (off by " + formatNumber(worst) +
+           "), as a scale or shear makes them");
+  if (glm::determinant(rotation) < 0) f.fail("expected a rotation, got a reflection (determinant -1)");
+  return rotation;
+}
+
 LightDesc readLight(const Field& f, const fs::path& sceneDir) {
   LightDesc l;
   ObjectReader r(f);
@@ -263,10 +298,20 @@ LightDesc readLight(const Field& f, const fs::path& sceneDir) {
     } else {
       Field map = r.take("map");
       l.mapFile = resolveFile(map, sceneDir);
-      if (fs::path(l.mapFile).extension() != ".exr") map.fail("expected an .exr file, " + map.got());
+      const std::string extension = fs::path(l.mapFile).extension().string();
+      if (extension != ".exr" && extension != ".hdr") map.fail("expected an .exr or .hdr file, " + map.got());
       r.optional("scale", [&](const Field& v) {
         l.radiance = v.value.is_number() ? glm::dvec3(v.nonNegative()) : v.color();
       });
+      if (r.has("rotation_deg") && r.has("transform"))
+        r.take("transform").fail("expected either \"rotation_deg\" or \"transform\", not both");
+      r.optional("rotation_deg", [&](const Field& v) {
+        // Right-handed about +y: seen from above, counter-clockwise.
+        const double angle = glm::radians(v.numberIn("(-inf, inf)", [](double) { return true; }));
+        const double c = std::cos(angle), s = std::sin(angle);
+        l.mapRotation = glm::dmat3(c, 0, -s, 0, 1, 0, s, 0, c);
+      });
+      r.optional("transform", [&](const Field& v) { l.mapRotation = readEnvironmentRotation(v); });
     }
   }
   r.finish();

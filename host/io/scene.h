@@ -80,7 +80,8 @@ struct LightDesc {
   glm::dvec3 center{0};           // sphere
   double radius = 1;              // sphere
   glm::dvec3 radiance{1};         // sphere, environment; a map's scale
-  std::string mapFile;            // environment: an equirectangular EXR, resolved; empty = constant
+  std::string mapFile;            // environment: an equirectangular EXR or Radiance HDR, resolved; empty = constant
+  glm::dmat3 mapRotation{1};      // environment map: takes the map's directions to the world's
 };
 
 enum class MaterialType { Hair, Diffuse };

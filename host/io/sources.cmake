@@ -1,5 +1,5 @@
 # File formats, one file each (and one fuzz target each, tests/fuzz.cmake):
-# .hair, pbrt curves, OBJ, EXR/PNG, scene JSON, CSV, and the atomic output file they write
+# .hair, pbrt curves, OBJ, EXR/PNG, Radiance HDR, scene JSON, CSV, and the atomic output file they write
 # through. nlohmann-json parses scenes; OpenEXR writes and reads EXR; zlib
 # deflates PNG.
 find_package(nlohmann_json 3 REQUIRED)
@@ -13,6 +13,7 @@ set(HAIRVK_IO_SOURCES
   host/io/pbrt_curves.cpp
   host/io/obj_file.cpp
   host/io/image_io.cpp
+  host/io/hdr_file.cpp
   host/io/scene.cpp
   host/io/scene_hash.cpp
 )

@@ -35,8 +35,9 @@ static_assert(sizeof(MaterialRecord) == 48 && offsetof(MaterialRecord, color) ==
 static_assert(sizeof(HairShadingRecord) == 16);
 static_assert(sizeof(SphereRecord) == 32 && offsetof(SphereRecord, material) == 16);
 static_assert(sizeof(TriangleRecord) == 48 && offsetof(TriangleRecord, p1) == 16 && offsetof(TriangleRecord, p2) == 32);
-static_assert(sizeof(LightRecord) == 64 && offsetof(LightRecord, direction) == 16 &&
-              offsetof(LightRecord, center) == 32 && offsetof(LightRecord, selectionProbability) == 48);
+static_assert(sizeof(LightRecord) == 80 && offsetof(LightRecord, direction) == 16 &&
+              offsetof(LightRecord, center) == 32 && offsetof(LightRecord, selectionProbability) == 48 &&
+              offsetof(LightRecord, mapRotation) == 64);
 
 struct RenderSceneView {
   BvhView hair;

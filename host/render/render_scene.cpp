@@ -8,8 +8,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <glm/gtc/quaternion.hpp>
+
 #include "errors.h"
 #include "io/hair_file.h"
+#include "io/hdr_file.h"
 #include "io/pbrt_curves.h"
 #include "shading/hair_params.h"
 #include "io/obj_file.h"
@@ -145,7 +148,7 @@ void addMesh(RenderGeometry& out, const ObjectDesc& object) {
 
 RgbImage loadEnvironmentImage(const std::string& path) {
   ++gEnvironmentMapReads;
-  RgbImage image = readExr(path).image;
+  RgbImage image = std::filesystem::path(path).extension() == ".hdr" ? readHdr(path) : readExr(path).image;
   for (size_t i = 0; i < image.pixels.size(); ++i)
     if (!(std::isfinite(image.pixels[i].x) && std::isfinite(image.pixels[i].y) && std::isfinite(image.pixels[i].z)))
       throw InputError(path + ": environment map texel (" + std::to_string(i % image.width) + ", " +
@@ -194,6 +197,12 @@ EnvironmentMap buildEnvironmentMap(const RgbImage& image) {
     map.columnCdf[size_t(row) * (w + 1) + w] = 1;
   }
   return map;
+}
+
+glm::vec4 environmentMapRotationRecord(const glm::dmat3& mapToWorld) {
+  // The record turns world directions into the map's: the inverse, the transpose.
+  const glm::dquat worldToMap = glm::normalize(glm::quat_cast(glm::transpose(mapToWorld)));
+  return glm::vec4(float(worldToMap.x), float(worldToMap.y), float(worldToMap.z), float(worldToMap.w));
 }
 
 LightRecord directionalLightRecord(const LightDesc& light) {
@@ -302,6 +311,7 @@ RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geome
     } else if (light.type == LightType::Environment) {
       r.type = light.mapFile.empty() ? f32::LIGHT_ENVIRONMENT : f32::LIGHT_ENVIRONMENT_MAP;
       r.radiance = glm::vec3(light.radiance);
+      r.mapRotation = environmentMapRotationRecord(light.mapRotation);
       if (!light.mapFile.empty()) {
         out.environment = previous && previous->environmentFile == light.mapFile
                               ? previous->environment

@@ -129,5 +129,8 @@ RenderSceneBuildCounts renderSceneBuildCounts();
 // else E / (pi sin^2 theta_max), the uniform radiance over its cone whose
 // irradiance at normal incidence is E.
 LightRecord directionalLightRecord(const LightDesc& light);
+// LightRecord.mapRotation for an environment map whose directions the
+// rotation takes to the world's (the identity gives exactly (0, 0, 0, 1)).
+glm::vec4 environmentMapRotationRecord(const glm::dmat3& mapToWorld);
 
 }  // namespace hairvk

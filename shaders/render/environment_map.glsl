@@ -2,9 +2,13 @@
 // importance-sampled by luminance, and the per-light dispatch that puts it
 // next to the analytic lights of lights.glsl.
 //
-// Map convention: +y is up; a direction (x, y, z) is at
+// Map convention: +y is up; a direction (x, y, z) of the map's frame is at
 //   column u = phi / 2 pi, phi = atan2(z, x) in [0, 2 pi),
-//   row    v = theta / pi, theta = acos(y), row 0 at the top (+y).
+//   row    v = theta / pi, theta = acos(y), row 0 at the top (+y),
+// so the centre column faces -x and the quarter column +z
+// (docs/lights.md compares this with Blender's). The light's mapRotation
+// turns a world direction into the map's frame; a rotation keeps solid
+// angles, so the map-frame pdf is the world-frame one.
 // Radiance is piecewise constant over texels, times the light's radiance
 // (its scale). Texel (i, j) is chosen with probability proportional to
 // luminance * sin(theta at its centre) (the solid angle it covers), then a
@@ -59,6 +63,33 @@ struct EnvironmentTexel {
     Real sinTheta;
 };
 
+// q v q* for a unit quaternion q = (x, y, z, w).
+SHARED_FN Real3 rotateByQuaternion(Real4 q, Real3 v) {
+    Real3 axis = Real3(q.x, q.y, q.z);
+    Real3 twiceCross = Real(2) * cross(axis, v);
+    return v + q.w * twiceCross + cross(axis, twiceCross);
+}
+
+// A world direction in the map's frame, and back. Without a rotation
+// (x = y = z = 0) the direction is returned untouched, so unrotated maps
+// render bit for bit as they did before rotations (even -0 components,
+// which atan2 tells apart from +0).
+SHARED_FN bool environmentMapIsRotated(Light light) {
+    return light.mapRotation.x != Real(0) || light.mapRotation.y != Real(0) || light.mapRotation.z != Real(0);
+}
+
+SHARED_FN Real3 environmentMapFrameOf(Light light, Real3 worldDirection) {
+    if (!environmentMapIsRotated(light)) return worldDirection;
+    return rotateByQuaternion(light.mapRotation, worldDirection);
+}
+
+SHARED_FN Real3 worldFrameOfEnvironmentMap(Light light, Real3 mapDirection) {
+    if (!environmentMapIsRotated(light)) return mapDirection;
+    Real4 q = light.mapRotation;
+    return rotateByQuaternion(Real4(-q.x, -q.y, -q.z, q.w), mapDirection);
+}
+
+// wi in the map's frame.
 SHARED_FN EnvironmentTexel environmentTexelOf(RenderSceneView view, Real3 wi) {
     Real width = Real(sceneEnvironmentWidth(view));
     Real height = Real(sceneEnvironmentHeight(view));
@@ -83,9 +114,10 @@ SHARED_FN Real environmentTexelPdf(RenderSceneView view, EnvironmentTexel t) {
     return environmentTexelProbability(view, t.column, t.row) * texels / (Real(2) * PI * PI * t.sinTheta);
 }
 
-SHARED_FN Real environmentMapPdf(RenderSceneView view, Real3 wi) {
+// wi in the world.
+SHARED_FN Real environmentMapPdf(RenderSceneView view, Light light, Real3 wi) {
     if (sceneEnvironmentWidth(view) == 0u) return Real(0);
-    return environmentTexelPdf(view, environmentTexelOf(view, wi));
+    return environmentTexelPdf(view, environmentTexelOf(view, environmentMapFrameOf(light, wi)));
 }
 
 SHARED_FN LightSample sampleEnvironmentMap(RenderSceneView view, Light light, Real3 u) {
@@ -109,7 +141,7 @@ SHARED_FN LightSample sampleEnvironmentMap(RenderSceneView view, Light light, Re
     t.column = column;
     t.row = row;
     t.sinTheta = sin(theta);
-    s.wi = Real3(t.sinTheta * cos(phi), cos(theta), t.sinTheta * sin(phi));
+    s.wi = worldFrameOfEnvironmentMap(light, Real3(t.sinTheta * cos(phi), cos(theta), t.sinTheta * sin(phi)));
     s.radiance = light.radiance * sceneEnvironmentTexel(view, column, row);
     // From the texel drawn, not the direction's, so a sample on a texel
     // border keeps the pdf of the radiance it carries.
@@ -124,14 +156,14 @@ SHARED_FN LightSample sceneSampleLight(RenderSceneView view, Light light, Real3 
 }
 
 SHARED_FN Real sceneLightPdf(RenderSceneView view, Light light, Real3 p, Real3 wi) {
-    if (light.type == LIGHT_ENVIRONMENT_MAP) return environmentMapPdf(view, wi);
+    if (light.type == LIGHT_ENVIRONMENT_MAP) return environmentMapPdf(view, light, wi);
     return lightPdf(light, p, wi);
 }
 
 SHARED_FN Real3 sceneLightRadianceAtInfinity(RenderSceneView view, Light light, Real3 wi) {
     if (light.type == LIGHT_ENVIRONMENT_MAP) {
         if (sceneEnvironmentWidth(view) == 0u) return Real3(Real(0));
-        EnvironmentTexel t = environmentTexelOf(view, wi);
+        EnvironmentTexel t = environmentTexelOf(view, environmentMapFrameOf(light, wi));
         return light.radiance * sceneEnvironmentTexel(view, t.column, t.row);
     }
     return lightRadianceAtInfinity(light, wi);

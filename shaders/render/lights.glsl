@@ -28,6 +28,9 @@ struct Light {
     // before it); the host sets both (buildRenderScene).
     Real selectionProbability;
     Real selectionCdf;
+    // LIGHT_ENVIRONMENT_MAP (environment_map.glsl): the unit quaternion
+    // (x, y, z, w) that turns a world direction into the map's frame.
+    Real4 mapRotation;
 };
 
 struct LightSample {

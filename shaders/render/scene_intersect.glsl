@@ -107,6 +107,7 @@ SHARED_FN Light lightFromRecord(LightRecord r) {
     l.radius = Real(r.radius);
     l.selectionProbability = Real(r.selectionProbability);
     l.selectionCdf = Real(r.selectionCdf);
+    l.mapRotation = Real4(r.mapRotation);
     return l;
 }
 

@@ -52,6 +52,7 @@ struct LightRecord {
   float selectionProbability;  // next-event estimation's choice (lights.glsl)
   float selectionCdf;
   float reserved[2];
+  vec4 mapRotation;  // LIGHT_ENVIRONMENT_MAP: unit quaternion (x, y, z, w) from world directions to the map's frame
 };
 
 #endif

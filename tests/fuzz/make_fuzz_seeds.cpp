@@ -18,6 +18,7 @@
 #include <ImfTiledRgbaFile.h>
 
 #include "hair_file_bytes.h"
+#include "hdr_file_bytes.h"
 #include "io/image_io.h"
 
 namespace {
@@ -95,16 +96,30 @@ void writeTiledSeed(const fs::path& path) {
   file.writeTiles(0, file.numXTiles() - 1, 0, file.numYTiles() - 1);
 }
 
+// A 16 x 4 map with runs and literals, run-length encoded and flat, and a
+// 3 x 2 one (too narrow to encode).
+void writeHdrSeeds(const fs::path& dir) {
+  std::vector<hairvk::test::Rgbe> texels;
+  for (uint32_t i = 0; i < 16 * 4; ++i)
+    texels.push_back({uint8_t(i < 20 ? 200 : 17 * i), uint8_t(128 + i % 3), uint8_t(i), uint8_t(120 + i / 16)});
+  std::ofstream(dir / "rle.hdr", std::ios::binary) << hairvk::test::hdrFileBytes(16, 4, texels, true);
+  std::ofstream(dir / "flat.hdr", std::ios::binary) << hairvk::test::hdrFileBytes(16, 4, texels, false);
+  texels.resize(6);
+  std::ofstream(dir / "narrow.hdr", std::ios::binary) << hairvk::test::hdrFileBytes(3, 2, texels, false);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fputs("usage: make_fuzz_seeds HAIR_DIR EXR_DIR\n", stderr);
+  if (argc != 4) {
+    std::fputs("usage: make_fuzz_seeds HAIR_DIR EXR_DIR HDR_DIR\n", stderr);
     return 2;
   }
-  const fs::path hairDir = argv[1], exrDir = argv[2];
+  const fs::path hairDir = argv[1], exrDir = argv[2], hdrDir = argv[3];
   fs::create_directories(hairDir);
   fs::create_directories(exrDir);
+  fs::create_directories(hdrDir);
+  writeHdrSeeds(hdrDir);
   writeHairSeed(hairDir / "all_arrays.hair", 0x1F);
   writeHairSeed(hairDir / "default_segments.hair", 0x02 | 0x04);
   writeHairSeed(hairDir / "segments_and_points.hair", 0x03);
