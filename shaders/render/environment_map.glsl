@@ -6,7 +6,7 @@
 //   column u = phi / 2 pi, phi = atan2(z, x) in [0, 2 pi),
 //   row    v = theta / pi, theta = acos(y), row 0 at the top (+y),
 // so the centre column faces -x and the quarter column +z
-// (docs/lights.md compares this with Blender's). The light's mapRotation
+// (docs/scene-format.md compares this with Blender's). The light's mapRotation
 // turns a world direction into the map's frame; a rotation keeps solid
 // angles, so the map-frame pdf is the world-frame one.
 // Radiance is piecewise constant over texels, times the light's radiance
