@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(hairvk LANGUAGES CXX)
+project(hairvk VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -31,7 +31,17 @@ include(host/cmd/sources.cmake)       # HAIRVK_COMMAND_SOURCES
 hairvk_add_shaders(hairvk_shaders ${HAIRVK_SHADING_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_RENDER_KERNELS}
                    ${HAIRVK_TEST_KERNELS})
 
+# The version and git commit (host/build_info.h), rewritten at every build so
+# the commit is never stale.
+set(HAIRVK_BUILD_INFO ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(hairvk_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${HAIRVK_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${HAIRVK_BUILD_INFO}
+  COMMENT "hairvk version and git commit")
+
 add_library(hairvk_core STATIC
+  ${HAIRVK_BUILD_INFO}
   ${HAIRVK_VULKAN_SOURCES}
   ${HAIRVK_GEOMETRY_SOURCES}
   ${HAIRVK_SHADING_SOURCES}
@@ -39,6 +49,7 @@ add_library(hairvk_core STATIC
   ${HAIRVK_RENDER_SOURCES}
 )
 target_include_directories(hairvk_core PUBLIC host shaders)
+add_dependencies(hairvk_core hairvk_build_info)
 # The Vulkan loader is opened at run time (host/vk/loader.h), so hairvk starts
 # without it; only the headers are needed to build.
 target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)

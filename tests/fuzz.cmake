@@ -13,6 +13,7 @@ endif()
 
 set(HAIRVK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(hairvk_fuzz_loaders STATIC
+  ${HAIRVK_BUILD_INFO}
   host/io/hair_file.cpp
   host/io/pbrt_curves.cpp
   host/geometry/hair_model.cpp
@@ -27,7 +28,8 @@ add_library(hairvk_fuzz_loaders STATIC
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})
 target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
-target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)
+target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG)
+add_dependencies(hairvk_fuzz_loaders hairvk_build_info)
 
 foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves)
   add_executable(${target} tests/fuzz/${target}.cpp)

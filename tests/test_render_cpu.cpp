@@ -1,10 +1,9 @@
 // The CPU renderer alone: the fibre frame against a cylinder, the light
 // strategies and segment splitting agree, light and environment-map
-// sampling are consistent, and images survive the trip through EXR and PNG
-// files. The furnace and finite-pixel checks every engine passes are in
+// sampling are consistent, and images survive the trip through EXR files
+// (PNG: test_outputs.cpp). The furnace and finite-pixel checks every engine passes are in
 // test_render_engines.cpp.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 #include <filesystem>
@@ -247,51 +246,6 @@ TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
   EXPECT_EQ(back.metadata.sampler, "sobol");
   EXPECT_EQ(back.metadata.pixelFilter, "gaussian 2");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
-}
-
-uint32_t bigEndian(const std::string& s, size_t at) {
-  return uint32_t(uint8_t(s[at])) << 24 | uint32_t(uint8_t(s[at + 1])) << 16 | uint32_t(uint8_t(s[at + 2])) << 8 |
-         uint32_t(uint8_t(s[at + 3]));
-}
-
-// Decodes the PNG this renderer writes (chunks checked by CRC, one IDAT,
-// filter 0) and compares against the sRGB encoding of the clamped pixels.
-TEST(ImageFiles, PngRoundTripGivesClampedSrgb) {
-  const fs::path dir = test::freshTestDirectory();
-  const RgbImage image = gradientImage();
-  writeImage((dir / "a.png").string(), image, {});
-  const std::string png = test::readText(dir / "a.png");
-  ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  std::string idat;
-  uint32_t width = 0, height = 0;
-  for (size_t at = 8; at < png.size();) {
-    const uint32_t length = bigEndian(png, at);
-    const std::string type = png.substr(at + 4, 4);
-    const std::string typed = png.substr(at + 4, 4 + length);
-    EXPECT_EQ(bigEndian(png, at + 8 + length), uint32_t(crc32(0, (const Bytef*)typed.data(), uInt(typed.size()))))
-        << type;
-    if (type == "IHDR") {
-      width = bigEndian(png, at + 8);
-      height = bigEndian(png, at + 12);
-      EXPECT_EQ(png.substr(at + 16, 5), std::string("\x08\x02\x00\x00\x00", 5));
-    }
-    if (type == "IDAT") idat += png.substr(at + 8, length);
-    at += 12 + length;
-  }
-  ASSERT_EQ(width, image.width);
-  ASSERT_EQ(height, image.height);
-  std::string rows(size_t(height) * (1 + 3 * width), '\0');
-  uLongf size = uLongf(rows.size());
-  ASSERT_EQ(uncompress((Bytef*)rows.data(), &size, (const Bytef*)idat.data(), uLong(idat.size())), Z_OK);
-  ASSERT_EQ(size, rows.size());
-  for (uint32_t y = 0; y < height; ++y) {
-    EXPECT_EQ(rows[y * (1 + 3 * width)], 0);
-    for (uint32_t x = 0; x < width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double linear = std::clamp(double(image.pixels[y * width + x][c]), 0.0, 1.0);
-        EXPECT_EQ(uint8_t(rows[y * (1 + 3 * width) + 1 + 3 * x + c]), std::lround(255 * linearToSrgb(linear)));
-      }
-  }
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 #!/bin/sh
 # Installs hairvk's build and test dependencies from Debian 12 packages
-# (libembree-dev for the optional Embree comparison of `hairvk bench trace`;
+# (libpng-dev writes PNG files; libembree-dev for the optional Embree comparison of `hairvk bench trace`;
 # clang and its sanitizer runtimes for tools/fuzz.sh's libFuzzer targets).
 set -eu
 packages="cmake ninja-build g++ pkg-config libglm-dev libvulkan-dev vulkan-validationlayers
-  mesa-vulkan-drivers glslang-tools spirv-tools libglfw3-dev libopenexr-dev zlib1g-dev nlohmann-json3-dev libgtest-dev
+  mesa-vulkan-drivers glslang-tools spirv-tools libglfw3-dev libopenexr-dev libpng-dev nlohmann-json3-dev libgtest-dev
   python3 python3-numpy python3-matplotlib
   libembree-dev
   libimgui-dev xvfb xauth

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/input_file.h"
@@ -116,6 +117,9 @@ int runMergeCommand(const Args& allArgs) {
   }
   metadata.spp = uint32_t(spp);
   metadata.seed = metadata.seeds.front();
+  // The first input's camera (the scene hash makes it every input's) and
+  // merge's own command line.
+  metadata.commandLine = commandLineText("merge", allArgs);
   for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(spp));
   writeImage(output, merged, metadata);
   return 0;

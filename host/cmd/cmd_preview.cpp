@@ -15,6 +15,7 @@
 #include <imgui.h>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "preview/look_dev.h"
@@ -22,10 +23,12 @@
 #include "preview/panel.h"
 #include "preview/pass_preview.h"
 #include "preview/preview_window.h"
+#include "render/camera_transforms.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
+#include "io/scene_hash.h"
 
 namespace hairvk {
 
@@ -71,18 +74,58 @@ RgbImage sampleVariance(const GpuRenderer& renderer) {
   return variance;
 }
 
+// What the window changed from the scene's files, for the scene hash: the
+// view when it was moved, the panel's material and light when edited.
+std::string previewEdits(bool viewEdited, const CameraDesc& view, bool lookEdited, const LookDev& look) {
+  std::string edits;
+  char text[512];
+  if (viewEdited) {
+    std::snprintf(text, sizeof text, "view eye %.17g %.17g %.17g target %.17g %.17g %.17g up %.17g %.17g %.17g\n",
+                  view.eye.x, view.eye.y, view.eye.z, view.target.x, view.target.y, view.target.z, view.up.x,
+                  view.up.y, view.up.z);
+    edits += text;
+  }
+  if (lookEdited) {
+    std::snprintf(text, sizeof text,
+                  "look material %u absorption %d %.17g %.17g %.17g beta_m %.17g beta_n %.17g alpha %.17g eta %.17g "
+                  "light %u intensity %.17g direction %.17g %.17g %.17g\n",
+                  look.material, int(look.absorption), look.absorptionValues.x, look.absorptionValues.y,
+                  look.absorptionValues.z, look.betaM, look.betaN, look.alphaDeg, look.eta, look.light,
+                  look.lightIntensity, look.lightDirection.x, look.lightDirection.y, look.lightDirection.z);
+    edits += text;
+  }
+  return edits;
+}
+
+// What a saved image is a render of: the scene's files at the image's size,
+// and what the window changed.
+struct PreviewState {
+  CameraDesc view;  // the camera the film was rendered with
+  std::string edits;
+  std::string commandLine;
+};
+
 // OUT.exr and OUT.png (and OUT.variance.exr); the spp attribute counts the
 // passes finished (pixels of a pass in progress hold one sample more). The
 // images are what the window shows: in the first pass, the pixels not yet
 // reached take their nearest reached neighbour's value (previewImage); the
-// variance is of the samples each pixel holds.
-std::string saveImages(const std::string& path, const GpuRenderer& renderer, const Scene& scene, bool variance) {
+// variance is of the samples each pixel holds. The scene hash is a render's
+// of the same files and size when the window changed nothing.
+std::string saveImages(const std::string& path, const GpuRenderer& renderer, const Scene& scene,
+                       const PreviewState& state, bool variance) {
   const std::string stem = stemOf(path);
+  Scene rendered = scene;
+  rendered.camera = state.view;
   ImageMetadata metadata;
   metadata.spp = renderer.film().samplesPerPixel;
   metadata.seed = scene.film.seed;
   metadata.renderSeconds = renderer.stats().seconds;
   metadata.scene = scene.path;
+  metadata.sceneHash = sceneHash(rendered, state.edits);
+  metadata.sampler = samplerName(scene.camera.sampling.sampler);
+  metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+  metadata.commandLine = state.commandLine;
+  metadata.camera = cameraTransformsOf(state.view);
   const RgbImage image = previewImage(renderer);
   writeImage(stem + ".exr", image, metadata);
   writeImage(stem + ".png", image, metadata);
@@ -158,6 +201,13 @@ int runPreviewCommand(const Args& allArgs) {
   const bool cpuDevice = ctx.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   settings.poolSize = uint32_t(options.unsignedValue("--pool", cpuDevice ? kCpuDevicePool : settings.poolSize, 1, 1u << 26));
   GpuRenderer renderer(ctx, renderScene, orbit.camera(window.width(), window.height()), scene.integrator, settings);
+  bool viewEdited = false, lookEdited = false;
+  // The scene's state when saved: the film's camera (its size may lag the
+  // window's by a frame) and what the window changed.
+  auto previewState = [&] {
+    const CameraDesc view = orbit.camera(renderer.film().width, renderer.film().height);
+    return PreviewState{view, previewEdits(viewEdited, view, lookEdited, lookDev), commandLineText("preview", allArgs)};
+  };
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -178,24 +228,25 @@ int runPreviewCommand(const Args& allArgs) {
       if (moved && (ImGui::IsMouseDown(ImGuiMouseButton_Middle) ||
                     (ImGui::IsMouseDown(ImGuiMouseButton_Left) && io.KeyShift))) {
         orbit.pan(dx, dy, window.height());
-        cameraChanged = true;
+        cameraChanged = viewEdited = true;
       } else if (moved && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
         orbit.orbit(dx, dy, window.height());
-        cameraChanged = true;
+        cameraChanged = viewEdited = true;
       }
       if (io.MouseWheel != 0) {
         orbit.dolly(io.MouseWheel);
-        cameraChanged = true;
+        cameraChanged = viewEdited = true;
       }
     }
     if (!io.WantCaptureKeyboard) {
       if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) {
         orbit.reset();
         cameraChanged = true;
+        viewEdited = false;
       }
       if (ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
         try {
-          status.message = saveImages(savePath, renderer, scene, false);
+          status.message = saveImages(savePath, renderer, scene, previewState(), false);
         } catch (const std::exception& e) {  // shown in the panel; the session goes on
           status.message = std::string("not saved: ") + e.what();
         }
@@ -210,6 +261,7 @@ int runPreviewCommand(const Args& allArgs) {
     if (drawPanel(scene, lookDev, status)) {
       try {
         applyLookDev(scene, renderScene, lookDev, renderer);
+        lookEdited = true;
         status.message.clear();
       } catch (const InputError& e) {
         status.message = e.what();
@@ -251,7 +303,7 @@ int runPreviewCommand(const Args& allArgs) {
   // Validation messages make the run a failure, which must not replace a good output.
   const int exitStatus = exitStatusAfterValidation(ctx, 0);
   if (exitStatus == 0 && options.has("--save") && (frameLimit || sppLimit))
-    std::fprintf(stderr, "preview: %s\n", saveImages(savePath, renderer, scene, saveVariance).c_str());
+    std::fprintf(stderr, "preview: %s\n", saveImages(savePath, renderer, scene, previewState(), saveVariance).c_str());
   return exitStatus;
 }
 

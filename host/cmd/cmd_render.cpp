@@ -11,9 +11,11 @@
 #include <string>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
+#include "render/camera_transforms.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
@@ -204,6 +206,8 @@ int runRenderCommand(const Args& allArgs) {
     metadata.sceneHash = hash;
     metadata.sampler = samplerName(scene.camera.sampling.sampler);
     metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+    metadata.commandLine = commandLineText("render", allArgs);
+    metadata.camera = cameraTransformsOf(scene.camera);
     return metadata;
   };
   double lastCheckpointSeconds = 0;

@@ -33,6 +33,9 @@ const char* kUsage =
     "                          error against time for each speed/accuracy knob, as CSV\n"
     "  preview SCENE.json [--device gpu|NAME] [--res WxH] [--spp N] [--frames N] [--save OUT.exr]\n"
     "                          a window rendering progressively, orbit camera, look-development panel\n"
+    "  convert IN.exr OUT.png [--exposure E] [--16bit]\n"
+    "                          an EXR as an sRGB PNG, 8 or 16 bits a channel\n"
+    "  info IN.exr             an EXR's size, channels, attributes, means and non-finite values\n"
     "\n"
     "Run 'hairvk <command> --help' for a command's options.\n";
 
@@ -43,6 +46,8 @@ int dispatch(const std::string& command, const hairvk::Args& args) {
   if (command == "merge") return hairvk::runMergeCommand(args);
   if (command == "tradeoff") return hairvk::runTradeoffCommand(args);
   if (command == "preview") return hairvk::runPreviewCommand(args);
+  if (command == "convert") return hairvk::runConvertCommand(args);
+  if (command == "info") return hairvk::runInfoCommand(args);
   if (command == "bench") {
     if (!args.empty() && args[0] == "bsdf") return hairvk::runBenchBsdfCommand(hairvk::Args(args.begin() + 1, args.end()));
     if (!args.empty() && args[0] == "trace") return hairvk::runBenchTraceCommand(hairvk::Args(args.begin() + 1, args.end()));

@@ -3,6 +3,7 @@
 set(HAIRVK_COMMAND_SOURCES
   host/cmd/main.cpp
   host/cmd/cli.cpp
+  host/cmd/command_line.cpp
   host/cmd/cmd_devices.cpp
   host/cmd/cmd_bsdf.cpp
   host/cmd/bench_bsdf.cpp
@@ -12,4 +13,6 @@ set(HAIRVK_COMMAND_SOURCES
   host/cmd/bench_render.cpp
   host/cmd/cmd_tradeoff.cpp
   host/cmd/cmd_preview.cpp
+  host/cmd/cmd_convert.cpp
+  host/cmd/cmd_info.cpp
 )

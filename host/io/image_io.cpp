@@ -12,17 +12,26 @@
 #include <utility>
 
 #include <Iex.h>
+#include <ImfBoxAttribute.h>
 #include <ImfChannelList.h>
+#include <ImfChannelListAttribute.h>
+#include <ImfChromaticitiesAttribute.h>
+#include <ImfCompressionAttribute.h>
 #include <ImfDoubleAttribute.h>
+#include <ImfFloatAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
+#include <ImfLineOrderAttribute.h>
+#include <ImfMatrixAttribute.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
-#include <unistd.h>
-#include <zlib.h>
+#include <ImfStringVectorAttribute.h>
+#include <ImfVecAttribute.h>
+#include <png.h>
 
+#include "build_info.h"
 #include "errors.h"
 #include "io/input_file.h"
 #include "io/output_file.h"
@@ -141,6 +150,23 @@ void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
 
 constexpr const char* kSceneHashAttribute = "hairvk:sceneHash";
 constexpr const char* kSeedsAttribute = "hairvk:seeds";
+constexpr const char* kCommandLineAttribute = "hairvk:commandLine";
+constexpr const char* kVersionAttribute = "hairvk:version";
+constexpr const char* kGitCommitAttribute = "hairvk:gitCommit";
+
+Imath::M44f toImath(const Matrix4& m) {
+  Imath::M44f out;
+  for (int row = 0; row < 4; ++row)
+    for (int column = 0; column < 4; ++column) out[row][column] = m[row][column];
+  return out;
+}
+
+Matrix4 fromImath(const Imath::M44f& m) {
+  Matrix4 out;
+  for (int row = 0; row < 4; ++row)
+    for (int column = 0; column < 4; ++column) out[row][column] = m[row][column];
+  return out;
+}
 
 std::string seedList(const std::vector<uint32_t>& seeds) {
   std::string list;
@@ -193,6 +219,17 @@ void readMetadata(const Imf::Header& h, ExrFile& out) {
   } else {
     out.metadata.seeds = {out.metadata.seed};
   }
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kCommandLineAttribute)) out.metadata.commandLine = a->value();
+  const auto* worldToCamera = h.findTypedAttribute<Imf::M44fAttribute>("worldToCamera");
+  const auto* worldToNdc = h.findTypedAttribute<Imf::M44fAttribute>("worldToNDC");
+  if (worldToCamera && worldToNdc)
+    out.metadata.camera = CameraTransforms{fromImath(worldToCamera->value()), fromImath(worldToNdc->value())};
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kVersionAttribute)) out.writtenByVersion = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kGitCommitAttribute)) out.writtenByCommit = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::ChromaticitiesAttribute>("chromaticities")) {
+    const Imf::Chromaticities& c = a->value();
+    out.chromaticities = Chromaticities{c.red.x, c.red.y, c.green.x, c.green.y, c.blue.x, c.blue.y, c.white.x, c.white.y};
+  }
 }
 
 void writeExr(const std::string& path, const RgbImage& image, const ImageMetadata& metadata) {
@@ -208,6 +245,16 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
                                                                                        : metadata.seeds)));
   header.insert("sampler", Imf::StringAttribute(metadata.sampler));
   header.insert("pixelFilter", Imf::StringAttribute(metadata.pixelFilter));
+  if (!metadata.commandLine.empty()) header.insert(kCommandLineAttribute, Imf::StringAttribute(metadata.commandLine));
+  if (metadata.camera) {
+    header.insert("worldToCamera", Imf::M44fAttribute(toImath(metadata.camera->worldToCamera)));
+    header.insert("worldToNDC", Imf::M44fAttribute(toImath(metadata.camera->worldToNdc)));
+  }
+  header.insert(kVersionAttribute, Imf::StringAttribute(kHairvkVersion));
+  header.insert(kGitCommitAttribute, Imf::StringAttribute(kHairvkGitCommit));
+  const Chromaticities& c = kRec709Chromaticities;
+  header.insert("chromaticities", Imf::ChromaticitiesAttribute(Imf::Chromaticities(
+                                      {c.redX, c.redY}, {c.greenX, c.greenY}, {c.blueX, c.blueY}, {c.whiteX, c.whiteY})));
   const std::string temporary = temporaryPathFor(path);
   try {
     Imf::OutputFile file(temporary.c_str(), header);
@@ -230,47 +277,141 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
   }
 }
 
-void appendBigEndian(std::string& out, uint32_t value) {
-  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(char((value >> shift) & 0xFF));
+// libpng reports errors through a callback that must not return; it jumps
+// back to encodePngRows' setjmp with the message kept here.
+struct PngWriteState {
+  std::string bytes;
+  std::string error;
+};
+
+extern "C" void onPngError(png_structp png, png_const_charp message) {
+  static_cast<PngWriteState*>(png_get_error_ptr(png))->error = message;
+  png_longjmp(png, 1);
 }
 
-void appendPngChunk(std::string& out, const char* type, const std::string& data) {
-  appendBigEndian(out, uint32_t(data.size()));
-  std::string typed = std::string(type, 4) + data;
-  out += typed;
-  appendBigEndian(out, uint32_t(crc32(0, (const Bytef*)typed.data(), uInt(typed.size()))));
-}
+extern "C" void onPngWarning(png_structp, png_const_charp) {}
 
-// PNG (ISO/IEC 15948): signature, IHDR (8-bit RGB), one zlib-compressed IDAT
-// of filter-type-0 rows, IEND.
-std::string encodePng(const RgbImage& image) {
-  std::string rows;
-  rows.reserve(size_t(image.height) * (1 + 3 * size_t(image.width)));
-  for (uint32_t y = 0; y < image.height; ++y) {
-    rows.push_back(0);
-    for (uint32_t x = 0; x < image.width; ++x) {
-      const glm::vec3& c = image.pixels[size_t(y) * image.width + x];
-      for (int k = 0; k < 3; ++k) {
-        double v = std::isfinite(c[k]) ? std::clamp(double(c[k]), 0.0, 1.0) : 0.0;
-        rows.push_back(char(uint8_t(std::lround(255 * linearToSrgb(v)))));
-      }
-    }
+extern "C" void appendPngBytes(png_structp png, png_bytep data, size_t size) {
+  auto* state = static_cast<PngWriteState*>(png_get_io_ptr(png));
+  try {
+    state->bytes.append(reinterpret_cast<const char*>(data), size);
+  } catch (const std::bad_alloc&) {
+    png_error(png, "out of memory");
   }
-  uLongf compressedSize = compressBound(uLong(rows.size()));
-  std::string compressed(compressedSize, '\0');
-  if (compress2((Bytef*)compressed.data(), &compressedSize, (const Bytef*)rows.data(), uLong(rows.size()), 6) != Z_OK)
-    throw std::runtime_error("zlib compression failed");
-  compressed.resize(compressedSize);
+}
 
-  std::string png("\x89PNG\r\n\x1a\n", 8);
-  std::string ihdr;
-  appendBigEndian(ihdr, image.width);
-  appendBigEndian(ihdr, image.height);
-  ihdr += std::string("\x08\x02\x00\x00\x00", 5);  // 8 bits, RGB, deflate, adaptive filtering, no interlace
-  appendPngChunk(png, "IHDR", ihdr);
-  appendPngChunk(png, "IDAT", compressed);
-  appendPngChunk(png, "IEND", "");
-  return png;
+extern "C" void flushPngBytes(png_structp) {}
+
+// The encoded file of `rows` (big-endian samples, RGB) into state.bytes;
+// false with state.error on failure. Only plain pointers live across the
+// setjmp, so libpng's longjmp skips no destructor.
+bool encodePngRows(uint32_t width, uint32_t height, int bitDepth, png_bytepp rows, PngWriteState& state) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, onPngError, onPngWarning);
+  if (!png) {
+    state.error = "libpng could not start";
+    return false;
+  }
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    state.error = "libpng could not start";
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &state, appendPngBytes, flushPngBytes);
+  png_set_IHDR(png, info, width, height, bitDepth, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+
+std::string numberText(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+std::string pixelTypeName(Imf::PixelType type) {
+  switch (type) {
+    case Imf::HALF: return "half";
+    case Imf::FLOAT: return "float";
+    case Imf::UINT: return "uint";
+    default: return "unknown";
+  }
+}
+
+std::string compressionName(Imf::Compression compression) {
+  static const char* const kNames[] = {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
+  return size_t(compression) < std::size(kNames) ? kNames[compression] : std::to_string(int(compression));
+}
+
+// An attribute's value as `hairvk info` prints it; types it does not know
+// print their size.
+std::string attributeText(const Imf::Attribute& attribute) {
+  const std::string type = attribute.typeName();
+  if (auto* a = dynamic_cast<const Imf::StringAttribute*>(&attribute)) return "\"" + a->value() + "\"";
+  if (auto* a = dynamic_cast<const Imf::IntAttribute*>(&attribute)) return std::to_string(a->value());
+  if (auto* a = dynamic_cast<const Imf::FloatAttribute*>(&attribute)) return numberText(a->value());
+  if (auto* a = dynamic_cast<const Imf::DoubleAttribute*>(&attribute)) return numberText(a->value());
+  if (auto* a = dynamic_cast<const Imf::V2fAttribute*>(&attribute))
+    return "(" + numberText(a->value().x) + ", " + numberText(a->value().y) + ")";
+  if (auto* a = dynamic_cast<const Imf::V2iAttribute*>(&attribute))
+    return "(" + std::to_string(a->value().x) + ", " + std::to_string(a->value().y) + ")";
+  if (auto* a = dynamic_cast<const Imf::Box2iAttribute*>(&attribute))
+    return "(" + std::to_string(a->value().min.x) + ", " + std::to_string(a->value().min.y) + ") - (" +
+           std::to_string(a->value().max.x) + ", " + std::to_string(a->value().max.y) + ")";
+  if (auto* a = dynamic_cast<const Imf::CompressionAttribute*>(&attribute)) return compressionName(a->value());
+  if (auto* a = dynamic_cast<const Imf::LineOrderAttribute*>(&attribute))
+    return a->value() == Imf::INCREASING_Y ? "increasing y" : a->value() == Imf::DECREASING_Y ? "decreasing y" : "random y";
+  if (auto* a = dynamic_cast<const Imf::ChromaticitiesAttribute*>(&attribute)) {
+    const Imf::Chromaticities& c = a->value();
+    auto xy = [](const Imath::V2f& v) { return "(" + numberText(v.x) + ", " + numberText(v.y) + ")"; };
+    return "red " + xy(c.red) + " green " + xy(c.green) + " blue " + xy(c.blue) + " white " + xy(c.white);
+  }
+  if (auto* a = dynamic_cast<const Imf::M44fAttribute*>(&attribute)) {
+    std::string text = "[";
+    for (int row = 0; row < 4; ++row)
+      for (int column = 0; column < 4; ++column)
+        text += numberText(a->value()[row][column]) + (column < 3 ? " " : row < 3 ? "; " : "]");
+    return text;
+  }
+  if (auto* a = dynamic_cast<const Imf::StringVectorAttribute*>(&attribute)) {
+    std::string text;
+    for (const std::string& item : a->value()) text += (text.empty() ? "\"" : ", \"") + item + "\"";
+    return text;
+  }
+  if (auto* a = dynamic_cast<const Imf::ChannelListAttribute*>(&attribute)) {
+    std::string text;
+    for (auto it = a->value().begin(); it != a->value().end(); ++it)
+      text += (text.empty() ? "" : ", ") + std::string(it.name()) + " " + pixelTypeName(it.channel().type);
+    return text;
+  }
+  return "(" + type + ", not shown)";
+}
+
+// The header checks every read makes, then `read` on the opened file;
+// OpenEXR's exceptions become InputErrors naming the file.
+template <typename Read>
+void withExrFile(std::string_view bytes, const std::string& name, Read read) {
+  checkExrAttributeSizes(bytes, name);
+  limitExrSize();
+  try {
+    ExrMemoryStream stream(bytes, name);
+    Imf::InputFile file(stream);
+    read(file);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(name + ": cannot read the EXR file: " + e.what());
+  }
 }
 
 }  // namespace
@@ -290,7 +431,35 @@ void writeImage(const std::string& path, const RgbImage& image, const ImageMetad
   if (imageFormatOf(path) == ImageFormat::Exr)
     writeExr(path, image, metadata);
   else
-    writeFileAtomically(path, encodePng(image));
+    writePng(path, image, PngBitDepth::Eight);
+}
+
+void writePng(const std::string& path, const RgbImage& image, PngBitDepth depth, double scale) {
+  const int bytesPerSample = depth == PngBitDepth::Eight ? 1 : 2;
+  const double maxCode = depth == PngBitDepth::Eight ? 255 : 65535;
+  const size_t rowBytes = size_t(image.width) * 3 * bytesPerSample;
+  std::vector<png_byte> samples(rowBytes * image.height);
+  std::vector<png_bytep> rows(image.height);
+  for (uint32_t y = 0; y < image.height; ++y) {
+    rows[y] = samples.data() + rowBytes * y;
+    for (uint32_t x = 0; x < image.width; ++x)
+      for (int k = 0; k < 3; ++k) {
+        const double value = double(image.pixels[size_t(y) * image.width + x][k]) * scale;
+        const double clamped = std::isfinite(value) ? std::clamp(value, 0.0, 1.0) : 0.0;
+        const auto code = uint16_t(std::lround(maxCode * linearToSrgb(clamped)));
+        png_bytep sample = rows[y] + (size_t(x) * 3 + k) * bytesPerSample;
+        if (bytesPerSample == 1) {
+          sample[0] = png_byte(code);
+        } else {  // PNG stores 16-bit samples most significant byte first
+          sample[0] = png_byte(code >> 8);
+          sample[1] = png_byte(code & 0xFF);
+        }
+      }
+  }
+  PngWriteState state;
+  if (!encodePngRows(image.width, image.height, 8 * bytesPerSample, rows.data(), state))
+    throw InputError(path + ": cannot write the PNG file: " + state.error);
+  writeFileAtomically(path, state.bytes);
 }
 
 ExrFile readExr(const std::string& path) {
@@ -298,12 +467,8 @@ ExrFile readExr(const std::string& path) {
 }
 
 ExrFile parseExr(std::string_view bytes, const std::string& name) {
-  checkExrAttributeSizes(bytes, name);
-  limitExrSize();
   ExrFile out;
-  try {
-    ExrMemoryStream stream(bytes, name);
-    Imf::InputFile file(stream);
+  withExrFile(bytes, name, [&](Imf::InputFile& file) {
     std::string channels;
     for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
       channels += std::string(channels.empty() ? "" : ", ") + it.name();
@@ -328,12 +493,58 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
     file.setFrameBuffer(frame);
     file.readPixels(window.min.y, window.max.y);
     readMetadata(file.header(), out);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(name + ": cannot read the EXR file: " + e.what());
-  }
+  });
   return out;
+}
+
+ExrSummary summarizeExr(const std::string& path) {
+  const std::string bytes = readInputFile(path, "the EXR file", kMaxExrFileBytes);
+  ExrSummary summary;
+  withExrFile(bytes, path, [&](Imf::InputFile& file) {
+    const Imf::Header& header = file.header();
+    for (auto it = header.begin(); it != header.end(); ++it)
+      summary.attributes.push_back({it.name(), it.attribute().typeName(), attributeText(it.attribute())});
+    const Imath::Box2i window = header.dataWindow();
+    summary.width = uint32_t(window.max.x - window.min.x + 1);
+    summary.height = uint32_t(window.max.y - window.min.y + 1);
+    // Every channel as float, a band of rows at a time, so a large image
+    // needs one band's memory.
+    std::vector<std::string> names;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+      names.push_back(it.name());
+      summary.channels.push_back({it.name(), pixelTypeName(it.channel().type)});
+    }
+    const size_t channelCount = names.size();
+    std::vector<double> finiteSum(channelCount, 0);
+    std::vector<uint64_t> finiteCount(channelCount, 0);
+    constexpr int kBandRows = 64;
+    std::vector<float> band(size_t(summary.width) * kBandRows * std::max<size_t>(channelCount, 1));
+    for (int y0 = window.min.y; y0 <= window.max.y; y0 += kBandRows) {
+      const int y1 = std::min(window.max.y, y0 + kBandRows - 1);
+      const Imath::Box2i bandWindow(Imath::V2i(window.min.x, y0), Imath::V2i(window.max.x, y1));
+      const size_t pixelStride = sizeof(float) * channelCount;
+      Imf::FrameBuffer frame;
+      for (size_t c = 0; c < channelCount; ++c)
+        frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, bandWindow, pixelStride,
+                                                pixelStride * summary.width));
+      file.setFrameBuffer(frame);
+      file.readPixels(y0, y1);
+      const size_t values = size_t(y1 - y0 + 1) * summary.width;
+      for (size_t i = 0; i < values; ++i)
+        for (size_t c = 0; c < channelCount; ++c) {
+          const float value = band[i * channelCount + c];
+          if (std::isfinite(value)) {
+            finiteSum[c] += value;
+            ++finiteCount[c];
+          } else {
+            ++summary.channels[c].nonFinite;
+          }
+        }
+    }
+    for (size_t c = 0; c < channelCount; ++c)
+      summary.channels[c].finiteMean = finiteCount[c] ? finiteSum[c] / double(finiteCount[c]) : 0;
+  });
+  return summary;
 }
 
 }  // namespace hairvk

@@ -1,10 +1,12 @@
 // Rendered images on disk: OpenEXR (linear float RGB, with the render's
-// metadata as header attributes) or PNG (8-bit sRGB, clamped), chosen by the
-// file name's extension. Both are written to a temporary name and renamed,
-// so a failure never replaces a good file.
+// metadata as header attributes, docs/outputs.md) or PNG (sRGB-encoded,
+// through libpng), chosen by the file name's extension. Both are written to
+// a temporary name and renamed, so a failure never replaces a good file.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,13 +21,31 @@ struct RgbImage {
   std::vector<glm::vec3> pixels;  // row-major, top row first, linear radiance
 };
 
+// A 4x4 matrix as pbrt-v4 writes one into an EXR m44f attribute: [row][column]
+// of the matrix that maps a column vector (x, y, z, 1) multiplied from the
+// left (Imath's row-vector convention reads it transposed).
+using Matrix4 = std::array<std::array<float, 4>, 4>;
+
+// Where the image sits in the world, as pbrt-v4's perspective camera
+// defines it (docs/outputs.md): camera space has +x right and +y up in the
+// image and +z the viewing direction; NDC is 0.5 + 0.5 * the screen
+// position, the screen's shorter side spanning [-1, 1] with +y up, and
+// NDC z pbrt's depth between planes at 0.01 and 1000.
+struct CameraTransforms {
+  Matrix4 worldToCamera{};
+  Matrix4 worldToNdc{};
+};
+
 // Stored as EXR attributes "spp" (int), "seed" (string: the unsigned
 // decimal, as an int attribute would store seeds of 2^31 and above
 // negative), "renderTimeSeconds" (double), "scene" (string),
 // "hairvk:sceneHash" (string, sceneHash()), "hairvk:seeds" (string, the
 // seeds averaged into the image, comma-separated), "sampler" and
 // "pixelFilter" (strings, e.g. "sobol" and "blackman-harris 1.5": the name
-// and width in pixels).
+// and width in pixels), "hairvk:commandLine" (string) and the standard
+// "worldToCamera" and "worldToNDC" (m44f). Every EXR also gets
+// "hairvk:version" and "hairvk:gitCommit" (the build that wrote it) and
+// "chromaticities" (Rec. 709 / sRGB primaries, D65 white).
 struct ImageMetadata {
   uint32_t spp = 0;
   uint32_t seed = 0;
@@ -35,6 +55,8 @@ struct ImageMetadata {
   std::vector<uint32_t> seeds;  // empty: written as {seed}
   std::string sampler;
   std::string pixelFilter;
+  std::string commandLine;                 // empty: not written
+  std::optional<CameraTransforms> camera;  // none: not written
 };
 
 enum class ImageFormat { Exr, Png };
@@ -42,7 +64,22 @@ enum class ImageFormat { Exr, Png };
 // Throws InputError unless the path ends in .exr or .png.
 ImageFormat imageFormatOf(const std::string& path);
 
+// PNG keeps none of `metadata`.
 void writeImage(const std::string& path, const RgbImage& image, const ImageMetadata& metadata);
+
+// A PNG of `image` through libpng: RGB, 8 or 16 bits a channel, each channel
+// times `scale` clamped to [0, 1] (non-finite values as 0) and encoded with
+// the sRGB transfer curve, with the sRGB chunk (and the gAMA and cHRM the
+// PNG specification asks to accompany it). Throws InputError.
+enum class PngBitDepth { Eight = 8, Sixteen = 16 };
+void writePng(const std::string& path, const RgbImage& image, PngBitDepth depth, double scale = 1);
+
+// The chromaticities every EXR carries: Rec. 709 / sRGB primaries and the
+// D65 white point, CIE xy.
+struct Chromaticities {
+  float redX, redY, greenX, greenY, blueX, blueY, whiteX, whiteY;
+};
+constexpr Chromaticities kRec709Chromaticities{0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
 
 struct ExrFile {
   RgbImage image;
@@ -51,6 +88,11 @@ struct ExrFile {
   // a seed that is not an unsigned 32-bit decimal); empty if none is. An
   // environment map may carry anything; merge refuses such a file.
   std::string metadataProblem;
+  // The build that wrote the file (hairvk:version, hairvk:gitCommit), and
+  // its chromaticities; empty or none when it has none.
+  std::string writtenByVersion;
+  std::string writtenByCommit;
+  std::optional<Chromaticities> chromaticities;
 };
 
 // Reads the R, G, B channels of a scanline or tiled EXR of at most
@@ -61,6 +103,29 @@ ExrFile readExr(const std::string& path);
 // The same for an EXR file's bytes already in memory; `name` is the file
 // named in messages.
 ExrFile parseExr(std::string_view bytes, const std::string& name);
+
+// What `hairvk info` shows of any single-part EXR (every channel, whatever
+// its type): its size, each channel's mean over its finite values and count
+// of non-finite ones, and every header attribute as text.
+struct ExrChannelSummary {
+  std::string name;
+  std::string type;  // "half", "float", "uint"
+  double finiteMean = 0;
+  uint64_t nonFinite = 0;
+};
+struct ExrAttributeText {
+  std::string name;
+  std::string type;
+  std::string value;
+};
+struct ExrSummary {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<ExrChannelSummary> channels;  // in the file's (alphabetical) order
+  std::vector<ExrAttributeText> attributes;  // in the file's (alphabetical) order
+};
+// Throws InputError when the file is missing or not a readable EXR.
+ExrSummary summarizeExr(const std::string& path);
 
 // The largest side of an EXR image read or written, the largest resolution
 // a scene or --res may ask for: a bound on what a damaged header can make

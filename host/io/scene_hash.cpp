@@ -40,11 +40,12 @@ std::vector<std::string> filesReadBy(const Scene& scene) {
   return files;
 }
 
-std::string sceneHash(const Scene& scene) {
+std::string sceneHash(const Scene& scene, std::string_view edits) {
   Fnv1a64 hash;
   for (const std::string& file : filesReadBy(scene))
     hash.add(readInputFile(file, "a file of the scene", std::max(kMaxHairFileBytes, kMaxExrFileBytes)));
   hash.add(std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height));
+  if (!edits.empty()) hash.add(edits);
   char text[32];
   std::snprintf(text, sizeof text, "fnv1a64:%016llx", (unsigned long long)hash.value());
   return text;

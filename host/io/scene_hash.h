@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/scene.h"
@@ -15,8 +16,11 @@ namespace hairvk {
 // environment map, in the scene's order) and the resolution rendered (which
 // --res may change). The seed, spp and output are left out, so renders that
 // differ only in them match. A check against mistakes, not against forgery.
-// Throws InputError when a file cannot be read.
-std::string sceneHash(const Scene& scene);
+// `edits`, when not empty, is hashed after them: what a render changed from
+// the files (the preview's orbit camera and panel), so its image does not
+// match renders of the files as they are. Throws InputError when a file
+// cannot be read.
+std::string sceneHash(const Scene& scene, std::string_view edits = {});
 
 // The files a render of `scene` reads: the scene file, then the files it
 // names, in the order sceneHash reads them. An output must be none of them.
