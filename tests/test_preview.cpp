@@ -15,10 +15,12 @@
 #include "errors.h"
 #include "preview/look_dev.h"
 #include "preview/pass_preview.h"
+#include "render/camera_transforms.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
+#include "io/scene_hash.h"
 #include "render_test_support.h"
 #include "run_command.h"
 #include "vk_test_fixture.h"
@@ -59,7 +61,8 @@ Film filmFromSavedImages(const RgbImage& mean, const RgbImage& variance, uint32_
 
 // The preview window under Xvfb on the lavapipe device, validation on (the
 // test environment's HAIRVK_VALIDATION=1; a message would exit 5), saves
-// after --spp 32 the 64x64 image of 32 samples per pixel, which agrees with
+// after --spp 32 the 64x64 image of 32 samples per pixel, with the scene
+// hash and camera of a render of the same scene and size, which agrees with
 // renderGpu (what `hairvk render --device gpu` runs, here in process for its
 // film's variances) of the same scene and spp with another seed, by
 // test::compareImages: a family-wise false-alarm rate of 1e-4 over all
@@ -93,6 +96,19 @@ TEST(PreviewWindow, SavedImageAgreesWithTheBatchRender) {
   vk::Context ctx(vk::ContextOptions{.validation = true});
   Scene scene = loadScene(kFurball);
   scene.camera.width = scene.camera.height = 64;
+  // Nothing was edited in the window: the scene hash is `hairvk render
+  // --res 64x64`'s, and the camera the scene's (to the orbit camera's rounding).
+  EXPECT_EQ(mean.metadata.sceneHash, sceneHash(scene));
+  EXPECT_EQ(variance.metadata.sceneHash, sceneHash(scene));
+  ASSERT_TRUE(mean.metadata.camera.has_value());
+  const CameraTransforms camera = cameraTransformsOf(scene.camera);
+  for (int row = 0; row < 4; ++row)
+    for (int column = 0; column < 4; ++column) {
+      EXPECT_NEAR(mean.metadata.camera->worldToCamera[row][column], camera.worldToCamera[row][column], 1e-5);
+      EXPECT_NEAR(mean.metadata.camera->worldToNdc[row][column], camera.worldToNdc[row][column], 1e-5);
+    }
+  EXPECT_EQ(mean.metadata.commandLine.rfind("hairvk preview " + kFurball + " --res 64x64", 0), 0u)
+      << mean.metadata.commandLine;
   GpuRenderOptions options;
   options.spp = kSpp;
   options.settings.seed = 6;
