@@ -466,6 +466,13 @@ const HostileInput kHostileInputs[] = {
      "b.exr: cannot open the EXR file: not a regular file (a FIFO)"},
     {"merge_input_dev_zero", [](const fs::path& d) { return mergeArgs(d, {render(d, "a.exr", 1), "/dev/zero"}); },
      "/dev/zero: cannot open the EXR file: not a regular file (a character device)"},
+    {"convert_input_fifo",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"convert", fifo(d / "in.exr"), (d / "out.png").string()};
+     },
+     "in.exr: cannot open the EXR file: not a regular file (a FIFO)"},
+    {"info_input_dev_zero", [](const fs::path&) { return std::vector<std::string>{"info", "/dev/zero"}; },
+     "/dev/zero: cannot open the EXR file: not a regular file (a character device)"},
     {"bsdf_in_fifo",
      [](const fs::path& d) {
        return std::vector<std::string>{"bsdf", "--in", fifo(d / "q.csv"), "--out", (d / "r.csv").string()};
@@ -536,6 +543,13 @@ const HostileInput kHostileInputs[] = {
      [](const fs::path& d) {
        const std::string a = render(d, "a.exr", 1), b = render(d, "b.exr", 2);
        return std::vector<std::string>{"merge", a, b, "-o", a};
+     },
+     "the output is the same file as the input "},
+    {"convert_output_is_a_symlink_to_the_input",
+     [](const fs::path& d) {
+       const std::string in = render(d, "a.exr", 1);
+       fs::create_symlink("a.exr", d / "a.png");
+       return std::vector<std::string>{"convert", in, (d / "a.png").string()};
      },
      "the output is the same file as the input "},
     {"bsdf_out_is_in",
