@@ -1,4 +1,5 @@
-// What hairvk writes for other tools (docs/outputs.md): the EXR attributes
+// What hairvk writes for other tools (docs/outputs.md): EXR pixels and
+// metadata survive the round trip; the attributes
 // (version, commit, command line, chromaticities, worldToCamera and
 // worldToNDC as pbrt-v4 writes them) read back and checked against hand
 // computations and the renderer's own camera rays; PNG through libpng read
@@ -119,6 +120,32 @@ RgbImage gradientImage() {
   for (uint32_t y = 0; y < image.height; ++y)
     for (uint32_t x = 0; x < image.width; ++x) image.pixels.push_back(glm::vec3(x * 0.25f, y * 0.3f, 1e-3f * (x + y)));
   return image;
+}
+
+TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
+  const fs::path dir = test::freshTestDirectory();
+  const RgbImage image = gradientImage();
+  ImageMetadata metadata;
+  metadata.spp = 17;
+  metadata.seed = 42;
+  metadata.renderSeconds = 1.25;
+  metadata.scene = "scenes/x.json";
+  metadata.sceneHash = "fnv1a64:0123456789abcdef";
+  metadata.seeds = {42};
+  metadata.sampler = "sobol";
+  metadata.pixelFilter = "gaussian 2";
+  writeImage((dir / "a.exr").string(), image, metadata);
+  const ExrFile back = readExr((dir / "a.exr").string());
+  EXPECT_EQ(back.image.width, image.width);
+  EXPECT_EQ(back.image.height, image.height);
+  EXPECT_EQ(back.image.pixels, image.pixels);
+  EXPECT_EQ(back.metadata.spp, 17u);
+  EXPECT_EQ(back.metadata.seed, 42u);
+  EXPECT_EQ(back.metadata.renderSeconds, 1.25);
+  EXPECT_EQ(back.metadata.scene, "scenes/x.json");
+  EXPECT_EQ(back.metadata.sampler, "sobol");
+  EXPECT_EQ(back.metadata.pixelFilter, "gaussian 2");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
 }
 
 TEST(ExrAttributes, RoundTripWithVersionCommandLineCameraAndChromaticities) {

@@ -1,8 +1,7 @@
 // The CPU renderer alone: the fibre frame against a cylinder, the light
 // strategies and segment splitting agree, light and environment-map
-// sampling are consistent, and images survive the trip through EXR files
-// (PNG: test_outputs.cpp). The furnace and finite-pixel checks every engine passes are in
-// test_render_engines.cpp.
+// sampling are consistent (image files: test_outputs.cpp). The furnace and
+// finite-pixel checks every engine passes are in test_render_engines.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -211,41 +210,6 @@ TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
   }
   EXPECT_NEAR(pdfIntegral, 1, 0.02);
   EXPECT_NEAR(estimatedPower / exactPower, 1, 0.01);
-}
-
-RgbImage gradientImage() {
-  RgbImage image;
-  image.width = 7;
-  image.height = 5;
-  for (uint32_t y = 0; y < image.height; ++y)
-    for (uint32_t x = 0; x < image.width; ++x) image.pixels.push_back(glm::vec3(x * 0.25f, y * 1.5f, 1e-3f * (x + y)));
-  return image;
-}
-
-TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
-  const fs::path dir = test::freshTestDirectory();
-  const RgbImage image = gradientImage();
-  ImageMetadata metadata;
-  metadata.spp = 17;
-  metadata.seed = 42;
-  metadata.renderSeconds = 1.25;
-  metadata.scene = "scenes/x.json";
-  metadata.sceneHash = "fnv1a64:0123456789abcdef";
-  metadata.seeds = {42};
-  metadata.sampler = "sobol";
-  metadata.pixelFilter = "gaussian 2";
-  writeImage((dir / "a.exr").string(), image, metadata);
-  const ExrFile back = readExr((dir / "a.exr").string());
-  EXPECT_EQ(back.image.width, image.width);
-  EXPECT_EQ(back.image.height, image.height);
-  EXPECT_EQ(back.image.pixels, image.pixels);
-  EXPECT_EQ(back.metadata.spp, 17u);
-  EXPECT_EQ(back.metadata.seed, 42u);
-  EXPECT_EQ(back.metadata.renderSeconds, 1.25);
-  EXPECT_EQ(back.metadata.scene, "scenes/x.json");
-  EXPECT_EQ(back.metadata.sampler, "sobol");
-  EXPECT_EQ(back.metadata.pixelFilter, "gaussian 2");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
 }
 
 }  // namespace
