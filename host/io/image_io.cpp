@@ -498,9 +498,12 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
 }
 
 ExrSummary summarizeExr(const std::string& path) {
-  const std::string bytes = readInputFile(path, "the EXR file", kMaxExrFileBytes);
+  return summarizeExr(readInputFile(path, "the EXR file", kMaxExrFileBytes), path);
+}
+
+ExrSummary summarizeExr(std::string_view bytes, const std::string& name) {
   ExrSummary summary;
-  withExrFile(bytes, path, [&](Imf::InputFile& file) {
+  withExrFile(bytes, name, [&](Imf::InputFile& file) {
     const Imf::Header& header = file.header();
     for (auto it = header.begin(); it != header.end(); ++it)
       summary.attributes.push_back({it.name(), it.attribute().typeName(), attributeText(it.attribute())});

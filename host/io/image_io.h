@@ -126,6 +126,9 @@ struct ExrSummary {
 };
 // Throws InputError when the file is missing or not a readable EXR.
 ExrSummary summarizeExr(const std::string& path);
+// The same for an EXR file's bytes already in memory; `name` is the file
+// named in messages.
+ExrSummary summarizeExr(std::string_view bytes, const std::string& name);
 
 // The largest side of an EXR image read or written, the largest resolution
 // a scene or --res may ask for: a bound on what a damaged header can make

@@ -44,10 +44,17 @@ const LoaderCase kCases[] = {
     // declared size before reading it, here 1.7 GB from a 488-byte file.
     {"exr_attribute_larger_than_the_file", [](const std::string& p) { readExr(p); }, "exr/string_attribute_2gib.exr",
      "cannot read the EXR file: attribute \"scene\" declares 1761607689 bytes, the file has 169 left"},
+    // The same file as `hairvk info` reads it.
+    {"exr_attribute_larger_than_the_file_info", [](const std::string& p) { summarizeExr(p); },
+     "exr/string_attribute_2gib.exr",
+     "cannot read the EXR file: attribute \"scene\" declares 1761607689 bytes, the file has 169 left"},
     // fuzz_exr (a timeout): OpenEXR reads a channel list by its layout, not
     // by its declared size, then the next attributes from the middle of
     // values, here a string of 1.7 GB.
     {"exr_channel_list_size_mismatch", [](const std::string& p) { readExr(p); }, "exr/channel_list_size_mismatch.exr",
+     "cannot read the EXR file: attribute \"channels\" (a channel list) does not end where its size says"},
+    {"exr_channel_list_size_mismatch_info", [](const std::string& p) { summarizeExr(p); },
+     "exr/channel_list_size_mismatch.exr",
      "cannot read the EXR file: attribute \"channels\" (a channel list) does not end where its size says"},
     // A directory opened as a file throws std::ios_base::failure on the
     // first read, which main reported as an internal error (exit 4).
