@@ -19,7 +19,7 @@
 #include "io/scene.h"
 #include "io/scene_hash.h"
 #include "math/render_math.h"
-#include "render/camera_transforms.h"
+#include "render/render_metadata.h"
 #include "render_test_support.h"
 
 namespace hairvk {

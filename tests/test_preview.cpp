@@ -15,7 +15,7 @@
 #include "errors.h"
 #include "preview/look_dev.h"
 #include "preview/pass_preview.h"
-#include "render/camera_transforms.h"
+#include "render/render_metadata.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"

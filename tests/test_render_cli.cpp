@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "io/image_io.h"
+#include "io/scene_hash.h"
 #include "render_test_support.h"
 
 extern char** environ;
@@ -224,7 +225,18 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   std::getline(csv, line);
   EXPECT_EQ(line,
             "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image");
-  EXPECT_EQ(readExr((dir / "img" / "reference.exr").string()).image.width, 16u);
+  // The reference is a render of the scene as its file says; a knob's image
+  // is not, so its scene hash differs (merge would refuse to mix them).
+  const ExrFile reference = readExr((dir / "img" / "reference.exr").string());
+  EXPECT_EQ(reference.image.width, 16u);
+  Scene scene = loadScene(kFurnace);
+  scene.camera.width = scene.camera.height = 16;
+  EXPECT_EQ(reference.metadata.sceneHash, sceneHash(scene));
+  EXPECT_EQ(reference.metadata.commandLine.rfind("hairvk tradeoff " + kFurnace + " --res 16x16", 0), 0u);
+  const ExrFile lobes = readExr((dir / "img" / "hair_lobes_1.exr").string());
+  EXPECT_NE(lobes.metadata.sceneHash, "");
+  EXPECT_NE(lobes.metadata.sceneHash, reference.metadata.sceneHash);
+  EXPECT_EQ(lobes.metadata.commandLine, reference.metadata.commandLine);
   std::map<std::string, double> errorBySpp;
   size_t rows = 0;
   for (; std::getline(csv, line); ++rows) {

@@ -13,14 +13,17 @@
 #include <vector>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
+#include "render/render_metadata.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
+#include "io/scene_hash.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -152,7 +155,7 @@ struct TimeToErrorRow {
 // holds the scene, resolution and spp; its pixelFilter attribute must be
 // the scene's filter), else rendered and, with a `cacheDir`, written there.
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
-                              const std::string& cacheDir) {
+                              const std::string& cacheDir, const std::string& commandLine) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
@@ -174,13 +177,8 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
   if (!cached.empty()) {
-    ImageMetadata metadata;
-    metadata.spp = referenceSpp;
-    metadata.seed = 0x5EF0u;
-    metadata.renderSeconds = reference.seconds;
-    metadata.scene = scene.path;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+    ImageMetadata metadata = renderMetadata(scene, referenceSpp, 0x5EF0u, reference.seconds, commandLine);
+    metadata.sceneHash = sceneHash(scene);
     writeImage(cached, image, metadata);
   }
   return image;
@@ -219,7 +217,7 @@ void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, Resolution r
               "issue), for the scenes of scenes/bench.\n");
 }
 
-int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths) {
+int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths, const std::string& commandLine) {
   const Resolution resolution = options.resolution("--res", {256, 256});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
   const uint32_t referenceSpp = uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24));
@@ -240,7 +238,7 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
     const std::string name = path.stem().string();
-    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir);
+    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir, commandLine);
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
@@ -263,7 +261,11 @@ int runBenchRenderCommand(const Args& args) {
   if (!options.has("--time-to-error") && (options.has("--reference-spp") || options.has("--reference-dir")))
     throw InputError("bench render: --reference-spp and --reference-dir go with --time-to-error");
   const std::vector<fs::path> scenePaths = benchScenes(options);
-  if (options.has("--time-to-error")) return runTimeToError(options, scenePaths);
+  if (options.has("--time-to-error")) {
+    Args words = {"render"};
+    words.insert(words.end(), args.begin(), args.end());
+    return runTimeToError(options, scenePaths, commandLineText("bench", words));
+  }
   const Resolution resolution = options.resolution("--res", {128, 128});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 8, 1, 1u << 24));
 

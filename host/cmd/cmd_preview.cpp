@@ -23,7 +23,7 @@
 #include "preview/panel.h"
 #include "preview/pass_preview.h"
 #include "preview/preview_window.h"
-#include "render/camera_transforms.h"
+#include "render/render_metadata.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"
@@ -116,16 +116,9 @@ std::string saveImages(const std::string& path, const GpuRenderer& renderer, con
   const std::string stem = stemOf(path);
   Scene rendered = scene;
   rendered.camera = state.view;
-  ImageMetadata metadata;
-  metadata.spp = renderer.film().samplesPerPixel;
-  metadata.seed = scene.film.seed;
-  metadata.renderSeconds = renderer.stats().seconds;
-  metadata.scene = scene.path;
+  ImageMetadata metadata = renderMetadata(rendered, renderer.film().samplesPerPixel, scene.film.seed,
+                                          renderer.stats().seconds, state.commandLine);
   metadata.sceneHash = sceneHash(rendered, state.edits);
-  metadata.sampler = samplerName(scene.camera.sampling.sampler);
-  metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
-  metadata.commandLine = state.commandLine;
-  metadata.camera = cameraTransformsOf(state.view);
   const RgbImage image = previewImage(renderer);
   writeImage(stem + ".exr", image, metadata);
   writeImage(stem + ".png", image, metadata);

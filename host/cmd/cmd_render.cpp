@@ -15,7 +15,7 @@
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
-#include "render/camera_transforms.h"
+#include "render/render_metadata.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
@@ -198,16 +198,9 @@ int runRenderCommand(const Args& allArgs) {
                      hash + "); cannot resume it");
   const bool tty = ::isatty(STDERR_FILENO);
   auto metadataFor = [&](const Film& film, double seconds) {
-    ImageMetadata metadata;
-    metadata.spp = resumed.spp + film.samplesPerPixel;
-    metadata.seed = scene.film.seed;
-    metadata.renderSeconds = resumed.renderSeconds + seconds;
-    metadata.scene = scenePath;
+    ImageMetadata metadata = renderMetadata(scene, resumed.spp + film.samplesPerPixel, scene.film.seed,
+                                            resumed.renderSeconds + seconds, commandLineText("render", allArgs));
     metadata.sceneHash = hash;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
-    metadata.commandLine = commandLineText("render", allArgs);
-    metadata.camera = cameraTransformsOf(scene.camera);
     return metadata;
   };
   double lastCheckpointSeconds = 0;

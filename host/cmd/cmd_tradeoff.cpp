@@ -14,11 +14,13 @@
 #include <vector>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
+#include "render/render_metadata.h"
 #include "io/scene.h"
 #include "io/scene_hash.h"
 #include "vk/context.h"
@@ -46,6 +48,10 @@ const char* kTradeoffHelp =
     "knobs differ by what they change, not by luck. --images DIR also writes each render and the\n"
     "reference as EXR (DIR/reference.exr, the row's file in the CSV's image column) for perceptual\n"
     "metrics (tools/flip_tradeoff.py).\n";
+
+// The reference's seed (bench render's too) and every setting's one seed.
+constexpr uint32_t kReferenceSeed = 0x5EF0u;
+constexpr uint32_t kSettingSeed = 1;
 
 struct Setting {
   std::string knob;
@@ -168,9 +174,14 @@ int runTradeoffCommand(const Args& allArgs) {
   vk::Context context(contextOptions);
 
   std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
-  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
+  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, kReferenceSeed, nullptr);
   const double floor = referenceNoise(reference.film);
-  if (!imageDir.empty()) writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
+  const std::string commandLine = commandLineText("tradeoff", allArgs);
+  if (!imageDir.empty()) {
+    ImageMetadata metadata = renderMetadata(scene, referenceSpp, kReferenceSeed, reference.seconds, commandLine);
+    metadata.sceneHash = sceneHash(scene);
+    writeImage(imageDir + "/reference.exr", reference.film.mean(), metadata);
+  }
 
   std::ostringstream csv;
   csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image\n";
@@ -179,14 +190,17 @@ int runTradeoffCommand(const Args& allArgs) {
   for (const Setting& setting : settings) {
     Scene variant = scene;
     setting.apply(variant);
-    const Measured m = measureRender(variant, setting.engine, setting.spp, 1, &context);
+    const Measured m = measureRender(variant, setting.engine, setting.spp, kSettingSeed, &context);
     const double error = relativeMse(m.film, reference.film);
     std::fprintf(stderr, "tradeoff: %-15s %-12s %-10s %5u spp %8.3f s  relMSE %.3g\n", setting.knob.c_str(),
                  setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds, error);
     std::string image;
     if (!imageDir.empty()) {
       image = setting.knob + "_" + setting.value + ".exr";
-      writeImage(imageDir + "/" + image, m.film.mean(), {});
+      // The knob is hashed too: this is not a render of the scene as its file says.
+      ImageMetadata metadata = renderMetadata(variant, setting.spp, kSettingSeed, m.seconds, commandLine);
+      metadata.sceneHash = sceneHash(variant, "tradeoff " + setting.knob + " " + setting.value);
+      writeImage(imageDir + "/" + image, m.film.mean(), metadata);
     }
     char row[512];
     std::snprintf(row, sizeof row, "%s,%s,%s,%s,%u,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", sceneName.c_str(),

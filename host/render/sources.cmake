@@ -7,7 +7,7 @@ set(HAIRVK_RENDER_SOURCES
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/render_measure.cpp
-  host/render/camera_transforms.cpp
+  host/render/render_metadata.cpp
 )
 set(HAIRVK_RENDER_KERNELS
   shaders/kernels/render_generate.comp

@@ -1,4 +1,4 @@
-#include "render/camera_transforms.h"
+#include "render/render_metadata.h"
 
 #include <algorithm>
 
@@ -52,6 +52,20 @@ CameraTransforms cameraTransformsOf(const CameraDesc& camera) {
                                  {0, 0, 0.5 * depthScale + 0.5, 0.5 * depthOffset},
                                  {0, 0, 1, 0}}};
   return CameraTransforms{toFloat(worldToCamera), toFloat(product(cameraToNdc, worldToCamera))};
+}
+
+ImageMetadata renderMetadata(const Scene& scene, uint32_t spp, uint32_t seed, double seconds,
+                             const std::string& commandLine) {
+  ImageMetadata metadata;
+  metadata.spp = spp;
+  metadata.seed = seed;
+  metadata.renderSeconds = seconds;
+  metadata.scene = scene.path;
+  metadata.sampler = samplerName(scene.camera.sampling.sampler);
+  metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+  metadata.commandLine = commandLine;
+  metadata.camera = cameraTransformsOf(scene.camera);
+  return metadata;
 }
 
 }  // namespace hairvk
