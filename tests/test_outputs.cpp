@@ -5,7 +5,12 @@
 // computations and the renderer's own camera rays; PNG through libpng read
 // back by libpng's reader, with its sRGB chunk; `hairvk convert` and
 // `hairvk info`, good and bad input.
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
 #include <gtest/gtest.h>
+#include <half.h>
 #include <png.h>
 
 #include <cmath>
@@ -388,6 +393,54 @@ TEST(InfoCommand, PrintsSizeChannelsAttributesMeansAndNonFiniteCount) {
       << out;
   EXPECT_NE(out.find("  chromaticities       chromaticities  red (0.639999986, 0.330000013)"), std::string::npos)
       << out;
+}
+
+// summarizeExr on what hairvk never writes: 20 channels of a 16384-pixel
+// row (more than one group of channels fits its buffer, so the channels are
+// read in groups), float, half and uint, each a known ramp with a NaN in
+// the float ones.
+TEST(ExrSummary, ManyChannelsOfAWideImageOfEveryType) {
+  const fs::path dir = test::freshTestDirectory();
+  constexpr int kWidth = 16384, kChannels = 20;
+  Imf::Header header(kWidth, 1);
+  auto nameOf = [](int c) { return "c" + std::to_string(100 + c); };  // sorted as numbered
+  auto typeOf = [](int c) { return c % 3 == 0 ? Imf::FLOAT : c % 3 == 1 ? Imf::HALF : Imf::UINT; };
+  for (int c = 0; c < kChannels; ++c) header.channels().insert(nameOf(c), Imf::Channel(typeOf(c)));
+  // Channel c holds c + (x mod 4); the float channels a NaN at x = 0.
+  std::vector<std::vector<float>> floats(kChannels, std::vector<float>(kWidth));
+  std::vector<std::vector<uint16_t>> halves(kChannels, std::vector<uint16_t>(kWidth));
+  std::vector<std::vector<uint32_t>> uints(kChannels, std::vector<uint32_t>(kWidth));
+  Imf::FrameBuffer frame;
+  for (int c = 0; c < kChannels; ++c) {
+    for (int x = 0; x < kWidth; ++x) {
+      floats[c][x] = x == 0 ? NAN : float(c + x % 4);
+      halves[c][x] = half(float(c + x % 4)).bits();
+      uints[c][x] = uint32_t(c + x % 4);
+    }
+    char* base = typeOf(c) == Imf::FLOAT  ? (char*)floats[c].data()
+                 : typeOf(c) == Imf::HALF ? (char*)halves[c].data()
+                                          : (char*)uints[c].data();
+    const size_t size = typeOf(c) == Imf::HALF ? 2 : 4;
+    frame.insert(nameOf(c), Imf::Slice(typeOf(c), base, size, size * kWidth));
+  }
+  {
+    Imf::OutputFile file((dir / "wide.exr").c_str(), header);
+    file.setFrameBuffer(frame);
+    file.writePixels(1);
+  }
+  const ExrSummary summary = summarizeExr((dir / "wide.exr").string());
+  EXPECT_EQ(summary.width, uint32_t(kWidth));
+  EXPECT_EQ(summary.height, 1u);
+  ASSERT_EQ(summary.channels.size(), size_t(kChannels));
+  for (int c = 0; c < kChannels; ++c) {
+    const ExrChannelSummary& channel = summary.channels[c];
+    EXPECT_EQ(channel.name, nameOf(c));
+    EXPECT_EQ(channel.type, c % 3 == 0 ? "float" : c % 3 == 1 ? "half" : "uint");
+    // The mean of c + (0, 1, 2, 3), the float channels without the NaN's x = 0 (a 0).
+    const double mean = c % 3 == 0 ? c + 6.0 * (kWidth / 4) / (kWidth - 1) : c + 1.5;
+    EXPECT_NEAR(channel.finiteMean, mean, 1e-9) << channel.name;
+    EXPECT_EQ(channel.nonFinite, c % 3 == 0 ? 1u : 0u) << channel.name;
+  }
 }
 
 TEST(InfoCommand, BadInputExitsTwo) {

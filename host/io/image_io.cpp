@@ -510,8 +510,9 @@ ExrSummary summarizeExr(std::string_view bytes, const std::string& name) {
     const Imath::Box2i window = header.dataWindow();
     summary.width = uint32_t(window.max.x - window.min.x + 1);
     summary.height = uint32_t(window.max.y - window.min.y + 1);
-    // Every channel as float, a band of rows at a time, so a large image
-    // needs one band's memory.
+    // Every channel as float, a band of rows and a group of channels at a
+    // time, so any image (a header may list thousands of channels) needs at
+    // most kBufferValues floats.
     std::vector<std::string> names;
     for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
       names.push_back(it.name());
@@ -521,28 +522,34 @@ ExrSummary summarizeExr(std::string_view bytes, const std::string& name) {
     std::vector<double> finiteSum(channelCount, 0);
     std::vector<uint64_t> finiteCount(channelCount, 0);
     constexpr int kBandRows = 64;
-    std::vector<float> band(size_t(summary.width) * kBandRows * std::max<size_t>(channelCount, 1));
-    for (int y0 = window.min.y; y0 <= window.max.y; y0 += kBandRows) {
-      const int y1 = std::min(window.max.y, y0 + kBandRows - 1);
-      const Imath::Box2i bandWindow(Imath::V2i(window.min.x, y0), Imath::V2i(window.max.x, y1));
-      const size_t pixelStride = sizeof(float) * channelCount;
-      Imf::FrameBuffer frame;
-      for (size_t c = 0; c < channelCount; ++c)
-        frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, bandWindow, pixelStride,
-                                                pixelStride * summary.width));
-      file.setFrameBuffer(frame);
-      file.readPixels(y0, y1);
-      const size_t values = size_t(y1 - y0 + 1) * summary.width;
-      for (size_t i = 0; i < values; ++i)
-        for (size_t c = 0; c < channelCount; ++c) {
-          const float value = band[i * channelCount + c];
-          if (std::isfinite(value)) {
-            finiteSum[c] += value;
-            ++finiteCount[c];
-          } else {
-            ++summary.channels[c].nonFinite;
+    constexpr size_t kBufferValues = size_t(1) << 24;
+    const size_t bandPixels = size_t(summary.width) * kBandRows;
+    const size_t groupSize = std::max<size_t>(1, kBufferValues / bandPixels);
+    std::vector<float> band(bandPixels * std::min(groupSize, std::max<size_t>(channelCount, 1)));
+    for (size_t first = 0; first < channelCount; first += groupSize) {
+      const size_t group = std::min(groupSize, channelCount - first);
+      const size_t pixelStride = sizeof(float) * group;
+      for (int y0 = window.min.y; y0 <= window.max.y; y0 += kBandRows) {
+        const int y1 = std::min(window.max.y, y0 + kBandRows - 1);
+        const Imath::Box2i bandWindow(Imath::V2i(window.min.x, y0), Imath::V2i(window.max.x, y1));
+        Imf::FrameBuffer frame;
+        for (size_t c = 0; c < group; ++c)
+          frame.insert(names[first + c], Imf::Slice::Make(Imf::FLOAT, band.data() + c, bandWindow, pixelStride,
+                                                          pixelStride * summary.width));
+        file.setFrameBuffer(frame);
+        file.readPixels(y0, y1);
+        const size_t values = size_t(y1 - y0 + 1) * summary.width;
+        for (size_t i = 0; i < values; ++i)
+          for (size_t c = 0; c < group; ++c) {
+            const float value = band[i * group + c];
+            if (std::isfinite(value)) {
+              finiteSum[first + c] += value;
+              ++finiteCount[first + c];
+            } else {
+              ++summary.channels[first + c].nonFinite;
+            }
           }
-        }
+      }
     }
     for (size_t c = 0; c < channelCount; ++c)
       summary.channels[c].finiteMean = finiteCount[c] ? finiteSum[c] / double(finiteCount[c]) : 0;
