@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
@@ -21,8 +22,10 @@
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
+#include "render/render_metadata.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
+#include "io/scene_hash.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -148,7 +151,7 @@ double timeToError(const TimeToErrorRow& r) { return r.noise * std::sqrt(r.sampl
 // holds the scene, resolution and spp; its pixelFilter attribute must be
 // the scene's filter), else rendered and, with a `cacheDir`, written there.
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
-                              const std::string& cacheDir) {
+                              const std::string& cacheDir, const std::string& commandLine) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
@@ -170,13 +173,8 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
   if (!cached.empty()) {
-    ImageMetadata metadata;
-    metadata.spp = referenceSpp;
-    metadata.seed = 0x5EF0u;
-    metadata.renderSeconds = reference.seconds;
-    metadata.scene = scene.path;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+    ImageMetadata metadata = renderMetadata(scene, referenceSpp, 0x5EF0u, reference.seconds, commandLine);
+    metadata.sceneHash = sceneHash(scene);
     writeImage(cached, image, metadata);
   }
   return image;
@@ -234,7 +232,7 @@ std::optional<std::string> cyclesBlender(const Options& options) {
   return choice;
 }
 
-int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths) {
+int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths, const std::string& commandLine) {
   const Resolution resolution = options.resolution("--res", {256, 256});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
   const uint32_t seedCount = uint32_t(options.unsignedValue("--seeds", 4, 2, 64));
@@ -264,7 +262,8 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
     const std::optional<RgbImage> reference =
-        referenceSpp ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir)) : std::nullopt;
+        referenceSpp ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir, commandLine))
+                     : std::nullopt;
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
       TimeToErrorRow row{name, engineName(engine), spp, resolution.width, resolution.height, seeds.size(), 0, 0,
                          hairPixels, 0, std::nullopt};
@@ -304,7 +303,11 @@ int runBenchRenderCommand(const Args& args) {
     if (!options.has("--time-to-error") && options.has(flag))
       throw InputError(std::string("bench render: ") + flag + " goes with --time-to-error");
   const std::vector<fs::path> scenePaths = benchScenes(options);
-  if (options.has("--time-to-error")) return runTimeToError(options, scenePaths);
+  if (options.has("--time-to-error")) {
+    Args words = {"render"};
+    words.insert(words.end(), args.begin(), args.end());
+    return runTimeToError(options, scenePaths, commandLineText("bench", words));
+  }
   const Resolution resolution = options.resolution("--res", {128, 128});
   const uint32_t spp = uint32_t(options.unsignedValue("--spp", 8, 1, 1u << 24));
 

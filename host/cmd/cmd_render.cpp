@@ -13,9 +13,11 @@
 #include <string>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
+#include "render/render_metadata.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
@@ -228,14 +230,9 @@ int runRenderCommand(const Args& allArgs) {
   for (const std::string& warning : scene.warnings) std::fprintf(stderr, "hairvk: warning: %s\n", warning.c_str());
   const bool tty = ::isatty(STDERR_FILENO);
   auto metadataFor = [&](const Film& film, double seconds) {
-    ImageMetadata metadata;
-    metadata.spp = resumed.spp + film.samplesPerPixel;
-    metadata.seed = scene.film.seed;
-    metadata.renderSeconds = resumed.renderSeconds + seconds;
-    metadata.scene = scenePath;
+    ImageMetadata metadata = renderMetadata(scene, resumed.spp + film.samplesPerPixel, scene.film.seed,
+                                            resumed.renderSeconds + seconds, commandLineText("render", allArgs));
     metadata.sceneHash = hash;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
     return metadata;
   };
   double lastCheckpointSeconds = 0;

@@ -9,6 +9,7 @@ set(HAIRVK_RENDER_SOURCES
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/render_measure.cpp
+  host/render/render_metadata.cpp
   host/render/cycles_peer.cpp
 )
 set(HAIRVK_RENDER_KERNELS
