@@ -239,7 +239,7 @@ const BadField kBadFields[] = {
     {"second_environment", "/lights/1", "{\"type\": \"environment\", \"radiance\": [1, 1, 1]}", "lights[1]: expected at most one environment light"},
     {"environment_radiance_and_map", "/lights/0/map", "\"quad.obj\"", "lights[0]: expected exactly one of \"radiance\", \"map\""},
     {"environment_map_missing", "/lights/0", "{\"type\": \"environment\", \"map\": \"sky.exr\"}", "lights[0].map: no such file: "},
-    {"environment_map_not_exr", "/lights/0", "{\"type\": \"environment\", \"map\": \"quad.obj\"}", "lights[0].map: expected an .exr file"},
+    {"environment_map_not_exr", "/lights/0", "{\"type\": \"environment\", \"map\": \"quad.obj\"}", "lights[0].map: expected an .exr or .hdr file"},
     {"beta_m_range", "/materials/blond/beta_m", "2", "materials.blond: beta_m = 2 is outside [0.01, 1]"},
     {"eta_range", "/materials/blond/eta", "0.9", "materials.blond: eta = 0.9 is outside (1, 3]"},
     {"two_absorptions", "/materials/blond/sigma_a", "[1, 1, 1]", "materials.blond: expected exactly one of \"sigma_a\", \"melanin\", \"color\""},
