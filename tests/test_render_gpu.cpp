@@ -319,8 +319,12 @@ TEST_F(GpuRendererTest, AdvanceInBoundedStepsMatchesWholePasses) {
   size_t reached = 0;
   for (size_t i = 0; i < partial.pixels.size(); ++i) {
     reached += stepped.pixelSamples(i);
-    if (i % 2 == 0 && (i / 16) % 2 == 0) EXPECT_EQ(stepped.pixelSamples(i), 1u) << "pixel " << i;
-    if (stepped.pixelSamples(i) == 0) EXPECT_EQ(partial.pixels[i], glm::vec3(0)) << "pixel " << i;
+    if (i % 2 == 0 && (i / 16) % 2 == 0) {
+      EXPECT_EQ(stepped.pixelSamples(i), 1u) << "pixel " << i;
+    }
+    if (stepped.pixelSamples(i) == 0) {
+      EXPECT_EQ(partial.pixels[i], glm::vec3(0)) << "pixel " << i;
+    }
   }
   EXPECT_EQ(reached, 100u);
   for (int step = 0; step < 5; ++step) stepped.advance(1);
