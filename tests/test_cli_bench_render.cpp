@@ -68,6 +68,12 @@ TEST(BenchRenderCommand, TimeToErrorFlagsWithoutTimeToErrorExit2) {
   }
 }
 
+TEST(BenchRenderCommand, ReferenceDirWithoutReferenceSppExits2) {
+  const RunResult r = benchRender({"--time-to-error", "--reference-dir", "refs"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("bench render: --reference-dir goes with --reference-spp"), std::string::npos) << r.err;
+}
+
 TEST(BenchRenderCommand, BadSeedsAndCyclesChoiceExit2NamingTheFlag) {
   const RunResult seeds = benchRender({"--time-to-error", "--seeds", "1"});
   EXPECT_EQ(seeds.status, 2) << seeds.err;
