@@ -9,3 +9,4 @@
 #include "render/environment_map.glsl"
 #include "render/path_shade.glsl"
 #include "render/pass_order.glsl"
+#include "render/primary_aovs.glsl"

@@ -45,3 +45,6 @@ target_compile_definitions(test_sampler PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOU
 # Environment maps: Radiance .hdr files, rotated maps (lookups, sampling, CPU and GPU).
 hairvk_add_gtest(test_environment_map test_environment_map.cpp)
 target_compile_definitions(test_environment_map PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# EXR passes (AOVs): analytic alpha, depth, normal and tangent, the variance
+# against seed-to-seed, GPU against CPU, and render --resume / merge / info.
+hairvk_add_gtest(test_aovs test_aovs.cpp)

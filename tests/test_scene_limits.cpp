@@ -107,16 +107,16 @@ const LimitCase kLimitCases[] = {
     {"generator_of_1e7_strands_of_400_points",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})"),
-     "scene.json: objects[0].generator: 10000000 strands of 400 points plan 848.0 GiB of host memory; the scene's "
-     "geometry would need 848.0 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+     "scene.json: objects[0].generator: 10000000 strands of 400 points plan 848.0 GiB of host memory; the scene "
+     "would need 848.0 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
     {"generator_over_a_raised_limit",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})",
              {"--max-host-memory", "500"}),
      "more than the limit of 500.0 GiB"},
     {"small_scene_under_a_lowered_limit", patched("{}", {"--max-host-memory", "0.000001"}),
-     "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene's geometry would "
-     "need 12.0 KiB, more than the limit of 1.0 KiB"},
+     "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene would "
+     "need 12.9 KiB, more than the limit of 1.0 KiB"},
     {"split_radius_1e_minus_300", split(R"({"radius": 1e-300})"),
      "scene.json: objects[0].split_segments: split 48 segments into infinitely many pieces (a radius rounds to 0 in "
      "float) plan more than 2^64 bytes of host memory"},

@@ -16,7 +16,8 @@ const char* kInfoHelp =
     "usage: hairvk info IN.exr\n"
     "\n"
     "Prints IN.exr's size, its channels with their type, mean over the finite values and count of\n"
-    "non-finite (NaN, infinite) values, and every header attribute (hairvk's are in docs/outputs.md).\n";
+    "non-finite (NaN, infinite) values, the AOVs a hairvk render holds (its hairvk:aovs), and every\n"
+    "header attribute (hairvk's are in docs/outputs.md).\n";
 
 }  // namespace
 
@@ -33,6 +34,10 @@ int printExrInfo(const std::string& path, std::FILE* out) {
   }
   std::fprintf(out, "non-finite  %llu of %llu values\n", (unsigned long long)nonFinite,
                (unsigned long long)(uint64_t(summary.width) * summary.height * summary.channels.size()));
+  // hairvk's passes beside the colour, by name (the channels above hold them).
+  for (const ExrAttributeText& attribute : summary.attributes)
+    if (attribute.name == "hairvk:aovs" && attribute.type == "string")  // the value without its quotes
+      std::fprintf(out, "aovs        %s\n", attribute.value.substr(1, attribute.value.size() - 2).c_str());
   std::fprintf(out, "attributes  %zu\n", summary.attributes.size());
   for (const ExrAttributeText& attribute : summary.attributes)
     std::fprintf(out, "  %-20s %-15s %s\n", attribute.name.c_str(), attribute.type.c_str(), attribute.value.c_str());

@@ -18,6 +18,7 @@
 #include "io/input_file.h"
 #include "io/output_file.h"
 #include "io/image_io.h"
+#include "render/film.h"
 
 namespace hairvk {
 
@@ -28,7 +29,8 @@ const char* kMergeHelp =
     "\n"
     "Averages renders of one scene, each weighted by its spp attribute; OUT's spp is the sum. The\n"
     "inputs must be renders by hairvk render or merge of the same scene (the hairvk:sceneHash\n"
-    "attribute), of one size, with different seeds, and their spp must sum to at most 2147483647.\n";
+    "attribute), of one size, with different seeds, and their spp must sum to at most 2147483647.\n"
+    "Their AOVs (hairvk:aovs) must be the same; each pass is combined by sample weight as the colour.\n";
 
 // An EXR int attribute holds OUT's spp.
 constexpr uint64_t kMaxMergedSpp = uint64_t(std::numeric_limits<int32_t>::max());
@@ -67,8 +69,8 @@ int runMergeCommand(const Args& allArgs) {
   }
 
   ImageMetadata metadata;
-  RgbImage merged;
-  std::vector<glm::dvec3> sum;
+  AovSet aovs;
+  Film merged;
   std::map<uint32_t, std::string> seedFrom;  // every seed counted, and the input it came from
   uint64_t spp = 0;
   for (size_t n = 0; n < inputs.size(); ++n) {
@@ -79,13 +81,14 @@ int runMergeCommand(const Args& allArgs) {
     if (file.metadata.sceneHash.empty())
       throw InputError(path + ": no hairvk:sceneHash attribute (not written by this version of hairvk render), so "
                        "nothing shows it is a render of the same scene as the others");
+    const AovSet fileAovs = parseAovList(file.metadata.aovs, path + ": hairvk:aovs");
     if (n == 0) {
       metadata = file.metadata;
       metadata.spp = 0;
       metadata.renderSeconds = 0;
       metadata.seeds.clear();
-      merged = file.image;
-      sum.assign(merged.pixels.size(), glm::dvec3(0));
+      aovs = fileAovs;
+      merged = Film::empty(file.image.width, file.image.height, aovs);
     } else {
       if (file.metadata.sceneHash != metadata.sceneHash)
         throw InputError(path + ": a render of another scene: its hairvk:sceneHash " + file.metadata.sceneHash +
@@ -94,6 +97,9 @@ int runMergeCommand(const Args& allArgs) {
         throw InputError(path + ": " + std::to_string(file.image.width) + "x" + std::to_string(file.image.height) +
                          " differs from " + inputs[0] + "'s " + std::to_string(merged.width) + "x" +
                          std::to_string(merged.height));
+      if (fileAovs != aovs)
+        throw InputError(path + ": holds the AOVs \"" + file.metadata.aovs + "\", " + inputs[0] + " \"" +
+                         metadata.aovs + "\"; parts to merge must hold the same passes");
     }
     for (uint32_t seed : file.metadata.seeds) {
       const auto [at, fresh] = seedFrom.emplace(seed, path);
@@ -106,13 +112,14 @@ int runMergeCommand(const Args& allArgs) {
     if (spp > kMaxMergedSpp)
       throw InputError(path + ": the inputs' spp sum to " + std::to_string(spp) + " with this one, more than " +
                        std::to_string(kMaxMergedSpp) + ", the most an output's spp attribute holds");
-    for (size_t i = 0; i < sum.size(); ++i) {
+    for (size_t i = 0; i < file.image.pixels.size(); ++i) {
       const glm::vec3 pixel = file.image.pixels[i];
       if (!std::isfinite(pixel.x) || !std::isfinite(pixel.y) || !std::isfinite(pixel.z))
         throw InputError(path + ": pixel (" + std::to_string(i % merged.width) + ", " +
                          std::to_string(i / merged.width) + ") is not finite");
-      sum[i] += glm::dvec3(pixel) * double(file.metadata.spp);
     }
+    // Sums rebuilt from the means, so each part weighs by its spp.
+    merged.add(filmFromImage(file.image, file.metadata.spp, aovs, path));
     metadata.renderSeconds += file.metadata.renderSeconds;
   }
   metadata.spp = uint32_t(spp);
@@ -120,8 +127,7 @@ int runMergeCommand(const Args& allArgs) {
   // The first input's camera (the scene hash makes it every input's) and
   // merge's own command line.
   metadata.commandLine = commandLineText("merge", allArgs);
-  for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(spp));
-  writeImage(output, merged, metadata);
+  writeImage(output, merged.image(), metadata);
   return 0;
 }
 

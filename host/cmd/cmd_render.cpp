@@ -33,7 +33,7 @@ const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
     "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
     "                     [--stats] [--checkpoint SECONDS] [--time-limit SECONDS] [--resume CHECKPOINT.exr]\n"
-    "                     [--max-host-memory GIB]\n"
+    "                     [--max-host-memory GIB] [--aovs LIST]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
@@ -54,7 +54,10 @@ const char* kRenderHelp =
     "and the result is the render an uninterrupted run would have made; a checkpoint of another scene\n"
     "(its hairvk:sceneHash) is refused. --max-host-memory GIB (default 8) is the host memory the scene's\n"
     "geometry may plan (docs/robustness.md); a scene planned over it is refused before anything is loaded.\n"
-    "A film with a non-finite pixel is never written: render exits 2 instead.\n";
+    "A film with a non-finite pixel is never written: render exits 2 instead.\n"
+    "--aovs LIST (comma-separated: alpha, depth, normal, tangent, variance, samples; or none) adds those\n"
+    "passes to the EXR as the channels A, Z, N.X.., T.X.., variance.R.., samples (docs/outputs.md), in\n"
+    "place of the scene's film.aovs; PNG holds no passes, so AOVs with a .png output are refused.\n";
 
 std::atomic<bool> gStopRequested{false};
 std::atomic<int> gStopSignal{0};
@@ -103,10 +106,10 @@ void printProgressLine(uint32_t samplesDone, uint32_t spp, uint64_t pixels, doub
 // samples done, so a scheduler does not count a preempted job as finished.
 int exitStatusForSignal(int signal) { return 128 + signal; }
 
-// The samples a resumed render starts from: a checkpoint's mean and spp
+// The samples a resumed render starts from: a checkpoint's film and spp
 // (none when not resuming).
 struct ResumedSamples {
-  RgbImage mean;
+  Film film;
   uint32_t spp = 0;
   double renderSeconds = 0;
   std::string sceneHash;  // the checkpoint's hairvk:sceneHash
@@ -118,14 +121,16 @@ glm::vec3 combinedPixel(const ResumedSamples& resumed, const Film& film, size_t 
   if (resumed.spp == 0)
     return film.samplesPerPixel > 0 ? glm::vec3(film.sum[i] / double(film.samplesPerPixel)) : glm::vec3(0);
   const double spp = double(resumed.spp) + film.samplesPerPixel;
-  return glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+  return glm::vec3((resumed.film.sum[i] + film.sum[i]) / spp);
 }
 
-RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
-  RgbImage image{film.width, film.height, {}};
-  image.pixels.reserve(film.sum.size());
-  for (size_t i = 0; i < film.sum.size(); ++i) image.pixels.push_back(combinedPixel(resumed, film, i));
-  return image;
+// The image of the checkpoint's samples and the film's new ones, with the
+// film's AOVs.
+RgbImage combinedImage(const ResumedSamples& resumed, const Film& film) {
+  if (resumed.spp == 0) return film.image();
+  Film total = resumed.film;
+  total.add(film);
+  return total.image();
 }
 
 // Why the image of `resumed` and `film` must not be written: its first pixel
@@ -163,10 +168,16 @@ ResumedSamples resumeFrom(const std::string& path, const Options& options, Scene
   if (scene.film.spp <= m.spp)
     throw InputError("render: " + path + " already holds " + std::to_string(m.spp) + " spp; --spp (" +
                      std::to_string(scene.film.spp) + ") is the total to reach and must be larger");
+  const AovSet checkpointAovs = parseAovList(m.aovs, path + ": hairvk:aovs");
+  if (checkpointAovs != scene.film.aovs)
+    throw InputError("render: " + path + " holds the AOVs \"" + m.aovs + "\" but this render asks for \"" +
+                     aovListText(scene.film.aovs) + "\" (--aovs or the scene's film.aovs); a resumed render " +
+                     "continues the checkpoint's passes, so ask for the same ones");
   scene.camera.width = size.width;
   scene.camera.height = size.height;
   scene.film.seed = m.seed;
-  return ResumedSamples{std::move(checkpoint.image), m.spp, m.renderSeconds, m.sceneHash};
+  return ResumedSamples{filmFromImage(checkpoint.image, m.spp, checkpointAovs, path), m.spp, m.renderSeconds,
+                        m.sceneHash};
 }
 
 }  // namespace
@@ -177,7 +188,7 @@ int runRenderCommand(const Args& allArgs) {
   const std::string& scenePath = parsed->scene;
   Options options("render", parsed->options,
                   {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool", "--checkpoint",
-                   "--time-limit", "--resume", "--max-host-memory"},
+                   "--time-limit", "--resume", "--max-host-memory", "--aovs"},
                   {"--stats"});
   const std::string device = options.get("--device", "cpu");
   const Precision precision =
@@ -191,6 +202,8 @@ int runRenderCommand(const Args& allArgs) {
   options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
+  std::optional<AovSet> aovsAsked;
+  if (options.has("--aovs")) aovsAsked = parseAovList(options.get("--aovs", ""), "render: --aovs");
   if (options.has("-o")) imageFormatOf(options.get("-o", ""));
   if (options.has("--resume") && imageFormatOf(options.get("--resume", "")) != ImageFormat::Exr)
     throw InputError("render: --resume reads a checkpoint .exr (PNG holds no spp and clamps)");
@@ -204,6 +217,7 @@ int runRenderCommand(const Args& allArgs) {
   Scene scene = loadScene(scenePath);
   scene.hostMemoryLimit = uint64_t(maxHostMemoryGib * double(uint64_t(1) << 30));
   scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
+  if (aovsAsked) scene.film.aovs = *aovsAsked;
   ResumedSamples resumed;
   if (options.has("--resume")) {
     resumed = resumeFrom(options.get("--resume", ""), options, scene);
@@ -214,7 +228,11 @@ int runRenderCommand(const Args& allArgs) {
     scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
   }
   const std::string output = options.get("-o", scene.film.output);
-  imageFormatOf(output);
+  if (imageFormatOf(output) == ImageFormat::Png && !scene.film.aovs.empty())
+    throw InputError("render: " + output + ": PNG holds only the colour, not the AOVs \"" +
+                     aovListText(scene.film.aovs) + "\" asked for by " +
+                     (aovsAsked ? "--aovs" : "the scene's film.aovs") +
+                     "; write an .exr (they become its layers) or pass --aovs none");
   // Before hours of rendering go into it.
   checkOutput(output, filesReadBy(scene));
   // New samples to add: the rest of --spp after the checkpoint's.
@@ -233,6 +251,7 @@ int runRenderCommand(const Args& allArgs) {
     ImageMetadata metadata = renderMetadata(scene, resumed.spp + film.samplesPerPixel, scene.film.seed,
                                             resumed.renderSeconds + seconds, commandLineText("render", allArgs));
     metadata.sceneHash = hash;
+    metadata.aovs = aovListText(scene.film.aovs);
     return metadata;
   };
   double lastCheckpointSeconds = 0;
@@ -249,7 +268,7 @@ int runRenderCommand(const Args& allArgs) {
     if (!nonFinite.empty()) return false;
     if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
         done < scene.film.spp) {
-      writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
+      writeImage(output, combinedImage(resumed, film), metadataFor(film, stats.seconds));
       lastCheckpointSeconds = stats.seconds;
     }
     timeLimitReached = timeLimitSeconds > 0 && stats.seconds >= timeLimitSeconds;
@@ -271,6 +290,7 @@ int runRenderCommand(const Args& allArgs) {
       renderOptions.spp = newSpp;
       renderOptions.seed = scene.film.seed;
       renderOptions.firstSample = resumed.spp;
+      renderOptions.aovs = scene.film.aovs;
       renderOptions.precision = precision;
       renderOptions.threads = threads;
       renderOptions.stop = &gStopRequested;
@@ -285,6 +305,7 @@ int runRenderCommand(const Args& allArgs) {
       renderOptions.settings.seed = scene.film.seed;
       renderOptions.settings.firstSample = resumed.spp;
       renderOptions.settings.poolSize = poolSize;
+      renderOptions.settings.aovs = scene.film.aovs;
       renderOptions.stop = &gStopRequested;
       renderOptions.onPass = onPass;
       GpuRender render;
@@ -327,7 +348,7 @@ int runRenderCommand(const Args& allArgs) {
   if (status != 0) return status;
 
   if (const std::string problem = nonFinitePixel(resumed, film); !problem.empty()) throw InputError(problem);
-  writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
+  writeImage(output, combinedImage(resumed, film), metadataFor(film, stats.seconds));
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +
                           std::to_string(scene.film.spp) + " samples per pixel finished to " + output);

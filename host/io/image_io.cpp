@@ -153,6 +153,7 @@ constexpr const char* kSeedsAttribute = "hairvk:seeds";
 constexpr const char* kCommandLineAttribute = "hairvk:commandLine";
 constexpr const char* kVersionAttribute = "hairvk:version";
 constexpr const char* kGitCommitAttribute = "hairvk:gitCommit";
+constexpr const char* kAovsAttribute = "hairvk:aovs";
 
 Imath::M44f toImath(const Matrix4& m) {
   Imath::M44f out;
@@ -220,6 +221,7 @@ void readMetadata(const Imf::Header& h, ExrFile& out) {
     out.metadata.seeds = {out.metadata.seed};
   }
   if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kCommandLineAttribute)) out.metadata.commandLine = a->value();
+  if (auto* a = h.findTypedAttribute<Imf::StringAttribute>(kAovsAttribute)) out.metadata.aovs = a->value();
   const auto* worldToCamera = h.findTypedAttribute<Imf::M44fAttribute>("worldToCamera");
   const auto* worldToNdc = h.findTypedAttribute<Imf::M44fAttribute>("worldToNDC");
   if (worldToCamera && worldToNdc)
@@ -236,6 +238,8 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
   limitExrSize();
   Imf::Header header(int(image.width), int(image.height));
   for (const char* channel : {"R", "G", "B"}) header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
+  for (const ImageChannel& channel : image.channels) header.channels().insert(channel.name, Imf::Channel(Imf::FLOAT));
+  if (!metadata.aovs.empty()) header.insert(kAovsAttribute, Imf::StringAttribute(metadata.aovs));
   header.insert("spp", Imf::IntAttribute(int(metadata.spp)));
   header.insert("seed", Imf::StringAttribute(std::to_string(metadata.seed)));
   header.insert("renderTimeSeconds", Imf::DoubleAttribute(metadata.renderSeconds));
@@ -265,6 +269,9 @@ void writeExr(const std::string& path, const RgbImage& image, const ImageMetadat
     frame.insert("R", Imf::Slice(Imf::FLOAT, base, pixelStride, rowStride));
     frame.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), pixelStride, rowStride));
     frame.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), pixelStride, rowStride));
+    for (const ImageChannel& channel : image.channels)
+      frame.insert(channel.name, Imf::Slice(Imf::FLOAT, (char*)channel.values.data(), sizeof(float),
+                                            sizeof(float) * image.width));
     file.setFrameBuffer(frame);
     file.writePixels(int(image.height));
   } catch (const std::exception& e) {
@@ -416,6 +423,12 @@ void withExrFile(std::string_view bytes, const std::string& name, Read read) {
 
 }  // namespace
 
+const ImageChannel* RgbImage::channel(std::string_view name) const {
+  for (const ImageChannel& c : channels)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
 double linearToSrgb(double linear) {
   return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
 }
@@ -490,6 +503,19 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
     frame.insert("R", Imf::Slice::Make(Imf::FLOAT, pixels, window, pixelStride, rowStride));
     frame.insert("G", Imf::Slice::Make(Imf::FLOAT, pixels + sizeof(float), window, pixelStride, rowStride));
     frame.insert("B", Imf::Slice::Make(Imf::FLOAT, pixels + 2 * sizeof(float), window, pixelStride, rowStride));
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) {
+      const std::string channel = it.name();
+      const Imf::Channel& c = it.channel();
+      if (channel == "R" || channel == "G" || channel == "B" || c.type == Imf::UINT || c.xSampling != 1 ||
+          c.ySampling != 1 || out.image.channels.size() == kMaxExrExtraChannels)
+        continue;
+      out.image.channels.push_back({channel, {}});
+    }
+    for (ImageChannel& channel : out.image.channels) {
+      channel.values.assign(out.image.pixels.size(), 0.0f);
+      frame.insert(channel.name, Imf::Slice::Make(Imf::FLOAT, channel.values.data(), window, sizeof(float),
+                                                  sizeof(float) * out.image.width));
+    }
     file.setFrameBuffer(frame);
     file.readPixels(window.min.y, window.max.y);
     readMetadata(file.header(), out);

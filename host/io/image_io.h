@@ -15,10 +15,22 @@
 
 namespace hairvk {
 
+// A float channel of an EXR beside R, G, B: a pass (AOV) such as "A",
+// "Z" or "N.X" (docs/outputs.md), one value a pixel in the pixels' order.
+struct ImageChannel {
+  std::string name;
+  std::vector<float> values;
+};
+
 struct RgbImage {
   uint32_t width = 0;
   uint32_t height = 0;
   std::vector<glm::vec3> pixels;  // row-major, top row first, linear radiance
+  // Written to EXR after R, G, B and read back from one; PNG has none.
+  std::vector<ImageChannel> channels;
+
+  // The channel called `name`, or null.
+  const ImageChannel* channel(std::string_view name) const;
 };
 
 // A 4x4 matrix as pbrt-v4 writes one into an EXR m44f attribute: [row][column]
@@ -57,6 +69,9 @@ struct ImageMetadata {
   std::string pixelFilter;
   std::string commandLine;                 // empty: not written
   std::optional<CameraTransforms> camera;  // none: not written
+  // "hairvk:aovs": the passes the image's channels hold, as aovListText
+  // writes them ("alpha,depth"); empty: none (and not written).
+  std::string aovs;
 };
 
 enum class ImageFormat { Exr, Png };
@@ -95,7 +110,8 @@ struct ExrFile {
   std::optional<Chromaticities> chromaticities;
 };
 
-// Reads the R, G, B channels of a scanline or tiled EXR of at most
+// Reads the R, G, B channels (and the first kMaxExrExtraChannels other
+// float or half channels, as image.channels, in the file's order) of a scanline or tiled EXR of at most
 // kMaxExrSide pixels a side; a file without all three (a luminance-only Y
 // image) is refused rather than read with zeros. Throws InputError.
 ExrFile readExr(const std::string& path);
@@ -134,6 +150,10 @@ ExrSummary summarizeExr(std::string_view bytes, const std::string& name);
 // a scene or --res may ask for: a bound on what a damaged header can make
 // the reader allocate.
 constexpr int kMaxExrSide = 16384;
+// The most channels beside R, G, B that readExr reads: more than the 12 of
+// every AOV (docs/outputs.md), few enough that a header listing thousands
+// cannot make it allocate them all.
+constexpr size_t kMaxExrExtraChannels = 16;
 
 // Linear to the sRGB transfer curve, [0, 1] in and out.
 double linearToSrgb(double linear);

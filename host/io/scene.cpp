@@ -297,6 +297,16 @@ FilmDesc readFilm(const Field& f, PixelSampling& sampling) {
   });
   r.optional("spp", [&](const Field& v) { film.spp = v.integer(1, 1u << 24); });
   r.optional("seed", [&](const Field& v) { film.seed = v.integer(0, 0xFFFFFFFFu); });
+  r.optional("aovs", [&](const Field& v) {
+    if (!v.value.is_array()) v.fail("expected an array of AOV names such as [\"alpha\", \"depth\"], " + v.got());
+    for (size_t i = 0; i < v.value.size(); ++i) {
+      const Field name = v.element(i);
+      if (!name.value.is_string()) name.fail("expected an AOV name, " + name.got());
+      const AovSet one = parseAovList(name.value.get<std::string>(), name.where());
+      if (one.empty()) name.fail("expected an AOV name; \"none\" is for --aovs (an empty array asks for none)");
+      film.aovs.mask |= one.mask;
+    }
+  });
   r.optional("sampler", [&](const Field& v) {
     sampling.sampler = choice(v, {"sobol", "independent"}) == "sobol" ? SamplerKind::Sobol : SamplerKind::Independent;
   });
@@ -783,6 +793,47 @@ Scene loadScene(const std::string& path) {
 
 const char* lightSelectionName(LightSelection selection) {
   return selection == LightSelection::Uniform ? "uniform" : "power";
+}
+
+const char* aovName(Aov aov) {
+  switch (aov) {
+    case Aov::Alpha: return "alpha";
+    case Aov::Depth: return "depth";
+    case Aov::Normal: return "normal";
+    case Aov::Tangent: return "tangent";
+    case Aov::Variance: return "variance";
+    case Aov::Samples: return "samples";
+  }
+  return "unknown";
+}
+
+std::string aovListText(AovSet aovs) {
+  std::string text;
+  for (Aov aov : kAllAovs)
+    if (aovs.has(aov)) text += (text.empty() ? "" : ",") + std::string(aovName(aov));
+  return text;
+}
+
+AovSet parseAovList(std::string_view list, const std::string& where) {
+  AovSet aovs;
+  if (list.empty() || list == "none") return aovs;
+  std::set<std::string> names;
+  std::string expected;
+  for (Aov aov : kAllAovs) {
+    names.insert(aovName(aov));
+    expected += (expected.empty() ? "" : ", ") + std::string(aovName(aov));
+  }
+  for (size_t at = 0; at <= list.size();) {
+    const size_t comma = std::min(list.find(',', at), list.size());
+    const std::string name(list.substr(at, comma - at));
+    at = comma + 1;
+    const Aov* found = std::find_if(std::begin(kAllAovs), std::end(kAllAovs), [&](Aov a) { return name == aovName(a); });
+    if (found == std::end(kAllAovs))
+      throw InputError(where + ": " + (name.empty() ? std::string("an empty AOV name") : "unknown AOV \"" + name + "\"") +
+                       didYouMean(name, names) + " (expected a comma-separated list of " + expected + ", or none)");
+    aovs.add(*found);
+  }
+  return aovs;
 }
 
 const char* samplerName(SamplerKind sampler) { return sampler == SamplerKind::Sobol ? "sobol" : "independent"; }

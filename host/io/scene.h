@@ -45,10 +45,38 @@ struct CameraDesc {
   PixelSampling sampling;
 };
 
+// The passes (AOVs) an EXR holds beside the colour (docs/outputs.md), a bit
+// each. Depth carries alpha with it: merge and --resume weigh a pixel's
+// depth by its coverage.
+enum class Aov : uint32_t { Alpha = 1, Depth = 2, Normal = 4, Tangent = 8, Variance = 16, Samples = 32 };
+constexpr Aov kAllAovs[] = {Aov::Alpha, Aov::Depth, Aov::Normal, Aov::Tangent, Aov::Variance, Aov::Samples};
+// The names scenes, --aovs and the hairvk:aovs attribute use ("alpha", ...).
+const char* aovName(Aov aov);
+
+struct AovSet {
+  uint32_t mask = 0;
+  bool has(Aov aov) const { return (mask & uint32_t(aov)) != 0; }
+  bool empty() const { return mask == 0; }
+  // Any pass of the camera ray's first hit (alpha, depth, normal, tangent):
+  // what the renderers must trace for (render/primary_aovs.glsl).
+  bool needsPrimaryHit() const {
+    return (mask & (uint32_t(Aov::Alpha) | uint32_t(Aov::Depth) | uint32_t(Aov::Normal) | uint32_t(Aov::Tangent))) != 0;
+  }
+  void add(Aov aov) { mask |= uint32_t(aov) | (aov == Aov::Depth ? uint32_t(Aov::Alpha) : 0u); }
+  bool operator==(const AovSet&) const = default;
+};
+// "alpha,depth" (the order of kAllAovs); "" for none.
+std::string aovListText(AovSet aovs);
+// A comma-separated list of AOV names (or "none"), as --aovs and the
+// hairvk:aovs attribute write it. Throws InputError "WHERE: unknown AOV
+// \"nromal\"; did you mean \"normal\"? (expected ...)".
+AovSet parseAovList(std::string_view list, const std::string& where);
+
 struct FilmDesc {
   std::string output = "render.exr";  // relative to the working directory
   uint32_t spp = 16;
   uint32_t seed = 1;
+  AovSet aovs;  // "aovs": ["alpha", ...]
 };
 
 // Which ways of reaching a light a path uses (shaders/render/path_shade.glsl).

@@ -39,10 +39,9 @@ PassCounters renderPassTiles(const RenderSceneView& view, const Camera& camera, 
     for (uint32_t y = y0; y < std::min(y0 + kTileSize, film.height); ++y) {
       for (uint32_t x = x0; x < std::min(x0 + kTileSize, film.width); ++x) {
         auto sample = tracePathSample(view, camera, settings, glm::uvec2(x, y), resolution, sampleIndex);
-        const glm::dvec3 radiance(sample.radiance);
-        const size_t pixel = size_t(y) * film.width + x;
-        film.sum[pixel] += radiance;
-        film.sumSquares[pixel] += radiance * radiance;
+        const auto& primary = sample.primary;
+        film.addSample(size_t(y) * film.width + x, glm::dvec3(sample.radiance), double(primary.coverage),
+                       double(primary.depth), glm::dvec3(primary.normal), glm::dvec3(primary.tangent));
         counters.rays += sample.rays;
         counters.shadowRays += sample.shadowRays;
       }
@@ -57,10 +56,7 @@ CpuRender renderCpu(const RenderScene& scene, const CameraDesc& camera, const In
                     const CpuRenderOptions& options) {
   CpuRender render;
   Film& film = render.film;
-  film.width = camera.width;
-  film.height = camera.height;
-  film.sum.assign(size_t(film.width) * film.height, glm::dvec3(0));
-  film.sumSquares = film.sum;
+  film = Film::empty(camera.width, camera.height, options.aovs);
   const RenderSceneView view = scene.view();
   const f32::PinholeCamera camera32 = f32::cameraFor(camera);
   const f64::PinholeCamera camera64 = f64::cameraFor(camera);

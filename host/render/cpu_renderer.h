@@ -21,6 +21,8 @@ struct CpuRenderOptions {
   // Sample index of the first pass: a resumed render continues its
   // checkpoint's samples (0 .. firstSample-1) with new ones.
   uint32_t firstSample = 0;
+  // The passes the film sums beside the colour (Film::aovs).
+  AovSet aovs;
   Precision precision = Precision::Float;
   unsigned threads = 0;  // 0 = one per hardware thread
   // Test hook: one of the RENDER_FAULT_* bugs of shaders/shared_math.glsl

@@ -1,6 +1,62 @@
 #include "render/film.h"
 
+#include <algorithm>
+#include <array>
+
+#include "errors.h"
+
 namespace hairvk {
+
+namespace {
+
+// What Z holds where no sample hit anything: Blender's value for the
+// background (Cycles' depth pass), finite so that every channel stays
+// finite and compositing arithmetic on it stays defined.
+constexpr float kDepthOfNothing = 1e10f;
+
+const char* const kNormalChannels[] = {"N.X", "N.Y", "N.Z"};
+const char* const kTangentChannels[] = {"T.X", "T.Y", "T.Z"};
+const char* const kVarianceChannels[] = {"variance.R", "variance.G", "variance.B"};
+
+// The variance of the mean of n samples of sum s and sum of squares q: the
+// samples' unbiased variance over n; 0 for fewer than two samples.
+double varianceOfMean(double s, double q, uint32_t n) {
+  if (n < 2) return 0;
+  return std::max(0.0, (q - s * s / n) / (double(n) * (n - 1)));
+}
+
+}  // namespace
+
+Film Film::empty(uint32_t width, uint32_t height, AovSet aovs) {
+  Film film;
+  film.width = width;
+  film.height = height;
+  film.aovs = aovs;
+  const size_t pixels = size_t(width) * height;
+  film.sum.assign(pixels, glm::dvec3(0));
+  film.sumSquares = film.sum;
+  if (aovs.needsPrimaryHit()) {
+    film.coverageSum.assign(pixels, 0);
+    film.depthSum.assign(pixels, 0);
+    film.normalSum.assign(pixels, glm::dvec3(0));
+    film.tangentSum.assign(pixels, glm::dvec3(0));
+  }
+  return film;
+}
+
+void Film::add(const Film& other) {
+  for (size_t i = 0; i < sum.size(); ++i) {
+    sum[i] += other.sum[i];
+    sumSquares[i] += other.sumSquares[i];
+  }
+  for (size_t i = 0; i < coverageSum.size() && i < other.coverageSum.size(); ++i) {
+    coverageSum[i] += other.coverageSum[i];
+    depthSum[i] += other.depthSum[i];
+    normalSum[i] += other.normalSum[i];
+    tangentSum[i] += other.tangentSum[i];
+  }
+  samplesPerPixel += other.samplesPerPixel;
+}
 
 RgbImage Film::mean() const {
   RgbImage image;
@@ -10,6 +66,83 @@ RgbImage Film::mean() const {
   for (size_t i = 0; i < sum.size(); ++i)
     image.pixels[i] = samplesPerPixel > 0 ? glm::vec3(sum[i] / double(samplesPerPixel)) : glm::vec3(0);
   return image;
+}
+
+std::vector<std::string> aovChannelNames(AovSet aovs) {
+  std::vector<std::string> names;
+  if (aovs.has(Aov::Alpha)) names.push_back("A");
+  if (aovs.has(Aov::Depth)) names.push_back("Z");
+  if (aovs.has(Aov::Normal)) names.insert(names.end(), std::begin(kNormalChannels), std::end(kNormalChannels));
+  if (aovs.has(Aov::Tangent)) names.insert(names.end(), std::begin(kTangentChannels), std::end(kTangentChannels));
+  if (aovs.has(Aov::Variance)) names.insert(names.end(), std::begin(kVarianceChannels), std::end(kVarianceChannels));
+  if (aovs.has(Aov::Samples)) names.push_back("samples");
+  return names;
+}
+
+RgbImage Film::image() const {
+  RgbImage image = mean();
+  const size_t pixels = sum.size();
+  const double n = double(samplesPerPixel);
+  auto channel = [&](const char* name, auto value) {
+    ImageChannel c{name, std::vector<float>(pixels)};
+    for (size_t i = 0; i < pixels; ++i) c.values[i] = n > 0 ? float(value(i)) : 0.0f;
+    image.channels.push_back(std::move(c));
+  };
+  if (aovs.has(Aov::Alpha)) channel("A", [&](size_t i) { return coverageSum[i] / n; });
+  if (aovs.has(Aov::Depth))
+    channel("Z", [&](size_t i) { return coverageSum[i] > 0 ? depthSum[i] / coverageSum[i] : kDepthOfNothing; });
+  for (int k = 0; k < 3; ++k) {
+    if (aovs.has(Aov::Normal)) channel(kNormalChannels[k], [&](size_t i) { return normalSum[i][k] / n; });
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (aovs.has(Aov::Tangent)) channel(kTangentChannels[k], [&](size_t i) { return tangentSum[i][k] / n; });
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (aovs.has(Aov::Variance))
+      channel(kVarianceChannels[k],
+              [&](size_t i) { return varianceOfMean(sum[i][k], sumSquares[i][k], samplesPerPixel); });
+  }
+  if (aovs.has(Aov::Samples)) channel("samples", [&](size_t) { return n; });
+  return image;
+}
+
+Film filmFromImage(const RgbImage& image, uint32_t spp, AovSet aovs, const std::string& path) {
+  Film film = Film::empty(image.width, image.height, aovs);
+  film.samplesPerPixel = spp;
+  auto values = [&](const std::string& name) -> const std::vector<float>* {
+    const ImageChannel* c = image.channel(name);
+    if (!c)
+      throw InputError(path + ": has no channel " + name + ", which its AOVs (" + aovListText(aovs) + ") need");
+    return &c->values;
+  };
+  const double n = spp;
+  const auto* alpha = aovs.has(Aov::Alpha) ? values("A") : nullptr;
+  const auto* depth = aovs.has(Aov::Depth) ? values("Z") : nullptr;
+  std::array<const std::vector<float>*, 3> normal{}, tangent{}, variance{};
+  for (int k = 0; k < 3; ++k) {
+    if (aovs.has(Aov::Normal)) normal[k] = values(kNormalChannels[k]);
+    if (aovs.has(Aov::Tangent)) tangent[k] = values(kTangentChannels[k]);
+    if (aovs.has(Aov::Variance)) variance[k] = values(kVarianceChannels[k]);
+  }
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double s = double(image.pixels[i][k]) * n;
+      film.sum[i][k] = s;
+      // Without the variance, as if every sample had been the mean.
+      film.sumSquares[i][k] = s * s / n + (variance[k] ? double((*variance[k])[i]) * n * (n - 1) : 0.0);
+      if (normal[k]) film.normalSum[i][k] = double((*normal[k])[i]) * n;
+      if (tangent[k]) film.tangentSum[i][k] = double((*tangent[k])[i]) * n;
+    }
+    if (alpha) film.coverageSum[i] = double((*alpha)[i]) * n;
+    if (depth && film.coverageSum[i] > 0) film.depthSum[i] = double((*depth)[i]) * film.coverageSum[i];
+  }
+  return film;
+}
+
+uint64_t filmHostBytes(uint64_t pixels, AovSet aovs) {
+  const uint64_t sums = 2 * sizeof(glm::dvec3) + (aovs.needsPrimaryHit() ? 2 * sizeof(double) + 2 * sizeof(glm::dvec3) : 0);
+  const uint64_t image = sizeof(glm::vec3) + aovChannelNames(aovs).size() * sizeof(float);
+  return pixels * (sums + image);
 }
 
 }  // namespace hairvk

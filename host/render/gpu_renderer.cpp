@@ -139,6 +139,10 @@ RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& 
   // whatever the camera becomes.
   plans[RENDER_CHUNK_SUMS_BINDING] = {"chunk sums", pool * sizeof(glm::vec4)};
   plans[RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING] = {"chunk squared deviations", pool * sizeof(glm::vec4)};
+  // Only a render with first-hit AOVs holds their buffers.
+  const uint64_t aovBytes = settings.aovs.needsPrimaryHit() ? RENDER_AOV_VECTORS * sizeof(glm::vec4) : 0;
+  plans[RENDER_PATH_AOVS_BINDING] = {"path AOVs", pool * aovBytes};
+  plans[RENDER_CHUNK_AOV_SUMS_BINDING] = {"chunk AOV sums", pool * aovBytes};
   for (uint32_t binding = kFirstRendererBinding; binding < RENDER_BINDING_COUNT; ++binding)
     if (plans[binding].name.empty())
       throw std::logic_error("GPU renderer: binding " + std::to_string(binding) + " has no buffer planned");
@@ -344,7 +348,8 @@ struct GpuRenderer::State {
         {RENDER_LIGHT_STRATEGY_ID, renderSettings.lightStrategy},
         {RENDER_SCENE_FEATURES_ID, features.mask},
         {RENDER_SOLE_MATERIAL_TYPE_ID, uint32_t(features.soleMaterialType)},
-        {RENDER_SOLE_LIGHT_TYPE_ID, uint32_t(features.soleLightType)}};
+        {RENDER_SOLE_LIGHT_TYPE_ID, uint32_t(features.soleLightType)},
+        {RENDER_PRIMARY_AOVS_ID, settings.aovs.needsPrimaryHit() ? 1u : 0u}};
     return vk::Kernel(ctx, name, embeddedShader(vk::kernelVariant(name, bvh.modelArrays, reads)), RENDER_BINDING_COUNT,
                       sizeof(RenderPushRecord), specialization, bvh.modelArrays,
                       traversalTexelBindings(reads, RENDER_NODES_BINDING));
@@ -362,11 +367,7 @@ struct GpuRenderer::State {
   }
 
   void clearFilm() {
-    film = Film{};
-    film.width = camera.width;
-    film.height = camera.height;
-    film.sum.assign(pixelCount(), glm::dvec3(0));
-    film.sumSquares = film.sum;
+    film = Film::empty(camera.width, camera.height, settings.aovs);
     passPixelsDone = 0;
     pixelInPass.assign(pixelCount(), 0);
     stats = RenderStats{};
@@ -382,10 +383,11 @@ struct GpuRenderer::State {
   }
 
   // One chunk's samples, downloaded: per pixel of the chunk, the sum S
-  // and the squared deviations M2 of its k samples.
+  // and the squared deviations M2 of its k samples, and with first-hit
+  // AOVs their sums (RENDER_AOV_VECTORS a pixel).
   struct ChunkSums {
     RenderPushRecord push;
-    std::vector<glm::vec4> sums, squaredDeviations;
+    std::vector<glm::vec4> sums, squaredDeviations, aovSums;
   };
 
   // After a submission of `submittedRounds` that took `seconds`.
@@ -435,7 +437,10 @@ struct GpuRenderer::State {
       cmd.timestamp("accumulate");
     }));
     ChunkSums chunk{push, buffer(RENDER_CHUNK_SUMS_BINDING).download<glm::vec4>(push.pixelCount),
-                    buffer(RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING).download<glm::vec4>(push.pixelCount)};
+                    buffer(RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING).download<glm::vec4>(push.pixelCount),
+                    {}};
+    if (settings.aovs.needsPrimaryHit())
+      chunk.aovSums = buffer(RENDER_CHUNK_AOV_SUMS_BINDING).download<glm::vec4>(RENDER_AOV_VECTORS * push.pixelCount);
     for (const RenderQueueRecord& q : queues.download<RenderQueueRecord>(rounds + 1)) {
       stats.rays += q.pathCount;
       stats.shadowRays += q.shadowCount;
@@ -457,6 +462,14 @@ struct GpuRenderer::State {
       film.sum[pixel] += sum;
       film.sumSquares[pixel] +=
           glm::dvec3(glm::vec3(chunk.squaredDeviations[i])) + sum * sum / double(chunk.push.sampleCount);
+      if (!chunk.aovSums.empty()) {
+        const glm::vec4 normalCoverage = chunk.aovSums[RENDER_AOV_VECTORS * i];
+        const glm::vec4 tangentDepth = chunk.aovSums[RENDER_AOV_VECTORS * i + 1];
+        film.coverageSum[pixel] += normalCoverage.w;
+        film.depthSum[pixel] += tangentDepth.w;
+        film.normalSum[pixel] += glm::dvec3(glm::vec3(normalCoverage));
+        film.tangentSum[pixel] += glm::dvec3(glm::vec3(tangentDepth));
+      }
       if (inPass) pixelInPass[pixel] = 1;
     }
   }

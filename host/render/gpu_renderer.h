@@ -46,6 +46,10 @@ struct GpuRendererSettings {
   // material or light type, tilt, absorption); false runs the general
   // kernels, which handle any scene (for the tests and the benchmark).
   bool specialize = true;
+  // The passes the film sums beside the colour (Film::aovs). Only with
+  // first-hit AOVs (AovSet::needsPrimaryHit) do the kernels do that work
+  // and the renderer hold its buffers (a specialization constant).
+  AovSet aovs;
   // How the kernels reach the model arrays (shaders/kernels/model_arrays.glsl);
   // empty: as the model needs (lbvhModelArrays). Tests compare the two.
   std::optional<vk::ModelArrays> modelArrays;

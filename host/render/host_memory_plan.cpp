@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "errors.h"
+#include "render/film.h"
 
 namespace hairvk {
 
@@ -80,6 +81,12 @@ HostMemoryPlan planHostMemory(const Scene& scene) {
     if (object.type == ObjectType::Hair) plan.items.push_back(hairItem(object));
     else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object));
   }
+  const CameraDesc& camera = scene.camera;
+  const AovSet aovs = scene.film.aovs;
+  plan.items.push_back({scene.path + ": camera.resolution",
+                        "a " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " film" +
+                            (aovs.empty() ? std::string() : " with the AOVs " + aovListText(aovs)),
+                        filmHostBytes(uint64_t(camera.width) * camera.height, aovs)});
   return plan;
 }
 
@@ -90,7 +97,7 @@ void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit) {
         [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; });
     throw InputError(largest.field + ": " + largest.what + " plan " +
                      (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
-                     " of host memory; the scene's geometry would need " +
+                     " of host memory; the scene would need " +
                      (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
                      ", more than the limit of " + formatBytes(double(limit)) +
                      " (hairvk render --max-host-memory GIB raises it)");

@@ -38,7 +38,8 @@ struct HostMemoryPlan {
 
 // The plan of every object's geometry: generators from their strand and
 // point counts, .hair, pbrt and OBJ files from their sizes (the most a file
-// of that size can hold).
+// of that size can hold); and of the film at the camera's resolution with
+// the film's AOVs (filmHostBytes).
 HostMemoryPlan planHostMemory(const Scene& scene);
 
 // Throws InputError naming the largest item's field when the plan's total

@@ -6,14 +6,16 @@ struct PathSampleResult {
   Real3 radiance;
   uint32_t rays;
   uint32_t shadowRays;
+  PrimaryAovs primary;  // of the camera ray's first hit
 };
 
 inline PathSampleResult tracePathSample(RenderSceneView view, PinholeCamera camera, RenderSettings settings,
                                         uvec2 pixel, uvec2 resolution, uint sampleIndex) {
-  PathSampleResult result{Real3(0), 0, 0};
+  PathSampleResult result{Real3(0), 0, 0, {}};
   PathState state = pathStart(camera, pixel, resolution, sampleIndex, settings);
   while ((state.flags & PATH_ACTIVE) != 0u) {
     SurfaceHit hit = sceneClosestHit(view, state.origin, state.dir, REAL_MAX, state.ignorePrimitive);
+    if (result.rays == 0) result.primary = primaryAovs(camera, state.dir, hit);
     ++result.rays;
     ShadeResult shaded = shadePath(view, settings, state, hit);
     state = shaded.state;

@@ -5,6 +5,7 @@
 // Deviations, not squares: a float sum of squares loses the small variance
 // of a pixel whose samples nearly agree to cancellation. The loops run
 // sampleCount times, which the host keeps small (lavapipe's loop cap).
+// With AOVs, also the sums of the samples' first-hit passes.
 #include "common/glsl_prelude.glsl"
 #include "kernels/render_kernel_buffers.glsl"
 
@@ -25,4 +26,12 @@ void main() {
   }
   chunkSum[index] = vec4(sum, 0.0);
   chunkSquaredDeviation[index] = vec4(squaredDeviations, 0.0);
+  if (PRIMARY_AOVS != 0u) {
+    for (uint v = 0u; v < RENDER_AOV_VECTORS; ++v) {
+      vec4 aovSum = vec4(0.0);
+      for (uint s = 0u; s < push.sampleCount; ++s)
+        aovSum += pathAovs[RENDER_AOV_VECTORS * (s * push.pixelCount + index) + v];
+      chunkAovSum[RENDER_AOV_VECTORS * index + v] = aovSum;
+    }
+  }
 }

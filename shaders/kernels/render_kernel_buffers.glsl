@@ -32,6 +32,11 @@ layout(constant_id = RENDER_LIGHT_STRATEGY_ID) const uint LIGHT_STRATEGY = 0u;
 layout(constant_id = RENDER_SCENE_FEATURES_ID) const uint SCENE_FEATURES = 31u;
 layout(constant_id = RENDER_SOLE_MATERIAL_TYPE_ID) const int SOLE_MATERIAL_TYPE = -1;  // or MIXED_TYPES
 layout(constant_id = RENDER_SOLE_LIGHT_TYPE_ID) const int SOLE_LIGHT_TYPE = -1;        // or MIXED_TYPES
+// 1 when the render writes passes of the camera rays' first hits (alpha,
+// depth, normal, tangent): render_shade stores them and render_accumulate
+// sums them. 0, the default, folds that work away, so a render without
+// AOVs runs the kernels it ran before they existed.
+layout(constant_id = RENDER_PRIMARY_AOVS_ID) const uint PRIMARY_AOVS = 0u;
 
 #include "kernels/bvh_kernel_view.glsl"
 #include "shared_math.glsl"
@@ -91,6 +96,9 @@ layout(std430, binding = RENDER_CHUNK_SUMS_BINDING) buffer ChunkSums { vec4 chun
 layout(std430, binding = RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING) buffer ChunkSquaredDeviations {
   vec4 chunkSquaredDeviation[];
 };
+
+layout(std430, binding = RENDER_PATH_AOVS_BINDING) buffer PathAovs { vec4 pathAovs[]; };
+layout(std430, binding = RENDER_CHUNK_AOV_SUMS_BINDING) buffer ChunkAovSums { vec4 chunkAovSum[]; };
 
 layout(push_constant) uniform RenderPush { RenderPushRecord push; };
 
@@ -251,6 +259,11 @@ ShadowRequest loadShadowRequest(uint slot) {
 
 void storeShadowRequest(uint slot, ShadowRequest state) {
   RENDER_SHADOW_POOL(STORE_POOL_VEC3_UINT, STORE_POOL_VEC3_FLOAT, STORE_POOL_VEC3, STORE_POOL_UINT2)
+}
+
+void storePrimaryAovs(uint slot, PrimaryAovs a) {
+  pathAovs[RENDER_AOV_VECTORS * slot] = vec4(a.normal, a.coverage);
+  pathAovs[RENDER_AOV_VECTORS * slot + 1u] = vec4(a.tangent, a.coverage * a.depth);
 }
 
 // The pool slot of the index-th path queued for this round.

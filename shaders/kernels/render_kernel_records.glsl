@@ -20,6 +20,7 @@ const uint RENDER_LIGHT_STRATEGY_ID = 6u;
 const uint RENDER_SCENE_FEATURES_ID = 7u;
 const uint RENDER_SOLE_MATERIAL_TYPE_ID = 8u;
 const uint RENDER_SOLE_LIGHT_TYPE_ID = 9u;
+const uint RENDER_PRIMARY_AOVS_ID = 10u;
 
 // Bindings, one descriptor set for every render kernel. The hair BVH's
 // three come first, as the BVH build leaves them.
@@ -51,7 +52,14 @@ const uint RENDER_SHADOW_QUEUE_BINDING = 22u;
 const uint RENDER_QUEUES_BINDING = 23u;
 const uint RENDER_CHUNK_SUMS_BINDING = 24u;
 const uint RENDER_CHUNK_SQUARED_DEVIATIONS_BINDING = 25u;
-const uint RENDER_BINDING_COUNT = 26u;
+// The camera rays' first-hit passes (render/primary_aovs.glsl) per pool
+// slot and their sums per pixel of a chunk, RENDER_AOV_VECTORS vec4s each:
+// (normal, coverage) and (tangent, coverage * depth). Empty unless AOVs
+// are asked for.
+const uint RENDER_PATH_AOVS_BINDING = 26u;
+const uint RENDER_CHUNK_AOV_SUMS_BINDING = 27u;
+const uint RENDER_BINDING_COUNT = 28u;
+const uint RENDER_AOV_VECTORS = 2u;
 
 struct RenderConstantsRecord {
   vec4 cameraEye;  // w unused, as for the other camera vectors

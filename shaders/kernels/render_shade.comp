@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Wavefront renderer, one round: shadePath at each queued path's hit; the
 // paths that go on are queued for the next round, the shadow rays they
-// request for render_connect in this round.
+// request for render_connect in this round. With AOVs, round 0 also stores
+// each camera ray's first-hit passes.
 #include "common/glsl_prelude.glsl"
 #include "kernels/render_kernel_buffers.glsl"
 
@@ -10,7 +11,11 @@ void main() {
   uint index = gl_GlobalInvocationID.x;
   if (index >= queues[push.round].pathCount) return;
   uint slot = queuedPathSlot(index);
-  ShadeResult result = shadePath(renderSceneView(), renderSettings(), loadPathState(slot), loadSurfaceHit(slot));
+  PathState state = loadPathState(slot);
+  SurfaceHit hit = loadSurfaceHit(slot);
+  // Round 0 shades the camera rays' first hits.
+  if (PRIMARY_AOVS != 0u && push.round == 0u) storePrimaryAovs(slot, primaryAovs(renderCamera(), state.dir, hit));
+  ShadeResult result = shadePath(renderSceneView(), renderSettings(), state, hit);
   storePathState(slot, result.state);
   uint groupSize = gl_WorkGroupSize.x;
   if ((result.state.flags & PATH_ACTIVE) != 0u) {
