@@ -114,20 +114,29 @@ void printTable(const std::vector<BenchRow>& rows, Resolution resolution, uint32
 
 // The GPU's sampling time per scene (timeSampling) with kernels specialised
 // to it and with the general kernels; the specialised run goes first, so
-// any warming of caches favours the general one.
+// any warming of caches favours the general one. Then specialised with the
+// first-hit AOVs (alpha, depth, normal, tangent) and without them again:
+// what the AOVs cost, and that without them the kernels cost what they did
+// before (the first and last specialised runs, the same kernels).
 struct SpecializationRow {
   std::string scene;
   double generalSeconds;
   double specializedSeconds;
+  double aovSeconds;
+  double specializedAgainSeconds;
 };
 
 void printSpecializationTable(const std::vector<SpecializationRow>& rows) {
   std::printf("\nspecialisation (GPU): sampling seconds (after a warm-up sample, without the BVH build and "
-              "pipelines) with the general kernels and with kernels specialised to the scene\n\n| %-16s | %9s | %11s | %8s |\n|------------------|-----------|-------------|----------|\n",
-              "scene", "general", "specialised", "speed-up");
+              "pipelines) with the general kernels, with kernels specialised to the scene, specialised with the "
+              "first-hit AOVs (alpha, depth, normal, tangent: render --aovs) and specialised without them again\n\n"
+              "| %-16s | %9s | %11s | %8s | %9s | %13s | %9s |\n"
+              "|------------------|-----------|-------------|----------|-----------|---------------|-----------|\n",
+              "scene", "general", "specialised", "speed-up", "with AOVs", "without again", "AOV cost");
   for (const SpecializationRow& r : rows)
-    std::printf("| %-16s | %9.3f | %11.3f | %7.3fx |\n", r.scene.c_str(), r.generalSeconds, r.specializedSeconds,
-                r.generalSeconds / r.specializedSeconds);
+    std::printf("| %-16s | %9.3f | %11.3f | %7.3fx | %9.3f | %13.3f | %8.3fx |\n", r.scene.c_str(), r.generalSeconds,
+                r.specializedSeconds, r.generalSeconds / r.specializedSeconds, r.aovSeconds, r.specializedAgainSeconds,
+                2 * r.aovSeconds / (r.specializedSeconds + r.specializedAgainSeconds));
 }
 
 // One renderer on one scene: its renders with each seed, measured alike.
@@ -328,14 +337,17 @@ int runBenchRenderCommand(const Args& args) {
     gpuOptions.settings.seed = scene.film.seed;
     GpuRender gpu = renderGpu(context, renderScene, scene.camera, scene.integrator, gpuOptions);
     rows.push_back({name, context.deviceInfo().name, gpu.stats, std::move(gpu.kernelMilliseconds), gpu.peakDeviceBytes});
-    auto samplingSeconds = [&](bool specialize) {
+    auto samplingSeconds = [&](bool specialize, AovSet aovs) {
       GpuRendererSettings settings = gpuOptions.settings;
       settings.specialize = specialize;
+      settings.aovs = aovs;
       GpuRenderer renderer(context, renderScene, scene.camera, scene.integrator, settings);
       return timeSampling(renderer, spp);
     };
-    const double specialized = samplingSeconds(true);
-    specializationRows.push_back({name, samplingSeconds(false), specialized});
+    const double specialized = samplingSeconds(true, {});
+    const double general = samplingSeconds(false, {});
+    const double withAovs = samplingSeconds(true, parseAovList("alpha,depth,normal,tangent", "bench render"));
+    specializationRows.push_back({name, general, specialized, withAovs, samplingSeconds(true, {})});
 
     CpuRenderOptions cpuOptions;
     cpuOptions.spp = spp;
