@@ -216,8 +216,13 @@ TEST(Aovs, StraightStrandGivesItsTangentAndSubPixelAlpha) {
       EXPECT_NEAR(glm::length(tangent - glm::dvec3(1, 0, 0)), 0, 1e-5);
       const glm::dvec3 normal = vectorAt(image, "N", i) / double(alpha[i]);
       EXPECT_NEAR(normal.x, 0, 1e-5) << "across the fibre";
-      EXPECT_GT(normal.z, 0.5) << "towards the camera";
       EXPECT_LE(glm::length(normal), 1 + 1e-5);
+      // Row 7 sees the fibre's upper half (+y), row 8 its lower, each
+      // uniformly across (the box filter): the mean normal of a half
+      // cylinder facing +z, (0, +-1/2, pi/4); 0.15 is over 4 standard
+      // errors of the ~30 hits a pixel has.
+      EXPECT_NEAR(normal.y, y == 7 ? 0.5 : -0.5, 0.15);
+      EXPECT_NEAR(normal.z, M_PI / 4, 0.15) << "towards the camera";
     }
   // Rows 7 and 8 share the fibre: each of their samples hits it with
   // probability about widthPixels / 2.

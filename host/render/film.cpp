@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
 
 #include "errors.h"
 
@@ -45,11 +46,13 @@ Film Film::empty(uint32_t width, uint32_t height, AovSet aovs) {
 }
 
 void Film::add(const Film& other) {
+  if (other.aovs != aovs || other.sum.size() != sum.size())
+    throw std::logic_error("Film::add: a film of other pixels or AOVs");
   for (size_t i = 0; i < sum.size(); ++i) {
     sum[i] += other.sum[i];
     sumSquares[i] += other.sumSquares[i];
   }
-  for (size_t i = 0; i < coverageSum.size() && i < other.coverageSum.size(); ++i) {
+  for (size_t i = 0; i < coverageSum.size(); ++i) {
     coverageSum[i] += other.coverageSum[i];
     depthSum[i] += other.depthSum[i];
     normalSum[i] += other.normalSum[i];
