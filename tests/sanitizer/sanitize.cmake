@@ -5,7 +5,13 @@ option(HAIRVK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 if(NOT HAIRVK_SANITIZE)
   return()
 endif()
-add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+# Without use-after-scope checks: GCC 12 spends 6-20x longer on every source
+# that instantiates the shared shader math as C++ (fixed-size arrays in
+# deeply inlined loops, each poisoned and unpoisoned per scope): trace.cpp
+# took 297 s instead of 16 s, cpu_renderer.cpp 110 s instead of 18 s, most
+# of the ASan build's time. Overflows of heap, stack and globals, use after
+# free and undefined behaviour are still checked everywhere.
+add_compile_options(-fsanitize=address,undefined -fno-sanitize-address-use-after-scope -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 add_link_options(-fsanitize=address,undefined)
 
 # Every target created from here on links sanitizer_runtime.cpp: the
