@@ -385,7 +385,7 @@ class AovsCommand : public ::testing::Test {
     args.insert(args.begin(), {"render", "scene.json", "--threads", "1"});
     return test::runHairvk(args, dir_);
   }
-  ExrFile read(const char* name) { return readExr((dir_ / name).string()); }
+  ExrFile read(const char* name) { return readExr((dir_ / name).string(), ExrChannels::ColourAndAovs); }
   fs::path dir_;
 };
 
@@ -425,6 +425,7 @@ TEST_F(AovsCommand, ResumeContinuesEveryPass) {
   EXPECT_EQ(resumed.metadata.aovs, all);
   EXPECT_EQ(resumed.metadata.spp, 6u);
   ASSERT_EQ(resumed.image.channels.size(), 12u);
+  EXPECT_TRUE(readExr((dir_ / "resumed.exr").string()).image.channels.empty()) << "the colour alone, unless asked";
   for (const std::string& name : aovChannelNames(kPrimaryAovs)) {
     const auto& a = channel(whole.image, name.c_str());
     const auto& b = channel(resumed.image, name.c_str());

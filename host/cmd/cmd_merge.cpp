@@ -75,7 +75,7 @@ int runMergeCommand(const Args& allArgs) {
   uint64_t spp = 0;
   for (size_t n = 0; n < inputs.size(); ++n) {
     const std::string& path = inputs[n];
-    const ExrFile file = readExr(path);
+    const ExrFile file = readExr(path, ExrChannels::ColourAndAovs);
     if (!file.metadataProblem.empty()) throw InputError(path + ": " + file.metadataProblem);
     if (file.metadata.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?)");
     if (file.metadata.sceneHash.empty())

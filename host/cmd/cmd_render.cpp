@@ -154,7 +154,7 @@ std::string nonFinitePixel(const ResumedSamples& resumed, const Film& film) {
 // seed (a --res or --seed that differs is an error), sample indices from its
 // spp on, up to `targetSpp` in all.
 ResumedSamples resumeFrom(const std::string& path, const Options& options, Scene& scene) {
-  ExrFile checkpoint = readExr(path);
+  ExrFile checkpoint = readExr(path, ExrChannels::ColourAndAovs);
   const ImageMetadata& m = checkpoint.metadata;
   if (m.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?); cannot resume it");
   const Resolution size{checkpoint.image.width, checkpoint.image.height};

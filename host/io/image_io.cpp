@@ -35,6 +35,7 @@
 #include "errors.h"
 #include "io/input_file.h"
 #include "io/output_file.h"
+#include "io/scene.h"
 
 namespace hairvk {
 
@@ -475,19 +476,19 @@ void writePng(const std::string& path, const RgbImage& image, PngBitDepth depth,
   writeFileAtomically(path, state.bytes);
 }
 
-ExrFile readExr(const std::string& path) {
-  return parseExr(readInputFile(path, "the EXR file", kMaxExrFileBytes), path);
+ExrFile readExr(const std::string& path, ExrChannels channels) {
+  return parseExr(readInputFile(path, "the EXR file", kMaxExrFileBytes), path, channels);
 }
 
-ExrFile parseExr(std::string_view bytes, const std::string& name) {
+ExrFile parseExr(std::string_view bytes, const std::string& name, ExrChannels channels) {
   ExrFile out;
   withExrFile(bytes, name, [&](Imf::InputFile& file) {
-    std::string channels;
+    std::string channelList;
     for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
-      channels += std::string(channels.empty() ? "" : ", ") + it.name();
+      channelList += std::string(channelList.empty() ? "" : ", ") + it.name();
     for (const char* channel : {"R", "G", "B"})
       if (!file.header().channels().findChannel(channel))
-        throw InputError(name + ": has the channels " + (channels.empty() ? "(none)" : channels) + " but no " + channel +
+        throw InputError(name + ": has the channels " + (channelList.empty() ? "(none)" : channelList) + " but no " + channel +
                          "; expected R, G and B (an RGB image)");
     const Imath::Box2i window = file.header().dataWindow();
     out.image.width = uint32_t(window.max.x - window.min.x + 1);
@@ -503,13 +504,20 @@ ExrFile parseExr(std::string_view bytes, const std::string& name) {
     frame.insert("R", Imf::Slice::Make(Imf::FLOAT, pixels, window, pixelStride, rowStride));
     frame.insert("G", Imf::Slice::Make(Imf::FLOAT, pixels + sizeof(float), window, pixelStride, rowStride));
     frame.insert("B", Imf::Slice::Make(Imf::FLOAT, pixels + 2 * sizeof(float), window, pixelStride, rowStride));
-    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) {
-      const std::string channel = it.name();
-      const Imf::Channel& c = it.channel();
-      if (channel == "R" || channel == "G" || channel == "B" || c.type == Imf::UINT || c.xSampling != 1 ||
-          c.ySampling != 1 || out.image.channels.size() == kMaxExrExtraChannels)
-        continue;
-      out.image.channels.push_back({channel, {}});
+    // The passes its hairvk:aovs names, those of them it has (the caller
+    // says which it needs), when asked for.
+    const auto* aovs = file.header().findTypedAttribute<Imf::StringAttribute>(kAovsAttribute);
+    if (channels == ExrChannels::ColourAndAovs && aovs) {
+      AovSet set;
+      try {
+        set = parseAovList(aovs->value(), std::string(kAovsAttribute));
+      } catch (const InputError& e) {
+        out.metadataProblem = std::string("attribute ") + e.what();
+      }
+      for (const std::string& channel : aovChannelNames(set)) {
+        const Imf::Channel* c = file.header().channels().findChannel(channel);
+        if (c && c->xSampling == 1 && c->ySampling == 1) out.image.channels.push_back({channel, {}});
+      }
     }
     for (ImageChannel& channel : out.image.channels) {
       channel.values.assign(out.image.pixels.size(), 0.0f);

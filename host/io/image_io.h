@@ -110,15 +110,18 @@ struct ExrFile {
   std::optional<Chromaticities> chromaticities;
 };
 
-// Reads the R, G, B channels (and the first kMaxExrExtraChannels other
-// float or half channels, as image.channels, in the file's order) of a scanline or tiled EXR of at most
+// Reads the R, G, B channels of a scanline or tiled EXR of at most
 // kMaxExrSide pixels a side; a file without all three (a luminance-only Y
-// image) is refused rather than read with zeros. Throws InputError.
-ExrFile readExr(const std::string& path);
+// image) is refused rather than read with zeros. With ColourAndAovs, also
+// the channels of the passes its hairvk:aovs attribute names (those it
+// has; a caller that needs them checks), into image.channels. Throws
+// InputError.
+enum class ExrChannels { Colour, ColourAndAovs };
+ExrFile readExr(const std::string& path, ExrChannels channels = ExrChannels::Colour);
 
 // The same for an EXR file's bytes already in memory; `name` is the file
 // named in messages.
-ExrFile parseExr(std::string_view bytes, const std::string& name);
+ExrFile parseExr(std::string_view bytes, const std::string& name, ExrChannels channels = ExrChannels::Colour);
 
 // What `hairvk info` shows of any single-part EXR (every channel, whatever
 // its type): its size, each channel's mean over its finite values and count
@@ -150,10 +153,7 @@ ExrSummary summarizeExr(std::string_view bytes, const std::string& name);
 // a scene or --res may ask for: a bound on what a damaged header can make
 // the reader allocate.
 constexpr int kMaxExrSide = 16384;
-// The most channels beside R, G, B that readExr reads: more than the 12 of
-// every AOV (docs/outputs.md), few enough that a header listing thousands
-// cannot make it allocate them all.
-constexpr size_t kMaxExrExtraChannels = 16;
+
 
 // Linear to the sRGB transfer curve, [0, 1] in and out.
 double linearToSrgb(double linear);

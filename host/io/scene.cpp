@@ -814,6 +814,15 @@ std::string aovListText(AovSet aovs) {
   return text;
 }
 
+std::vector<std::string> aovChannelNames(AovSet aovs) {
+  static const std::vector<std::string> kChannels[] = {
+      {"A"}, {"Z"}, {"N.X", "N.Y", "N.Z"}, {"T.X", "T.Y", "T.Z"}, {"variance.R", "variance.G", "variance.B"}, {"samples"}};
+  std::vector<std::string> names;
+  for (size_t i = 0; i < std::size(kAllAovs); ++i)
+    if (aovs.has(kAllAovs[i])) names.insert(names.end(), kChannels[i].begin(), kChannels[i].end());
+  return names;
+}
+
 AovSet parseAovList(std::string_view list, const std::string& where) {
   AovSet aovs;
   if (list.empty() || list == "none") return aovs;

@@ -71,6 +71,9 @@ std::string aovListText(AovSet aovs);
 // hairvk:aovs attribute write it. Throws InputError "WHERE: unknown AOV
 // \"nromal\"; did you mean \"normal\"? (expected ...)".
 AovSet parseAovList(std::string_view list, const std::string& where);
+// The EXR channels of `aovs` (docs/outputs.md), in the order Film::image
+// writes them: A, Z, N.X N.Y N.Z, T.X T.Y T.Z, variance.R .G .B, samples.
+std::vector<std::string> aovChannelNames(AovSet aovs);
 
 struct FilmDesc {
   std::string output = "render.exr";  // relative to the working directory

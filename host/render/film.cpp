@@ -15,9 +15,8 @@ namespace {
 // finite and compositing arithmetic on it stays defined.
 constexpr float kDepthOfNothing = 1e10f;
 
-const char* const kNormalChannels[] = {"N.X", "N.Y", "N.Z"};
-const char* const kTangentChannels[] = {"T.X", "T.Y", "T.Z"};
-const char* const kVarianceChannels[] = {"variance.R", "variance.G", "variance.B"};
+// The channels of one AOV (aovChannelNames).
+std::vector<std::string> channelsOf(Aov aov) { return aovChannelNames(AovSet{uint32_t(aov)}); }
 
 // The variance of the mean of n samples of sum s and sum of squares q: the
 // samples' unbiased variance over n; 0 for fewer than two samples.
@@ -71,22 +70,11 @@ RgbImage Film::mean() const {
   return image;
 }
 
-std::vector<std::string> aovChannelNames(AovSet aovs) {
-  std::vector<std::string> names;
-  if (aovs.has(Aov::Alpha)) names.push_back("A");
-  if (aovs.has(Aov::Depth)) names.push_back("Z");
-  if (aovs.has(Aov::Normal)) names.insert(names.end(), std::begin(kNormalChannels), std::end(kNormalChannels));
-  if (aovs.has(Aov::Tangent)) names.insert(names.end(), std::begin(kTangentChannels), std::end(kTangentChannels));
-  if (aovs.has(Aov::Variance)) names.insert(names.end(), std::begin(kVarianceChannels), std::end(kVarianceChannels));
-  if (aovs.has(Aov::Samples)) names.push_back("samples");
-  return names;
-}
-
 RgbImage Film::image() const {
   RgbImage image = mean();
   const size_t pixels = sum.size();
   const double n = double(samplesPerPixel);
-  auto channel = [&](const char* name, auto value) {
+  auto channel = [&](const std::string& name, auto value) {
     ImageChannel c{name, std::vector<float>(pixels)};
     for (size_t i = 0; i < pixels; ++i) c.values[i] = n > 0 ? float(value(i)) : 0.0f;
     image.channels.push_back(std::move(c));
@@ -94,17 +82,13 @@ RgbImage Film::image() const {
   if (aovs.has(Aov::Alpha)) channel("A", [&](size_t i) { return coverageSum[i] / n; });
   if (aovs.has(Aov::Depth))
     channel("Z", [&](size_t i) { return coverageSum[i] > 0 ? depthSum[i] / coverageSum[i] : kDepthOfNothing; });
-  for (int k = 0; k < 3; ++k) {
-    if (aovs.has(Aov::Normal)) channel(kNormalChannels[k], [&](size_t i) { return normalSum[i][k] / n; });
-  }
-  for (int k = 0; k < 3; ++k) {
-    if (aovs.has(Aov::Tangent)) channel(kTangentChannels[k], [&](size_t i) { return tangentSum[i][k] / n; });
-  }
-  for (int k = 0; k < 3; ++k) {
-    if (aovs.has(Aov::Variance))
-      channel(kVarianceChannels[k],
-              [&](size_t i) { return varianceOfMean(sum[i][k], sumSquares[i][k], samplesPerPixel); });
-  }
+  const std::vector<std::string> normal = channelsOf(Aov::Normal), tangent = channelsOf(Aov::Tangent),
+                                 variance = channelsOf(Aov::Variance);
+  for (int k = 0; k < 3 && aovs.has(Aov::Normal); ++k) channel(normal[k], [&](size_t i) { return normalSum[i][k] / n; });
+  for (int k = 0; k < 3 && aovs.has(Aov::Tangent); ++k)
+    channel(tangent[k], [&](size_t i) { return tangentSum[i][k] / n; });
+  for (int k = 0; k < 3 && aovs.has(Aov::Variance); ++k)
+    channel(variance[k], [&](size_t i) { return varianceOfMean(sum[i][k], sumSquares[i][k], samplesPerPixel); });
   if (aovs.has(Aov::Samples)) channel("samples", [&](size_t) { return n; });
   return image;
 }
@@ -112,32 +96,32 @@ RgbImage Film::image() const {
 Film filmFromImage(const RgbImage& image, uint32_t spp, AovSet aovs, const std::string& path) {
   Film film = Film::empty(image.width, image.height, aovs);
   film.samplesPerPixel = spp;
-  auto values = [&](const std::string& name) -> const std::vector<float>* {
-    const ImageChannel* c = image.channel(name);
-    if (!c)
-      throw InputError(path + ": has no channel " + name + ", which its AOVs (" + aovListText(aovs) + ") need");
-    return &c->values;
+  // The channels of `aov`, or none when the film has no such AOV.
+  auto values = [&](Aov aov) {
+    std::vector<const std::vector<float>*> found;
+    if (!aovs.has(aov)) return found;
+    for (const std::string& name : channelsOf(aov)) {
+      const ImageChannel* c = image.channel(name);
+      if (!c || c->values.size() != film.sum.size())
+        throw InputError(path + ": has no channel " + name + ", which its AOVs (" + aovListText(aovs) + ") need");
+      found.push_back(&c->values);
+    }
+    return found;
   };
   const double n = spp;
-  const auto* alpha = aovs.has(Aov::Alpha) ? values("A") : nullptr;
-  const auto* depth = aovs.has(Aov::Depth) ? values("Z") : nullptr;
-  std::array<const std::vector<float>*, 3> normal{}, tangent{}, variance{};
-  for (int k = 0; k < 3; ++k) {
-    if (aovs.has(Aov::Normal)) normal[k] = values(kNormalChannels[k]);
-    if (aovs.has(Aov::Tangent)) tangent[k] = values(kTangentChannels[k]);
-    if (aovs.has(Aov::Variance)) variance[k] = values(kVarianceChannels[k]);
-  }
+  const auto alpha = values(Aov::Alpha), depth = values(Aov::Depth), normal = values(Aov::Normal),
+             tangent = values(Aov::Tangent), variance = values(Aov::Variance);
   for (size_t i = 0; i < film.sum.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
       const double s = double(image.pixels[i][k]) * n;
       film.sum[i][k] = s;
       // Without the variance, as if every sample had been the mean.
-      film.sumSquares[i][k] = s * s / n + (variance[k] ? double((*variance[k])[i]) * n * (n - 1) : 0.0);
-      if (normal[k]) film.normalSum[i][k] = double((*normal[k])[i]) * n;
-      if (tangent[k]) film.tangentSum[i][k] = double((*tangent[k])[i]) * n;
+      film.sumSquares[i][k] = s * s / n + (variance.empty() ? 0.0 : double((*variance[k])[i]) * n * (n - 1));
+      if (!normal.empty()) film.normalSum[i][k] = double((*normal[k])[i]) * n;
+      if (!tangent.empty()) film.tangentSum[i][k] = double((*tangent[k])[i]) * n;
     }
-    if (alpha) film.coverageSum[i] = double((*alpha)[i]) * n;
-    if (depth && film.coverageSum[i] > 0) film.depthSum[i] = double((*depth)[i]) * film.coverageSum[i];
+    if (!alpha.empty()) film.coverageSum[i] = double((*alpha[0])[i]) * n;
+    if (!depth.empty() && film.coverageSum[i] > 0) film.depthSum[i] = double((*depth[0])[i]) * film.coverageSum[i];
   }
   return film;
 }

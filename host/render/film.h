@@ -57,9 +57,6 @@ struct Film {
   RgbImage image() const;
 };
 
-// The EXR channels of `aovs`, in the order Film::image writes them.
-std::vector<std::string> aovChannelNames(AovSet aovs);
-
 // The film whose image() `image` is, rebuilt from its means: a checkpoint
 // to resume, a part to merge. Throws InputError naming `path` when a channel
 // of `aovs` is missing.
