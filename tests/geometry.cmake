@@ -2,6 +2,7 @@
 hairvk_add_gtest(test_geometry
   test_geometry_hair_file.cpp
   test_geometry_generators.cpp
+  test_geometry_groom.cpp
   test_geometry_intersect.cpp
   test_geometry_bvh.cpp
   test_traversal_counts.cpp

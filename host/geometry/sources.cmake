@@ -3,6 +3,7 @@
 set(HAIRVK_GEOMETRY_SOURCES
   host/geometry/hair_model.cpp
   host/geometry/generators.cpp
+  host/geometry/groom.cpp
   host/geometry/lbvh.cpp
   host/geometry/sah_bvh.cpp
   host/geometry/cubic_curves.cpp

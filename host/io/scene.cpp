@@ -406,9 +406,96 @@ glm::dmat4 readTransform(const Field& f) {
   return m;
 }
 
-HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
+// The groom generator's fields (docs/grooms.md "The groom generator").
+void readGroom(ObjectReader& r, ObjectDesc& o, const fs::path& sceneDir) {
+  GroomParams& g = o.groom;
+  auto vec3f = [](const Field& v) { return glm::vec3(v.vec3()); };
+  auto unit = [](const Field& v) { return glm::vec3(v.direction()); };
+  auto fraction = [](const Field& v) { return float(v.numberIn("[0, 1]", [](double x) { return x >= 0 && x <= 1; })); };
+  ObjectReader scalp(r.required("scalp"));
+  if (scalp.has("mesh") == scalp.has("ellipsoid")) scalp.field().fail("expected exactly one of \"mesh\", \"ellipsoid\"");
+  scalp.optional("mesh", [&](const Field& v) { o.scalpMeshFile = resolveFile(v, sceneDir); });
+  scalp.optional("center", [&](const Field& v) {
+    if (!scalp.has("mesh")) v.fail("expected \"center\" only with \"mesh\" (an ellipsoid's is its own)");
+    g.mesh.centre = v.vec3();
+  });
+  scalp.optional("ellipsoid", [&](const Field& v) {
+    ObjectReader e(v);
+    e.optional("center", [&](const Field& c) { g.ellipsoidCenter = vec3f(c); });
+    const Field radii = e.required("radii");
+    if (!radii.value.is_array() || radii.value.size() != 3) radii.fail("expected an array of 3 numbers > 0, " + radii.got());
+    g.ellipsoidRadii = glm::vec3(radii.element(0).positive(), radii.element(1).positive(), radii.element(2).positive());
+    e.finish();
+  });
+  scalp.finish();
+  r.optional("region", [&](const Field& v) {
+    ObjectReader b(v);
+    b.optional("min", [&](const Field& x) { g.regionMin = vec3f(x); });
+    b.optional("max", [&](const Field& x) { g.regionMax = vec3f(x); });
+    if (glm::any(glm::greaterThan(g.regionMin, g.regionMax))) v.fail("expected min <= max in every axis");
+    b.finish();
+  });
+  r.optional("strands", [&](const Field& v) { g.strandCount = v.integer(1, 10'000'000); });
+  r.optional("points_per_strand", [&](const Field& v) { g.pointsPerStrand = v.integer(2, 1000); });
+  r.optional("length", [&](const Field& v) { g.length = float(v.positive()); });
+  r.optional("length_variation", [&](const Field& v) {
+    g.lengthVariation = float(v.numberIn("[0, 0.99]", [](double x) { return x >= 0 && x <= 0.99; }));
+  });
+  r.optional("root_radius", [&](const Field& v) { g.rootRadius = float(v.nonNegative()); });
+  r.optional("tip_radius", [&](const Field& v) { g.tipRadius = float(v.nonNegative()); });
+  if (!(g.rootRadius > 0 || g.tipRadius > 0)) r.field().fail("expected root_radius or tip_radius > 0");
+  r.optional("gravity", [&](const Field& v) { g.gravity = float(v.nonNegative()); });
+  r.optional("gravity_direction", [&](const Field& v) { g.gravityDirection = unit(v); });
+  r.optional("stiffness", [&](const Field& v) { g.stiffness = fraction(v); });
+  r.optional("lift", [&](const Field& v) { g.lift = float(v.nonNegative()); });
+  r.optional("parting", [&](const Field& v) {
+    ObjectReader part(v);
+    g.hasParting = true;
+    g.partingNormal = unit(part.required("normal"));
+    part.optional("offset", [&](const Field& x) { g.partingOffset = float(x.number()); });
+    part.optional("width", [&](const Field& x) { g.partingWidth = float(x.nonNegative()); });
+    part.finish();
+  });
+  r.optional("clumps", [&](const Field& v) {
+    ObjectReader c(v);
+    g.clumpCount = c.required("count").integer(0, 4096);
+    g.clumpRadius = float(c.required("radius").nonNegative());
+    g.clumpStrength = fraction(c.required("strength"));
+    c.finish();
+  });
+  r.optional("curl", [&](const Field& v) {
+    ObjectReader c(v);
+    g.curlRadius = float(c.required("radius").nonNegative());
+    g.curlFrequency = float(c.required("frequency").nonNegative());
+    c.finish();
+  });
+  r.optional("wave", [&](const Field& v) {
+    ObjectReader w(v);
+    g.waveAmplitude = float(w.required("amplitude").nonNegative());
+    g.waveFrequency = float(w.required("frequency").nonNegative());
+    w.finish();
+  });
+  r.optional("frizz", [&](const Field& v) { g.frizz = float(v.nonNegative()); });
+  r.optional("tie", [&](const Field& v) {
+    ObjectReader t(v);
+    g.tiePoint = vec3f(t.required("point"));
+    t.optional("radius", [&](const Field& x) { g.tieRadius = float(x.nonNegative()); });
+    t.finish();
+  });
+  r.optional("seed", [&](const Field& v) { g.seed = v.integer(0, 0xFFFFFFFFu); });
+  if (g.clumpCount > g.strandCount) r.field().fail("expected clumps.count <= strands");
+  r.finish();
+}
+
+void readGenerator(const Field& f, ObjectDesc& o, const fs::path& sceneDir) {
   ObjectReader r(f);
-  std::string name = choice(r.required("type"), {"furball", "straight", "curly"});
+  std::string name = choice(r.required("type"), {"furball", "straight", "curly", "groom"});
+  if (name == "groom") {
+    o.generator = HairGenerator::Groom;
+    readGroom(r, o, sceneDir);
+    return;
+  }
+  HairGenerator& type = o.generator;
   type = name == "furball" ? HairGenerator::FurBall : name == "straight" ? HairGenerator::Straight : HairGenerator::Curly;
   HairGeneratorParams p;
   r.optional("strands", [&](const Field& v) { p.strandCount = v.integer(1, 10'000'000); });
@@ -422,7 +509,7 @@ HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
   r.optional("seed", [&](const Field& v) { p.seed = v.integer(0, 0xFFFFFFFFu); });
   if (!(p.rootRadius > 0 || p.tipRadius > 0)) f.fail("expected root_radius or tip_radius > 0");
   r.finish();
-  return p;
+  o.generatorParams = p;
 }
 
 uint32_t materialIndex(const Field& f, const std::vector<MaterialDesc>& materials, MaterialType wanted) {
@@ -462,7 +549,7 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
   o.type = ObjectType::Hair;
   if (r.has("file") == r.has("generator")) f.fail("expected exactly one of \"file\", \"generator\"");
   if (r.has("file")) o.file = resolveFile(r.take("file"), sceneDir);
-  r.optional("generator", [&](const Field& v) { o.generatorParams = readGenerator(v, o.generator); });
+  r.optional("generator", [&](const Field& v) { readGenerator(v, o, sceneDir); });
   r.optional("curve_mode", [&](const Field& v) {
     const std::string mode = choice(v, {"linear", "cubic", "catmull-rom", "bspline"});
     o.curveMode = mode == "linear" ? CurveMode::Linear : mode == "bspline" ? CurveMode::BSpline : CurveMode::CatmullRom;

@@ -12,6 +12,7 @@
 
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
+#include "geometry/groom.h"
 #include "geometry/lbvh.h"
 #include "shading/hair_params.h"
 
@@ -103,7 +104,7 @@ struct MaterialDesc {
 };
 
 enum class ObjectType { Hair, Sphere, Mesh };
-enum class HairGenerator { FurBall, Straight, Curly };
+enum class HairGenerator { FurBall, Straight, Curly, Groom };
 
 struct ObjectDesc {
   ObjectType type = ObjectType::Hair;
@@ -111,6 +112,8 @@ struct ObjectDesc {
   std::string file;   // hair or mesh file, resolved against the scene's directory; empty if generated
   HairGenerator generator = HairGenerator::FurBall;
   HairGeneratorParams generatorParams;
+  GroomParams groom;          // generator "groom"; its scalp mesh is read from scalpMeshFile when set
+  std::string scalpMeshFile;  // resolved
   glm::dmat4 transform{1};
   double radiusScale = 1;
   double radiusOverride = 0;  // > 0: every point's radius

@@ -33,8 +33,10 @@ class Fnv1a64 {
 
 std::vector<std::string> filesReadBy(const Scene& scene) {
   std::vector<std::string> files = {scene.path};
-  for (const ObjectDesc& object : scene.objects)
+  for (const ObjectDesc& object : scene.objects) {
     if (!object.file.empty()) files.push_back(object.file);
+    if (!object.scalpMeshFile.empty()) files.push_back(object.scalpMeshFile);
+  }
   for (const LightDesc& light : scene.lights)
     if (!light.mapFile.empty()) files.push_back(light.mapFile);
   return files;

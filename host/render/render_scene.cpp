@@ -40,6 +40,19 @@ HairModel loadHairObject(const ObjectDesc& object) {
     case HairGenerator::FurBall: return generateFurBall(object.generatorParams);
     case HairGenerator::Straight: return generateStraightHair(object.generatorParams);
     case HairGenerator::Curly: return generateCurlyHair(object.generatorParams);
+    case HairGenerator::Groom: {
+      GroomParams groom = object.groom;
+      if (!object.scalpMeshFile.empty()) {
+        TriangleMesh scalp = loadObjFile(object.scalpMeshFile);
+        groom.mesh.positions = std::move(scalp.positions);
+        groom.mesh.triangles = std::move(scalp.triangles);
+      }
+      try {
+        return generateGroom(groom);
+      } catch (const InputError& e) {
+        throw InputError(object.where + ".generator: " + e.what());
+      }
+    }
   }
   return {};
 }
