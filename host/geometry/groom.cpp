@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <unordered_map>
 
 #include "errors.h"
 #include "geometry/generator_support.h"
@@ -284,6 +285,53 @@ void addShape(const GroomParams& p, float length, StrandRandom& random, glm::vec
   }
 }
 
+// The guides' roots hashed into cubes of the clump radius, so each strand
+// looks for its nearest guide among the 27 cubes around its root only.
+class GuideGrid {
+ public:
+  GuideGrid(const std::vector<glm::vec3>& guides, uint32_t pointsPerStrand, float radius)
+      : guides_(guides), stride_(pointsPerStrand), radius_(radius) {
+    if (!(radius_ > 0)) return;
+    for (uint32_t g = 0; g * std::size_t(stride_) < guides_.size(); ++g) cells_[key(cell(root(g)))].push_back(g);
+  }
+
+  // The nearest guide whose root is within the radius of p (the lowest
+  // index among equals), or none.
+  const glm::vec3* nearest(glm::vec3 p) const {
+    if (!(radius_ > 0)) return nullptr;
+    const glm::ivec3 c = cell(p);
+    float best = radius_;
+    uint32_t found = UINT32_MAX;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find(key(c + glm::ivec3(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (uint32_t g : it->second) {
+            const float d = glm::length(root(g) - p);
+            if (d < best || (d == best && g < found)) best = d, found = g;
+          }
+        }
+    return found == UINT32_MAX ? nullptr : &guides_[std::size_t(found) * stride_];
+  }
+
+ private:
+  glm::vec3 root(uint32_t g) const { return guides_[std::size_t(g) * stride_]; }
+  glm::ivec3 cell(glm::vec3 p) const {
+    // Clamped so that huge coordinates over a tiny radius stay in range.
+    return glm::ivec3(glm::clamp(glm::floor(p / radius_), glm::vec3(-1e6f), glm::vec3(1e6f)));
+  }
+  static uint64_t key(glm::ivec3 c) {
+    const uint64_t bias = 1u << 20;
+    return (uint64_t(c.x + bias) << 42) | (uint64_t(c.y + bias) << 21) | uint64_t(c.z + bias);
+  }
+
+  const std::vector<glm::vec3>& guides_;
+  uint32_t stride_;
+  float radius_;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+};
+
 void fail(const std::string& what) { throw InputError("groom generator: " + what); }
 
 void checkFinite(const char* name, glm::vec3 v) {
@@ -383,6 +431,7 @@ HairModel generateGroom(const GroomParams& p) {
     StrandRandom random(p.seed ^ kGuideStream, g);
     grow(random, &guides[std::size_t(g) * n]);
   }
+  const GuideGrid guideGrid(guides, n, p.clumpRadius);
   for (uint32_t s = 0; s < p.strandCount; ++s) {
     const uint32_t first = s * n;
     model.strandFirstPoint[s] = first;
@@ -390,12 +439,7 @@ HairModel generateGroom(const GroomParams& p) {
     StrandRandom random(p.seed, s);
     grow(random, points);
     // Towards the nearest guide (by root), linearly from root to tip.
-    const glm::vec3* guide = nullptr;
-    float nearest = p.clumpRadius;
-    for (uint32_t g = 0; g < p.clumpCount; ++g) {
-      const float d = glm::length(guides[std::size_t(g) * n] - points[0]);
-      if (d <= nearest) nearest = d, guide = &guides[std::size_t(g) * n];
-    }
+    const glm::vec3* guide = guideGrid.nearest(points[0]);
     for (uint32_t k = 1; k < n; ++k) {
       const float t = float(k) / float(n - 1);
       if (guide) points[k] += p.clumpStrength * t * (guide[k] - points[k]);
