@@ -251,7 +251,7 @@ const BadField kBadFields[] = {
     {"hair_on_sphere", "/objects/2/material", "\"blond\"", "objects[2].material: expected a diffuse material, \"blond\" is hair"},
     {"strands_zero", "/objects/0/generator/strands", "0", "objects[0].generator.strands: expected an integer in [1, 10000000], got 0"},
     {"randomness_range", "/objects/0/generator/randomness", "1.5", "objects[0].generator.randomness: expected a number in [0, 1], got 1.5"},
-    {"generator_type", "/objects/0/generator/type", "\"wavy\"", "objects[0].generator.type: expected one of \"furball\", \"straight\", \"curly\", got \"wavy\""},
+    {"generator_type", "/objects/0/generator/type", "\"wavy\"", "objects[0].generator.type: expected one of \"furball\", \"straight\", \"curly\", \"groom\", got \"wavy\""},
     {"file_and_generator", "/objects/0/file", "\"x.hair\"", "objects[0]: expected exactly one of \"file\", \"generator\""},
     {"missing_hair_file", "/objects/1", "{\"type\": \"hair\", \"file\": \"missing.hair\", \"material\": \"red\"}", "objects[1].file: no such file: "},
     {"missing_mesh_file", "/objects/3/file", "\"missing.obj\"", "objects[3].file: no such file: "},
