@@ -9,6 +9,7 @@
 #include "errors.h"
 #include "geometry/groom.h"
 #include "io/scene.h"
+#include "render/host_memory_plan.h"
 #include "render/render_scene.h"
 
 namespace hairvk {
@@ -343,15 +344,73 @@ TEST(Groom, BadSceneFieldsNameTheField) {
   expectMessage(R"({"type": "groom", "scalp": {}})",
                 "objects[0].generator.scalp: expected exactly one of \"mesh\", \"ellipsoid\"");
   expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, -1, 1]}}})",
-                "objects[0].generator.scalp.ellipsoid.radii[1]: expected a number in (0, inf), got -1");
+                "objects[0].generator.scalp.ellipsoid.radii[1]: expected a number in (0, 1e6], got -1");
   expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "strands": 0})",
                 "objects[0].generator.strands: expected an integer in [1, 10000000], got 0");
   expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "stiffness": 1.5})",
                 "objects[0].generator.stiffness: expected a number in [0, 1], got 1.5");
   expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "clumps": {"count": 5, "radius": 1, "strength": 1}, "strands": 4})",
-                "objects[0].generator: expected clumps.count <= strands");
+                "objects[0].generator: expected clumps.count (5) <= strands (4)");
+  expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "strands": -5})",
+                "objects[0].generator.strands: expected an integer in [1, 10000000], got -5");
+  expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "length": 1e30})",
+                "objects[0].generator.length: expected a number in (0, 1e6], got 1e+30");
+  expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "tie": {"point": [0, 1e300, 0]}})",
+                "objects[0].generator.tie.point[1]: expected a number in [-1e6, 1e6], got 1e+300");
   expectMessage(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "curl": 3})",
                 "objects[0].generator.curl: expected an object, got 3");
+}
+
+// Every problem of a groom at once, each with its path, beside the scene's
+// others; a misspelt field gets the nearest one.
+TEST(Groom, EveryBadFieldIsReportedAtOnceWithItsPath) {
+  try {
+    parseScene(R"({"camera": {"look_at": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}, "vfov_deg": 200},
+      "materials": {"h": {"type": "hair", "sigma_a": [1, 1, 1]}}, "objects": [{"type": "hair", "material": "h",
+      "generator": {"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}, "mesh": "head.obj"},
+                    "stifness": 0.5, "gravity": -1, "clumps": {"count": 5, "radius": 1}, "curl": {"radius": 0.1, "frequence": 2}}}]})",
+               "groom.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* expected :
+         {"groom.json: camera.vfov_deg: expected a number in (0, 180), got 200",
+          "groom.json: objects[0].generator.scalp: expected exactly one of \"mesh\", \"ellipsoid\"",
+          "groom.json: objects[0].generator.scalp.mesh: no such file: ",
+          "groom.json: objects[0].generator.gravity: expected a number in [0, 1e6], got -1",
+          "groom.json: objects[0].generator.clumps: missing field \"strength\"",
+          "groom.json: objects[0].generator.curl: missing field \"frequency\"",
+          "groom.json: objects[0].generator.curl.frequence: unknown field; did you mean \"frequency\"?",
+          "groom.json: objects[0].generator.stifness: unknown field; did you mean \"stiffness\"?"})
+      EXPECT_NE(m.find(expected), std::string::npos) << "missing '" << expected << "' in:\n" << m;
+  }
+}
+
+// A groom's strands x points are planned before it grows: 10^7 strands of
+// 1000 points are refused naming the generator; its scalp mesh is planned
+// as a mesh object's file is.
+TEST(Groom, HostMemoryPlanRefusesAHugeGroomNamingTheField) {
+  Scene scene = groomScene(R"({"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}}, "strands": 10000000,
+    "points_per_strand": 1000})");
+  try {
+    buildRenderGeometry(scene);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("groom.json: objects[0].generator: 10000000 strands of 1000 points plan ", 0), 0u)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than the limit of 8.0 GiB"), std::string::npos) << e.what();
+  }
+  const HostMemoryPlan plan = planHostMemory(scene);
+  ASSERT_EQ(plan.items.size(), 1u);
+  EXPECT_GE(plan.items[0].bytes, uint64_t(1e10) * kHostBytesPerHairPoint);
+  EXPECT_EQ(plan.items[0].points, 1e10);
+
+  const Scene withMesh = parseScene(std::string(kSceneHead) + R"({"type": "groom", "scalp": {"mesh": "floor.obj"},
+    "strands": 10, "points_per_strand": 4}}]})", HAIRVK_SOURCE_DIR "/scenes/groom.json");
+  const HostMemoryPlan meshPlan = planHostMemory(withMesh);
+  ASSERT_EQ(meshPlan.items.size(), 2u);
+  EXPECT_EQ(meshPlan.items[1].field, HAIRVK_SOURCE_DIR "/scenes/groom.json: objects[0].generator.scalp.mesh");
+  EXPECT_GT(meshPlan.items[1].bytes, 0u);
 }
 
 // The generator's own refusals (here: a region off the scalp) name the object.

@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""Writes the showcase scenes' procedural assets (scenes/README.md):
+"""Writes the showcase scenes' procedural assets (scenes/README.md, showcase/):
 
-  scenes/head.obj        a stylised head and neck, +y up, about 2 units tall,
-                         star-shaped about the origin (the scalp's "center" in
-                         the scenes: what the groom generator needs of a mesh)
-  scenes/pebble.obj      a bumpy pebble 2.6 x 1.5 x 1.8 units, star-shaped about
-                         the origin (the fur-covered shape)
-  scenes/studio_sky.exr  a 128x64 equirectangular environment: a warm key
-                         softbox, a cool fill, a sky gradient and a dim floor
+  scenes/showcase/head.obj        a stylised head and neck, +y up, about 2
+                                  units tall, star-shaped about the origin (the
+                                  scalp's "center" in the scenes: what the
+                                  groom generator needs of a mesh)
+  scenes/showcase/pebble.obj      a bumpy pebble 2.6 x 1.5 x 1.8 units,
+                                  star-shaped about the origin (the fur-covered
+                                  shape)
+  scenes/showcase/studio_sky.exr  a 128x64 equirectangular environment: a warm
+                                  key softbox, a cool fill, a sky gradient and
+                                  a dim floor
 
 Both are made here from formulas, so they are this project's own (the
 project's licence). Run from the repository root: tools/make_showcase_assets.py
@@ -133,6 +136,6 @@ def write_exr(path, width=128, height=64):
 if __name__ == "__main__":
     root = sys.argv[1] if len(sys.argv) > 1 else "."
     # Coarse: the renderer intersects triangles by brute force.
-    write_radial_mesh(root + "/scenes/head.obj", head_radius, "head and neck", 18, 26)
-    write_radial_mesh(root + "/scenes/pebble.obj", pebble_radius, "pebble", 12, 18)
-    write_exr(root + "/scenes/studio_sky.exr")
+    write_radial_mesh(root + "/scenes/showcase/head.obj", head_radius, "head and neck", 18, 26)
+    write_radial_mesh(root + "/scenes/showcase/pebble.obj", pebble_radius, "pebble", 12, 18)
+    write_exr(root + "/scenes/showcase/studio_sky.exr")

@@ -2,7 +2,9 @@
 // the GPU wavefront renderer.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -11,9 +13,11 @@
 #include <string>
 
 #include "cmd/cli.h"
+#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
+#include "render/render_metadata.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
@@ -29,6 +33,7 @@ const char* kRenderHelp =
     "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
     "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
     "                     [--stats] [--checkpoint SECONDS] [--time-limit SECONDS] [--resume CHECKPOINT.exr]\n"
+    "                     [--max-host-memory GIB]\n"
     "\n"
     "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
     "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
@@ -47,7 +52,9 @@ const char* kRenderHelp =
     "that hairvk render wrote (a checkpoint, a stopped render) up to --spp samples in all: the new\n"
     "samples continue its sample indices with its seed, so they are independent of the ones it holds\n"
     "and the result is the render an uninterrupted run would have made; a checkpoint of another scene\n"
-    "(its hairvk:sceneHash) is refused.\n";
+    "(its hairvk:sceneHash) is refused. --max-host-memory GIB (default 8) is the host memory the scene's\n"
+    "geometry may plan (docs/robustness.md); a scene planned over it is refused before anything is loaded.\n"
+    "A film with a non-finite pixel is never written: render exits 2 instead.\n";
 
 std::atomic<bool> gStopRequested{false};
 std::atomic<int> gStopSignal{0};
@@ -105,14 +112,37 @@ struct ResumedSamples {
   std::string sceneHash;  // the checkpoint's hairvk:sceneHash
 };
 
-// The checkpoint's samples and the film's new ones, weighted by their counts.
-RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
-  if (resumed.spp == 0) return film.mean();
+// Pixel i of the checkpoint's samples and the film's new ones, weighted by
+// their counts.
+glm::vec3 combinedPixel(const ResumedSamples& resumed, const Film& film, size_t i) {
+  if (resumed.spp == 0)
+    return film.samplesPerPixel > 0 ? glm::vec3(film.sum[i] / double(film.samplesPerPixel)) : glm::vec3(0);
   const double spp = double(resumed.spp) + film.samplesPerPixel;
-  RgbImage image = resumed.mean;
-  for (size_t i = 0; i < image.pixels.size(); ++i)
-    image.pixels[i] = glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+  return glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+}
+
+RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
+  RgbImage image{film.width, film.height, {}};
+  image.pixels.reserve(film.sum.size());
+  for (size_t i = 0; i < film.sum.size(); ++i) image.pixels.push_back(combinedPixel(resumed, film, i));
   return image;
+}
+
+// Why the image of `resumed` and `film` must not be written: its first pixel
+// that is not finite ("" if none). The scene's values are checked against
+// the float renderer's range (kMaxEmission), so this is the last guard:
+// never an image with NaN or inf. Checked after every pass, without a copy
+// of the image.
+std::string nonFinitePixel(const ResumedSamples& resumed, const Film& film) {
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    const glm::vec3 p = combinedPixel(resumed, film, i);
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+    return "render: pixel (" + std::to_string(i % film.width) + ", " + std::to_string(i / film.width) +
+           ") is not finite after " + std::to_string(resumed.spp + film.samplesPerPixel) +
+           " samples per pixel; nothing written (a value of the scene or of --resume's image beyond the float "
+           "renderer's range)";
+  }
+  return "";
 }
 
 // Reads --resume's checkpoint and makes the render continue it: its size and
@@ -147,7 +177,7 @@ int runRenderCommand(const Args& allArgs) {
   const std::string& scenePath = parsed->scene;
   Options options("render", parsed->options,
                   {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool", "--checkpoint",
-                   "--time-limit", "--resume"},
+                   "--time-limit", "--resume", "--max-host-memory"},
                   {"--stats"});
   const std::string device = options.get("--device", "cpu");
   const Precision precision =
@@ -156,6 +186,8 @@ int runRenderCommand(const Args& allArgs) {
   const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
   const double checkpointSeconds = options.positiveNumber("--checkpoint", 0);
   const double timeLimitSeconds = options.positiveNumber("--time-limit", 0);
+  const double maxHostMemoryGib =
+      std::min(options.positiveNumber("--max-host-memory", double(kDefaultHostMemoryLimit >> 30)), double(1 << 30));
   options.resolution("--res", {});
   options.unsignedValue("--spp", 1, 1, 1u << 24);
   options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
@@ -170,6 +202,7 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
 
   Scene scene = loadScene(scenePath);
+  scene.hostMemoryLimit = uint64_t(maxHostMemoryGib * double(uint64_t(1) << 30));
   scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
   ResumedSamples resumed;
   if (options.has("--resume")) {
@@ -194,20 +227,17 @@ int runRenderCommand(const Args& allArgs) {
     throw InputError("render: " + options.get("--resume", "") + " is a render of another scene (hairvk:sceneHash " +
                      (resumed.sceneHash.empty() ? std::string("missing") : resumed.sceneHash) + ", this scene's " +
                      hash + "); cannot resume it");
+  for (const std::string& warning : scene.warnings) std::fprintf(stderr, "hairvk: warning: %s\n", warning.c_str());
   const bool tty = ::isatty(STDERR_FILENO);
   auto metadataFor = [&](const Film& film, double seconds) {
-    ImageMetadata metadata;
-    metadata.spp = resumed.spp + film.samplesPerPixel;
-    metadata.seed = scene.film.seed;
-    metadata.renderSeconds = resumed.renderSeconds + seconds;
-    metadata.scene = scenePath;
+    ImageMetadata metadata = renderMetadata(scene, resumed.spp + film.samplesPerPixel, scene.film.seed,
+                                            resumed.renderSeconds + seconds, commandLineText("render", allArgs));
     metadata.sceneHash = hash;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
     return metadata;
   };
   double lastCheckpointSeconds = 0;
   bool timeLimitReached = false;
+  std::string nonFinite;  // why the film may not be written; stops the render
   auto onPass = [&](const Film& film, const RenderStats& stats) {
     const uint32_t done = resumed.spp + film.samplesPerPixel;
     if (tty)
@@ -215,6 +245,8 @@ int runRenderCommand(const Args& allArgs) {
     else
       std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
+    nonFinite = nonFinitePixel(resumed, film);
+    if (!nonFinite.empty()) return false;
     if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
         done < scene.film.spp) {
       writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
@@ -275,6 +307,7 @@ int runRenderCommand(const Args& allArgs) {
     }
   }
   if (tty) std::fputc('\n', stderr);
+  if (!nonFinite.empty()) throw InputError(nonFinite);
   const uint32_t sppDone = resumed.spp + film.samplesPerPixel;
   if (deviceFailure && film.samplesPerPixel == 0)
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
@@ -293,6 +326,7 @@ int runRenderCommand(const Args& allArgs) {
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
 
+  if (const std::string problem = nonFinitePixel(resumed, film); !problem.empty()) throw InputError(problem);
   writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +

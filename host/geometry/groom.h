@@ -1,7 +1,7 @@
 // The groom generator: strands grown from a scalp (a triangle mesh or an
 // ellipsoid) that fall under gravity, clump, curl, wave and frizz, with a
 // parting and an optional tie (a ponytail). Deterministic for a seed.
-// docs/grooms.md "The groom generator" describes each field.
+// docs/grooms.md "The groom generator" describes it, docs/scene-format.md its fields.
 #pragma once
 
 #include <cstdint>
