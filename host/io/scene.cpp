@@ -617,10 +617,11 @@ void readGroom(ObjectReader& r, ObjectDesc& o, const fs::path& sceneDir) {
   GroomParams& g = o.groom;
   auto unit = [](const Field& v) { return glm::vec3(v.direction()); };
   auto fraction = [](const Field& v) { return float(v.numberIn("[0, 1]", [](double x) { return x >= 0 && x <= 1; })); };
-  // Sizes, offsets and rates: far from float's overflow.
+  // Sizes, offsets and rates, far from float's overflow; an extent (a length, a radius) is > 0 too.
   auto amount = [](const Field& v) {
     return float(v.numberIn("[0, 1e6]", [](double x) { return x >= 0 && x <= 1e6; }));
   };
+  auto extent = [](const Field& v) { return float(v.numberIn("(0, 1e6]", [](double x) { return x > 0 && x <= 1e6; })); };
   auto position = [](const Field& v) {
     if (!v.value.is_array() || v.value.size() != 3) v.fail("expected an array of 3 numbers, " + v.got());
     glm::vec3 p;
@@ -642,8 +643,7 @@ void readGroom(ObjectReader& r, ObjectDesc& o, const fs::path& sceneDir) {
       ellipsoid.required("radii", [&](const Field& radii) {
         if (!radii.value.is_array() || radii.value.size() != 3)
           radii.fail("expected an array of 3 numbers in (0, 1e6], " + radii.got());
-        for (int i = 0; i < 3; ++i)
-          g.ellipsoidRadii[i] = float(radii.element(size_t(i)).numberIn("(0, 1e6]", [](double x) { return x > 0 && x <= 1e6; }));
+        for (int i = 0; i < 3; ++i) g.ellipsoidRadii[i] = extent(radii.element(size_t(i)));
       });
       ellipsoid.finish();
     });
@@ -658,9 +658,7 @@ void readGroom(ObjectReader& r, ObjectDesc& o, const fs::path& sceneDir) {
   });
   r.optional("strands", [&](const Field& v) { g.strandCount = v.integer(1, 10'000'000); });
   r.optional("points_per_strand", [&](const Field& v) { g.pointsPerStrand = v.integer(2, 1000); });
-  r.optional("length", [&](const Field& v) {
-    g.length = float(v.numberIn("(0, 1e6]", [](double x) { return x > 0 && x <= 1e6; }));
-  });
+  r.optional("length", [&](const Field& v) { g.length = extent(v); });
   r.optional("length_variation", [&](const Field& v) {
     g.lengthVariation = float(v.numberIn("[0, 0.99]", [](double x) { return x >= 0 && x <= 0.99; }));
   });
