@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(hairvk LANGUAGES CXX)
+project(hairvk VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -11,6 +11,8 @@ endif()
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
+# The command line's parser (host/cmd/cli.cpp), header-only: Debian libcli11-dev.
+find_package(CLI11 2.1 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
@@ -70,8 +72,14 @@ endif()
 
 include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
 
+include(cmake/Version.cmake)  # hairvk_version.h for hairvk --version
+
+add_library(hairvk_cli STATIC ${HAIRVK_CLI_SOURCES})
+target_include_directories(hairvk_cli PUBLIC host shaders PRIVATE ${HAIRVK_VERSION_INCLUDE_DIR})
+target_link_libraries(hairvk_cli PUBLIC glm::glm PRIVATE CLI11::CLI11)
+
 add_executable(hairvk ${HAIRVK_COMMAND_SOURCES})
-target_link_libraries(hairvk PRIVATE hairvk_core hairvk_preview)
+target_link_libraries(hairvk PRIVATE hairvk_cli hairvk_core hairvk_preview)
 
 enable_testing()
 add_subdirectory(tests)

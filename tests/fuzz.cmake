@@ -1,7 +1,8 @@
-# HAIRVK_FUZZ=ON: libFuzzer targets for every loader (tests/fuzz/), built
-# with ASan and UBSan; tools/fuzz.sh configures build-fuzz/ with clang and
-# runs them (docs/robustness.md). The targets link only the loaders, so the
-# fuzz build skips the kernels and the renderers.
+# HAIRVK_FUZZ=ON: libFuzzer targets for every loader and for the command-line
+# parser (tests/fuzz/), built with ASan and UBSan; tools/fuzz.sh configures
+# build-fuzz/ with clang and runs them (docs/robustness.md). The targets link
+# only the loaders or the parser, so the fuzz build skips the kernels and the
+# renderers.
 option(HAIRVK_FUZZ "Build the libFuzzer targets in tests/fuzz/ (needs clang)" OFF)
 if(NOT HAIRVK_FUZZ)
   return()
@@ -36,6 +37,13 @@ foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves
 endforeach()
 target_compile_definitions(fuzz_scene PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 
+# The command-line parser, fed argument vectors; it runs no command, so it
+# needs none of the loaders, only their include paths and sanitizer flags.
+add_executable(fuzz_cli tests/fuzz/fuzz_cli.cpp ${HAIRVK_CLI_SOURCES})
+target_include_directories(fuzz_cli PRIVATE ${HAIRVK_VERSION_INCLUDE_DIR})
+target_link_libraries(fuzz_cli PRIVATE hairvk_fuzz_loaders CLI11::CLI11)
+target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+
 # Seed corpora, one directory per target under corpus/: the project's own
 # scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair
 # and EXR files written by make_fuzz_seeds.
@@ -45,11 +53,14 @@ set(HAIRVK_FUZZ_CORPUS "${PROJECT_BINARY_DIR}/corpus")
 file(GLOB HAIRVK_FUZZ_SCENE_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.json")
 file(GLOB HAIRVK_FUZZ_PBRT_SEEDS "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/pbrt/*.pbrt")
 file(GLOB HAIRVK_FUZZ_OBJ_SEEDS "${PROJECT_SOURCE_DIR}/scenes/*.obj" "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/obj/*.obj")
+file(GLOB HAIRVK_FUZZ_CLI_SEEDS "${PROJECT_SOURCE_DIR}/tests/fuzz/seeds/cli/*.args")
 add_custom_target(fuzz_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_scene" "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_SCENE_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_scene"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_OBJ_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_obj_file"
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_PBRT_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_pbrt_curves"
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
+  COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_CLI_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
   COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
   COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

@@ -72,7 +72,7 @@ const BadFlags kBadFlags[] = {
     {"missing_value", {kFurnace, "-o", "out.exr", "--spp"}, "render: --spp needs a value"},
     {"output_extension", {kFurnace, "-o", "out.jpg"}, "out.jpg: expected an output file name ending in .exr or .png"},
     {"output_directory", {kFurnace, "-o", "no/such/dir/out.exr"}, "no/such/dir/out.exr: the output directory does not exist"},
-    {"no_scene", {"-o", "out.exr"}, "render: expected a scene file first"},
+    {"no_scene", {"-o", "out.exr"}, "render: SCENE.json is required"},
     {"missing_scene", {"missing.json", "-o", "out.exr"}, "missing.json: cannot open the scene file"},
 };
 

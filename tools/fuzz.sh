@@ -1,6 +1,7 @@
 #!/bin/sh
-# Fuzzes every loader (tests/fuzz/, docs/robustness.md): configures
-# build-fuzz/ with clang and HAIRVK_FUZZ=ON, builds the libFuzzer targets and
+# Fuzzes every loader and the command-line parser (tests/fuzz/,
+# docs/robustness.md): configures build-fuzz/ with clang and HAIRVK_FUZZ=ON,
+# builds the libFuzzer targets and
 # their seed corpora, runs the targets side by side for SECONDS each
 # (default 60) and prints each one's executions and findings. Inputs that
 # crash land in build-fuzz/findings/TARGET/; the exit status is 1 if any
@@ -9,7 +10,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-targets="fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves"
+targets="fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves fuzz_cli"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DHAIRVK_FUZZ=ON >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j 2 --target $targets fuzz_corpus

@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "shading/bsdf_probe.h"
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "vk/context.h"
 
@@ -24,10 +23,9 @@ void printRow(const char* where, const char* precision, const char* mode, size_t
 
 }  // namespace
 
-int runBenchBsdfCommand(const Args& args) {
-  Options options("bench bsdf", args, {"--count", "--device", "--seed"});
-  size_t count = options.unsignedValue("--count", 1000000, 1, 100000000);
-  uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xffffffffu));
+int runCommand(const BenchBsdfArgs& args) {
+  const size_t count = args.count;
+  const uint32_t seed = args.seed;
   std::vector<BsdfQuery> queries = randomBsdfQueries(count, seed);
 
   std::printf("hair BSDF throughput, %zu random queries over the valid range (seed %u)\n\n", count, seed);
@@ -42,7 +40,7 @@ int runBenchBsdfCommand(const Args& args) {
     }
 
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   for (ProbeMode mode : {ProbeMode::Evaluate, ProbeMode::Sample}) {
     GpuProbeTiming timing;

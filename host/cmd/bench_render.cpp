@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
@@ -41,9 +40,9 @@ struct BenchRow {
 
 // The scene files a run benchmarks: --scene alone, else every .json in
 // --scenes (default ./scenes, so the binary needs no path to its sources).
-std::vector<fs::path> benchScenes(const Options& options) {
-  if (options.has("--scene")) return {options.get("--scene", "")};
-  const fs::path dir = options.get("--scenes", "scenes");
+std::vector<fs::path> benchScenes(const BenchRenderArgs& args) {
+  if (args.scene) return {*args.scene};
+  const fs::path dir = args.scenes;
   if (!fs::is_directory(dir))
     throw InputError("bench render: scenes directory '" + dir.string() +
                      "' does not exist; run from the repository root or pass --scenes DIR or --scene PATH");
@@ -150,9 +149,10 @@ struct TimeToErrorRow {
 // The CPU double reference at `referenceSpp` (seed 0x5EF0, as tradeoff's),
 // read from `cacheDir` when an earlier run left it there (the file name
 // holds the scene, resolution and spp; its pixelFilter attribute must be
-// the scene's filter), else rendered and, with a `cacheDir`, written there.
+// the scene's filter), else rendered and, with a `cacheDir`, written there
+// (its path added to `written`).
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
-                              const std::string& cacheDir) {
+                              const std::string& cacheDir, std::vector<std::string>& written) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
@@ -182,6 +182,7 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
     metadata.sampler = samplerName(scene.camera.sampling.sampler);
     metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
     writeImage(cached, image, metadata);
+    written.push_back(cached);
   }
   return image;
 }
@@ -219,11 +220,11 @@ void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, Resolution r
               "issue), for the scenes of scenes/bench.\n");
 }
 
-int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths) {
-  const Resolution resolution = options.resolution("--res", {256, 256});
-  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
-  const uint32_t referenceSpp = uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24));
-  const std::string cacheDir = options.get("--reference-dir", "");
+int runTimeToError(const BenchRenderArgs& args, const std::vector<fs::path>& scenePaths) {
+  const Resolution resolution = args.resolution.value_or(Resolution{256, 256});
+  const uint32_t spp = args.spp.value_or(16);
+  const uint32_t referenceSpp = args.referenceSpp;
+  const std::string& cacheDir = args.referenceDir;
   if (!cacheDir.empty()) {
     std::error_code error;
     fs::create_directories(cacheDir, error);
@@ -232,15 +233,16 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
                        (error ? " (" + error.message() + ")" : ""));
   }
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   std::vector<TimeToErrorRow> rows;
+  std::vector<std::string> written;
   for (const fs::path& path : scenePaths) {
     Scene scene = loadScene(path.string());
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
     const std::string name = path.stem().string();
-    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir);
+    const RgbImage reference = timeToErrorReference(scene, name, referenceSpp, cacheDir, written);
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
@@ -251,24 +253,21 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     }
   }
   printTimeToErrorTable(rows, resolution, referenceSpp);
+  if (!written.empty())
+    std::fprintf(stderr, "bench render: wrote %zu reference(s) to %s\n", written.size(), cacheDir.c_str());
   return exitStatusAfterValidation(context, 0);
 }
 
 }  // namespace
 
-int runBenchRenderCommand(const Args& args) {
-  const Options options("bench render", args,
-                        {"--res", "--spp", "--device", "--scene", "--scenes", "--reference-spp", "--reference-dir"},
-                        {"--time-to-error"});
-  if (!options.has("--time-to-error") && (options.has("--reference-spp") || options.has("--reference-dir")))
-    throw InputError("bench render: --reference-spp and --reference-dir go with --time-to-error");
-  const std::vector<fs::path> scenePaths = benchScenes(options);
-  if (options.has("--time-to-error")) return runTimeToError(options, scenePaths);
-  const Resolution resolution = options.resolution("--res", {128, 128});
-  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 8, 1, 1u << 24));
+int runCommand(const BenchRenderArgs& args) {
+  const std::vector<fs::path> scenePaths = benchScenes(args);
+  if (args.timeToError) return runTimeToError(args, scenePaths);
+  const Resolution resolution = args.resolution.value_or(Resolution{128, 128});
+  const uint32_t spp = args.spp.value_or(8);
 
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   std::vector<BenchRow> rows;
   std::vector<SpecializationRow> specializationRows;

@@ -16,7 +16,6 @@
 
 #include <sys/resource.h>
 
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "geometry/cubic_curves.h"
@@ -381,70 +380,56 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
 
 }  // namespace
 
-int runBenchTraceCommand(const Args& args) {
-  const bool hasModel = !args.empty() && args[0].rfind("--", 0) != 0;
-  const Options options("bench trace", Args(args.begin() + (hasModel ? 1 : 0), args.end()),
-                        {"--device", "--strands", "--segments", "--seed", "--curve", "--cubic-depth", "--cubic-tolerance",
-                         "--tree", "--model-arrays", "--model-reads"},
-                        {"--stats"});
-  const uint32_t strands = uint32_t(options.unsignedValue("--strands", 20000, 1, 10000000));
-  const uint32_t segmentsPerStrand = uint32_t(options.unsignedValue("--segments", 7, 1, 10000));
-  const uint32_t seed = uint32_t(options.unsignedValue("--seed", 1, 0, 0xFFFFFFFFu));
+int runCommand(const BenchTraceArgs& args) {
+  const uint32_t seed = args.seed;
   CurveFlattening flattening;
-  flattening.maxDepth =
-      uint32_t(options.unsignedValue("--cubic-depth", flattening.maxDepth, 1, uint64_t(f32::CUBIC_MAX_DEPTH)));
-  flattening.tolerance = float(options.positiveNumber("--cubic-tolerance", flattening.tolerance));
+  flattening.maxDepth = args.cubicDepth.value_or(flattening.maxDepth);
+  flattening.tolerance = float(args.cubicTolerance.value_or(flattening.tolerance));
   // Without --curve: linear and Catmull-Rom, the modes issue 3 compares.
-  const std::string curve =
-      options.has("--curve") ? options.choice("--curve", "all", {"linear", "catmull-rom", "bspline", "all"}) : "";
+  const std::string curve = args.curve.value_or("");
   std::vector<CurveMode> modes;
   for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline}) {
     const bool chosen = curve.empty() ? mode != CurveMode::BSpline : curve == "all" || curve == curveModeName(mode);
     if (chosen) modes.push_back(mode);
   }
 
-  const TreeKind tree = options.choice("--tree", "lbvh", {"lbvh", "sah"}) == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
+  const TreeKind tree = args.tree == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
   // auto: as the renderer, by address only for a model too large to bind;
   // the others measure the two kernel builds (shaders/kernels/model_arrays.glsl).
-  const std::string arraysChoice = options.choice("--model-arrays", "auto", {"auto", "bound", "address"});
   const std::optional<vk::ModelArrays> arrays =
-      arraysChoice == "auto"    ? std::nullopt
-      : arraysChoice == "bound" ? std::optional(vk::ModelArrays::Bound)
-                                : std::optional(vk::ModelArrays::ByAddress);
+      args.modelArrays == "auto"    ? std::nullopt
+      : args.modelArrays == "bound" ? std::optional(vk::ModelArrays::Bound)
+                                    : std::optional(vk::ModelArrays::ByAddress);
   // auto: as the renderer, texels on a CPU device with bound arrays
   // (lbvhModelReads); the others measure the two traversal builds.
-  const std::string readsChoice = options.choice("--model-reads", "auto", {"auto", "texel", "storage"});
-  const std::optional<vk::ModelReads> reads = readsChoice == "auto"    ? std::nullopt
-                                              : readsChoice == "texel" ? std::optional(vk::ModelReads::Texel)
-                                                                       : std::optional(vk::ModelReads::Storage);
-  if (reads == vk::ModelReads::Texel && arrays == vk::ModelArrays::ByAddress) {
-    throw InputError("bench trace: --model-reads texel reads bound model arrays; it cannot go with --model-arrays "
-                     "address");
-  }
+  const std::optional<vk::ModelReads> reads = args.modelReads == "auto"    ? std::nullopt
+                                              : args.modelReads == "texel" ? std::optional(vk::ModelReads::Texel)
+                                                                           : std::optional(vk::ModelReads::Storage);
 
   std::vector<BenchModel> models;
-  if (!hasModel) {
+  const std::string modelName = args.model.value_or("");
+  if (!args.model) {
     models.push_back(generatedModel("furball", 20000, 7));
     models.push_back(generatedModel("furball", 62500, 16));  // 1,000,000 segments
-  } else if (kGenerators.count(args[0])) {
-    models.push_back(generatedModel(args[0], strands, segmentsPerStrand));
-  } else if (args[0].size() > 5 && args[0].substr(args[0].size() - 5) == ".hair") {
-    models.push_back({args[0], loadHairFile(args[0])});
+  } else if (kGenerators.count(modelName)) {
+    models.push_back(generatedModel(modelName, args.strands, args.segments));
+  } else if (modelName.size() > 5 && modelName.substr(modelName.size() - 5) == ".hair") {
+    models.push_back({modelName, loadHairFile(modelName)});
   } else {
-    throw InputError("bench trace: MODEL '" + args[0] + "' is neither a .hair file nor one of furball, straight, curly");
+    throw InputError("bench trace: MODEL '" + modelName + "' is neither a .hair file nor one of furball, straight, curly");
   }
 
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   std::vector<ModelResult> results;
   for (const BenchModel& model : models) {
     for (CurveMode mode : modes) {
       results.push_back(
-          benchModel(context, model, mode, flattening, seed, tree, options.has("--stats"), arrays, reads));
+          benchModel(context, model, mode, flattening, seed, tree, args.stats, arrays, reads));
     }
   }
-  printTable(results, context.deviceInfo().name, flattening, tree, options.has("--stats"));
+  printTable(results, context.deviceInfo().name, flattening, tree, args.stats);
   return exitStatusAfterValidation(context, 0);
 }
 

@@ -1,62 +1,136 @@
-// Option parsing shared by the subcommands: `--name value` pairs and bare
-// flags; anything unknown or missing is an InputError naming it.
+// The command line: one CLI11 parser (host/cmd/cli.cpp) for every command
+// and subcommand. It checks every value's syntax and range and the options
+// that exclude each other, and hands a command its values in one of the
+// structs below; what needs a file (the scene, an EXR) the command checks.
+// Parsing runs no command, so tests/fuzz/fuzz_cli.cpp fuzzes it alone.
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <optional>
-#include <set>
 #include <string>
+#include <variant>
+#include <vector>
 
-#include "cmd/commands.h"
+#include "math/precision.h"
 
 namespace hairvk {
-
-namespace vk {
-class Context;
-}
 
 struct Resolution {
   uint32_t width = 0;
   uint32_t height = 0;
 };
 
-class Options {
- public:
-  // `valued` take a value, `flags` do not; anything else is an error.
-  Options(const std::string& command, const Args& args, const std::set<std::string>& valued,
-          const std::set<std::string>& flags = {});
+// --device means the same in every command: "cpu" the C++ reference,
+// "gpu" the automatic Vulkan device, anything else a Vulkan device by
+// index or part of its name (as `hairvk devices` lists them).
+struct DeviceChoice {
+  bool cpu = false;
+  std::string vulkanSelector;  // vk::ContextOptions::deviceSelector: "" for "gpu"
 
-  bool has(const std::string& name) const;
-  std::string required(const std::string& name) const;
-  std::string get(const std::string& name, const std::string& fallback) const;
-  // Whole-string unsigned integer within [lo, hi].
-  uint64_t unsignedValue(const std::string& name, uint64_t fallback, uint64_t lo, uint64_t hi) const;
-  // Whole-string finite number greater than 0.
-  double positiveNumber(const std::string& name, double fallback) const;
-  // One of `choices`.
-  std::string choice(const std::string& name, const std::string& fallback, const std::set<std::string>& choices) const;
-  // "WxH" with W and H in [1, kMaxSide].
-  static constexpr uint64_t kMaxSide = 16384;
-  Resolution resolution(const std::string& name, Resolution fallback) const;
-
- private:
-  std::string command_;
-  std::map<std::string, std::string> values_;
+  static DeviceChoice gpu() { return {}; }
+  static DeviceChoice referenceCpu() { return {true, ""}; }
 };
 
-// A command of the form `NAME SCENE.json [options]`: empty when the first
-// argument asks for help (-h, --help; `help` is printed), else the scene
-// file and the arguments after it. Throws InputError when no scene file
-// comes first.
-struct SceneCommandArgs {
+struct DevicesArgs {};
+
+struct BsdfArgs {
+  std::string input;
+  std::string output;
+  DeviceChoice device = DeviceChoice::referenceCpu();
+  Precision precision = Precision::Float;
+};
+
+struct BenchBsdfArgs {
+  uint64_t count = 1000000;
+  uint32_t seed = 1;
+  DeviceChoice device;  // never cpu: the benchmark runs the CPU reference and this device
+};
+
+struct BenchTraceArgs {
+  std::optional<std::string> model;  // a .hair file or a generator's name; none: the fur balls
+  DeviceChoice device;                // never cpu
+  uint32_t strands = 20000;
+  uint32_t segments = 7;
+  uint32_t seed = 1;
+  std::optional<std::string> curve;   // linear, catmull-rom, bspline, all; none: linear and catmull-rom
+  std::optional<uint32_t> cubicDepth;
+  std::optional<double> cubicTolerance;
+  std::string tree = "lbvh";
+  std::string modelArrays = "auto";
+  std::string modelReads = "auto";
+  bool stats = false;
+};
+
+struct BenchRenderArgs {
+  std::optional<Resolution> resolution;  // defaults differ with --time-to-error
+  std::optional<uint32_t> spp;
+  DeviceChoice device;  // never cpu
+  std::optional<std::string> scene;
+  std::string scenes = "scenes";
+  bool timeToError = false;
+  uint32_t referenceSpp = 1024;
+  std::string referenceDir;
+};
+
+struct RenderArgs {
   std::string scene;
-  Args options;
+  std::optional<std::string> output;  // none: the scene's film.output
+  std::optional<uint32_t> spp;
+  std::optional<Resolution> resolution;
+  std::optional<uint32_t> seed;
+  DeviceChoice device = DeviceChoice::referenceCpu();
+  Precision precision = Precision::Float;
+  std::optional<unsigned> threads;
+  std::optional<uint32_t> pool;
+  double checkpointSeconds = 0;  // 0: none
+  double timeLimitSeconds = 0;   // 0: none
+  std::optional<std::string> resume;
+  bool stats = false;
 };
-std::optional<SceneCommandArgs> sceneCommandArgs(const std::string& command, const Args& args, const char* help);
 
-// The exit status of a command that used a Vulkan context: `status`, or 5
-// when the validation layer reported anything (tests run with it on).
-int exitStatusAfterValidation(const vk::Context& context, int status);
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string output;
+};
+
+struct TradeoffArgs {
+  std::string scene;
+  std::optional<Resolution> resolution;
+  uint32_t spp = 16;
+  uint32_t referenceSpp = 1024;
+  std::optional<std::string> knobs;  // comma-separated; checked against the scene's knobs
+  DeviceChoice device;
+  std::string images;  // "": no images
+  std::string output = "tradeoff.csv";
+};
+
+struct PreviewArgs {
+  std::string scene;
+  DeviceChoice device;  // never cpu
+  Resolution firstSize{512, 512};
+  std::optional<uint32_t> seed;
+  std::optional<uint32_t> pool;  // its default needs the device
+  uint32_t sppLimit = 0;         // 0: none
+  uint64_t frameLimit = 0;       // 0: none
+  std::optional<std::string> save;
+  bool saveVariance = false;
+};
+
+// What the command line asks for: a command's values, or text to print
+// on stdout with exit status 0 (--help, --version).
+using CommandArgs = std::variant<DevicesArgs, BsdfArgs, BenchBsdfArgs, BenchTraceArgs, BenchRenderArgs, RenderArgs,
+                                 MergeArgs, TradeoffArgs, PreviewArgs>;
+struct CommandLine {
+  std::optional<CommandArgs> command;
+  std::string text;  // without a command: the help or version asked for
+};
+
+// The arguments after the program's name. Throws InputError naming the
+// first problem (the caller exits 2), with the usage when no command or an
+// unknown one is given.
+CommandLine parseCommandLine(const std::vector<std::string>& args);
+
+// The largest image side any command takes.
+constexpr uint64_t kMaxImageSide = 16384;
 
 }  // namespace hairvk

@@ -4,7 +4,6 @@
 #include <optional>
 
 #include "shading/bsdf_probe.h"
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "io/csv.h"
 #include "errors.h"
@@ -15,17 +14,6 @@
 namespace hairvk {
 
 namespace {
-
-const char* kBsdfHelp =
-    "usage: hairvk bsdf --in Q.csv --out R.csv [--device cpu|gpu|NAME] [--precision float|double]\n"
-    "\n"
-    "Q.csv has a header row; columns in any order:\n"
-    "  h, beta_m, beta_n, alpha_deg, eta, wo_x, wo_y, wo_z, wi_x, wi_y, wi_z\n"
-    "  and one absorption: sigma_a_r, sigma_a_g, sigma_a_b | eumelanin, pheomelanin | color_r, color_g, color_b\n"
-    "Directions are in the fibre frame (+x along the tangent, z the shading normal); they are normalised.\n"
-    "R.csv repeats the input columns and adds f_r, f_g, f_b, pdf (f as pbrt-v3: the integrator multiplies\n"
-    "it by |wi.z|). --device cpu (default) runs the C++ reference, gpu the automatic Vulkan device, any\n"
-    "other value picks a Vulkan device by index or name. The GPU runs float only.\n";
 
 const std::vector<std::string> kGeometryColumns = {"h", "beta_m", "beta_n", "alpha_deg", "eta", "wo_x",
                                                    "wo_y", "wo_z", "wi_x", "wi_y", "wi_z"};
@@ -105,30 +93,20 @@ std::vector<BsdfQuery> queriesFromTable(const CsvTable& table, const std::string
 
 }  // namespace
 
-int runBsdfCommand(const Args& args) {
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::fputs(kBsdfHelp, stdout);
-    return 0;
-  }
-  Options options("bsdf", args, {"--in", "--out", "--device", "--precision"});
-  std::string inPath = options.required("--in");
-  std::string outPath = options.required("--out");
-  std::string device = options.get("--device", "cpu");
-  std::string precision = options.choice("--precision", "float", {"float", "double"});
-  if (device != "cpu" && precision == "double")
-    throw InputError("bsdf: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
-
+int runCommand(const BsdfArgs& args) {
+  const std::string& inPath = args.input;
+  const std::string& outPath = args.output;
   checkOutput(outPath, {inPath});
   CsvTable table = readCsv(inPath);
   std::vector<BsdfQuery> queries = queriesFromTable(table, inPath);
 
   std::vector<BsdfResult> results;
   std::optional<vk::Context> context;
-  if (device == "cpu") {
-    results = probeBsdfCpu(queries, ProbeMode::Evaluate, precision == "double" ? Precision::Double : Precision::Float);
+  if (args.device.cpu) {
+    results = probeBsdfCpu(queries, ProbeMode::Evaluate, args.precision);
   } else {
     vk::ContextOptions contextOptions;
-    contextOptions.deviceSelector = device == "gpu" ? "" : device;
+    contextOptions.deviceSelector = args.device.vulkanSelector;
     context.emplace(contextOptions);
     results = probeBsdfGpu(*context, queries, ProbeMode::Evaluate);
   }
@@ -141,9 +119,11 @@ int runBsdfCommand(const Args& args) {
     rows[i].insert(rows[i].end(), {r.f.x, r.f.y, r.f.z, r.pdf});
   }
   // Validation messages make the run a failure, which must not replace a good output.
-  int status = context ? exitStatusAfterValidation(*context, 0) : 0;
-  if (status == 0) writeCsv(outPath, columns, rows, precision == "double" ? 17 : 9);
-  return status;
+  const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
+  if (status != 0) return status;
+  writeCsv(outPath, columns, rows, args.precision == Precision::Double ? 17 : 9);
+  std::fprintf(stderr, "bsdf: wrote %s (%zu rows)\n", outPath.c_str(), rows.size());
+  return 0;
 }
 
 }  // namespace hairvk

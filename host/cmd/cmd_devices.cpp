@@ -6,15 +6,11 @@
 #include <vector>
 
 #include "cmd/commands.h"
-#include "errors.h"
 #include "vk/context.h"
 
 namespace hairvk {
 
-int runDevicesCommand(const Args& args) {
-  if (!args.empty()) {
-    throw InputError("'hairvk devices' takes no arguments, got '" + args.front() + "'");
-  }
+int runCommand(const DevicesArgs&) {
   // No driver or no device throws VulkanError, which main() reports (exit 3).
   const std::vector<vk::DeviceInfo> devices = vk::listDevices();
 

@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/input_file.h"
@@ -22,37 +21,15 @@ namespace hairvk {
 
 namespace {
 
-const char* kMergeHelp =
-    "usage: hairvk merge A.exr B.exr [...] -o OUT.exr\n"
-    "\n"
-    "Averages renders of one scene, each weighted by its spp attribute; OUT's spp is the sum. The\n"
-    "inputs must be renders by hairvk render or merge of the same scene (the hairvk:sceneHash\n"
-    "attribute), of one size, with different seeds, and their spp must sum to at most 2147483647.\n";
-
 // An EXR int attribute holds OUT's spp.
 constexpr uint64_t kMaxMergedSpp = uint64_t(std::numeric_limits<int32_t>::max());
 
 }  // namespace
 
-int runMergeCommand(const Args& allArgs) {
-  if (!allArgs.empty() && (allArgs[0] == "--help" || allArgs[0] == "-h")) {
-    std::fputs(kMergeHelp, stdout);
-    return 0;
-  }
-  std::vector<std::string> inputs;
-  Args flags;
-  for (size_t i = 0; i < allArgs.size(); ++i) {
-    if (!allArgs[i].empty() && allArgs[i][0] == '-') {
-      flags.push_back(allArgs[i]);
-      if (i + 1 < allArgs.size()) flags.push_back(allArgs[++i]);
-    } else {
-      inputs.push_back(allArgs[i]);
-    }
-  }
-  Options options("merge", flags, {"-o"});
-  const std::string output = options.required("-o");
+int runCommand(const MergeArgs& args) {
+  const std::vector<std::string>& inputs = args.inputs;
+  const std::string& output = args.output;
   if (imageFormatOf(output) != ImageFormat::Exr) throw InputError(output + ": merge writes .exr only");
-  if (inputs.size() < 2) throw InputError(std::string("merge: expected at least two input files\n") + kMergeHelp);
   checkOutput(output, inputs);
   std::vector<FileIdentity> identities;
   for (size_t i = 0; i < inputs.size(); ++i) {
@@ -118,6 +95,7 @@ int runMergeCommand(const Args& allArgs) {
   metadata.seed = metadata.seeds.front();
   for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(spp));
   writeImage(output, merged, metadata);
+  std::fprintf(stderr, "merge: wrote %s (%u spp from %zu renders)\n", output.c_str(), metadata.spp, inputs.size());
   return 0;
 }
 

@@ -14,7 +14,6 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "preview/look_dev.h"
@@ -30,24 +29,6 @@
 namespace hairvk {
 
 namespace {
-
-const char* kPreviewHelp =
-    "usage: hairvk preview SCENE.json [--device gpu|NAME] [--res WxH] [--seed S] [--pool N]\n"
-    "                      [--spp N] [--frames N] [--save OUT.exr|OUT.png] [--save-variance]\n"
-    "\n"
-    "Opens a window on SCENE.json rendering progressively with the GPU wavefront renderer of\n"
-    "'hairvk render --device gpu' (docs/preview.md). The image follows the window's size (--res: the\n"
-    "first size, default 512x512). Each frame traces about 60 ms of paths, at least one chunk of\n"
-    "--pool N paths (default 2048 on a CPU device such as lavapipe, else as hairvk render); the\n"
-    "first frames reach pixels spread over the whole image, which stand in for their neighbours\n"
-    "until the first pass is done.\n"
-    "Left drag orbits, middle or shift drag pans, the wheel dollies, R resets the view; the panel\n"
-    "edits the hair material and a light. Any change restarts the accumulation. S saves the image\n"
-    "as OUT.exr (with its spp) and OUT.png (OUT: --save, default the scene's film.output); Esc quits.\n"
-    "--spp N and --frames N quit once the image has N samples per pixel or after N frames, saving\n"
-    "it when --save is given; --save-variance also writes OUT.variance.exr, each pixel's sample\n"
-    "variance (for statistical comparisons). Needs a display (DISPLAY or WAYLAND_DISPLAY);\n"
-    "hairvk render works headless.\n";
 
 // The GPU work one frame aims at: short enough for the window to follow the
 // mouse, long enough that presenting costs little of the frame.
@@ -87,7 +68,8 @@ std::string saveImages(const std::string& path, const GpuRenderer& renderer, con
   writeImage(stem + ".exr", image, metadata);
   writeImage(stem + ".png", image, metadata);
   if (variance) writeImage(stem + ".variance.exr", sampleVariance(renderer), metadata);
-  return "saved " + stem + ".exr and .png at " + std::to_string(metadata.spp) + " spp";
+  return "saved " + stem + ".exr, " + stem + ".png" + (variance ? " and " + stem + ".variance.exr" : std::string()) +
+         " at " + std::to_string(metadata.spp) + " spp";
 }
 
 // A chunk (the pool's paths) is the least a frame traces. On a CPU device
@@ -122,25 +104,16 @@ uint64_t samplesTraced(const GpuRenderer& renderer) {
 
 }  // namespace
 
-int runPreviewCommand(const Args& allArgs) {
-  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("preview", allArgs, kPreviewHelp);
-  if (!parsed) return 0;
-  const std::string& scenePath = parsed->scene;
-  Options options("preview", parsed->options,
-                  {"--device", "--res", "--seed", "--pool", "--spp", "--frames", "--save"}, {"--save-variance"});
-  const std::string device = options.get("--device", "gpu");
-  if (device == "cpu")
-    throw InputError("preview: runs the GPU renderer only; hairvk render --device cpu runs the CPU reference");
-  const Resolution firstSize = options.resolution("--res", {512, 512});
-  const uint32_t sppLimit = uint32_t(options.unsignedValue("--spp", 0, 1, 1u << 24));
-  const uint64_t frameLimit = options.unsignedValue("--frames", 0, 1, uint64_t(1) << 40);
-  options.unsignedValue("--pool", 0, 1, 1u << 26);  // checked now; its default needs the device
-  const bool saveVariance = options.has("--save-variance");
-  if (saveVariance && !options.has("--save")) throw InputError("preview: --save-variance needs --save");
+int runCommand(const PreviewArgs& args) {
+  const std::string& scenePath = args.scene;
+  const Resolution firstSize = args.firstSize;
+  const uint32_t sppLimit = args.sppLimit;
+  const uint64_t frameLimit = args.frameLimit;
+  const bool saveVariance = args.saveVariance;
 
   Scene scene = loadScene(scenePath);
-  scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
-  const std::string savePath = options.get("--save", scene.film.output);
+  scene.film.seed = args.seed.value_or(scene.film.seed);
+  const std::string savePath = args.save.value_or(scene.film.output);
   imageFormatOf(savePath);
   const std::filesystem::path saveDirectory = std::filesystem::path(savePath).parent_path();
   if (!saveDirectory.empty() && !std::filesystem::is_directory(saveDirectory))
@@ -149,14 +122,14 @@ int runPreviewCommand(const Args& allArgs) {
   RenderScene renderScene = buildRenderScene(scene);
 
   WindowSystem windowSystem;
-  const std::unique_ptr<vk::Context> context = windowSystem.createContext(device == "gpu" ? "" : device);
+  const std::unique_ptr<vk::Context> context = windowSystem.createContext(args.device.vulkanSelector);
   vk::Context& ctx = *context;
   PreviewWindow window(ctx, firstSize.width, firstSize.height, "hairvk preview");
   OrbitCamera orbit(scene.camera);
   GpuRendererSettings settings;
   settings.seed = scene.film.seed;
   const bool cpuDevice = ctx.deviceInfo().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
-  settings.poolSize = uint32_t(options.unsignedValue("--pool", cpuDevice ? kCpuDevicePool : settings.poolSize, 1, 1u << 26));
+  settings.poolSize = args.pool.value_or(cpuDevice ? kCpuDevicePool : settings.poolSize);
   GpuRenderer renderer(ctx, renderScene, orbit.camera(window.width(), window.height()), scene.integrator, settings);
 
   using Clock = std::chrono::steady_clock;
@@ -250,7 +223,7 @@ int runPreviewCommand(const Args& allArgs) {
                renderer.film().samplesPerPixel, double(samplesAll) / seconds * 1e-6);
   // Validation messages make the run a failure, which must not replace a good output.
   const int exitStatus = exitStatusAfterValidation(ctx, 0);
-  if (exitStatus == 0 && options.has("--save") && (frameLimit || sppLimit))
+  if (exitStatus == 0 && args.save && (frameLimit || sppLimit))
     std::fprintf(stderr, "preview: %s\n", saveImages(savePath, renderer, scene, saveVariance).c_str());
   return exitStatus;
 }

@@ -10,7 +10,6 @@
 #include <optional>
 #include <string>
 
-#include "cmd/cli.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
@@ -24,30 +23,6 @@
 namespace hairvk {
 
 namespace {
-
-const char* kRenderHelp =
-    "usage: hairvk render SCENE.json [-o OUT.exr|OUT.png] [--spp N] [--res WxH] [--seed S]\n"
-    "                     [--device cpu|gpu|NAME] [--precision float|double] [--threads N] [--pool N]\n"
-    "                     [--stats] [--checkpoint SECONDS] [--time-limit SECONDS] [--resume CHECKPOINT.exr]\n"
-    "\n"
-    "Renders SCENE.json (docs/scene-format.md); the flags override the scene's film and camera.\n"
-    "-o defaults to the scene's film.output; .exr is linear float RGB with spp, seed, render time and\n"
-    "scene attributes, .png is 8-bit sRGB clamped to [0, 1]. --device cpu (the default) runs the C++\n"
-    "reference renderer in --precision float (default) or double; gpu runs the wavefront renderer in\n"
-    "float on the automatic Vulkan device, NAME on the device it names (an index or part of a name, as\n"
-    "hairvk devices lists). --threads N: CPU worker threads (0, the default: one per hardware thread).\n"
-    "--pool N: GPU paths in flight (default 262144); the GPU's memory is set by it, not by --res or\n"
-    "--spp. --stats adds the GPU's time per kernel and peak memory (measured and planned). Ctrl-C or\n"
-    "SIGTERM finishes the current pass, writes the image with the samples done and exits 130 / 143\n"
-    "(128 + the signal); every EXR carries the hairvk:sceneHash merge compares. A Vulkan failure\n"
-    "part way (device lost, out of device memory) writes the passes finished before it and exits 3.\n"
-    "--checkpoint SECONDS writes the image so far to the output, with its spp, every SECONDS (after the\n"
-    "pass that crosses each interval; the file is replaced atomically). --time-limit SECONDS stops after\n"
-    "the pass that crosses SECONDS and writes the samples done. --resume CHECKPOINT.exr continues an EXR\n"
-    "that hairvk render wrote (a checkpoint, a stopped render) up to --spp samples in all: the new\n"
-    "samples continue its sample indices with its seed, so they are independent of the ones it holds\n"
-    "and the result is the render an uninterrupted run would have made; a checkpoint of another scene\n"
-    "(its hairvk:sceneHash) is refused.\n";
 
 std::atomic<bool> gStopRequested{false};
 std::atomic<int> gStopSignal{0};
@@ -118,16 +93,16 @@ RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
 // Reads --resume's checkpoint and makes the render continue it: its size and
 // seed (a --res or --seed that differs is an error), sample indices from its
 // spp on, up to `targetSpp` in all.
-ResumedSamples resumeFrom(const std::string& path, const Options& options, Scene& scene) {
+ResumedSamples resumeFrom(const std::string& path, const RenderArgs& args, Scene& scene) {
   ExrFile checkpoint = readExr(path);
   const ImageMetadata& m = checkpoint.metadata;
   if (m.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?); cannot resume it");
   const Resolution size{checkpoint.image.width, checkpoint.image.height};
-  const Resolution asked = options.resolution("--res", size);
+  const Resolution asked = args.resolution.value_or(size);
   if (asked.width != size.width || asked.height != size.height)
     throw InputError("render: --res " + std::to_string(asked.width) + "x" + std::to_string(asked.height) + " differs from " +
                      path + "'s " + std::to_string(size.width) + "x" + std::to_string(size.height));
-  if (options.has("--seed") && options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu) != m.seed)
+  if (args.seed && *args.seed != m.seed)
     throw InputError("render: --seed differs from " + path + "'s seed " + std::to_string(m.seed) +
                      "; a resumed render continues the checkpoint's samples with its seed");
   if (scene.film.spp <= m.spp)
@@ -141,46 +116,29 @@ ResumedSamples resumeFrom(const std::string& path, const Options& options, Scene
 
 }  // namespace
 
-int runRenderCommand(const Args& allArgs) {
-  const std::optional<SceneCommandArgs> parsed = sceneCommandArgs("render", allArgs, kRenderHelp);
-  if (!parsed) return 0;
-  const std::string& scenePath = parsed->scene;
-  Options options("render", parsed->options,
-                  {"-o", "--spp", "--res", "--seed", "--device", "--precision", "--threads", "--pool", "--checkpoint",
-                   "--time-limit", "--resume"},
-                  {"--stats"});
-  const std::string device = options.get("--device", "cpu");
-  const Precision precision =
-      options.choice("--precision", "float", {"float", "double"}) == "float" ? Precision::Float : Precision::Double;
-  const unsigned threads = unsigned(options.unsignedValue("--threads", 0, 0, 1024));
-  const uint32_t poolSize = uint32_t(options.unsignedValue("--pool", GpuRendererSettings{}.poolSize, 1, 1u << 26));
-  const double checkpointSeconds = options.positiveNumber("--checkpoint", 0);
-  const double timeLimitSeconds = options.positiveNumber("--time-limit", 0);
-  options.resolution("--res", {});
-  options.unsignedValue("--spp", 1, 1, 1u << 24);
-  options.unsignedValue("--seed", 0, 0, 0xFFFFFFFFu);
-  if (options.has("-o")) imageFormatOf(options.get("-o", ""));
-  if (options.has("--resume") && imageFormatOf(options.get("--resume", "")) != ImageFormat::Exr)
+int runCommand(const RenderArgs& args) {
+  const std::string& scenePath = args.scene;
+  const Precision precision = args.precision;
+  const unsigned threads = args.threads.value_or(0);
+  const uint32_t poolSize = args.pool.value_or(GpuRendererSettings{}.poolSize);
+  const double checkpointSeconds = args.checkpointSeconds;
+  const double timeLimitSeconds = args.timeLimitSeconds;
+  if (args.output) imageFormatOf(*args.output);
+  if (args.resume && imageFormatOf(*args.resume) != ImageFormat::Exr)
     throw InputError("render: --resume reads a checkpoint .exr (PNG holds no spp and clamps)");
-  if (device != "cpu" && precision == Precision::Double)
-    throw InputError("render: --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
-  if (device == "cpu" && options.has("--pool"))
-    throw InputError("render: --pool sizes the GPU renderer's path pool; it has no meaning with --device cpu");
-  if (device != "cpu" && options.has("--threads"))
-    throw InputError("render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu");
 
   Scene scene = loadScene(scenePath);
-  scene.film.spp = uint32_t(options.unsignedValue("--spp", scene.film.spp, 1, 1u << 24));
+  scene.film.spp = args.spp.value_or(scene.film.spp);
   ResumedSamples resumed;
-  if (options.has("--resume")) {
-    resumed = resumeFrom(options.get("--resume", ""), options, scene);
+  if (args.resume) {
+    resumed = resumeFrom(*args.resume, args, scene);
   } else {
-    const Resolution resolution = options.resolution("--res", {scene.camera.width, scene.camera.height});
+    const Resolution resolution = args.resolution.value_or(Resolution{scene.camera.width, scene.camera.height});
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
-    scene.film.seed = uint32_t(options.unsignedValue("--seed", scene.film.seed, 0, 0xFFFFFFFFu));
+    scene.film.seed = args.seed.value_or(scene.film.seed);
   }
-  const std::string output = options.get("-o", scene.film.output);
+  const std::string output = args.output.value_or(scene.film.output);
   imageFormatOf(output);
   // Before hours of rendering go into it.
   checkOutput(output, filesReadBy(scene));
@@ -191,7 +149,7 @@ int runRenderCommand(const Args& allArgs) {
   // After the loaders, which name what is wrong with a file.
   const std::string hash = sceneHash(scene);
   if (resumed.spp > 0 && resumed.sceneHash != hash)
-    throw InputError("render: " + options.get("--resume", "") + " is a render of another scene (hairvk:sceneHash " +
+    throw InputError("render: " + *args.resume + " is a render of another scene (hairvk:sceneHash " +
                      (resumed.sceneHash.empty() ? std::string("missing") : resumed.sceneHash) + ", this scene's " +
                      hash + "); cannot resume it");
   const bool tty = ::isatty(STDERR_FILENO);
@@ -234,7 +192,7 @@ int runRenderCommand(const Args& allArgs) {
   std::optional<std::string> deviceFailure;  // the Vulkan error that ended a GPU render part way
   {
     StopOnSignal stopOnSignal;
-    if (device == "cpu") {
+    if (args.device.cpu) {
       CpuRenderOptions renderOptions;
       renderOptions.spp = newSpp;
       renderOptions.seed = scene.film.seed;
@@ -247,7 +205,7 @@ int runRenderCommand(const Args& allArgs) {
       film = std::move(render.film);
       stats = render.stats;
     } else {
-      context.emplace(vk::ContextOptions{.deviceSelector = device == "gpu" ? "" : device});
+      context.emplace(vk::ContextOptions{.deviceSelector = args.device.vulkanSelector});
       GpuRenderOptions renderOptions;
       renderOptions.spp = newSpp;
       renderOptions.settings.seed = scene.film.seed;
@@ -298,7 +256,7 @@ int runRenderCommand(const Args& allArgs) {
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +
                           std::to_string(scene.film.spp) + " samples per pixel finished to " + output);
 
-  if (options.has("--stats")) {
+  if (args.stats) {
     std::printf("device          %s\n", context ? context->deviceInfo().name.c_str() : "cpu");
     std::printf("resolution      %ux%u\n", film.width, film.height);
     std::printf("spp             %u\n", sppDone);
@@ -318,6 +276,7 @@ int runRenderCommand(const Args& allArgs) {
       std::printf("model reads     %s\n", modelReads.c_str());
     }
   }
+  std::fprintf(stderr, "render: wrote %s (%u spp)\n", output.c_str(), sppDone);
   return sppDone < scene.film.spp && stopSignal ? exitStatusForSignal(stopSignal) : 0;
 }
 

@@ -1,21 +1,28 @@
-// Subcommands of the `hairvk` binary; each returns the process exit status.
+// The commands of the `hairvk` binary, each run with the values the parser
+// (cmd/cli.h) read and checked; each returns the process exit status.
 #pragma once
 
-#include <string>
-#include <vector>
+#include "cmd/cli.h"
 
 namespace hairvk {
 
-using Args = std::vector<std::string>;
+namespace vk {
+class Context;
+}
 
-int runDevicesCommand(const Args& args);     // host/cmd/cmd_devices.cpp
-int runBsdfCommand(const Args& args);        // host/cmd/cmd_bsdf.cpp
-int runBenchBsdfCommand(const Args& args);   // host/cmd/bench_bsdf.cpp
-int runBenchTraceCommand(const Args& args);  // host/cmd/bench_trace.cpp
-int runBenchRenderCommand(const Args& args); // host/cmd/bench_render.cpp
-int runRenderCommand(const Args& args);      // host/cmd/cmd_render.cpp
-int runMergeCommand(const Args& args);       // host/cmd/cmd_merge.cpp
-int runTradeoffCommand(const Args& args);    // host/cmd/cmd_tradeoff.cpp
-int runPreviewCommand(const Args& args);     // host/cmd/cmd_preview.cpp
+int runCommand(const DevicesArgs& args);      // host/cmd/cmd_devices.cpp
+int runCommand(const BsdfArgs& args);         // host/cmd/cmd_bsdf.cpp
+int runCommand(const BenchBsdfArgs& args);    // host/cmd/bench_bsdf.cpp
+int runCommand(const BenchTraceArgs& args);   // host/cmd/bench_trace.cpp
+int runCommand(const BenchRenderArgs& args);  // host/cmd/bench_render.cpp
+int runCommand(const RenderArgs& args);       // host/cmd/cmd_render.cpp
+int runCommand(const MergeArgs& args);        // host/cmd/cmd_merge.cpp
+int runCommand(const TradeoffArgs& args);     // host/cmd/cmd_tradeoff.cpp
+int runCommand(const PreviewArgs& args);      // host/cmd/cmd_preview.cpp
+
+// The exit status of a command that used a Vulkan context: `status`, or 5
+// when the validation layer reported anything (tests run with it on).
+// host/cmd/main.cpp.
+int exitStatusAfterValidation(const vk::Context& context, int status);
 
 }  // namespace hairvk

@@ -1,8 +1,7 @@
-# The hairvk executable: main, the argument parser and every command and
-# benchmark. Nothing links these but the executable.
+# The hairvk executable: main and every command and benchmark. Nothing
+# links these but the executable.
 set(HAIRVK_COMMAND_SOURCES
   host/cmd/main.cpp
-  host/cmd/cli.cpp
   host/cmd/cmd_devices.cpp
   host/cmd/cmd_bsdf.cpp
   host/cmd/bench_bsdf.cpp
@@ -13,3 +12,6 @@ set(HAIRVK_COMMAND_SOURCES
   host/cmd/cmd_tradeoff.cpp
   host/cmd/cmd_preview.cpp
 )
+# The command-line parser, which runs no command: the executable, its tests
+# and the fuzz target (tests/fuzz/fuzz_cli.cpp) link it.
+set(HAIRVK_CLI_SOURCES host/cmd/cli.cpp)
