@@ -26,6 +26,7 @@ include(render.cmake)
 include(preview.cmake)
 include(stability.cmake)  # GPU float against CPU double at the extremes (docs/stability.md)
 include(tools.cmake)      # the Python tools: Blender/Cycles, USD (skipped without blender / usd-core)
+include(cli.cmake)        # the command line: parser, commands' options, README's list against --help
 
 # No include runs up a layer of host/ or shaders/ (docs/conventions.md "Layout").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -122,7 +122,7 @@ int runCommand(const BsdfArgs& args) {
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
   writeCsv(outPath, columns, rows, args.precision == Precision::Double ? 17 : 9);
-  std::fprintf(stderr, "bsdf: wrote %s (%zu rows)\n", outPath.c_str(), rows.size());
+  std::fprintf(stderr, "bsdf: wrote %s (%zu %s)\n", outPath.c_str(), rows.size(), rows.size() == 1 ? "row" : "rows");
   return 0;
 }
 

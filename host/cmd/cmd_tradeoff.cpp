@@ -174,7 +174,8 @@ int runCommand(const TradeoffArgs& args) {
     csv << row;
   }
   writeFileAtomically(output, csv.str());
-  std::fprintf(stderr, "tradeoff: wrote %s (%zu rows)%s\n", output.c_str(), settings.size(),
+  std::fprintf(stderr, "tradeoff: wrote %s (%zu %s)%s\n", output.c_str(), settings.size(),
+               settings.size() == 1 ? "row" : "rows",
                imageDir.empty() ? "" : (" and its images to " + imageDir).c_str());
   return context ? exitStatusAfterValidation(*context, 0) : 0;
 }
