@@ -107,14 +107,10 @@ class Command {
   }
 
   CLI::App& app() { return app_; }
-  const std::string& path() const { return path_; }
 
   // `names` as CLI11 takes them ("-o,--outfile"); messages use `names`' last.
-  CLI::Option* text(const std::string& names, std::string& target, const std::string& type, const std::string& help) {
-    return app_.add_option(names, target, help)->type_name(type);
-  }
-  CLI::Option* text(const std::string& names, std::optional<std::string>& target, const std::string& type,
-                    const std::string& help) {
+  template <class Target>
+  CLI::Option* text(const std::string& names, Target& target, const std::string& type, const std::string& help) {
     return withText(names, type, help, [&target](const std::string&, const std::string& value) { target = value; });
   }
 
@@ -137,16 +133,9 @@ class Command {
       target = resolutionOf(where, value);
     });
   }
-  CLI::Option* choice(const std::string& names, std::string& target, const std::vector<std::string>& choices,
+  template <class Target>
+  CLI::Option* choice(const std::string& names, Target& target, const std::vector<std::string>& choices,
                       const std::string& help) {
-    std::string type;
-    for (const std::string& c : choices) type += (type.empty() ? "" : "|") + c;
-    return withText(names, type, help, [&target, choices](const std::string& where, const std::string& value) {
-      target = oneOf(where, value, choices);
-    });
-  }
-  CLI::Option* choice(const std::string& names, std::optional<std::string>& target,
-                      const std::vector<std::string>& choices, const std::string& help) {
     std::string type;
     for (const std::string& c : choices) type += (type.empty() ? "" : "|") + c;
     return withText(names, type, help, [&target, choices](const std::string& where, const std::string& value) {
@@ -229,6 +218,11 @@ const char* const kDeviceHelp = "cpu: the C++ reference, gpu: the automatic Vulk
 const char* const kBenchDeviceHelp = "the Vulkan device measured beside the CPU reference: gpu (the automatic "
                                      "choice, default) or NAME (index or part of a name)";
 
+void refuseDoubleOffTheCpu(const std::string& path, const DeviceChoice& device, Precision precision) {
+  if (!device.cpu && precision == Precision::Double)
+    throw InputError(path + ": --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
+}
+
 void refuseCpu(const std::string& path, const DeviceChoice& device) {
   if (device.cpu)
     throw InputError(path + ": --device cpu: the benchmark measures the CPU reference and a Vulkan device; --device "
@@ -281,10 +275,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.text("--out,-o,--outfile", bsdf.output, "R.csv", "the results")->required();
     c.device(bsdf.device, "cpu|gpu|NAME", std::string(kDeviceHelp) + " (default cpu)");
     c.precision(bsdf.precision);
-    c.check([&](const std::string& path) {
-      if (!bsdf.device.cpu && bsdf.precision == Precision::Double)
-        throw InputError(path + ": --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
-    });
+    c.check([&](const std::string& path) { refuseDoubleOffTheCpu(path, bsdf.device, bsdf.precision); });
     commands.emplace_back(&c.app(), [&] { return bsdf; });
   }
   {
@@ -378,8 +369,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.positive("--time-limit", render.timeLimitSeconds, "SECONDS", "stop after the pass that crosses SECONDS");
     c.text("--resume", render.resume, "CHECKPOINT.exr", "continue a checkpoint to --spp samples in all");
     c.check([&](const std::string& path) {
-      if (!render.device.cpu && render.precision == Precision::Double)
-        throw InputError(path + ": --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
+      refuseDoubleOffTheCpu(path, render.device, render.precision);
       if (render.device.cpu && render.pool)
         throw InputError(path + ": --pool sizes the GPU renderer's path pool; it has no meaning with --device cpu");
       if (!render.device.cpu && render.threads)
