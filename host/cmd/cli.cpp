@@ -293,7 +293,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       Command c(bench, "trace", "BVH build time and memory, rays per second, CPU and GPU (and Embree when built in)",
                 "Without MODEL: the fur ball at 20000 x 7 and 62500 x 16 segments. --curve all measures linear,\n"
                 "catmull-rom and bspline; without it, linear and catmull-rom.");
-      c.text("MODEL", benchTrace.model, "MODEL.hair|furball|straight|curly", "a .hair file or a generator");
+      c.text("MODEL", benchTrace.model, "", "a .hair file or a generator: furball, straight, curly");
       c.device(benchTrace.device, "gpu|NAME", kBenchDeviceHelp);
       c.integer("--strands", benchTrace.strands, 1, 10000000, "N", "a generator's strands (default 20000)");
       c.integer("--segments", benchTrace.segments, 1, 10000, "N", "a generator's segments a strand (default 7)");
