@@ -82,8 +82,11 @@ TEST(CliParser, RenderTakesOptionsInAnyOrderAndOptEqualsValue) {
   EXPECT_FALSE(bare.stats);
   // A repeated option's last value counts, as it did.
   EXPECT_EQ(valuesOf<RenderArgs>({"render", "s.json", "--spp", "2", "--spp", "9"}).spp, 9u);
-  // A scene file named like a command is a scene file.
+  // A scene file named like a command is a scene file, and after "--" one
+  // named like an option.
   EXPECT_EQ(valuesOf<RenderArgs>({"render", "merge"}).scene, "merge");
+  EXPECT_EQ(valuesOf<RenderArgs>({"render", "--spp", "2", "--", "--odd.json"}).scene, "--odd.json");
+  EXPECT_EQ(refusal({"render", "--", "a.json", "b.json"}), "render: unexpected argument 'b.json'");
 }
 
 TEST(CliParser, EveryCommandsValues) {

@@ -202,9 +202,16 @@ std::string commandPath(const CLI::App* app) {
   return path;
 }
 
-// An argument no option or positional took, as CLI11 leaves it.
+// The arguments no option or positional took. CLI11 leaves "--", which
+// ends the options (render -- -odd-name.json), among them.
+std::vector<std::string> leftOver(const CLI::App& app) {
+  std::vector<std::string> left = app.remaining();
+  std::erase(left, "--");
+  return left;
+}
+
 void refuseLeftOver(const CLI::App& app) {
-  const std::vector<std::string> left = app.remaining();
+  const std::vector<std::string> left = leftOver(app);
   if (left.empty()) return;
   const std::string& first = left.front();
   const std::string path = commandPath(&app);
@@ -459,14 +466,14 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
   }
   const CLI::App* selected = selectedCommand(root);
   if (selected == &root) {
-    const std::vector<std::string> left = root.remaining();
+    const std::vector<std::string> left = leftOver(root);
     if (left.empty()) throw InputError("expected a command\n" + root.help());
     if (left.front().size() > 1 && left.front()[0] == '-')
       throw InputError("unknown option '" + left.front() + "'\n" + root.help());
     throw InputError("unknown command '" + left.front() + "'\n" + root.help());
   }
   if (selected->get_name() == "bench") {
-    const std::vector<std::string> left = selected->remaining();
+    const std::vector<std::string> left = leftOver(*selected);
     if (!left.empty()) throw InputError("bench: unknown benchmark '" + left.front() + "'; expected bsdf, trace or render");
     throw InputError("bench: expected a benchmark name: bsdf, trace, render");
   }
