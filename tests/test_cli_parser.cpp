@@ -135,12 +135,23 @@ TEST(CliParser, EveryCommandsValues) {
   EXPECT_FALSE(valuesOf<BenchTraceArgs>({"bench", "trace"}).model);
 
   const BenchRenderArgs render =
-      valuesOf<BenchRenderArgs>({"bench", "render", "--time-to-error", "--reference-dir", "refs", "--scene", "a.json"});
+      valuesOf<BenchRenderArgs>({"bench", "render", "--time-to-error", "--scene", "a.json"});
   EXPECT_TRUE(render.timeToError);
-  EXPECT_EQ(render.referenceDir, "refs");
   EXPECT_EQ(render.scene, "a.json");
-  EXPECT_EQ(render.referenceSpp, 1024u);
+  EXPECT_FALSE(render.referenceSpp);
+  EXPECT_EQ(render.referenceDir, "");
+  EXPECT_EQ(render.seeds, 4u);
+  EXPECT_EQ(render.cycles, "auto");
   EXPECT_FALSE(render.spp || render.resolution);
+  const BenchRenderArgs cycles = valuesOf<BenchRenderArgs>(
+      {"bench", "render", "--cycles", "off", "--seeds=2", "--time-to-error", "--cycles-script", "c.py"});
+  EXPECT_EQ(cycles.cycles, "off");
+  EXPECT_EQ(cycles.seeds, 2u);
+  EXPECT_EQ(cycles.cyclesScript, "c.py");
+  const BenchRenderArgs reference = valuesOf<BenchRenderArgs>(
+      {"bench", "render", "--reference-dir", "refs", "--time-to-error", "--reference-spp", "8"});
+  EXPECT_EQ(reference.referenceSpp, 8u);
+  EXPECT_EQ(reference.referenceDir, "refs");
 
   const BenchBsdfArgs bsdfBench = valuesOf<BenchBsdfArgs>({"bench", "bsdf", "--count", "5", "--seed", "0"});
   EXPECT_EQ(bsdfBench.count, 5u);
@@ -216,6 +227,7 @@ TEST(CliParser, IntegersAreRangeChecked) {
       {{"bench", "trace"}, "--cubic-depth", 1, 10},
       {{"bench", "render"}, "--spp", 1, 1u << 24},
       {{"bench", "render", "--time-to-error"}, "--reference-spp", 2, 1u << 24},
+      {{"bench", "render", "--time-to-error"}, "--seeds", 2, 64},
   };
   for (const IntegerOption& o : options) {
     std::string command;
@@ -301,8 +313,10 @@ TEST(CliParser, RulesAcrossOptions) {
       {{"render", "s.json", "--threads", "2", "--device", "gpu"},
        "render: --threads sets the CPU renderer's threads; it has no meaning with --device gpu"},
       {{"preview", "s.json", "--save-variance"}, "preview: --save-variance needs --save"},
-      {{"bench", "render", "--reference-dir", "d"},
-       "bench render: --reference-spp and --reference-dir go with --time-to-error"},
+      {{"bench", "render", "--reference-dir", "d"}, "bench render: --reference-dir goes with --time-to-error"},
+      {{"bench", "render", "--cycles=off"}, "bench render: --cycles goes with --time-to-error"},
+      {{"bench", "render", "--time-to-error", "--reference-dir", "d"},
+       "bench render: --reference-dir goes with --reference-spp"},
       {{"bench", "trace", "--model-reads", "texel", "--model-arrays", "address"},
        "bench trace: --model-reads texel reads bound model arrays; it cannot go with --model-arrays address"},
       {{"merge", "a.exr", "-o", "c.exr"}, "merge: expected at least two input files"},

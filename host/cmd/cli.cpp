@@ -328,22 +328,32 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       Command c(bench, "render",
                 "each scene on the GPU wavefront renderer and the CPU reference: paths and rays per second",
                 "Renders each scene of --scenes (default scenes in the current directory; --scene for one) at\n"
-                "128x128 and 8 spp by default. --time-to-error measures instead, per scene and renderer, RMSE over\n"
-                "the hair pixels x sqrt(sampling seconds) against a CPU double reference at --reference-spp\n"
-                "(cached in --reference-dir), at 256x256 and 16 spp by default (docs/performance.md).");
+                "128x128 and 8 spp by default. --time-to-error measures instead, per scene and renderer (hairvk's\n"
+                "GPU and CPU, and Blender's Cycles in the same run), one render's noise over the hair pixels, from\n"
+                "--seeds renders with different seeds, times sqrt(sampling seconds), at 256x256 and 16 spp by\n"
+                "default (docs/performance.md).");
       c.resolution("--res", benchRender.resolution, "image size (default 128x128, 256x256 with --time-to-error)");
       c.integer("--spp", benchRender.spp, 1, 1u << 24, "N", "samples per pixel (default 8, 16 with --time-to-error)");
       c.device(benchRender.device, "gpu|NAME", kBenchDeviceHelp);
       c.text("--scene", benchRender.scene, "PATH", "one scene");
       c.text("--scenes", benchRender.scenes, "DIR", "every .json scene in DIR (default scenes)");
-      c.flag("--time-to-error", benchRender.timeToError, "measure error x sqrt(time) against a reference");
-      auto* referenceSpp = c.integer("--reference-spp", benchRender.referenceSpp, 2, 1u << 24, "N",
-                                     "the reference's spp (default 1024)");
-      auto* referenceDir = c.text("--reference-dir", benchRender.referenceDir, "DIR", "where references are cached");
-      c.check([&, referenceSpp, referenceDir](const std::string& path) {
+      c.flag("--time-to-error", benchRender.timeToError, "measure noise x sqrt(time) beside Blender's Cycles");
+      std::vector<CLI::Option*> timeToErrorOnly = {
+          c.integer("--seeds", benchRender.seeds, 2, 64, "N", "renders with different seeds per renderer (default 4)"),
+          c.text("--cycles", benchRender.cycles, "auto|off|BLENDER",
+                 "the Blender whose Cycles renders beside hairvk (default auto: blender on PATH, if any)"),
+          c.text("--cycles-script", benchRender.cyclesScript, "PATH",
+                 "tools/cycles_render.py, for a run outside the repository"),
+          c.integer("--reference-spp", benchRender.referenceSpp, 2, 1u << 24, "N",
+                    "also hairvk's RMSE against a CPU double reference at N spp"),
+          c.text("--reference-dir", benchRender.referenceDir, "DIR", "where references are cached")};
+      c.check([&, timeToErrorOnly](const std::string& path) {
         refuseCpu(path, benchRender.device);
-        if (!benchRender.timeToError && (referenceSpp->count() || referenceDir->count()))
-          throw InputError(path + ": --reference-spp and --reference-dir go with --time-to-error");
+        for (const CLI::Option* option : timeToErrorOnly)
+          if (!benchRender.timeToError && option->count())
+            throw InputError(path + ": " + option->get_name() + " goes with --time-to-error");
+        if (!benchRender.referenceDir.empty() && !benchRender.referenceSpp)
+          throw InputError(path + ": --reference-dir goes with --reference-spp");
       });
       commands.emplace_back(&c.app(), [&] { return benchRender; });
     }

@@ -68,7 +68,10 @@ struct BenchRenderArgs {
   std::optional<std::string> scene;
   std::string scenes = "scenes";
   bool timeToError = false;
-  uint32_t referenceSpp = 1024;
+  uint32_t seeds = 4;                   // renders with different seeds, for the noise
+  std::string cycles = "auto";          // auto, off or a Blender executable
+  std::string cyclesScript = "tools/cycles_render.py";
+  std::optional<uint32_t> referenceSpp;  // none: no CPU double reference
   std::string referenceDir;
 };
 
