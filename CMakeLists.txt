@@ -33,6 +33,20 @@ include(host/cmd/sources.cmake)       # HAIRVK_COMMAND_SOURCES
 hairvk_add_shaders(hairvk_shaders ${HAIRVK_SHADING_KERNELS} ${HAIRVK_GEOMETRY_KERNELS} ${HAIRVK_RENDER_KERNELS}
                    ${HAIRVK_TEST_KERNELS})
 
+# The version and git commit (host/build_info.h), rewritten at every build so
+# the commit is never stale.
+set(HAIRVK_BUILD_INFO ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(hairvk_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${HAIRVK_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake
+  BYPRODUCTS ${HAIRVK_BUILD_INFO}
+  COMMENT "hairvk version and git commit")
+
+# Its own library: the core and the command line (--version) both print it.
+add_library(hairvk_build_version STATIC ${HAIRVK_BUILD_INFO})
+target_include_directories(hairvk_build_version PUBLIC host)
+add_dependencies(hairvk_build_version hairvk_build_info)
+
 add_library(hairvk_core STATIC
   ${HAIRVK_VULKAN_SOURCES}
   ${HAIRVK_GEOMETRY_SOURCES}
@@ -44,7 +58,7 @@ target_include_directories(hairvk_core PUBLIC host shaders)
 # The Vulkan loader is opened at run time (host/vk/loader.h), so hairvk starts
 # without it; only the headers are needed to build.
 target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
-target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
+target_link_libraries(hairvk_core PUBLIC hairvk_build_version hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
                       ${HAIRVK_IO_LIBRARIES} ${CMAKE_DL_LIBS})
 
 # Embree 3: an optional benchmark dependency. With it `hairvk bench trace`
@@ -72,11 +86,9 @@ endif()
 
 include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
 
-include(cmake/Version.cmake)  # hairvk_version.h for hairvk --version
-
 add_library(hairvk_cli STATIC ${HAIRVK_CLI_SOURCES})
-target_include_directories(hairvk_cli PUBLIC host shaders PRIVATE ${HAIRVK_VERSION_INCLUDE_DIR})
-target_link_libraries(hairvk_cli PUBLIC glm::glm PRIVATE CLI11::CLI11)
+target_include_directories(hairvk_cli PUBLIC host shaders)
+target_link_libraries(hairvk_cli PUBLIC glm::glm hairvk_build_version PRIVATE CLI11::CLI11)
 
 add_executable(hairvk ${HAIRVK_COMMAND_SOURCES})
 target_link_libraries(hairvk PRIVATE hairvk_cli hairvk_core hairvk_preview)

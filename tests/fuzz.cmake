@@ -14,12 +14,14 @@ endif()
 
 set(HAIRVK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 add_library(hairvk_fuzz_loaders STATIC
+  ${HAIRVK_BUILD_INFO}
   host/io/hair_file.cpp
   host/io/pbrt_curves.cpp
   host/geometry/hair_model.cpp
   host/geometry/cubic_curves.cpp
   host/io/obj_file.cpp
   host/io/image_io.cpp
+  host/io/hdr_file.cpp
   host/io/scene.cpp
   host/shading/hair_params.cpp
   host/io/output_file.cpp
@@ -28,9 +30,10 @@ add_library(hairvk_fuzz_loaders STATIC
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})
 target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
-target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR ZLIB::ZLIB)
+target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG)
+add_dependencies(hairvk_fuzz_loaders hairvk_build_info)
 
-foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_pbrt_curves)
+foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves)
   add_executable(${target} tests/fuzz/${target}.cpp)
   target_link_libraries(${target} PRIVATE hairvk_fuzz_loaders)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -40,13 +43,12 @@ target_compile_definitions(fuzz_scene PRIVATE HAIRVK_SCENES_DIR="${PROJECT_SOURC
 # The command-line parser, fed argument vectors; it runs no command, so it
 # needs none of the loaders, only their include paths and sanitizer flags.
 add_executable(fuzz_cli tests/fuzz/fuzz_cli.cpp ${HAIRVK_CLI_SOURCES})
-target_include_directories(fuzz_cli PRIVATE ${HAIRVK_VERSION_INCLUDE_DIR})
 target_link_libraries(fuzz_cli PRIVATE hairvk_fuzz_loaders CLI11::CLI11)
 target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
 
 # Seed corpora, one directory per target under corpus/: the project's own
-# scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair
-# and EXR files written by make_fuzz_seeds.
+# scenes and mesh, hand-made seeds from tests/fuzz/seeds/, and small .hair,
+# EXR and HDR files written by make_fuzz_seeds.
 add_executable(make_fuzz_seeds tests/fuzz/make_fuzz_seeds.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE hairvk_fuzz_loaders)
 set(HAIRVK_FUZZ_CORPUS "${PROJECT_BINARY_DIR}/corpus")
@@ -63,4 +65,5 @@ add_custom_target(fuzz_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_CLI_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
   COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
+          "${HAIRVK_FUZZ_CORPUS}/fuzz_hdr_file"
   COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

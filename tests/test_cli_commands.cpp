@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "build_info.h"
 #include "io/image_io.h"
 #include "run_command.h"
 
@@ -48,7 +49,8 @@ size_t occurrences(const std::string& text, const std::string& part) {
 TEST_F(CliCommands, HelpOnEveryCommandExitsZeroOnStdout) {
   for (const std::vector<std::string>& path :
        std::vector<std::vector<std::string>>{{"devices"}, {"bsdf"}, {"bench"}, {"bench", "bsdf"}, {"bench", "trace"},
-                                             {"bench", "render"}, {"render"}, {"merge"}, {"tradeoff"}, {"preview"}}) {
+                                             {"bench", "render"}, {"render"}, {"merge"}, {"tradeoff"}, {"preview"},
+                                             {"convert"}, {"info"}}) {
     std::vector<std::string> args = path;
     args.push_back("--help");
     const RunResult r = hairvk(args);
@@ -63,7 +65,8 @@ TEST_F(CliCommands, HelpOnEveryCommandExitsZeroOnStdout) {
 TEST_F(CliCommands, VersionPrintsTheProjectVersion) {
   const RunResult r = hairvk({"--version"});
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(r.out.rfind("hairvk " HAIRVK_VERSION " (git commit ", 0), 0u) << r.out;
+  // The build's version and commit, as every EXR it writes names them.
+  EXPECT_EQ(r.out, std::string("hairvk " HAIRVK_VERSION " (git commit ") + kHairvkGitCommit + ")\n");
 }
 
 // pbrt's and Blender's users write the options first and --opt=value; the
@@ -109,7 +112,7 @@ TEST_F(CliCommands, TradeoffOnTheCpuNeedsNoVulkan) {
   EXPECT_FALSE(fs::exists(path("t.csv")));
 }
 
-TEST_F(CliCommands, MergeAndBsdfNameWhatTheyWrote) {
+TEST_F(CliCommands, MergeConvertAndBsdfNameWhatTheyWrote) {
   for (const char* seed : {"1", "2"}) {
     const std::string out = path(std::string("r") + seed + ".exr").string();
     ASSERT_EQ(hairvk({"render", kFurnace, "-o", out, "--spp", "1", "--res", "4x4", "--seed", seed}).status, 0);
@@ -118,6 +121,9 @@ TEST_F(CliCommands, MergeAndBsdfNameWhatTheyWrote) {
       hairvk({"merge", "--outfile", path("m.exr").string(), path("r1.exr").string(), path("r2.exr").string()});
   ASSERT_EQ(merge.status, 0) << merge.err;
   EXPECT_EQ(merge.err, "merge: wrote " + path("m.exr").string() + " (2 spp from 2 renders)\n");
+  const RunResult convert = hairvk({"convert", path("m.exr").string(), path("m.png").string(), "--exposure", "-1"});
+  ASSERT_EQ(convert.status, 0) << convert.err;
+  EXPECT_EQ(convert.err, "convert: wrote " + path("m.png").string() + "\n");
 
   test::writeFile(path("q.csv"),
                   "h,beta_m,beta_n,alpha_deg,eta,sigma_a_r,sigma_a_g,sigma_a_b,wo_x,wo_y,wo_z,wi_x,wi_y,wi_z\n"

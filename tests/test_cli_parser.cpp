@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "build_info.h"
 #include "cmd/cli.h"
 #include "errors.h"
 
@@ -77,7 +78,8 @@ TEST(CliParser, RenderTakesOptionsInAnyOrderAndOptEqualsValue) {
   const RenderArgs bare = valuesOf<RenderArgs>({"render", "s.json"});
   EXPECT_TRUE(bare.device.cpu);
   EXPECT_EQ(bare.precision, Precision::Float);
-  EXPECT_FALSE(bare.output || bare.spp || bare.resolution || bare.seed || bare.pool || bare.threads || bare.resume);
+  EXPECT_FALSE(bare.output || bare.spp || bare.resolution || bare.seed || bare.pool || bare.threads || bare.resume ||
+               bare.maxHostMemoryBytes);
   EXPECT_EQ(bare.checkpointSeconds, 0);
   EXPECT_FALSE(bare.stats);
   // A repeated option's last value counts, as it did.
@@ -152,6 +154,17 @@ TEST(CliParser, EveryCommandsValues) {
       {"bench", "render", "--reference-dir", "refs", "--time-to-error", "--reference-spp", "8"});
   EXPECT_EQ(reference.referenceSpp, 8u);
   EXPECT_EQ(reference.referenceDir, "refs");
+
+  const ConvertArgs convert = valuesOf<ConvertArgs>({"convert", "--exposure", "-1.5", "a.exr", "--16bit", "b.png"});
+  EXPECT_EQ(convert.input, "a.exr");
+  EXPECT_EQ(convert.output, "b.png");
+  EXPECT_EQ(convert.exposureStops, -1.5);
+  EXPECT_TRUE(convert.sixteenBit);
+  const ConvertArgs plain = valuesOf<ConvertArgs>({"convert", "a.exr", "b.png", "--exposure=-2"});
+  EXPECT_EQ(plain.exposureStops, -2);
+  EXPECT_FALSE(plain.sixteenBit);
+  EXPECT_EQ(valuesOf<ConvertArgs>({"convert", "a.exr", "b.png"}).exposureStops, 0);
+  EXPECT_EQ(valuesOf<InfoArgs>({"info", "a.exr"}).input, "a.exr");
 
   const BenchBsdfArgs bsdfBench = valuesOf<BenchBsdfArgs>({"bench", "bsdf", "--count", "5", "--seed", "0"});
   EXPECT_EQ(bsdfBench.count, 5u);
@@ -257,6 +270,7 @@ TEST(CliParser, SecondsAndTolerancesArePositiveFiniteNumbers) {
   const std::vector<std::pair<Line, std::string>> options = {
       {{"render", "s.json"}, "--checkpoint"},
       {{"render", "s.json"}, "--time-limit"},
+      {{"render", "s.json"}, "--max-host-memory"},
       {{"bench", "trace"}, "--cubic-tolerance"},
   };
   for (const auto& [line, option] : options) {
@@ -271,6 +285,47 @@ TEST(CliParser, SecondsAndTolerancesArePositiveFiniteNumbers) {
                 value.empty() ? command + ": " + option + " needs a value" : message);
     }
   }
+}
+
+// --max-host-memory GIB in bytes; past 2^30 GiB it is 2^30 GiB (2^60
+// bytes, beyond any host, and within 64 bits).
+TEST(CliParser, MaxHostMemoryIsGibibytes) {
+  auto bytes = [](const std::string& gib) {
+    return valuesOf<RenderArgs>({"render", "s.json", "--max-host-memory", gib}).maxHostMemoryBytes;
+  };
+  EXPECT_EQ(bytes("8"), uint64_t(8) << 30);
+  EXPECT_EQ(bytes("0.5"), uint64_t(1) << 29);
+  EXPECT_EQ(bytes("1073741824"), uint64_t(1) << 60);
+  EXPECT_EQ(bytes("1e300"), uint64_t(1) << 60);
+}
+
+// --exposure: any finite number of stops in [-100, 100], negative ones too.
+TEST(CliParser, ExposureIsFiniteStops) {
+  const Line line = {"convert", "a.exr", "b.png"};
+  for (const char* value : {"-100", "100", "0", "-0.25", "1e1"}) {
+    EXPECT_EQ(refusal(joined(line, {"--exposure", value})), "(accepted)") << value;
+    EXPECT_EQ(refusal(joined(line, {std::string("--exposure=") + value})), "(accepted)") << value;
+  }
+  for (const std::string value : {"100.5", "-101", "1e999", "nan", "inf", "-inf", "bright", "1s", " 1", ""}) {
+    EXPECT_EQ(refusal(joined(line, {"--exposure", value})),
+              "convert: --exposure = '" + value + "' is not a finite number of stops in [-100, 100]");
+  }
+  EXPECT_EQ(refusal(joined(line, {"--exposure"})), "convert: --exposure needs a value");
+}
+
+// The line every EXR names as the one that made it (hairvk:commandLine):
+// the arguments as given, each a shell would split or expand quoted.
+TEST(CliParser, CommandsThatWriteImagesKeepTheirLine) {
+  EXPECT_EQ(valuesOf<RenderArgs>({"render", "a b.json", "--spp=2", "-o", "it's.exr"}).commandLine,
+            "hairvk render 'a b.json' --spp=2 -o 'it'\\''s.exr'");
+  EXPECT_EQ(valuesOf<MergeArgs>({"merge", "a.exr", "b.exr", "-o", "c.exr"}).commandLine,
+            "hairvk merge a.exr b.exr -o c.exr");
+  EXPECT_EQ(valuesOf<TradeoffArgs>({"tradeoff", "s.json", "--knobs", "spp"}).commandLine,
+            "hairvk tradeoff s.json --knobs spp");
+  EXPECT_EQ(valuesOf<PreviewArgs>({"preview", "s.json", "--save", "$HOME.exr"}).commandLine,
+            "hairvk preview s.json --save '$HOME.exr'");
+  EXPECT_EQ(valuesOf<BenchRenderArgs>({"bench", "render", "--time-to-error", "--reference-spp", "8"}).commandLine,
+            "hairvk bench render --time-to-error --reference-spp 8");
 }
 
 TEST(CliParser, ResolutionsAreWxHWithinTheLargestSide) {
@@ -334,7 +389,9 @@ TEST(CliParser, UnknownOptionsMissingValuesAndStrayArguments) {
                                       {"render", "s.json"},
                                       {"merge", "a", "b", "-o", "c"},
                                       {"tradeoff", "s.json"},
-                                      {"preview", "s.json"}};
+                                      {"preview", "s.json"},
+                                      {"convert", "a.exr", "b.png"},
+                                      {"info", "a.exr"}};
   for (const Line& line : commands) {
     const std::string command = line[0] == "bench" ? "bench " + line[1] : line[0];
     EXPECT_EQ(refusal(joined(line, {"--fast"})), command + ": unknown option '--fast'") << command;
@@ -361,6 +418,8 @@ TEST(CliParser, UnknownOptionsMissingValuesAndStrayArguments) {
   EXPECT_EQ(refusal({"bsdf", "--in", "q"}), "bsdf: --out is required");
   EXPECT_EQ(refusal({"merge", "a", "b"}), "merge: --outfile is required");
   EXPECT_EQ(refusal({"bench", "trace", "a.hair", "b.hair"}), "bench trace: unexpected argument 'b.hair'");
+  EXPECT_EQ(refusal({"convert", "a.exr"}), "convert: OUT.png is required");
+  EXPECT_EQ(refusal({"info"}), "info: IN.exr is required");
 }
 
 TEST(CliParser, NoCommandOrAnUnknownOneShowsTheUsage) {
@@ -380,7 +439,7 @@ TEST(CliParser, NoCommandOrAnUnknownOneShowsTheUsage) {
 TEST(CliParser, HelpOnEveryCommand) {
   const std::vector<Line> paths = {{},         {"devices"}, {"bsdf"},  {"bench"},    {"bench", "bsdf"},
                                    {"bench", "trace"},      {"bench", "render"},     {"render"},
-                                   {"merge"},  {"tradeoff"}, {"preview"}};
+                                   {"merge"},  {"tradeoff"}, {"preview"},  {"convert"},  {"info"}};
   for (const Line& path : paths) {
     std::string name = "hairvk";
     for (const std::string& word : path) name += " " + word;
@@ -397,10 +456,11 @@ TEST(CliParser, HelpOnEveryCommand) {
 TEST(CliParser, VersionIsTheProjectsWithItsCommit) {
   const CommandLine parsed = parseCommandLine({"--version"});
   EXPECT_FALSE(parsed.command);
-  // The commit: 12 hex digits, or "unknown" outside a git checkout.
-  EXPECT_TRUE(std::regex_match(parsed.text,
-                               std::regex("hairvk " HAIRVK_VERSION " \\(git commit ([0-9a-f]{12}|unknown)\\)\n")))
-      << parsed.text;
+  EXPECT_EQ(parsed.text, std::string("hairvk " HAIRVK_VERSION " (git commit ") + kHairvkGitCommit + ")\n");
+  // The commit as every EXR names it (host/build_info.h): 40 hex digits,
+  // "+modified" after them for a changed checkout, or "unknown" outside one.
+  EXPECT_TRUE(std::regex_match(std::string(kHairvkGitCommit), std::regex("[0-9a-f]{40}(\\+modified)?|unknown")))
+      << kHairvkGitCommit;
 }
 
 }  // namespace

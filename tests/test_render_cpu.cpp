@@ -1,10 +1,8 @@
 // The CPU renderer alone: the fibre frame against a cylinder, the light
 // strategies and segment splitting agree, light and environment-map
-// sampling are consistent, and images survive the trip through EXR and PNG
-// files. The furnace and finite-pixel checks every engine passes are in
-// test_render_engines.cpp.
+// sampling are consistent (image files: test_outputs.cpp). The furnace and
+// finite-pixel checks every engine passes are in test_render_engines.cpp.
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 #include <filesystem>
@@ -193,6 +191,7 @@ TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
   f64::Light light;
   light.type = f64::LIGHT_ENVIRONMENT_MAP;
   light.radiance = glm::dvec3(1);
+  light.mapRotation = glm::dvec4(0, 0, 0, 1);
 
   double exactPower = 0;  // sum of green * the texel's solid angle
   for (uint32_t y = 0; y < image.height; ++y)
@@ -205,93 +204,13 @@ TEST(EnvironmentMapSampling, PdfIsConsistentAndNormalised) {
     const glm::dvec4 u(f64::uniform4(glm::uvec4(i, 1, 2, 3)));
     const f64::LightSample s = f64::sampleEnvironmentMap(view, light, glm::dvec3(u));
     ASSERT_GT(s.pdf, 0);
-    ASSERT_NEAR(f64::environmentMapPdf(view, s.wi) / s.pdf, 1, 1e-6) << i;
+    ASSERT_NEAR(f64::environmentMapPdf(view, light, s.wi) / s.pdf, 1, 1e-6) << i;
     ASSERT_EQ(f64::sceneLightRadianceAtInfinity(view, light, s.wi), s.radiance) << i;
     estimatedPower += s.radiance.y / s.pdf / n;
-    pdfIntegral += f64::environmentMapPdf(view, f64::sampleUniformSphere(glm::dvec2(u.w, u.x))) * 4 * M_PI / n;
+    pdfIntegral += f64::environmentMapPdf(view, light, f64::sampleUniformSphere(glm::dvec2(u.w, u.x))) * 4 * M_PI / n;
   }
   EXPECT_NEAR(pdfIntegral, 1, 0.02);
   EXPECT_NEAR(estimatedPower / exactPower, 1, 0.01);
-}
-
-RgbImage gradientImage() {
-  RgbImage image;
-  image.width = 7;
-  image.height = 5;
-  for (uint32_t y = 0; y < image.height; ++y)
-    for (uint32_t x = 0; x < image.width; ++x) image.pixels.push_back(glm::vec3(x * 0.25f, y * 1.5f, 1e-3f * (x + y)));
-  return image;
-}
-
-TEST(ImageFiles, ExrRoundTripKeepsPixelsAndMetadata) {
-  const fs::path dir = test::freshTestDirectory();
-  const RgbImage image = gradientImage();
-  ImageMetadata metadata;
-  metadata.spp = 17;
-  metadata.seed = 42;
-  metadata.renderSeconds = 1.25;
-  metadata.scene = "scenes/x.json";
-  metadata.sceneHash = "fnv1a64:0123456789abcdef";
-  metadata.seeds = {42};
-  metadata.sampler = "sobol";
-  metadata.pixelFilter = "gaussian 2";
-  writeImage((dir / "a.exr").string(), image, metadata);
-  const ExrFile back = readExr((dir / "a.exr").string());
-  EXPECT_EQ(back.image.width, image.width);
-  EXPECT_EQ(back.image.height, image.height);
-  EXPECT_EQ(back.image.pixels, image.pixels);
-  EXPECT_EQ(back.metadata.spp, 17u);
-  EXPECT_EQ(back.metadata.seed, 42u);
-  EXPECT_EQ(back.metadata.renderSeconds, 1.25);
-  EXPECT_EQ(back.metadata.scene, "scenes/x.json");
-  EXPECT_EQ(back.metadata.sampler, "sobol");
-  EXPECT_EQ(back.metadata.pixelFilter, "gaussian 2");
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "no temporary file left";
-}
-
-uint32_t bigEndian(const std::string& s, size_t at) {
-  return uint32_t(uint8_t(s[at])) << 24 | uint32_t(uint8_t(s[at + 1])) << 16 | uint32_t(uint8_t(s[at + 2])) << 8 |
-         uint32_t(uint8_t(s[at + 3]));
-}
-
-// Decodes the PNG this renderer writes (chunks checked by CRC, one IDAT,
-// filter 0) and compares against the sRGB encoding of the clamped pixels.
-TEST(ImageFiles, PngRoundTripGivesClampedSrgb) {
-  const fs::path dir = test::freshTestDirectory();
-  const RgbImage image = gradientImage();
-  writeImage((dir / "a.png").string(), image, {});
-  const std::string png = test::readText(dir / "a.png");
-  ASSERT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  std::string idat;
-  uint32_t width = 0, height = 0;
-  for (size_t at = 8; at < png.size();) {
-    const uint32_t length = bigEndian(png, at);
-    const std::string type = png.substr(at + 4, 4);
-    const std::string typed = png.substr(at + 4, 4 + length);
-    EXPECT_EQ(bigEndian(png, at + 8 + length), uint32_t(crc32(0, (const Bytef*)typed.data(), uInt(typed.size()))))
-        << type;
-    if (type == "IHDR") {
-      width = bigEndian(png, at + 8);
-      height = bigEndian(png, at + 12);
-      EXPECT_EQ(png.substr(at + 16, 5), std::string("\x08\x02\x00\x00\x00", 5));
-    }
-    if (type == "IDAT") idat += png.substr(at + 8, length);
-    at += 12 + length;
-  }
-  ASSERT_EQ(width, image.width);
-  ASSERT_EQ(height, image.height);
-  std::string rows(size_t(height) * (1 + 3 * width), '\0');
-  uLongf size = uLongf(rows.size());
-  ASSERT_EQ(uncompress((Bytef*)rows.data(), &size, (const Bytef*)idat.data(), uLong(idat.size())), Z_OK);
-  ASSERT_EQ(size, rows.size());
-  for (uint32_t y = 0; y < height; ++y) {
-    EXPECT_EQ(rows[y * (1 + 3 * width)], 0);
-    for (uint32_t x = 0; x < width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double linear = std::clamp(double(image.pixels[y * width + x][c]), 0.0, 1.0);
-        EXPECT_EQ(uint8_t(rows[y * (1 + 3 * width) + 1 + 3 * x + c]), std::lround(255 * linearToSrgb(linear)));
-      }
-  }
 }
 
 }  // namespace

@@ -19,7 +19,8 @@ import subprocess
 import sys
 
 HELP_NAMES = {"-h", "--help"}
-OPTION = re.compile(r"(?<![\w.-])(--?[A-Za-z][\w-]*)")
+# A long option may start with a digit (convert --16bit); a short one not (-1 is a number).
+OPTION = re.compile(r"(?<![\w.-])(--[A-Za-z0-9][\w-]*|-[A-Za-z][\w-]*)")
 
 
 def help_text(hairvk, path):

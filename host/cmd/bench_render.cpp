@@ -20,8 +20,10 @@
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
+#include "render/render_metadata.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
+#include "io/scene_hash.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -148,7 +150,8 @@ double timeToError(const TimeToErrorRow& r) { return r.noise * std::sqrt(r.sampl
 // the scene's filter), else rendered and, with a `cacheDir`, written there
 // (its path added to `written`).
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
-                              const std::string& cacheDir, std::vector<std::string>& written) {
+                              const std::string& cacheDir, const std::string& commandLine,
+                              std::vector<std::string>& written) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
@@ -170,13 +173,8 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
   RgbImage image = reference.film.mean();
   if (!cached.empty()) {
-    ImageMetadata metadata;
-    metadata.spp = referenceSpp;
-    metadata.seed = 0x5EF0u;
-    metadata.renderSeconds = reference.seconds;
-    metadata.scene = scene.path;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
+    ImageMetadata metadata = renderMetadata(scene, referenceSpp, 0x5EF0u, reference.seconds, commandLine);
+    metadata.sceneHash = sceneHash(scene);
     writeImage(cached, image, metadata);
     written.push_back(cached);
   }
@@ -264,7 +262,9 @@ int runTimeToError(const BenchRenderArgs& args, const std::vector<fs::path>& sce
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
     const std::optional<RgbImage> reference =
-        referenceSpp ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir, written)) : std::nullopt;
+        referenceSpp
+            ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir, args.commandLine, written))
+            : std::nullopt;
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
       TimeToErrorRow row{name, engineName(engine), spp, resolution.width, resolution.height, seeds.size(), 0, 0,
                          hairPixels, 0, std::nullopt};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <regex>
@@ -12,8 +13,9 @@
 #include <string_view>
 #include <utility>
 
+#include "build_info.h"
+#include "cmd/command_line.h"
 #include "errors.h"
-#include "hairvk_version.h"
 #include "math/shader_math.h"
 
 namespace hairvk {
@@ -43,6 +45,25 @@ double positiveNumber(const std::string& where, const std::string& text) {
   if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value) || !(value > 0))
     throw InputError(where + " = '" + text + "' is not a number greater than 0");
   return value;
+}
+
+// A finite number in [lo, hi] of `unit` ("stops").
+double numberIn(const std::string& where, const std::string& text, double lo, double hi, const std::string& unit) {
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value) ||
+      value < lo || value > hi) {
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+    throw InputError(where + " = '" + text + "' is not a finite number of " + unit + " in " + range);
+  }
+  return value;
+}
+
+// GIB gibibytes in bytes, at most 2^30 GiB (beyond any host's memory, and
+// the product still fits 64 bits).
+uint64_t gibibytesOf(const std::string& where, const std::string& text) {
+  return uint64_t(std::min(positiveNumber(where, text), double(1 << 30)) * double(uint64_t(1) << 30));
 }
 
 Resolution resolutionOf(const std::string& where, const std::string& text) {
@@ -125,6 +146,19 @@ class Command {
   CLI::Option* positive(const std::string& names, Target& target, const std::string& type, const std::string& help) {
     return withText(names, type, help, [&target](const std::string& where, const std::string& value) {
       target = positiveNumber(where, value);
+    });
+  }
+  template <class Target>
+  CLI::Option* number(const std::string& names, Target& target, double lo, double hi, const std::string& unit,
+                      const std::string& type, const std::string& help) {
+    return withText(names, type, help, [&target, lo, hi, unit](const std::string& where, const std::string& value) {
+      target = numberIn(where, value, lo, hi, unit);
+    });
+  }
+  template <class Target>
+  CLI::Option* gibibytes(const std::string& names, Target& target, const std::string& help) {
+    return withText(names, "GIB", help, [&target](const std::string& where, const std::string& value) {
+      target = gibibytesOf(where, value);
     });
   }
   template <class Target>
@@ -225,6 +259,9 @@ const char* const kDeviceHelp = "cpu: the C++ reference, gpu: the automatic Vulk
 const char* const kBenchDeviceHelp = "the Vulkan device measured beside the CPU reference: gpu (the automatic "
                                      "choice, default) or NAME (index or part of a name)";
 
+// convert's largest |E|: 2^100 already takes any float radiance past 1.
+constexpr double kMaxExposureStops = 100;
+
 void refuseDoubleOffTheCpu(const std::string& path, const DeviceChoice& device, Precision precision) {
   if (!device.cpu && precision == Precision::Double)
     throw InputError(path + ": --precision double runs on the CPU only (--device cpu); the GPU kernels are float");
@@ -263,6 +300,11 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
   MergeArgs merge;
   TradeoffArgs tradeoff;
   PreviewArgs preview;
+  ConvertArgs convert;
+  InfoArgs info;
+  // What every EXR names as the line that made it (hairvk:commandLine).
+  render.commandLine = merge.commandLine = tradeoff.commandLine = preview.commandLine = benchRender.commandLine =
+      commandLineText(args);
   std::vector<std::pair<CLI::App*, std::function<CommandArgs()>>> commands;
 
   {
@@ -370,7 +412,9 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
               "wrote (a checkpoint, a stopped render) up to --spp samples in all: the new samples continue its\n"
               "sample indices with its seed, so they are independent of the ones it holds and the result is the\n"
               "render an uninterrupted run would have made; a checkpoint of another scene (its hairvk:sceneHash)\n"
-              "is refused.");
+              "is refused. A scene whose geometry plans more host memory than --max-host-memory is refused\n"
+              "before its geometry is built (docs/robustness.md). A film with a non-finite pixel is never\n"
+              "written: render exits 2 instead.");
     c.text("SCENE.json", render.scene, "", "the scene (docs/scene-format.md)")->required();
     c.text("-o,--outfile", render.output, "OUT.exr|OUT.png", "the image (default: the scene's film.output)");
     c.integer("--spp", render.spp, 1, 1u << 24, "N", "samples per pixel (default: the scene's)");
@@ -385,6 +429,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.positive("--checkpoint", render.checkpointSeconds, "SECONDS", "write the image so far every SECONDS");
     c.positive("--time-limit", render.timeLimitSeconds, "SECONDS", "stop after the pass that crosses SECONDS");
     c.text("--resume", render.resume, "CHECKPOINT.exr", "continue a checkpoint to --spp samples in all");
+    c.gibibytes("--max-host-memory", render.maxHostMemoryBytes,
+                "the host memory the scene's geometry may plan, in GiB (default 8)");
     c.check([&](const std::string& path) {
       refuseDoubleOffTheCpu(path, render.device, render.precision);
       if (render.device.cpu && render.pool)
@@ -460,6 +506,25 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       if (preview.saveVariance && !preview.save) throw InputError(path + ": --save-variance needs --save");
     });
     commands.emplace_back(&c.app(), [&] { return preview; });
+  }
+  {
+    Command c(root, "convert", "an EXR as an sRGB PNG, 8 or 16 bits a channel",
+              "Writes IN.exr's R, G, B (linear) as OUT.png: each channel times 2^E, clamped to [0, 1], sRGB-encoded,\n"
+              "with the PNG sRGB chunk. Non-finite values are written as 0 and counted on stderr. OUT.png is\n"
+              "replaced only once the new file is complete.");
+    c.text("IN.exr", convert.input, "", "the EXR (linear R, G, B)")->required();
+    c.text("OUT.png", convert.output, "", "the PNG to write")->required();
+    c.number("--exposure", convert.exposureStops, -kMaxExposureStops, kMaxExposureStops, "stops", "E",
+             "scale by 2^E (in stops, default 0)");
+    c.flag("--16bit", convert.sixteenBit, "16 bits a channel (default 8)");
+    commands.emplace_back(&c.app(), [&] { return convert; });
+  }
+  {
+    Command c(root, "info", "an EXR's size, channels, attributes, means and non-finite values",
+              "Prints IN.exr's size, its channels with their type, mean over the finite values and count of\n"
+              "non-finite (NaN, infinite) values, and every header attribute (hairvk's are in docs/outputs.md).");
+    c.text("IN.exr", info.input, "", "the EXR")->required();
+    commands.emplace_back(&c.app(), [&] { return info; });
   }
   root.footer("Run 'hairvk COMMAND --help' for a command's options.");
 

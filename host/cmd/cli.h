@@ -73,6 +73,7 @@ struct BenchRenderArgs {
   std::string cyclesScript = "tools/cycles_render.py";
   std::optional<uint32_t> referenceSpp;  // none: no CPU double reference
   std::string referenceDir;
+  std::string commandLine;  // the cached references' hairvk:commandLine
 };
 
 struct RenderArgs {
@@ -88,12 +89,15 @@ struct RenderArgs {
   double checkpointSeconds = 0;  // 0: none
   double timeLimitSeconds = 0;   // 0: none
   std::optional<std::string> resume;
+  std::optional<uint64_t> maxHostMemoryBytes;  // the scene's host memory plan's limit; none: kDefaultHostMemoryLimit
   bool stats = false;
+  std::string commandLine;  // the image's hairvk:commandLine
 };
 
 struct MergeArgs {
   std::vector<std::string> inputs;
   std::string output;
+  std::string commandLine;  // the image's hairvk:commandLine
 };
 
 struct TradeoffArgs {
@@ -105,6 +109,7 @@ struct TradeoffArgs {
   DeviceChoice device;
   std::string images;  // "": no images
   std::string output = "tradeoff.csv";
+  std::string commandLine;  // the images' hairvk:commandLine
 };
 
 struct PreviewArgs {
@@ -117,12 +122,24 @@ struct PreviewArgs {
   uint64_t frameLimit = 0;       // 0: none
   std::optional<std::string> save;
   bool saveVariance = false;
+  std::string commandLine;  // the saved images' hairvk:commandLine
+};
+
+struct ConvertArgs {
+  std::string input;         // an EXR with R, G, B
+  std::string output;        // a .png
+  double exposureStops = 0;  // pixels are scaled by 2^exposureStops
+  bool sixteenBit = false;
+};
+
+struct InfoArgs {
+  std::string input;  // an EXR
 };
 
 // What the command line asks for: a command's values, or text to print
 // on stdout with exit status 0 (--help, --version).
 using CommandArgs = std::variant<DevicesArgs, BsdfArgs, BenchBsdfArgs, BenchTraceArgs, BenchRenderArgs, RenderArgs,
-                                 MergeArgs, TradeoffArgs, PreviewArgs>;
+                                 MergeArgs, TradeoffArgs, PreviewArgs, ConvertArgs, InfoArgs>;
 struct CommandLine {
   std::optional<CommandArgs> command;
   std::string text;  // without a command: the help or version asked for

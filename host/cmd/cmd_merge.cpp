@@ -93,6 +93,9 @@ int runCommand(const MergeArgs& args) {
   }
   metadata.spp = uint32_t(spp);
   metadata.seed = metadata.seeds.front();
+  // The first input's camera (the scene hash makes it every input's) and
+  // merge's own command line.
+  metadata.commandLine = args.commandLine;
   for (size_t i = 0; i < sum.size(); ++i) merged.pixels[i] = glm::vec3(sum[i] / double(spp));
   writeImage(output, merged, metadata);
   std::fprintf(stderr, "merge: wrote %s (%u spp from %zu renders)\n", output.c_str(), metadata.spp, inputs.size());

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "cmd/commands.h"
 #include "errors.h"
 #include "io/output_file.h"
+#include "render/render_metadata.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
@@ -80,14 +82,37 @@ struct ResumedSamples {
   std::string sceneHash;  // the checkpoint's hairvk:sceneHash
 };
 
-// The checkpoint's samples and the film's new ones, weighted by their counts.
-RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
-  if (resumed.spp == 0) return film.mean();
+// Pixel i of the checkpoint's samples and the film's new ones, weighted by
+// their counts.
+glm::vec3 combinedPixel(const ResumedSamples& resumed, const Film& film, size_t i) {
+  if (resumed.spp == 0)
+    return film.samplesPerPixel > 0 ? glm::vec3(film.sum[i] / double(film.samplesPerPixel)) : glm::vec3(0);
   const double spp = double(resumed.spp) + film.samplesPerPixel;
-  RgbImage image = resumed.mean;
-  for (size_t i = 0; i < image.pixels.size(); ++i)
-    image.pixels[i] = glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+  return glm::vec3((glm::dvec3(resumed.mean.pixels[i]) * double(resumed.spp) + film.sum[i]) / spp);
+}
+
+RgbImage combinedMean(const ResumedSamples& resumed, const Film& film) {
+  RgbImage image{film.width, film.height, {}};
+  image.pixels.reserve(film.sum.size());
+  for (size_t i = 0; i < film.sum.size(); ++i) image.pixels.push_back(combinedPixel(resumed, film, i));
   return image;
+}
+
+// Why the image of `resumed` and `film` must not be written: its first pixel
+// that is not finite ("" if none). The scene's values are checked against
+// the float renderer's range (kMaxEmission), so this is the last guard:
+// never an image with NaN or inf. Checked after every pass, without a copy
+// of the image.
+std::string nonFinitePixel(const ResumedSamples& resumed, const Film& film) {
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    const glm::vec3 p = combinedPixel(resumed, film, i);
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+    return "render: pixel (" + std::to_string(i % film.width) + ", " + std::to_string(i / film.width) +
+           ") is not finite after " + std::to_string(resumed.spp + film.samplesPerPixel) +
+           " samples per pixel; nothing written (a value of the scene or of --resume's image beyond the float "
+           "renderer's range)";
+  }
+  return "";
 }
 
 // Reads --resume's checkpoint and makes the render continue it: its size and
@@ -128,6 +153,7 @@ int runCommand(const RenderArgs& args) {
     throw InputError("render: --resume reads a checkpoint .exr (PNG holds no spp and clamps)");
 
   Scene scene = loadScene(scenePath);
+  scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
   scene.film.spp = args.spp.value_or(scene.film.spp);
   ResumedSamples resumed;
   if (args.resume) {
@@ -152,20 +178,17 @@ int runCommand(const RenderArgs& args) {
     throw InputError("render: " + *args.resume + " is a render of another scene (hairvk:sceneHash " +
                      (resumed.sceneHash.empty() ? std::string("missing") : resumed.sceneHash) + ", this scene's " +
                      hash + "); cannot resume it");
+  for (const std::string& warning : scene.warnings) std::fprintf(stderr, "hairvk: warning: %s\n", warning.c_str());
   const bool tty = ::isatty(STDERR_FILENO);
   auto metadataFor = [&](const Film& film, double seconds) {
-    ImageMetadata metadata;
-    metadata.spp = resumed.spp + film.samplesPerPixel;
-    metadata.seed = scene.film.seed;
-    metadata.renderSeconds = resumed.renderSeconds + seconds;
-    metadata.scene = scenePath;
+    ImageMetadata metadata = renderMetadata(scene, resumed.spp + film.samplesPerPixel, scene.film.seed,
+                                            resumed.renderSeconds + seconds, args.commandLine);
     metadata.sceneHash = hash;
-    metadata.sampler = samplerName(scene.camera.sampling.sampler);
-    metadata.pixelFilter = pixelFilterDescription(scene.camera.sampling);
     return metadata;
   };
   double lastCheckpointSeconds = 0;
   bool timeLimitReached = false;
+  std::string nonFinite;  // why the film may not be written; stops the render
   auto onPass = [&](const Film& film, const RenderStats& stats) {
     const uint32_t done = resumed.spp + film.samplesPerPixel;
     if (tty)
@@ -173,6 +196,8 @@ int runCommand(const RenderArgs& args) {
     else
       std::fprintf(stderr, "render: pass %u/%u, %.2f s\n", done, scene.film.spp, stats.seconds);
     std::fflush(stderr);
+    nonFinite = nonFinitePixel(resumed, film);
+    if (!nonFinite.empty()) return false;
     if (checkpointSeconds > 0 && stats.seconds - lastCheckpointSeconds >= checkpointSeconds &&
         done < scene.film.spp) {
       writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
@@ -233,6 +258,7 @@ int runCommand(const RenderArgs& args) {
     }
   }
   if (tty) std::fputc('\n', stderr);
+  if (!nonFinite.empty()) throw InputError(nonFinite);
   const uint32_t sppDone = resumed.spp + film.samplesPerPixel;
   if (deviceFailure && film.samplesPerPixel == 0)
     throw vk::VulkanError(*deviceFailure + "; no pass had finished, nothing written");
@@ -251,6 +277,7 @@ int runCommand(const RenderArgs& args) {
   const int status = context ? exitStatusAfterValidation(*context, 0) : 0;
   if (status != 0) return status;
 
+  if (const std::string problem = nonFinitePixel(resumed, film); !problem.empty()) throw InputError(problem);
   writeImage(output, combinedMean(resumed, film), metadataFor(film, stats.seconds));
   if (deviceFailure)
     throw vk::VulkanError(*deviceFailure + "; wrote the " + std::to_string(sppDone) + " of " +

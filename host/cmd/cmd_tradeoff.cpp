@@ -19,12 +19,17 @@
 #include "io/output_file.h"
 #include "io/image_io.h"
 #include "render/render_measure.h"
+#include "render/render_metadata.h"
 #include "io/scene.h"
 #include "io/scene_hash.h"
 #include "vk/context.h"
 
 namespace hairvk {
 namespace {
+
+// The reference's seed (bench render's too) and every setting's one seed.
+constexpr uint32_t kReferenceSeed = 0x5EF0u;
+constexpr uint32_t kSettingSeed = 1;
 
 struct Setting {
   std::string knob;
@@ -147,9 +152,13 @@ int runCommand(const TradeoffArgs& args) {
   if (!args.device.cpu) context.emplace(vk::ContextOptions{.deviceSelector = args.device.vulkanSelector});
 
   std::fprintf(stderr, "tradeoff: reference, CPU double, %u spp\n", referenceSpp);
-  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, 0x5EF0u, nullptr);
+  const Measured reference = measureRender(scene, Engine::CpuDouble, referenceSpp, kReferenceSeed, nullptr);
   const double floor = referenceNoise(reference.film);
-  if (!imageDir.empty()) writeImage(imageDir + "/reference.exr", reference.film.mean(), {});
+  if (!imageDir.empty()) {
+    ImageMetadata metadata = renderMetadata(scene, referenceSpp, kReferenceSeed, reference.seconds, args.commandLine);
+    metadata.sceneHash = sceneHash(scene);
+    writeImage(imageDir + "/reference.exr", reference.film.mean(), metadata);
+  }
 
   std::ostringstream csv;
   csv << "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image\n";
@@ -158,14 +167,18 @@ int runCommand(const TradeoffArgs& args) {
   for (const Setting& setting : settings) {
     Scene variant = scene;
     setting.apply(variant);
-    const Measured m = measureRender(variant, setting.engine, setting.spp, 1, context ? &*context : nullptr);
+    const Measured m =
+        measureRender(variant, setting.engine, setting.spp, kSettingSeed, context ? &*context : nullptr);
     const double error = relativeMse(m.film, reference.film);
     std::fprintf(stderr, "tradeoff: %-15s %-12s %-10s %5u spp %8.3f s  relMSE %.3g\n", setting.knob.c_str(),
                  setting.value.c_str(), engineName(setting.engine), setting.spp, m.seconds, error);
     std::string image;
     if (!imageDir.empty()) {
       image = setting.knob + "_" + setting.value + ".exr";
-      writeImage(imageDir + "/" + image, m.film.mean(), {});
+      // The knob is hashed too: this is not a render of the scene as its file says.
+      ImageMetadata metadata = renderMetadata(variant, setting.spp, kSettingSeed, m.seconds, args.commandLine);
+      metadata.sceneHash = sceneHash(variant, "tradeoff " + setting.knob + " " + setting.value);
+      writeImage(imageDir + "/" + image, m.film.mean(), metadata);
     }
     char row[512];
     std::snprintf(row, sizeof row, "%s,%s,%s,%s,%u,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", sceneName.c_str(),

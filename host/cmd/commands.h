@@ -19,6 +19,8 @@ int runCommand(const RenderArgs& args);       // host/cmd/cmd_render.cpp
 int runCommand(const MergeArgs& args);        // host/cmd/cmd_merge.cpp
 int runCommand(const TradeoffArgs& args);     // host/cmd/cmd_tradeoff.cpp
 int runCommand(const PreviewArgs& args);      // host/cmd/cmd_preview.cpp
+int runCommand(const ConvertArgs& args);      // host/cmd/cmd_convert.cpp
+int runCommand(const InfoArgs& args);         // host/cmd/cmd_info.cpp
 
 // The exit status of a command that used a Vulkan context: `status`, or 5
 // when the validation layer reported anything (tests run with it on).

@@ -11,7 +11,10 @@ set(HAIRVK_COMMAND_SOURCES
   host/cmd/bench_render.cpp
   host/cmd/cmd_tradeoff.cpp
   host/cmd/cmd_preview.cpp
+  host/cmd/cmd_convert.cpp
+  host/cmd/cmd_info.cpp
 )
-# The command-line parser, which runs no command: the executable, its tests
+# The command-line parser, which runs no command, and the text of a command
+# line for the EXRs' metadata: the executable, its tests
 # and the fuzz target (tests/fuzz/fuzz_cli.cpp) link it.
-set(HAIRVK_CLI_SOURCES host/cmd/cli.cpp)
+set(HAIRVK_CLI_SOURCES host/cmd/cli.cpp host/cmd/command_line.cpp)

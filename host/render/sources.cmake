@@ -4,10 +4,12 @@
 # Blender Cycles run beside them.
 set(HAIRVK_RENDER_SOURCES
   host/render/render_scene.cpp
+  host/render/host_memory_plan.cpp
   host/render/film.cpp
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/render_measure.cpp
+  host/render/render_metadata.cpp
   host/render/cycles_peer.cpp
 )
 set(HAIRVK_RENDER_KERNELS
