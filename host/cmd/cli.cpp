@@ -39,10 +39,16 @@ uint64_t unsignedIn(const std::string& where, const std::string& text, uint64_t 
   return value;
 }
 
+// The whole of `text` a finite decimal number ("nan", "inf" and what
+// overflows a double are not).
+bool parseFinite(std::string_view text, double& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && end == text.data() + text.size() && std::isfinite(value);
+}
+
 double positiveNumber(const std::string& where, const std::string& text) {
   double value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value) || !(value > 0))
+  if (!parseFinite(text, value) || !(value > 0))
     throw InputError(where + " = '" + text + "' is not a number greater than 0");
   return value;
 }
@@ -50,9 +56,7 @@ double positiveNumber(const std::string& where, const std::string& text) {
 // A finite number in [lo, hi] of `unit` ("stops").
 double numberIn(const std::string& where, const std::string& text, double lo, double hi, const std::string& unit) {
   double value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value) ||
-      value < lo || value > hi) {
+  if (!parseFinite(text, value) || value < lo || value > hi) {
     char range[64];
     std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
     throw InputError(where + " = '" + text + "' is not a finite number of " + unit + " in " + range);
