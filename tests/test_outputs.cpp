@@ -347,7 +347,8 @@ const BadConvert kBadConverts[] = {
     {"exposure_missing", {"in.exr", "out.png", "--exposure"}, "convert: --exposure needs a value"},
     {"output_directory_missing", {"in.exr", "no/such/dir/out.png"}, "no/such/dir/out.png: the output directory does not exist"},
     {"output_not_png", {"in.exr", "out.exr"}, "out.exr: convert writes .png"},
-    {"one_file", {"in.exr"}, "convert: expected an input .exr and an output .png, got 1 file names"},
+    {"one_file", {"in.exr"}, "convert: OUT.png is required"},
+    {"three_files", {"in.exr", "out.png", "c.png"}, "convert: unexpected argument 'c.png'"},
     {"unknown_flag", {"in.exr", "out.png", "--gamma"}, "convert: unknown option '--gamma'"},
 };
 INSTANTIATE_TEST_SUITE_P(Cases, ConvertBadInput, ::testing::ValuesIn(kBadConverts),
@@ -451,8 +452,8 @@ TEST(InfoCommand, BadInputExitsTwo) {
     const char* expected;
   } cases[] = {{{"info", "missing.exr"}, "missing.exr: cannot open the EXR file: no such file"},
                {{"info", "not.exr"}, "not.exr: cannot read the EXR file"},
-               {{"info"}, "info: expected one EXR file"},
-               {{"info", "a.exr", "b.exr"}, "info: expected one EXR file"}};
+               {{"info"}, "info: IN.exr is required"},
+               {{"info", "a.exr", "b.exr"}, "info: unexpected argument 'b.exr'"}};
   for (const auto& c : cases) {
     const test::CommandRun run = runHairvk(c.args, dir);
     EXPECT_EQ(run.status, 2) << run.err;
