@@ -11,6 +11,8 @@ endif()
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
+# The command line's parser (host/cmd/cli.cpp), header-only: Debian libcli11-dev.
+find_package(CLI11 2.1 REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
 
@@ -40,8 +42,12 @@ add_custom_target(hairvk_build_info
   BYPRODUCTS ${HAIRVK_BUILD_INFO}
   COMMENT "hairvk version and git commit")
 
+# Its own library: the core and the command line (--version) both print it.
+add_library(hairvk_build_version STATIC ${HAIRVK_BUILD_INFO})
+target_include_directories(hairvk_build_version PUBLIC host)
+add_dependencies(hairvk_build_version hairvk_build_info)
+
 add_library(hairvk_core STATIC
-  ${HAIRVK_BUILD_INFO}
   ${HAIRVK_VULKAN_SOURCES}
   ${HAIRVK_GEOMETRY_SOURCES}
   ${HAIRVK_SHADING_SOURCES}
@@ -49,11 +55,10 @@ add_library(hairvk_core STATIC
   ${HAIRVK_RENDER_SOURCES}
 )
 target_include_directories(hairvk_core PUBLIC host shaders)
-add_dependencies(hairvk_core hairvk_build_info)
 # The Vulkan loader is opened at run time (host/vk/loader.h), so hairvk starts
 # without it; only the headers are needed to build.
 target_compile_definitions(hairvk_core PUBLIC VK_NO_PROTOTYPES)
-target_link_libraries(hairvk_core PUBLIC hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
+target_link_libraries(hairvk_core PUBLIC hairvk_build_version hairvk_shaders Vulkan::Headers glm::glm Threads::Threads
                       ${HAIRVK_IO_LIBRARIES} ${CMAKE_DL_LIBS})
 
 # Embree 3: an optional benchmark dependency. With it `hairvk bench trace`
@@ -81,8 +86,12 @@ endif()
 
 include(host/preview/sources.cmake)  # hairvk_preview: the window (GLFW, Dear ImGui)
 
+add_library(hairvk_cli STATIC ${HAIRVK_CLI_SOURCES})
+target_include_directories(hairvk_cli PUBLIC host shaders)
+target_link_libraries(hairvk_cli PUBLIC glm::glm hairvk_build_version PRIVATE CLI11::CLI11)
+
 add_executable(hairvk ${HAIRVK_COMMAND_SOURCES})
-target_link_libraries(hairvk PRIVATE hairvk_core hairvk_preview)
+target_link_libraries(hairvk PRIVATE hairvk_cli hairvk_core hairvk_preview)
 
 enable_testing()
 add_subdirectory(tests)

@@ -2,10 +2,12 @@
 // CPU reference in float and in double, the GPU wavefront renderer): the
 // white furnace converges to the environment in every pixel, under a
 // constant environment and under an EXR map, and every scene in scenes/
-// renders without NaN, Inf or negative values. Checks of one engine alone
+// (and scenes/showcase/ with fewer strands) renders without NaN, Inf or
+// negative values. Checks of one engine alone
 // stay in test_render_cpu.cpp and test_render_gpu.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -15,6 +17,7 @@
 #include "math/precision.h"
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
+#include "render/host_memory_plan.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
 #include "render_test_support.h"
@@ -109,6 +112,43 @@ TEST_P(RenderEngine, EveryShippedSceneIsFinite) {
       for (int c = 0; c < 3; ++c)
         bad += !(std::isfinite(film.sum[i][c]) && film.sum[i][c] >= 0 && std::isfinite(film.sumSquares[i][c]));
     EXPECT_EQ(bad, 0u) << entry.path();
+  }
+  EXPECT_GE(scenes, 4u);
+}
+
+// The showcase scenes of scenes/showcase/ (too large for the sweep above:
+// 9,000 to 40,000 strands each) load at full size within the host memory
+// plan's default limit, and render at 16x16, 2 spp, seed 3 with each
+// groom's strands cut to 1/100 (its clump guides kept): the same scalp,
+// fields and code, every pixel finite and >= 0, and some light reaching
+// the camera. A scene that fails to load, plan, grow or render fails here.
+TEST_P(RenderEngine, EveryShowcaseSceneWithFewerStrandsIsFinite) {
+  constexpr uint32_t kStrandDivisor = 100;
+  size_t scenes = 0;
+  for (const auto& entry : fs::directory_iterator(HAIRVK_SCENES_DIR "/showcase")) {
+    if (entry.path().extension() != ".json") continue;
+    ++scenes;
+    Scene scene = loadScene(entry.path().string());
+    EXPECT_NO_THROW(checkHostMemoryPlan(planHostMemory(scene), scene.hostMemoryLimit)) << entry.path();
+    size_t grooms = 0;
+    for (ObjectDesc& object : scene.objects) {
+      if (object.type != ObjectType::Hair || object.generator != HairGenerator::Groom || !object.file.empty()) continue;
+      ++grooms;
+      GroomParams& groom = object.groom;
+      groom.strandCount = std::max(groom.strandCount / kStrandDivisor, std::max(groom.clumpCount, 1u));
+    }
+    EXPECT_GE(grooms, 1u) << entry.path();
+    scene.camera.width = scene.camera.height = 16;
+    const Film film = render(scene, 2, 3);
+    size_t bad = 0;
+    double sum = 0;
+    for (size_t i = 0; i < film.sum.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        bad += !(std::isfinite(film.sum[i][c]) && film.sum[i][c] >= 0 && std::isfinite(film.sumSquares[i][c]));
+        sum += film.sum[i][c];
+      }
+    EXPECT_EQ(bad, 0u) << entry.path();
+    EXPECT_GT(sum, 0) << entry.path() << " is black";
   }
   EXPECT_GE(scenes, 4u);
 }

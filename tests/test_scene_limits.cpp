@@ -114,6 +114,10 @@ const LimitCase kLimitCases[] = {
                  "points_per_strand": 400}, "material": "hair"}]})",
              {"--max-host-memory", "500"}),
      "more than the limit of 500.0 GiB"},
+    {"groom_of_1e7_strands_of_1000_points",
+     patched(R"({"objects": [{"type": "hair", "generator": {"type": "groom", "scalp": {"ellipsoid": {"radii": [1, 1, 1]}},
+                 "strands": 10000000, "points_per_strand": 1000}, "material": "hair"}]})"),
+     "scene.json: objects[0].generator: 10000000 strands of 1000 points plan "},
     {"small_scene_under_a_lowered_limit", patched("{}", {"--max-host-memory", "0.000001"}),
      "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene would "
      "need 12.9 KiB, more than the limit of 1.0 KiB"},

@@ -62,6 +62,10 @@ def set_field(scene, path, value):
 
 DELETE = object()
 
+# A small groom on the fur ball's core sphere (radius 0.8).
+GROOM = {"type": "groom", "scalp": {"ellipsoid": {"radii": [0.8, 0.8, 0.8]}}, "strands": 50, "points_per_strand": 6,
+         "length": 0.4, "clumps": {"count": 5, "radius": 0.2, "strength": 0.5}}
+
 # (name, [(path, value), ...], valid): edits of scenes/furball.json.
 EDITS = [
     ("unchanged", [], True),
@@ -92,6 +96,13 @@ EDITS = [
     ("strands_zero", [(("objects", 0, "generator", "strands"), 0)], False),
     ("generator_field_typo", [(("objects", 0, "generator", "strand"), 4)], False),
     ("sphere_without_radius", [(("objects", 1, "radius"), DELETE)], False),
+    ("groom", [(("objects", 0, "generator"), GROOM)], True),
+    ("groom_stiffness_range", [(("objects", 0, "generator"), dict(GROOM, stiffness=1.5))], False),
+    ("groom_field_typo", [(("objects", 0, "generator"), dict(GROOM, stifness=0.5))], False),
+    ("groom_two_scalps", [(("objects", 0, "generator"), dict(GROOM, scalp={"mesh": "floor.obj", "ellipsoid": {"radii": [1, 1, 1]}}))], False),
+    ("groom_without_scalp", [(("objects", 0, "generator"), {"type": "groom"})], False),
+    ("groom_curl_without_frequency", [(("objects", 0, "generator"), dict(GROOM, curl={"radius": 0.1}))], False),
+    ("groom_huge_length", [(("objects", 0, "generator"), dict(GROOM, length=1e30))], False),
 ]
 
 

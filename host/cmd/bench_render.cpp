@@ -13,8 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "cmd/cli.h"
-#include "cmd/command_line.h"
 #include "cmd/commands.h"
 #include "errors.h"
 #include "render/cpu_renderer.h"
@@ -46,9 +44,9 @@ struct BenchRow {
 
 // The scene files a run benchmarks: --scene alone, else every .json in
 // --scenes (default ./scenes, so the binary needs no path to its sources).
-std::vector<fs::path> benchScenes(const Options& options) {
-  if (options.has("--scene")) return {options.get("--scene", "")};
-  const fs::path dir = options.get("--scenes", "scenes");
+std::vector<fs::path> benchScenes(const BenchRenderArgs& args) {
+  if (args.scene) return {*args.scene};
+  const fs::path dir = args.scenes;
   if (!fs::is_directory(dir))
     throw InputError("bench render: scenes directory '" + dir.string() +
                      "' does not exist; run from the repository root or pass --scenes DIR or --scene PATH");
@@ -158,9 +156,11 @@ double timeToError(const TimeToErrorRow& r) { return r.noise * std::sqrt(r.sampl
 // The CPU double reference at `referenceSpp` (seed 0x5EF0, as tradeoff's),
 // read from `cacheDir` when an earlier run left it there (the file name
 // holds the scene, resolution and spp; its pixelFilter attribute must be
-// the scene's filter), else rendered and, with a `cacheDir`, written there.
+// the scene's filter), else rendered and, with a `cacheDir`, written there
+// (its path added to `written`).
 RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint32_t referenceSpp,
-                              const std::string& cacheDir, const std::string& commandLine) {
+                              const std::string& cacheDir, const std::string& commandLine,
+                              std::vector<std::string>& written) {
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
@@ -185,6 +185,7 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
     ImageMetadata metadata = renderMetadata(scene, referenceSpp, 0x5EF0u, reference.seconds, commandLine);
     metadata.sceneHash = sceneHash(scene);
     writeImage(cached, image, metadata);
+    written.push_back(cached);
   }
   return image;
 }
@@ -228,8 +229,8 @@ void printTimeToErrorTable(const std::vector<TimeToErrorRow>& rows, uint32_t ref
 
 // Which Blender renders the Cycles rows: `--cycles auto` (the default) the
 // one on PATH if any, `off` none, anything else the executable it names.
-std::optional<std::string> cyclesBlender(const Options& options) {
-  const std::string choice = options.get("--cycles", "auto");
+std::optional<std::string> cyclesBlender(const BenchRenderArgs& args) {
+  const std::string& choice = args.cycles;
   if (choice == "off") return std::nullopt;
   if (choice == "auto") {
     std::optional<std::string> blender = blenderOnPath();
@@ -241,26 +242,25 @@ std::optional<std::string> cyclesBlender(const Options& options) {
   return choice;
 }
 
-int runTimeToError(const Options& options, const std::vector<fs::path>& scenePaths, const std::string& commandLine) {
-  const Resolution resolution = options.resolution("--res", {256, 256});
-  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 16, 1, 1u << 24));
-  const uint32_t seedCount = uint32_t(options.unsignedValue("--seeds", 4, 2, 64));
-  const uint32_t referenceSpp =
-      options.has("--reference-spp") ? uint32_t(options.unsignedValue("--reference-spp", 1024, 2, 1u << 24)) : 0;
-  const std::string cacheDir = options.get("--reference-dir", "");
+int runTimeToError(const BenchRenderArgs& args, const std::vector<fs::path>& scenePaths) {
+  const Resolution resolution = args.resolution.value_or(Resolution{256, 256});
+  const uint32_t spp = args.spp.value_or(16);
+  const uint32_t seedCount = args.seeds;
+  const uint32_t referenceSpp = args.referenceSpp.value_or(0);
+  const std::string& cacheDir = args.referenceDir;
   if (!cacheDir.empty()) {
-    if (!referenceSpp) throw InputError("bench render: --reference-dir goes with --reference-spp");
     std::error_code error;
     fs::create_directories(cacheDir, error);
     if (!fs::is_directory(cacheDir))
       throw InputError("bench render: --reference-dir: " + cacheDir + " is not a directory that can be made" +
                        (error ? " (" + error.message() + ")" : ""));
   }
-  const std::optional<std::string> blender = cyclesBlender(options);
+  const std::optional<std::string> blender = cyclesBlender(args);
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   std::vector<TimeToErrorRow> rows;
+  std::vector<std::string> written;
   for (const fs::path& path : scenePaths) {
     Scene scene = loadScene(path.string());
     scene.camera.width = resolution.width;
@@ -271,8 +271,9 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
     const size_t hairPixels = size_t(std::count(hair.begin(), hair.end(), true));
     const std::optional<RgbImage> reference =
-        referenceSpp ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir, commandLine))
-                     : std::nullopt;
+        referenceSpp
+            ? std::optional(timeToErrorReference(scene, name, referenceSpp, cacheDir, args.commandLine, written))
+            : std::nullopt;
     for (Engine engine : {Engine::Gpu, Engine::CpuFloat}) {
       TimeToErrorRow row{name, engineName(engine), spp, resolution.width, resolution.height, seeds.size(), 0, 0,
                          hairPixels, 0, std::nullopt};
@@ -290,38 +291,28 @@ int runTimeToError(const Options& options, const std::vector<fs::path>& scenePat
     }
     if (blender) {
       std::fprintf(stderr, "bench render: %s: Cycles, %u spp, %u seeds\n", name.c_str(), spp, seedCount);
-      const CyclesRenders cycles =
-          renderInCycles(scene, spp, seeds, *blender, options.get("--cycles-script", "tools/cycles_render.py"));
+      const CyclesRenders cycles = renderInCycles(scene, spp, seeds, *blender, args.cyclesScript);
       rows.push_back({name, "cycles", spp, resolution.width, resolution.height, seeds.size(), cycles.samplingSeconds,
                       cycles.renderSeconds - cycles.samplingSeconds, hairPixels, seedNoiseRmse(cycles.images, hair),
                       std::nullopt});
     }
   }
   printTimeToErrorTable(rows, referenceSpp);
+  if (!written.empty())
+    std::fprintf(stderr, "bench render: wrote %zu reference(s) to %s\n", written.size(), cacheDir.c_str());
   return exitStatusAfterValidation(context, 0);
 }
 
 }  // namespace
 
-int runBenchRenderCommand(const Args& args) {
-  const Options options("bench render", args,
-                        {"--res", "--spp", "--device", "--scene", "--scenes", "--reference-spp", "--reference-dir",
-                         "--seeds", "--cycles", "--cycles-script"},
-                        {"--time-to-error"});
-  for (const char* flag : {"--reference-spp", "--reference-dir", "--seeds", "--cycles", "--cycles-script"})
-    if (!options.has("--time-to-error") && options.has(flag))
-      throw InputError(std::string("bench render: ") + flag + " goes with --time-to-error");
-  const std::vector<fs::path> scenePaths = benchScenes(options);
-  if (options.has("--time-to-error")) {
-    Args words = {"render"};
-    words.insert(words.end(), args.begin(), args.end());
-    return runTimeToError(options, scenePaths, commandLineText("bench", words));
-  }
-  const Resolution resolution = options.resolution("--res", {128, 128});
-  const uint32_t spp = uint32_t(options.unsignedValue("--spp", 8, 1, 1u << 24));
+int runCommand(const BenchRenderArgs& args) {
+  const std::vector<fs::path> scenePaths = benchScenes(args);
+  if (args.timeToError) return runTimeToError(args, scenePaths);
+  const Resolution resolution = args.resolution.value_or(Resolution{128, 128});
+  const uint32_t spp = args.spp.value_or(8);
 
   vk::ContextOptions contextOptions;
-  contextOptions.deviceSelector = options.get("--device", "");
+  contextOptions.deviceSelector = args.device.vulkanSelector;
   vk::Context context(contextOptions);
   std::vector<BenchRow> rows;
   std::vector<SpecializationRow> specializationRows;

@@ -15,8 +15,8 @@ std::string shellWord(const std::string& word) {
 
 }  // namespace
 
-std::string commandLineText(const std::string& command, const Args& args) {
-  std::string text = "hairvk " + shellWord(command);
+std::string commandLineText(const std::vector<std::string>& args) {
+  std::string text = "hairvk";
   for (const std::string& arg : args) text += " " + shellWord(arg);
   return text;
 }

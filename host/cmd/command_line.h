@@ -3,13 +3,12 @@
 #pragma once
 
 #include <string>
-
-#include "cmd/commands.h"
+#include <vector>
 
 namespace hairvk {
 
-// "hairvk COMMAND ARGS...", each word that a shell would split or expand
-// in single quotes.
-std::string commandLineText(const std::string& command, const Args& args);
+// "hairvk ARGS..." for the arguments after the program's name, each word
+// that a shell would split or expand in single quotes.
+std::string commandLineText(const std::vector<std::string>& args);
 
 }  // namespace hairvk

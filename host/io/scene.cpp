@@ -622,12 +622,117 @@ glm::dmat4 readTransform(const Field& f) {
   return m;
 }
 
-HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
-  ObjectReader r(f);
-  r.required("type", [&](const Field& v) {
-    const std::string name = choice(v, {"furball", "straight", "curly"});
-    type = name == "furball" ? HairGenerator::FurBall : name == "straight" ? HairGenerator::Straight : HairGenerator::Curly;
+// The groom generator's fields (docs/scene-format.md "The groom generator").
+void readGroom(ObjectReader& r, ObjectDesc& o, const fs::path& sceneDir) {
+  GroomParams& g = o.groom;
+  auto unit = [](const Field& v) { return glm::vec3(v.direction()); };
+  auto fraction = [](const Field& v) { return float(v.numberIn("[0, 1]", [](double x) { return x >= 0 && x <= 1; })); };
+  // Sizes, offsets and rates, far from float's overflow; an extent (a length, a radius) is > 0 too.
+  auto amount = [](const Field& v) {
+    return float(v.numberIn("[0, 1e6]", [](double x) { return x >= 0 && x <= 1e6; }));
+  };
+  auto extent = [](const Field& v) { return float(v.numberIn("(0, 1e6]", [](double x) { return x > 0 && x <= 1e6; })); };
+  auto position = [](const Field& v) {
+    if (!v.value.is_array() || v.value.size() != 3) v.fail("expected an array of 3 numbers, " + v.got());
+    glm::vec3 p;
+    for (int i = 0; i < 3; ++i)
+      p[i] = float(v.element(size_t(i)).numberIn("[-1e6, 1e6]", [](double x) { return std::abs(x) <= 1e6; }));
+    return p;
+  };
+  r.required("scalp", [&](const Field& v) {
+    ObjectReader scalp(v);
+    if (scalp.has("mesh") == scalp.has("ellipsoid")) scalp.record("expected exactly one of \"mesh\", \"ellipsoid\"");
+    scalp.optional("mesh", [&](const Field& m) { o.scalpMeshFile = resolveFile(m, sceneDir); });
+    scalp.optional("center", [&](const Field& c) {
+      if (!scalp.has("mesh")) c.fail("expected \"center\" only with \"mesh\" (an ellipsoid's is its own)");
+      g.mesh.centre = glm::dvec3(position(c));
+    });
+    scalp.optional("ellipsoid", [&](const Field& e) {
+      ObjectReader ellipsoid(e);
+      ellipsoid.optional("center", [&](const Field& c) { g.ellipsoidCenter = position(c); });
+      ellipsoid.required("radii", [&](const Field& radii) {
+        if (!radii.value.is_array() || radii.value.size() != 3)
+          radii.fail("expected an array of 3 numbers in (0, 1e6], " + radii.got());
+        for (int i = 0; i < 3; ++i) g.ellipsoidRadii[i] = extent(radii.element(size_t(i)));
+      });
+      ellipsoid.finish();
+    });
+    scalp.finish();
   });
+  r.optional("region", [&](const Field& v) {
+    ObjectReader box(v);
+    box.optional("min", [&](const Field& x) { g.regionMin = position(x); });
+    box.optional("max", [&](const Field& x) { g.regionMax = position(x); });
+    if (box.clean() && glm::any(glm::greaterThan(g.regionMin, g.regionMax))) box.record("expected min <= max in every axis");
+    box.finish();
+  });
+  r.optional("strands", [&](const Field& v) { g.strandCount = v.integer(1, 10'000'000); });
+  r.optional("points_per_strand", [&](const Field& v) { g.pointsPerStrand = v.integer(2, 1000); });
+  r.optional("length", [&](const Field& v) { g.length = extent(v); });
+  r.optional("length_variation", [&](const Field& v) {
+    g.lengthVariation = float(v.numberIn("[0, 0.99]", [](double x) { return x >= 0 && x <= 0.99; }));
+  });
+  r.optional("root_radius", [&](const Field& v) { g.rootRadius = amount(v); });
+  r.optional("tip_radius", [&](const Field& v) { g.tipRadius = amount(v); });
+  if (r.clean() && !(g.rootRadius > 0 || g.tipRadius > 0)) r.record("expected root_radius or tip_radius > 0");
+  r.optional("gravity", [&](const Field& v) { g.gravity = amount(v); });
+  r.optional("gravity_direction", [&](const Field& v) { g.gravityDirection = unit(v); });
+  r.optional("stiffness", [&](const Field& v) { g.stiffness = fraction(v); });
+  r.optional("lift", [&](const Field& v) { g.lift = amount(v); });
+  r.optional("parting", [&](const Field& v) {
+    ObjectReader part(v);
+    g.hasParting = true;
+    part.required("normal", [&](const Field& n) { g.partingNormal = unit(n); });
+    part.optional("offset", [&](const Field& x) {
+      g.partingOffset = float(x.numberIn("[-1e6, 1e6]", [](double d) { return std::abs(d) <= 1e6; }));
+    });
+    part.optional("width", [&](const Field& x) { g.partingWidth = amount(x); });
+    part.finish();
+  });
+  r.optional("clumps", [&](const Field& v) {
+    ObjectReader clumps(v);
+    clumps.required("count", [&](const Field& x) { g.clumpCount = x.integer(0, 4096); });
+    clumps.required("radius", [&](const Field& x) { g.clumpRadius = amount(x); });
+    clumps.required("strength", [&](const Field& x) { g.clumpStrength = fraction(x); });
+    clumps.finish();
+  });
+  r.optional("curl", [&](const Field& v) {
+    ObjectReader curl(v);
+    curl.required("radius", [&](const Field& x) { g.curlRadius = amount(x); });
+    curl.required("frequency", [&](const Field& x) { g.curlFrequency = amount(x); });
+    curl.finish();
+  });
+  r.optional("wave", [&](const Field& v) {
+    ObjectReader wave(v);
+    wave.required("amplitude", [&](const Field& x) { g.waveAmplitude = amount(x); });
+    wave.required("frequency", [&](const Field& x) { g.waveFrequency = amount(x); });
+    wave.finish();
+  });
+  r.optional("frizz", [&](const Field& v) { g.frizz = amount(v); });
+  r.optional("tie", [&](const Field& v) {
+    ObjectReader tie(v);
+    tie.required("point", [&](const Field& x) { g.tiePoint = position(x); });
+    tie.optional("radius", [&](const Field& x) { g.tieRadius = amount(x); });
+    tie.finish();
+  });
+  r.optional("seed", [&](const Field& v) { g.seed = v.integer(0, 0xFFFFFFFFu); });
+  if (r.clean() && g.clumpCount > g.strandCount)
+    r.record("expected clumps.count (" + std::to_string(g.clumpCount) + ") <= strands (" +
+             std::to_string(g.strandCount) + ")");
+  r.finish();
+}
+
+// A generator's fields: "groom"'s own (readGroom), or the three simple ones'.
+void readGenerator(const Field& f, ObjectDesc& o, const fs::path& sceneDir) {
+  ObjectReader r(f);
+  std::string name;
+  if (!r.required("type", [&](const Field& v) { name = choice(v, {"furball", "straight", "curly", "groom"}); })) return;
+  if (name == "groom") {
+    o.generator = HairGenerator::Groom;
+    readGroom(r, o, sceneDir);
+    return;
+  }
+  o.generator = name == "furball" ? HairGenerator::FurBall : name == "straight" ? HairGenerator::Straight : HairGenerator::Curly;
   HairGeneratorParams p;
   r.optional("strands", [&](const Field& v) { p.strandCount = v.integer(1, 10'000'000); });
   r.optional("points_per_strand", [&](const Field& v) { p.pointsPerStrand = v.integer(2, 1000); });
@@ -640,7 +745,7 @@ HairGeneratorParams readGenerator(const Field& f, HairGenerator& type) {
   r.optional("seed", [&](const Field& v) { p.seed = v.integer(0, 0xFFFFFFFFu); });
   if (r.clean() && !(p.rootRadius > 0 || p.tipRadius > 0)) r.record("expected root_radius or tip_radius > 0");
   r.finish();
-  return p;
+  o.generatorParams = p;
 }
 
 uint32_t materialIndex(const Field& f, const std::vector<MaterialDesc>& materials, MaterialType wanted) {
@@ -683,7 +788,7 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
   o.type = ObjectType::Hair;
   if (r.has("file") == r.has("generator")) r.record("expected exactly one of \"file\", \"generator\"");
   else if (r.has("file")) r.optional("file", [&](const Field& v) { o.file = resolveFile(v, sceneDir); });
-  else r.optional("generator", [&](const Field& v) { o.generatorParams = readGenerator(v, o.generator); });
+  else r.optional("generator", [&](const Field& v) { readGenerator(v, o, sceneDir); });
   for (const char* key : {"file", "generator"})
     if (r.has(key)) r.take(key);
   r.optional("curve_mode", [&](const Field& v) {

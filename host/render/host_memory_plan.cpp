@@ -39,7 +39,18 @@ uint64_t hairBytes(double strands, double points, double segments, CurveMode mod
   return bytesOf(strands * kHostBytesPerStrand + points * kHostBytesPerHairPoint + segments * perSegment);
 }
 
+// A groom's strands, plus its clump guides (12 bytes a point while it runs).
+HostMemoryItem groomItem(const ObjectDesc& object) {
+  const GroomParams& g = object.groom;
+  const double strands = g.strandCount, points = strands * g.pointsPerStrand;
+  const double guidePoints = double(g.clumpCount) * g.pointsPerStrand;
+  return {object.where + ".generator",
+          std::to_string(g.strandCount) + " strands of " + std::to_string(g.pointsPerStrand) + " points",
+          bytesOf(double(hairBytes(strands, points, points - strands, object.curveMode)) + guidePoints * 12), points};
+}
+
 HostMemoryItem hairItem(const ObjectDesc& object) {
+  if (object.file.empty() && object.generator == HairGenerator::Groom) return groomItem(object);
   if (object.file.empty()) {
     const HairGeneratorParams& p = object.generatorParams;
     const double strands = p.strandCount, points = double(p.strandCount) * p.pointsPerStrand;
@@ -61,9 +72,9 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
 // An OBJ line "v 0 0 0" (8 bytes) is a vertex of 24 bytes; each corner past
 // the second of a face ("1 ", 2 bytes) a triangle of 12 index and 48 record
 // bytes; the text is held twice while parsed.
-HostMemoryItem meshItem(const ObjectDesc& object) {
-  const uint64_t size = fileBytes(object.file);
-  return {object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")",
+HostMemoryItem meshItem(const std::string& field, const std::string& file) {
+  const uint64_t size = fileBytes(file);
+  return {field, file + " (" + formatBytes(double(size)) + ")",
           bytesOf(double(size) * (2 + 24.0 / 8 + 60.0 / 2))};
 }
 
@@ -79,7 +90,10 @@ HostMemoryPlan planHostMemory(const Scene& scene) {
   HostMemoryPlan plan;
   for (const ObjectDesc& object : scene.objects) {
     if (object.type == ObjectType::Hair) plan.items.push_back(hairItem(object));
-    else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object));
+    else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object.where + ".file", object.file));
+    // A groom's scalp is read like a mesh object, and held while it grows.
+    if (!object.scalpMeshFile.empty())
+      plan.items.push_back(meshItem(object.where + ".generator.scalp.mesh", object.scalpMeshFile));
   }
   const CameraDesc& camera = scene.camera;
   const AovSet aovs = scene.film.aovs;
