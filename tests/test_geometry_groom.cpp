@@ -401,14 +401,15 @@ TEST(Groom, HostMemoryPlanRefusesAHugeGroomNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("more than the limit of 8.0 GiB"), std::string::npos) << e.what();
   }
   const HostMemoryPlan plan = planHostMemory(scene);
-  ASSERT_EQ(plan.items.size(), 1u);
+  ASSERT_EQ(plan.items.size(), 2u) << "the groom and the film";
+  EXPECT_EQ(plan.items[1].field, "groom.json: camera.resolution");
   EXPECT_GE(plan.items[0].bytes, uint64_t(1e10) * kHostBytesPerHairPoint);
   EXPECT_EQ(plan.items[0].points, 1e10);
 
   const Scene withMesh = parseScene(std::string(kSceneHead) + R"({"type": "groom", "scalp": {"mesh": "floor.obj"},
     "strands": 10, "points_per_strand": 4}}]})", HAIRVK_SOURCE_DIR "/scenes/groom.json");
   const HostMemoryPlan meshPlan = planHostMemory(withMesh);
-  ASSERT_EQ(meshPlan.items.size(), 2u);
+  ASSERT_EQ(meshPlan.items.size(), 3u) << "the groom, its scalp and the film";
   EXPECT_EQ(meshPlan.items[1].field, HAIRVK_SOURCE_DIR "/scenes/groom.json: objects[0].generator.scalp.mesh");
   EXPECT_GT(meshPlan.items[1].bytes, 0u);
 }
