@@ -133,7 +133,9 @@ TEST(Aovs, PlaneAndEnvironmentGiveExactAlphaDepthAndNormal) {
         EXPECT_NEAR(depth[i], kEyeZ + 2, 1e-5);
         EXPECT_NEAR(glm::length(vectorAt(image, "N", i) - glm::dvec3(0, 0, 1)), 0, 1e-6);
       } else if (x <= 8) {
-        if (x == 7) EXPECT_GT(alpha[i], 0.5f);
+        if (x == 7) {
+          EXPECT_GT(alpha[i], 0.5f);
+        }
         EXPECT_LT(alpha[i], 1.0f);
         if (alpha[i] > 0) EXPECT_NEAR(depth[i], kEyeZ + 2, 1e-5) << "the depth of the samples that hit";
         else EXPECT_EQ(depth[i], kDepthOfNothing);

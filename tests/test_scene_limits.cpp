@@ -253,7 +253,7 @@ TEST(SceneLimitControls, AFilmWithANonFinitePixelIsNeverWritten) {
     ExrFile checkpoint = readExr((dir / "out.exr").string());
     checkpoint.image.pixels[5] = glm::vec3(0, std::numeric_limits<float>::infinity(), 0);
     writeImage((dir / "checkpoint.exr").string(), checkpoint.image, checkpoint.metadata);
-    for (const std::string& output : {"out.exr", "checkpoint.exr"}) {
+    for (const std::string output : {"out.exr", "checkpoint.exr"}) {
       const std::map<fs::path, std::string> before = contentsOf(dir);
       std::vector<std::string> resume = {"render", (dir / "scene.json").string(), "-o", (dir / output).string(),
                                          "--resume", (dir / "checkpoint.exr").string(), "--spp", "3"};

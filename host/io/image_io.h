@@ -23,6 +23,10 @@ struct ImageChannel {
 };
 
 struct RgbImage {
+  RgbImage() = default;
+  RgbImage(uint32_t width, uint32_t height, std::vector<glm::vec3> pixels)
+      : width(width), height(height), pixels(std::move(pixels)) {}
+
   uint32_t width = 0;
   uint32_t height = 0;
   std::vector<glm::vec3> pixels;  // row-major, top row first, linear radiance

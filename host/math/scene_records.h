@@ -40,21 +40,21 @@ static_assert(sizeof(LightRecord) == 80 && offsetof(LightRecord, direction) == 1
               offsetof(LightRecord, mapRotation) == 64);
 
 struct RenderSceneView {
-  BvhView hair;
-  const HairShadingRecord* hairShading;  // one per segment
-  uint32_t sphereCount;
-  const SphereRecord* spheres;
-  uint32_t triangleCount;
-  const TriangleRecord* triangles;
-  uint32_t lightCount;
-  const LightRecord* lights;
-  const MaterialRecord* materials;
+  BvhView hair{};
+  const HairShadingRecord* hairShading = nullptr;  // one per segment
+  uint32_t sphereCount = 0;
+  const SphereRecord* spheres = nullptr;
+  uint32_t triangleCount = 0;
+  const TriangleRecord* triangles = nullptr;
+  uint32_t lightCount = 0;
+  const LightRecord* lights = nullptr;
+  const MaterialRecord* materials = nullptr;
   // The environment map (shaders/render/environment_map.glsl); width 0 without one.
-  uint32_t environmentWidth;
-  uint32_t environmentHeight;
-  const glm::vec4* environmentTexels;        // row-major, top row first; w unused
-  const float* environmentRowCdf;            // height + 1
-  const float* environmentColumnCdf;         // height rows of width + 1
+  uint32_t environmentWidth = 0;
+  uint32_t environmentHeight = 0;
+  const glm::vec4* environmentTexels = nullptr;        // row-major, top row first; w unused
+  const float* environmentRowCdf = nullptr;            // height + 1
+  const float* environmentColumnCdf = nullptr;         // height rows of width + 1
 };
 
 }  // namespace hairvk
