@@ -114,8 +114,9 @@ TEST(Aovs, NamesParseWithDidYouMeanAndDepthBringsAlpha) {
 }
 
 // The left half of the image sees a plane at camera depth 7, the right half
-// only the environment; the plane's edge crosses column 7 at x = 7.79,
-// where about 8% of the Blackman-Harris filter's samples (1.5 px) pass it.
+// only the environment; the plane's edge crosses column 7 at x = 7.79. The
+// Blackman-Harris filter (width 1.5) reaches 1.5 px from a pixel's centre:
+// columns 6 to 8 may straddle the edge (6 only in the filter's far tail).
 TEST(Aovs, PlaneAndEnvironmentGiveExactAlphaDepthAndNormal) {
   const fs::path dir = test::freshTestDirectory();
   const uint32_t width = 16, height = 8, spp = 64;
@@ -128,7 +129,7 @@ TEST(Aovs, PlaneAndEnvironmentGiveExactAlphaDepthAndNormal) {
       SCOPED_TRACE("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")");
       EXPECT_EQ(samples[i], float(spp));
       EXPECT_EQ(vectorAt(image, "T", i), glm::dvec3(0)) << "no hair, no tangent";
-      if (x <= 6) {  // the filter's 1.5 pixels stay left of the edge
+      if (x <= 5) {  // the filter's support stays left of the edge
         EXPECT_EQ(alpha[i], 1.0f);
         EXPECT_NEAR(depth[i], kEyeZ + 2, 1e-5);
         EXPECT_NEAR(glm::length(vectorAt(image, "N", i) - glm::dvec3(0, 0, 1)), 0, 1e-6);
@@ -136,7 +137,9 @@ TEST(Aovs, PlaneAndEnvironmentGiveExactAlphaDepthAndNormal) {
         if (x == 7) {
           EXPECT_GT(alpha[i], 0.5f);
         }
-        EXPECT_LT(alpha[i], 1.0f);
+        if (x >= 7) {
+          EXPECT_LT(alpha[i], 1.0f);
+        }
         if (alpha[i] > 0) EXPECT_NEAR(depth[i], kEyeZ + 2, 1e-5) << "the depth of the samples that hit";
         else EXPECT_EQ(depth[i], kDepthOfNothing);
         EXPECT_NEAR(glm::length(vectorAt(image, "N", i) - glm::dvec3(0, 0, alpha[i])), 0, 1e-6)
@@ -151,14 +154,17 @@ TEST(Aovs, PlaneAndEnvironmentGiveExactAlphaDepthAndNormal) {
 
 // A unit sphere at the origin: per fully covered pixel whose centre ray
 // meets it at |h| < 0.8 of its radius, the normal and depth at that centre
-// point. The pixel filter (Blackman-Harris, 1.5 px) averages them over
-// about 0.2 px around it, symmetric, which moves them by less than 2e-3
-// there; the Sobol points' error at 32 spp is smaller still.
+// point. The pixel filter (Blackman-Harris of width 0.75, support 1.5 px)
+// averages them over about 0.2 px around it, symmetric, which moves them
+// by less than 2e-3 there; the Sobol points' error at 32 spp is smaller
+// still.
 TEST(Aovs, SphereNormalAndDepthMatchTheAnalyticValues) {
   const fs::path dir = test::freshTestDirectory();
   const uint32_t size = 24;
   const json sphere = {{"type", "sphere"}, {"center", {0, 0, 0}}, {"radius", 1}, {"material", "grey"}};
-  const Scene scene = loadJson(dir, sceneWith(json::array({sphere}), size, size));
+  json sphereScene = sceneWith(json::array({sphere}), size, size);
+  sphereScene["film"]["filter"] = {{"type", "blackman-harris"}, {"width", 0.75}};
+  const Scene scene = loadJson(dir, sphereScene);
   const RgbImage image = renderOnCpu(scene, 32, 3, kPrimaryAovs).image();
   const auto &alpha = channel(image, "A"), &depth = channel(image, "Z");
   const glm::dvec3 eye(0, 0, kEyeZ);

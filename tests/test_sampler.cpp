@@ -109,8 +109,9 @@ TEST(SobolSampler, SeedsGiveDifferentPoints) {
   EXPECT_EQ(equal, 0);
 }
 
-// The filter shapes as Cycles defines them, over t in [0, 1] = [-width/2,
-// width/2], written here independently of the shader's CDF.
+// The filter shapes as Cycles defines them, over t in [0, 1] = their
+// support, written here independently of the shader's CDF: the Gaussian's
+// sigma is a sixth of its support (width / 4 of 1.5 x width).
 double filterShape(uint32_t filter, double t) {
   if (filter == f64::PIXEL_FILTER_GAUSSIAN) return std::exp(-18 * (t - 0.5) * (t - 0.5));
   const double a = 2 * M_PI * t;
@@ -150,9 +151,14 @@ TEST(PixelFilters, SamplingInvertsTheFilterCdf) {
   }
   for (double u : {0.0, 0.25, 0.999})
     EXPECT_EQ(f64::samplePixelFilter1D(f64::PIXEL_FILTER_BOX, u), u);
-  const glm::dvec2 offset = f64::samplePixelFilter(f64::PIXEL_FILTER_BLACKMAN_HARRIS, 3.0, glm::dvec2(0, 0.5));
+  // Supports as Cycles' widths mean them: Blackman-Harris 1.5 reaches 1.5
+  // px from the centre, the Gaussian 1.5 (sigma 0.375) 1.125 px, the box 1
+  // 0.5 px.
+  const glm::dvec2 offset = f64::samplePixelFilter(f64::PIXEL_FILTER_BLACKMAN_HARRIS, 1.5, glm::dvec2(0, 0.5));
   EXPECT_NEAR(offset.x, -1.5, 1e-6);
   EXPECT_NEAR(offset.y, 0, 1e-12);
+  EXPECT_NEAR(f64::samplePixelFilter(f64::PIXEL_FILTER_GAUSSIAN, 1.5, glm::dvec2(0, 0.5)).x, -1.125, 1e-6);
+  EXPECT_NEAR(f64::samplePixelFilter(f64::PIXEL_FILTER_BOX, 1.0, glm::dvec2(0, 0.5)).x, -0.5, 1e-12);
 }
 
 // A diffuse floor (reflectance 0.5) filling the view, under a delta sun

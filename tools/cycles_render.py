@@ -19,8 +19,9 @@ a `.hair` file first.
 
 Conventions that make the two renderers see the same scene:
 - Film: the scene's pixel filter (`film.filter`: box, gaussian or
-  blackman-harris and its width in pixels; hairvk's default, as Cycles',
-  Blackman-Harris 1.5 px) as Cycles' filter of that name and width,
+  blackman-harris and its width; hairvk's default, as Cycles',
+  Blackman-Harris 1.5) as Cycles' filter of that name and width (the
+  widths mean the same in both),
   Standard view transform, no clamping, no glossy filter, caustics on,
   light sampling threshold 0: nothing hairvk does not do either.
 - Bounces: max_depth D (scattering events) as D - 1 of Cycles' bounces (it

@@ -470,7 +470,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
               "per setting of each knob at --spp (the spp knob sweeps it) with the other knobs at the scene's\n"
               "values. Knobs: spp, max_depth, rr_start, hair_lobes (pMax), light_sampling, light_selection\n"
               "(uniform, power), sampler (sobol, independent), pixel_filter (box 1, gaussian 1.5,\n"
-              "blackman-harris 1.5 and 2; measured against the reference in the scene's filter, so their error\n"
+              "blackman-harris 1 and 1.5; measured against the reference in the scene's filter, so their error\n"
               "includes the difference between the filters), and where the scene has hair curve_mode,\n"
               "split_segments, cubic_tolerance and cubic_max_depth; precision (CPU float against double). The\n"
               "knobs render on --device: the automatic Vulkan device by default, cpu for the CPU reference in\n"

@@ -96,8 +96,8 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp, Engine engine
                  [sampler](Scene& sc) { sc.camera.sampling.sampler = sampler; }});
   const std::pair<PixelFilterKind, double> filters[] = {{PixelFilterKind::Box, 1.0},
                                                         {PixelFilterKind::Gaussian, 1.5},
-                                                        {PixelFilterKind::BlackmanHarris, 1.5},
-                                                        {PixelFilterKind::BlackmanHarris, 2.0}};
+                                                        {PixelFilterKind::BlackmanHarris, 1.0},
+                                                        {PixelFilterKind::BlackmanHarris, 1.5}};
   for (const auto& [filter, width] : filters)
     s.push_back({"pixel_filter", pixelFilterName(filter) + ("-" + (std::ostringstream() << width).str()), engine,
                  spp, [filter, width](Scene& sc) {

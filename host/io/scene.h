@@ -27,7 +27,7 @@ enum class PixelFilterKind { Box, Gaussian, BlackmanHarris };
 struct PixelSampling {
   SamplerKind sampler = SamplerKind::Sobol;
   PixelFilterKind filter = PixelFilterKind::BlackmanHarris;
-  double filterWidth = 1.5;  // pixels: the filter's whole support, [-width/2, width/2]
+  double filterWidth = 1.5;  // pixels, as Cycles' filter width (support: pixelFilterSupport in camera.glsl)
 };
 
 // The names scene files and EXR attributes use.

@@ -30,12 +30,19 @@ SHARED_FN Real3 pinholeCameraRay(PinholeCamera c, Real2 film) {
 // Pixel filters, applied by importance sampling: each camera ray goes
 // through the pixel centre plus an offset drawn from the filter, with weight
 // 1 (the filters are positive and sampled exactly), so the film keeps plain
-// averages. All are separable, f(x) f(y), over [-width/2, width/2] pixels:
-//   PIXEL_FILTER_BOX              uniform (width 1 = the pixel).
-//   PIXEL_FILTER_GAUSSIAN         exp(-x^2 / (2 sigma^2)) with sigma = width / 6,
-//                                 cut at 3 sigma (Cycles' definition).
-//   PIXEL_FILTER_BLACKMAN_HARRIS  the 4-term Blackman-Harris window over the
-//                                 width (Cycles' default, width 1.5).
+// averages. All are separable, f(x) f(y), over a support of
+// pixelFilterSupport(width) pixels centred on the pixel; the width means
+// what Cycles' film filter width means (intern/cycles/scene/film.cpp), so a
+// scene's filter matches Blender's of the same name and width:
+//   PIXEL_FILTER_BOX              uniform over the width (1 = the pixel).
+//   PIXEL_FILTER_GAUSSIAN         exp(-x^2 / (2 sigma^2)) with sigma = width / 4,
+//                                 Cycles' sigma, cut at 3 sigma (support 1.5 x
+//                                 width). Cycles cuts at 6 sigma; the 0.27%
+//                                 of its weight beyond 3 sigma is left out,
+//                                 so that float keeps the tails' CDF exact.
+//   PIXEL_FILTER_BLACKMAN_HARRIS  the 4-term Blackman-Harris window over
+//                                 [-width, width] (support 2 x width;
+//                                 Cycles' default, width 1.5).
 const uint PIXEL_FILTER_BOX = 0u;
 const uint PIXEL_FILTER_GAUSSIAN = 1u;
 const uint PIXEL_FILTER_BLACKMAN_HARRIS = 2u;
@@ -55,8 +62,15 @@ SHARED_FN Real erfNonNegative(Real x) {
     return Real(1) - poly * exp(-x * x);
 }
 
+// The whole support of a filter of this width, in pixels.
+SHARED_FN Real pixelFilterSupport(uint pixelFilter, Real width) {
+    if (pixelFilter == PIXEL_FILTER_GAUSSIAN) return Real(1.5) * width;
+    if (pixelFilter == PIXEL_FILTER_BLACKMAN_HARRIS) return Real(2) * width;
+    return width;
+}
+
 // The filter's normalised CDF and density over t in [0, 1/2], the lower
-// half of [0, 1] = [-width/2, width/2] (both filters are symmetric).
+// half of [0, 1] = the support (both filters are symmetric).
 struct FilterCdfValue {
     Real cdf;
     Real density;
@@ -113,5 +127,6 @@ SHARED_FN Real samplePixelFilter1D(uint pixelFilter, Real u) {
 
 // The film position offset from the pixel centre, in pixels.
 SHARED_FN Real2 samplePixelFilter(uint pixelFilter, Real width, Real2 u) {
-    return (Real2(samplePixelFilter1D(pixelFilter, u.x), samplePixelFilter1D(pixelFilter, u.y)) - Real2(Real(0.5))) * width;
+    return (Real2(samplePixelFilter1D(pixelFilter, u.x), samplePixelFilter1D(pixelFilter, u.y)) - Real2(Real(0.5))) *
+           pixelFilterSupport(pixelFilter, width);
 }
