@@ -26,6 +26,8 @@ add_library(hairvk_fuzz_loaders STATIC
   host/shading/hair_params.cpp
   host/io/output_file.cpp
   host/io/input_file.cpp
+  host/render/film.cpp
+  host/render/render_merge.cpp
 )
 target_include_directories(hairvk_fuzz_loaders PUBLIC host shaders)
 target_compile_options(hairvk_fuzz_loaders PUBLIC -fsanitize=fuzzer-no-link ${HAIRVK_FUZZ_SANITIZERS})
@@ -33,7 +35,7 @@ target_link_options(hairvk_fuzz_loaders PUBLIC ${HAIRVK_FUZZ_SANITIZERS})
 target_link_libraries(hairvk_fuzz_loaders PUBLIC glm::glm nlohmann_json::nlohmann_json OpenEXR::OpenEXR PNG::PNG)
 add_dependencies(hairvk_fuzz_loaders hairvk_build_info)
 
-foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves)
+foreach(target fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves fuzz_merge)
   add_executable(${target} tests/fuzz/${target}.cpp)
   target_link_libraries(${target} PRIVATE hairvk_fuzz_loaders)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -67,5 +69,5 @@ add_custom_target(fuzz_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
   COMMAND ${CMAKE_COMMAND} -E copy ${HAIRVK_FUZZ_CLI_SEEDS} "${HAIRVK_FUZZ_CORPUS}/fuzz_cli"
   COMMAND make_fuzz_seeds "${HAIRVK_FUZZ_CORPUS}/fuzz_hair_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_exr"
-          "${HAIRVK_FUZZ_CORPUS}/fuzz_hdr_file"
+          "${HAIRVK_FUZZ_CORPUS}/fuzz_hdr_file" "${HAIRVK_FUZZ_CORPUS}/fuzz_merge"
   COMMENT "Seeding the fuzz corpora in ${HAIRVK_FUZZ_CORPUS}")

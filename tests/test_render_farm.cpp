@@ -14,7 +14,9 @@
 #include <set>
 #include <thread>
 
+#include "errors.h"
 #include "render/cpu_renderer.h"
+#include "render/render_merge.h"
 #include "io/image_io.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
@@ -280,6 +282,37 @@ const BadFarmFlags kBadFarmFlags[] = {
 
 INSTANTIATE_TEST_SUITE_P(Flags, RenderFarmBadFlags, ::testing::ValuesIn(kBadFarmFlags),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// A part that cannot count (here a seed already counted) is refused and
+// leaves the merge as it was: the next good part merges as if it had never
+// been offered, weighted by spp.
+TEST(RenderMerge, ARefusedPartLeavesTheMergeAsItWas) {
+  auto part = [](uint32_t spp, uint32_t seed, float value) {
+    ExrFile file;
+    file.image = RgbImage(2, 1, std::vector<glm::vec3>(2, glm::vec3(value)));
+    file.metadata.spp = spp;
+    file.metadata.seed = seed;
+    file.metadata.seeds = {seed};
+    file.metadata.sceneHash = "fnv1a64:0123456789abcdef";
+    return file;
+  };
+  RenderMerge merge;
+  merge.add(part(1, 1, 1), "a.exr");
+  try {
+    merge.add(part(7, 1, 100), "b.exr");
+    FAIL() << "a repeated seed counted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "b.exr: seed 1 is also in a.exr: the same samples would count twice");
+  }
+  EXPECT_EQ(merge.parts(), 1u);
+  merge.add(part(3, 2, 5), "c.exr");
+  const ExrFile merged = merge.result();
+  EXPECT_EQ(merged.metadata.spp, 4u);
+  EXPECT_EQ(merged.metadata.seeds, (std::vector<uint32_t>{1, 2}));
+  EXPECT_EQ(merged.metadata.seed, 1u);
+  for (const glm::vec3& pixel : merged.image.pixels) EXPECT_FLOAT_EQ(pixel.x, (1 * 1 + 3 * 5) / 4.0f);
+  EXPECT_THROW(RenderMerge().result(), InputError) << "nothing to merge";
+}
 
 }  // namespace
 }  // namespace hairvk

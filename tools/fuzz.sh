@@ -10,7 +10,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
-targets="fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves fuzz_cli"
+targets="fuzz_hair_file fuzz_scene fuzz_obj_file fuzz_exr fuzz_hdr_file fuzz_pbrt_curves fuzz_merge fuzz_cli"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DHAIRVK_FUZZ=ON >/dev/null
 # shellcheck disable=SC2086
 cmake --build build-fuzz -j 2 --target $targets fuzz_corpus

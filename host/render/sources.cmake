@@ -6,6 +6,7 @@ set(HAIRVK_RENDER_SOURCES
   host/render/render_scene.cpp
   host/render/host_memory_plan.cpp
   host/render/film.cpp
+  host/render/render_merge.cpp
   host/render/cpu_renderer.cpp
   host/render/gpu_renderer.cpp
   host/render/render_measure.cpp

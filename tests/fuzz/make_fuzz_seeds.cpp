@@ -1,12 +1,14 @@
 // Writes the generated seed inputs of the fuzz targets: small .hair files
 // (every optional array, default segments, points only) and small EXR
 // images (hairvk's own writer, then each OpenEXR compression, a tiled file,
-// half channels and a data window off the origin).
-// usage: make_fuzz_seeds HAIR_DIR EXR_DIR
+// half channels and a data window off the origin), HDR maps, and pairs of
+// renders for fuzz_merge (tests/fuzz/fuzz_merge.cpp's layout).
+// usage: make_fuzz_seeds HAIR_DIR EXR_DIR HDR_DIR MERGE_DIR
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -108,18 +110,61 @@ void writeHdrSeeds(const fs::path& dir) {
   std::ofstream(dir / "narrow.hdr", std::ios::binary) << hairvk::test::hdrFileBytes(3, 2, texels, false);
 }
 
+std::string fileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Two renders of one scene as fuzz_merge reads them: the first's size in 4
+// little-endian bytes, its EXR, the second's.
+void writeMergeSeed(const fs::path& path, const std::string& first, const std::string& second) {
+  const uint32_t size = uint32_t(first.size());
+  const char prefix[4] = {char(size & 0xFF), char(size >> 8 & 0xFF), char(size >> 16 & 0xFF), char(size >> 24)};
+  std::ofstream(path, std::ios::binary) << std::string(prefix, 4) << first << second;
+}
+
+// Pairs that merge (colour alone, and with every pass) and pairs that must
+// be refused (a repeated seed, another scene).
+void writeMergeSeeds(const fs::path& dir, const fs::path& scratch) {
+  auto renderBytes = [&](hairvk::ImageMetadata metadata, bool withAovs) {
+    hairvk::RgbImage image = gradient();
+    if (withAovs) {
+      metadata.aovs = "alpha,depth,normal,tangent,variance,samples";
+      for (const char* channel : {"A", "Z", "N.X", "N.Y", "N.Z", "T.X", "T.Y", "T.Z", "variance.R", "variance.G",
+                                  "variance.B", "samples"})
+        image.channels.push_back({channel, std::vector<float>(image.pixels.size(), 0.5f)});
+    }
+    const fs::path file = scratch / "part.exr";
+    hairvk::writeImage(file.string(), image, metadata);
+    return fileBytes(file);
+  };
+  const hairvk::ImageMetadata part{4, 1, 0.5, "seed.json", "fnv1a64:0123456789abcdef", {1}};
+  hairvk::ImageMetadata other = part;
+  other.seed = 2;
+  other.seeds = {2};
+  hairvk::ImageMetadata elsewhere = other;
+  elsewhere.sceneHash = "fnv1a64:fedcba9876543210";
+  writeMergeSeed(dir / "colour.bin", renderBytes(part, false), renderBytes(other, false));
+  writeMergeSeed(dir / "aovs.bin", renderBytes(part, true), renderBytes(other, true));
+  writeMergeSeed(dir / "repeated_seed.bin", renderBytes(part, false), renderBytes(part, false));
+  writeMergeSeed(dir / "other_scene.bin", renderBytes(part, false), renderBytes(elsewhere, false));
+  fs::remove(scratch / "part.exr");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fputs("usage: make_fuzz_seeds HAIR_DIR EXR_DIR HDR_DIR\n", stderr);
+  if (argc != 5) {
+    std::fputs("usage: make_fuzz_seeds HAIR_DIR EXR_DIR HDR_DIR MERGE_DIR\n", stderr);
     return 2;
   }
-  const fs::path hairDir = argv[1], exrDir = argv[2], hdrDir = argv[3];
+  const fs::path hairDir = argv[1], exrDir = argv[2], hdrDir = argv[3], mergeDir = argv[4];
   fs::create_directories(hairDir);
   fs::create_directories(exrDir);
   fs::create_directories(hdrDir);
+  fs::create_directories(mergeDir);
   writeHdrSeeds(hdrDir);
+  writeMergeSeeds(mergeDir, exrDir);
   writeHairSeed(hairDir / "all_arrays.hair", 0x1F);
   writeHairSeed(hairDir / "default_segments.hair", 0x02 | 0x04);
   writeHairSeed(hairDir / "segments_and_points.hair", 0x03);
