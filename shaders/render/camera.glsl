@@ -38,8 +38,9 @@ SHARED_FN Real3 pinholeCameraRay(PinholeCamera c, Real2 film) {
 //   PIXEL_FILTER_GAUSSIAN         exp(-x^2 / (2 sigma^2)) with sigma = width / 4,
 //                                 Cycles' sigma, cut at 3 sigma (support 1.5 x
 //                                 width). Cycles cuts at 6 sigma; the 0.27%
-//                                 of its weight beyond 3 sigma is left out,
-//                                 so that float keeps the tails' CDF exact.
+//                                 of its weight per axis beyond 3 sigma is
+//                                 left out, so that float keeps the tails'
+//                                 CDF exact.
 //   PIXEL_FILTER_BLACKMAN_HARRIS  the 4-term Blackman-Harris window over
 //                                 [-width, width] (support 2 x width;
 //                                 Cycles' default, width 1.5).
