@@ -3,6 +3,7 @@
 
     tools/cycles_table.py [--hairvk build/hairvk] [--blender blender] [--out DIR]
                           [--spp N] [--res WxH] [--sets NAME,NAME,...]
+                          [--max-depth D] [--sun-only]
 
 For each parameter set below, writes a scene (scenes/bench/straight_peer.json's
 model, camera and lights, ../shared/data/straight.hair beside the repository,
@@ -11,6 +12,10 @@ with a principled_hair material of those values), renders it with
 two with tools/compare_renders.py, and prints a Markdown table of the
 per-channel differences of the hair-pixel means and the largest per-cell
 difference (4 x 4 cells). docs/materials.md holds its output.
+
+`--max-depth D` (1: direct light only) and `--sun-only` (no sky, the sun a
+point: light sampling alone) take light paths apart, to find at which
+bounce and by which sampling strategy the two renderers part.
 """
 
 import argparse
@@ -66,7 +71,12 @@ def main():
     parser.add_argument("--sets", help="comma-separated names of the sets to run (default: all)")
     parser.add_argument("--reuse", action="store_true", help="keep renders already in --out")
     parser.add_argument("--cycles-only", action="store_true", help="render with Cycles only (e.g. ahead of a build)")
+    parser.add_argument("--max-depth", type=int, help="the scene's max_depth instead (1: direct light only)")
+    parser.add_argument("--sun-only", action="store_true",
+                        help="light by the sun alone, as a point (no sky): direct light by light sampling alone")
     args = parser.parse_args()
+    if args.max_depth is not None and args.max_depth < 1:
+        sys.exit("cycles_table.py: --max-depth must be at least 1, got %d" % args.max_depth)
     base_path = os.path.join(ROOT, "scenes", "bench", "straight_peer.json")
     with open(base_path) as f:
         base = json.load(f)
@@ -84,6 +94,11 @@ def main():
         scene["comment"] = "cycles_table.py: " + name
         scene["materials"] = {"hair": dict({"type": "principled_hair"}, **inputs)}
         scene["objects"] = [dict(base["objects"][0], file=model)]
+        if args.max_depth is not None:
+            scene["integrator"] = dict(base.get("integrator", {}), max_depth=args.max_depth)
+        if args.sun_only:
+            scene["lights"] = [dict(light, angular_diameter_deg=0) for light in base["lights"]
+                               if light["type"] == "directional"]
         with open(stem + ".json", "w") as f:
             json.dump(scene, f, indent=1)
         theirs = render(args, [args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "cycles_render.py"),
