@@ -4,8 +4,9 @@
 Renders a small hair scene (written here: 20 strands of a .hair file, a
 sun and a sky, principled_hair) in Cycles, checks the image has hair
 pixels, that a render compared with itself differs by 0 and with a
-darker material by less than 0, and that generated hair is refused with a
-message. Exits 77 (skipped) when blender is not on PATH."""
+darker material by less than 0, that generated hair is refused with a
+message, and that cycles_table.py refuses --max-depth 0. Exits 77
+(skipped) when blender is not on PATH."""
 
 import json
 import math
@@ -82,4 +83,7 @@ with tempfile.TemporaryDirectory() as tmp:
                       [{"type": "hair", "generator": {"type": "curly"}, "material": "h"}])
     r = blender_run("cycles_render.py", generated, "-o", os.path.join(tmp, "g.exr"))
     check(r.returncode != 0 and "generated hair is not carried over" in r.stderr, "generated hair: " + r.stderr[-500:])
+r = subprocess.run([sys.executable, os.path.join(TOOLS, "cycles_table.py"), "--max-depth", "0"],
+                   capture_output=True, text=True)
+check(r.returncode != 0 and "--max-depth must be at least 1" in r.stderr, "cycles_table.py --max-depth 0: " + r.stderr)
 print("passed")
