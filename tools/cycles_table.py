@@ -3,7 +3,7 @@
 
     tools/cycles_table.py [--hairvk build/hairvk] [--blender blender] [--out DIR]
                           [--spp N] [--res WxH] [--sets NAME,NAME,...]
-                          [--max-depth D] [--sun-only]
+                          [--max-depth D] [--sun-only] [--offset-deg A]
 
 For each parameter set below, writes a scene (scenes/bench/straight_peer.json's
 model, camera and lights, ../shared/data/straight.hair beside the repository,
@@ -15,7 +15,9 @@ difference (4 x 4 cells). docs/materials.md holds its output.
 
 `--max-depth D` (1: direct light only) and `--sun-only` (no sky, the sun a
 point: light sampling alone) take light paths apart, to find at which
-bounce and by which sampling strategy the two renderers part.
+bounce and by which sampling strategy the two renderers part. `--offset-deg A`
+gives every set the cuticle tilt A (both renderers read it from the one
+scene): 0 renders without tilt.
 """
 
 import argparse
@@ -74,6 +76,8 @@ def main():
     parser.add_argument("--max-depth", type=int, help="the scene's max_depth instead (1: direct light only)")
     parser.add_argument("--sun-only", action="store_true",
                         help="light by the sun alone, as a point (no sky): direct light by light sampling alone")
+    parser.add_argument("--offset-deg", type=float,
+                        help="every set's offset_deg instead (0: no cuticle tilt), in both renderers")
     args = parser.parse_args()
     if args.max_depth is not None and args.max_depth < 1:
         sys.exit("cycles_table.py: --max-depth must be at least 1, got %d" % args.max_depth)
@@ -92,6 +96,8 @@ def main():
         stem = os.path.join(args.out, name.replace(" ", "_").replace(",", ""))
         scene = dict(base)
         scene["comment"] = "cycles_table.py: " + name
+        if args.offset_deg is not None:
+            inputs = dict(inputs, offset_deg=args.offset_deg)
         scene["materials"] = {"hair": dict({"type": "principled_hair"}, **inputs)}
         scene["objects"] = [dict(base["objects"][0], file=model)]
         if args.max_depth is not None:
