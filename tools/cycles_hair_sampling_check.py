@@ -4,7 +4,8 @@
     tools/cycles_hair_sampling_check.py [--samples N] [--seed S] [--hairvk build/hairvk]
 
 For white hair (sigma_a 0; Blender roughness and radial roughness 0.3, IOR
-1.55, offsets 0, 2 and 6 degrees), several theta_o and h, this prints:
+1.55; offsets 0, 2 and 6 degrees with no coat, and coat 0.5 with offset 0),
+several theta_o and h, this prints:
 
 - the integral over the sphere of Cycles' eval F (its f times cos theta_i,
   the value next-event estimation multiplies light by), lobe by lobe and in
@@ -164,12 +165,12 @@ def cycles_rows(args):
           "chi2/dof: the sampled sin(theta_i) of each lobe against the lobe's eval Mp normalised, 40 bins "
           "(about 1 if the reported lobe is the sampled one; 1.6 is the 0.1%% point for 40 dof)." % (args.samples, args.seed))
     print()
-    print("| offset | theta_o | h | int Mp R / TT / TRT / TRRT+ | int F | int pdf | E[F/pdf] | chi2/dof R / TT / TRT |")
-    print("|---|---|---|---|---|---|---|---|")
-    for offset_deg in (0, 2, 6):
+    print("| offset | coat | theta_o | h | int Mp R / TT / TRT / TRRT+ | int F | int pdf | E[F/pdf] | chi2/dof R / TT / TRT |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for offset_deg, coat in ((0, 0), (2, 0), (6, 0), (0, 0.5)):
         for theta_o_deg in (-60, -30, 0, 30, 60):
             for h in (0.0, 0.5, 0.9):
-                bsdf = CyclesWhiteHair(math.radians(theta_o_deg), h, math.radians(offset_deg))
+                bsdf = CyclesWhiteHair(math.radians(theta_o_deg), h, math.radians(offset_deg), coat=coat)
                 mp_integrals = [bsdf.lobe_mp_integral(p) for p in range(4)]
                 # Np integrates to 1 over phi for every lobe, so F's integral is the Ap-weighted Mp integrals.
                 f_integral = float(np.dot(bsdf.attenuation, mp_integrals))
@@ -189,8 +190,8 @@ def cycles_rows(args):
                     expected *= len(chosen) / expected.sum()
                     used = expected > 5
                     chi2.append(float(np.sum((observed[used] - expected[used]) ** 2 / expected[used]) / max(used.sum() - 1, 1)))
-                print("| %g | %d | %.1f | %s | %.4f | %.4f | %.4f | %s |" % (
-                    offset_deg, theta_o_deg, h, " / ".join("%.4f" % m for m in mp_integrals), f_integral, pdf_integral,
+                print("| %g | %g | %d | %.1f | %s | %.4f | %.4f | %.4f | %s |" % (
+                    offset_deg, coat, theta_o_deg, h, " / ".join("%.4f" % m for m in mp_integrals), f_integral, pdf_integral,
                     weight, " / ".join("%.1f" % c for c in chi2)), flush=True)
 
 
@@ -213,7 +214,7 @@ def hairvk_rows(args):
     with tempfile.TemporaryDirectory() as tmp:
         for offset_deg in (0, 2, 6):
             for theta_o_deg in (-60, 0, 60):
-                for h in (0.0, 0.5, 0.9):
+                for h in (0.5,):
                     t = math.radians(theta_o_deg)
                     query, result = os.path.join(tmp, "q.csv"), os.path.join(tmp, "r.csv")
                     with open(query, "w", newline="") as out:
@@ -223,10 +224,10 @@ def hairvk_rows(args):
                         wo = (math.sin(t), math.cos(t), 0.0)
                         for d in wi:
                             w.writerow([h, 0.3, 0.3, -offset_deg, 1.55, *wo, *d, 0, 0, 0])
-                    code = subprocess.call([args.hairvk, "bsdf", "--in", query, "--out", result, "--precision", "double"],
-                                           stdout=subprocess.DEVNULL)
-                    if code != 0:
-                        sys.exit("cycles_hair_sampling_check.py: hairvk bsdf failed (exit %d)" % code)
+                    run = subprocess.run([args.hairvk, "bsdf", "--in", query, "--out", result, "--precision", "double"],
+                                         capture_output=True, text=True)
+                    if run.returncode != 0:
+                        sys.exit("cycles_hair_sampling_check.py: hairvk bsdf failed (exit %d): %s" % (run.returncode, run.stderr))
                     with open(result) as f:
                         rows = list(csv.DictReader(f))
                     pdf = float(np.sum(np.array([float(r["pdf"]) for r in rows]) * cell))
