@@ -6,6 +6,9 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(HAIRVK_USD_PYTHON "${Python3_EXECUTABLE}" CACHE FILEPATH "Python with usd-core for the USD round-trip test")
 add_test(NAME tools.cycles_render COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cycles_tools_test.py)
 add_test(NAME tools.usd_round_trip COMMAND ${HAIRVK_USD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/usd_round_trip.py)
+# The numerical model of Cycles' hair closure behind docs/materials.md's tilt finding.
+add_test(NAME tools.cycles_hair_sampling_check
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cycles_hair_sampling_check_test.py)
 set_tests_properties(tools.cycles_render tools.usd_round_trip PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(tools.cycles_render PROPERTIES TIMEOUT 600)
 
