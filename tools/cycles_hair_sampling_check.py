@@ -163,7 +163,7 @@ def cycles_rows(args):
     print("int F: the integral of eval's F over the sphere (1 conserves energy); int pdf: of the reported pdf "
           "(a density gives 1); E[F/pdf]: the mean weight of a BSDF-sampled direction (%d samples, seed %d); "
           "chi2/dof: the sampled sin(theta_i) of each lobe against the lobe's eval Mp normalised, 40 bins "
-          "(about 1 if the reported lobe is the sampled one; 1.6 is the 0.1%% point for 40 dof)." % (args.samples, args.seed))
+          "(about 1 if the reported lobe is the sampled one; 1.6 is the 1%% point and 1.8 the 0.1%% point for 40 dof)." % (args.samples, args.seed))
     print()
     print("| offset | coat | theta_o | h | int Mp R / TT / TRT / TRRT+ | int F | int pdf | E[F/pdf] | chi2/dof R / TT / TRT |")
     print("|---|---|---|---|---|---|---|---|---|")

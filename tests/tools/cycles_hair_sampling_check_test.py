@@ -3,7 +3,7 @@
 
 Untilted and uncoated, d'Eon's sampling is exact, so the model must find
 every lobe's Mp integrating to 1 and the sampled sin(theta_i) matching the
-lobe (chi-square over 40 bins below 1.6 per degree of freedom, the 0.1%
+lobe (chi-square over 40 bins below 1.6 per degree of freedom, about the 1%
 point; 100,000 samples, seed 7); tilted by 6 degrees at theta_o 60 it must
 find the eval's integral off 1 by more than 10% and the samples off the
 lobes (chi-square above 10): the check can fail either way."""
