@@ -23,6 +23,7 @@ scene): 0 renders without tilt.
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -88,7 +89,10 @@ def main():
     if not os.path.isfile(model):
         sys.exit("cycles_table.py: " + model + " is missing (the shared data beside the repository)")
     os.makedirs(args.out, exist_ok=True)
-    wanted = set(args.sets.split(",")) if args.sets else None
+    # Names are split at commas not followed by a space: "offset 6, roughness 0.2" is one name.
+    wanted = set(re.split(r",(?! )", args.sets)) if args.sets else None
+    if wanted and wanted - {name for name, _ in SETS}:
+        sys.exit("cycles_table.py: no set named %s" % ", ".join(sorted(wanted - {name for name, _ in SETS})))
     rows = []
     for name, inputs in SETS:
         if wanted and name not in wanted:
