@@ -82,6 +82,10 @@ def main():
     args = parser.parse_args()
     if args.max_depth is not None and args.max_depth < 1:
         sys.exit("cycles_table.py: --max-depth must be at least 1, got %d" % args.max_depth)
+    # Names are split at commas not followed by a space: "offset 6, roughness 0.2" is one name.
+    wanted = set(re.split(r",(?! )", args.sets)) if args.sets else None
+    if wanted and wanted - {name for name, _ in SETS}:
+        sys.exit("cycles_table.py: no set named %s" % ", ".join(sorted(wanted - {name for name, _ in SETS})))
     base_path = os.path.join(ROOT, "scenes", "bench", "straight_peer.json")
     with open(base_path) as f:
         base = json.load(f)
@@ -89,10 +93,6 @@ def main():
     if not os.path.isfile(model):
         sys.exit("cycles_table.py: " + model + " is missing (the shared data beside the repository)")
     os.makedirs(args.out, exist_ok=True)
-    # Names are split at commas not followed by a space: "offset 6, roughness 0.2" is one name.
-    wanted = set(re.split(r",(?! )", args.sets)) if args.sets else None
-    if wanted and wanted - {name for name, _ in SETS}:
-        sys.exit("cycles_table.py: no set named %s" % ", ".join(sorted(wanted - {name for name, _ in SETS})))
     rows = []
     for name, inputs in SETS:
         if wanted and name not in wanted:

@@ -5,7 +5,7 @@ Renders a small hair scene (written here: 20 strands of a .hair file, a
 sun and a sky, principled_hair) in Cycles, checks the image has hair
 pixels, that a render compared with itself differs by 0 and with a
 darker material by less than 0, that generated hair is refused with a
-message, and that cycles_table.py refuses --max-depth 0. Exits 77
+message, and that cycles_table.py refuses --max-depth 0 and an unknown set. Exits 77
 (skipped) when blender is not on PATH."""
 
 import json
@@ -86,4 +86,7 @@ with tempfile.TemporaryDirectory() as tmp:
 r = subprocess.run([sys.executable, os.path.join(TOOLS, "cycles_table.py"), "--max-depth", "0"],
                    capture_output=True, text=True)
 check(r.returncode != 0 and "--max-depth must be at least 1" in r.stderr, "cycles_table.py --max-depth 0: " + r.stderr)
+r = subprocess.run([sys.executable, os.path.join(TOOLS, "cycles_table.py"), "--sets", "melanin 0.1,no such set"],
+                   capture_output=True, text=True)
+check(r.returncode != 0 and "no set named no such set" in r.stderr, "cycles_table.py --sets with an unknown name: " + r.stderr)
 print("passed")
