@@ -682,7 +682,7 @@ const HostileInput kHostileInputs[] = {
        test::writeFile(d / "q.csv", kQueryHeader + std::string("0.3,0.3,0.3,2,1.55,0.5,0.5,0.5,0.3,0.5,0.8,-0.2,0.1,0.1\0" "9\n", 57));
        return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string()};
      },
-     "column 'wi_z': '0.1"},
+     "column 'wi_z': '0.1<NUL>9' is not a number"},
 
     // Outputs checked before any work.
     {"tradeoff_output_directory_missing",

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -102,13 +103,53 @@ Setup map(float texel, const char* scale) {
   };
 }
 
+// A Radiance .hdr of width x height texels of about 1, each scanline run-length
+// encoded (runs of 127 and the rest, per component): 76 bytes a row at 1024.
+std::string hdrMapBytes(uint32_t width, uint32_t height) {
+  std::string bytes = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " + std::to_string(height) + " +X " +
+                      std::to_string(width) + "\n";
+  std::string row = {2, 2, char(width >> 8), char(width & 0xFF)};
+  for (const char value : {char(128), char(128), char(128), char(129)})
+    for (uint32_t x = 0; x < width; x += 127) row += {char(128 + std::min(127u, width - x)), value};
+  for (uint32_t y = 0; y < height; ++y) bytes += row;
+  return bytes;
+}
+
+// The good scene lit by `sky.hdr` of width x height texels.
+Setup hdrMap(uint32_t width, uint32_t height, std::vector<std::string> extra) {
+  return [=](const fs::path& dir) {
+    test::writeFile(dir / "sky.hdr", hdrMapBytes(width, height));
+    json scene = goodScene();
+    scene["lights"][0] = {{"type", "environment"}, {"map", "sky.hdr"}};
+    return renderOf(dir, scene, extra);
+  };
+}
+
+// The good scene lit by an 8x4 EXR whose header's data window says
+// width x height (the file holds 8x4 texels: never read that far).
+Setup exrMapDeclaring(int32_t width, int32_t height) {
+  return [=](const fs::path& dir) {
+    writeImage((dir / "sky.exr").string(), RgbImage{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))}, {});
+    std::string bytes = test::readFile(dir / "sky.exr");
+    const std::string attribute("dataWindow\0box2i\0\x10\0\0\0", 21);
+    const size_t at = bytes.find(attribute);
+    EXPECT_NE(at, std::string::npos);
+    const int32_t window[4] = {0, 0, width - 1, height - 1};
+    bytes.replace(at + attribute.size(), sizeof window, reinterpret_cast<const char*>(window), sizeof window);
+    test::writeFile(dir / "sky.exr", bytes);
+    json scene = goodScene();
+    scene["lights"][0] = {{"type", "environment"}, {"map", "sky.exr"}};
+    return renderOf(dir, scene);
+  };
+}
+
 const LimitCase kLimitCases[] = {
     // Class 3: allocations that each field allows but together are unbounded.
     {"generator_of_1e7_strands_of_400_points",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})"),
      "scene.json: objects[0].generator: 10000000 strands of 400 points plan 848.0 GiB of host memory; the scene "
-     "would need 848.0 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+     "would need 907.6 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
     {"generator_over_a_raised_limit",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})",
@@ -120,13 +161,20 @@ const LimitCase kLimitCases[] = {
      "scene.json: objects[0].generator: 10000000 strands of 1000 points plan "},
     {"small_scene_under_a_lowered_limit", patched("{}", {"--max-host-memory", "0.000001"}),
      "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene would "
-     "need 12.9 KiB, more than the limit of 1.0 KiB"},
+     "need 13.9 KiB, more than the limit of 1.0 KiB"},
     {"split_radius_1e_minus_300", split(R"({"radius": 1e-300})"),
      "scene.json: objects[0].split_segments: split 48 segments into infinitely many pieces (a radius rounds to 0 in "
      "float) plan more than 2^64 bytes of host memory"},
     {"split_radius_scale_1e_minus_300", split(R"({"radius_scale": 1e-300})"),
      "objects[0].split_segments: split 48 segments into infinitely many pieces"},
     {"split_radius_1e_minus_9", split(R"({"radius": 1e-9})"), "objects[0].split_segments: split 48 segments into "},
+    // An environment map is planned from its header, before its texels are read.
+    {"environment_exr_header_of_16384_squared", exrMapDeclaring(16384, 16384),
+     "scene.json: lights[0].map: 16384x16384 texels plan 10.0 GiB of host memory; the scene would need 14.0 GiB, "
+     "more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+    {"environment_hdr_over_a_lowered_limit", hdrMap(1024, 1024, {"--max-host-memory", "0.02"}),
+     "scene.json: lights[0].map: 1024x1024 texels plan 40.0 MiB of host memory; the scene would need 56.0 MiB, more "
+     "than the limit of 20.5 MiB"},
     // Class 8: emission whose products overflow float.
     {"directional_irradiance_1e300", withField("/lights/1/irradiance", "[1e300, 1e300, 1e300]"),
      "scene.json: lights[1].irradiance[0]: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
@@ -193,10 +241,15 @@ TEST(SceneLimitControls, TheGoodSceneAndTheLimitsThemselvesRender) {
   }
 }
 
+// The plan less the GPU's upload staging, which the CPU renderer does not use.
+double cpuPlanned(const HostMemoryPlan& plan) { return double(plan.total() - plan.uploadStagingBytes()); }
+
 // The plan bounds what the build takes: hairvk render's peak resident
 // memory (getrusage of the finished child) above that of a scene without
-// geometry is at most the planned bytes, for linear and cubic curves and a
-// split, on the CPU renderer (which also builds the host BVH).
+// geometry is at most the planned bytes, for linear and cubic curves, a
+// split and an environment map, on the CPU renderer (which also builds the
+// host BVH). The map's case found its texels copied once more than planned
+// (a conditional expression's result): measured 47.5 MiB against 40.1.
 TEST(SceneLimitControls, ThePlanBoundsTheMeasuredPeak) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine are not the renderer's";
@@ -232,9 +285,30 @@ TEST(SceneLimitControls, ThePlanBoundsTheMeasuredPeak) {
       plan.items.push_back(splitSegmentsItem(loaded.objects[0], generateFurBall(loaded.objects[0].generatorParams)));
     }
     RecordProperty(std::string("measured_") + variant, std::to_string(measured));
-    std::printf("%s: measured %.1f MiB, planned %.1f MiB\n", variant, measured / 1048576, double(plan.total()) / 1048576);
-    EXPECT_GT(measured, 0.3 * double(plan.total())) << variant << ": the plan is far from what the build takes";
-    EXPECT_LE(measured, double(plan.total())) << variant << ": the build took more than planned";
+    const double planned = cpuPlanned(plan);
+    std::printf("%s: measured %.1f MiB, planned %.1f MiB\n", variant, measured / 1048576, planned / 1048576);
+    EXPECT_GT(measured, 0.3 * planned) << variant << ": the plan is far from what the build takes";
+    EXPECT_LE(measured, planned) << variant << ": the build took more than planned";
+  }
+  // A 1024x1024 map (40 MiB built), the hair 16 strands.
+  hdrMap(1024, 1024, {})(directory.path());
+  const json mapScene = json::parse(test::readFile(directory.path() / "scene.json"));
+  const double measured = (peakKib(directory, mapScene) - baselineKib) * 1024;
+  const double planned = cpuPlanned(planHostMemory(loadScene((directory.path() / "scene.json").string())));
+  std::printf("1024x1024 map: measured %.1f MiB, planned %.1f MiB\n", measured / 1048576, planned / 1048576);
+  EXPECT_GT(measured, 0.3 * planned) << "map: the plan is far from what the build takes";
+  EXPECT_LE(measured, planned) << "map: the build took more than planned";
+}
+
+// A map within the limit renders: the 1024x1024 map refused above under a
+// raised limit, and an EXR map whose header says its true size.
+TEST(SceneLimitControls, AMapWithinTheLimitRenders) {
+  for (const hairvk::Setup& setup : {hdrMap(1024, 1024, {"--max-host-memory", "0.06"}), exrMapDeclaring(8, 4)}) {
+    test::TemporaryDirectory directory;
+    const test::RunResult run = runHairvk(directory, setup(directory.path()));
+    ASSERT_EQ(run.status, 0) << run.err;
+    const RgbImage image = readExr((directory.path() / "out.exr").string()).image;
+    for (const glm::vec3& p : image.pixels) EXPECT_TRUE(std::isfinite(p.x + p.y + p.z));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "vk/loader.h"
 #define GLFW_INCLUDE_NONE
@@ -24,6 +25,7 @@
 #include "render/render_metadata.h"
 #include "render/gpu_renderer.h"
 #include "io/image_io.h"
+#include "io/output_file.h"
 #include "render/render_scene.h"
 #include "io/scene.h"
 #include "io/scene_hash.h"
@@ -91,6 +93,14 @@ struct PreviewState {
 // reached take their nearest reached neighbour's value (previewImage); the
 // variance is of the samples each pixel holds. The scene hash is a render's
 // of the same files and size when the window changed nothing.
+// The files saveImages writes.
+std::vector<std::string> savedFiles(const std::string& path, bool variance) {
+  const std::string stem = stemOf(path);
+  std::vector<std::string> files = {stem + ".exr", stem + ".png"};
+  if (variance) files.push_back(stem + ".variance.exr");
+  return files;
+}
+
 std::string saveImages(const std::string& path, const GpuRenderer& renderer, const Scene& scene,
                        const PreviewState& state, bool variance) {
   const std::string stem = stemOf(path);
@@ -150,9 +160,8 @@ int runCommand(const PreviewArgs& args) {
   scene.film.seed = args.seed.value_or(scene.film.seed);
   const std::string savePath = args.save.value_or(scene.film.output);
   imageFormatOf(savePath);
-  const std::filesystem::path saveDirectory = std::filesystem::path(savePath).parent_path();
-  if (!saveDirectory.empty() && !std::filesystem::is_directory(saveDirectory))
-    throw InputError(savePath + ": the output directory does not exist");
+  // Every file a save writes, before the window opens.
+  for (const std::string& saved : savedFiles(savePath, saveVariance)) checkOutput(saved, filesReadBy(scene));
   LookDev lookDev = lookDevOf(scene);
   RenderScene renderScene = buildRenderScene(scene);
 

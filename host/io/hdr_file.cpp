@@ -91,10 +91,14 @@ uint64_t smallestScanlineBytes(uint32_t width) {
   return 4 + 4 * 2 * ((uint64_t(width) + 126) / 127);  // runs of at most 127, 2 bytes each
 }
 
-}  // namespace
+struct HdrHeader {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  bool bottomUp = false;  // "+Y": the first scanline is the bottom row
+};
 
-RgbImage parseHdr(std::string_view bytes, const std::string& name) {
-  HdrReader in(bytes, name);
+// The header up to and with the resolution line, which `in` is left after.
+HdrHeader readHdrHeader(HdrReader& in) {
   std::string_view text;
   if (!in.line(text) || text.substr(0, 2) != "#?")
     in.fail("not a Radiance HDR file: it does not start with a \"#?\" line (such as #?RADIANCE)");
@@ -115,17 +119,35 @@ RgbImage parseHdr(std::string_view bytes, const std::string& name) {
   if (width < 1 || height < 1 || width > kMaxExrSide || height > kMaxExrSide)
     in.fail("the image is " + std::to_string(width) + " x " + std::to_string(height) + ", expected 1 to " +
             std::to_string(kMaxExrSide) + " pixels a side");
-  const uint32_t w = uint32_t(width), h = uint32_t(height);
+  return {uint32_t(width), uint32_t(height), yAxis[0] == '+'};
+}
+
+}  // namespace
+
+std::optional<ImageSize> hdrImageSize(std::string_view headerBytes) {
+  const std::string name;  // the reader keeps a reference; its messages are dropped
+  HdrReader in(headerBytes, name);
+  try {
+    const HdrHeader header = readHdrHeader(in);
+    return ImageSize{header.width, header.height};
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
+RgbImage parseHdr(std::string_view bytes, const std::string& name) {
+  HdrReader in(bytes, name);
+  const HdrHeader header = readHdrHeader(in);
+  const uint32_t w = header.width, h = header.height;
   if (uint64_t(h) * smallestScanlineBytes(w) > in.left())
     in.fail("truncated: " + std::to_string(w) + " x " + std::to_string(h) + " pixels need at least " +
             std::to_string(uint64_t(h) * smallestScanlineBytes(w)) + " bytes of scanlines, the file has " +
             std::to_string(in.left()));
   RgbImage image{w, h, std::vector<glm::vec3>(size_t(w) * h)};
   std::vector<uint8_t> rgbe(4 * size_t(w));
-  const bool bottomUp = yAxis[0] == '+';
   for (uint32_t row = 0; row < h; ++row) {
     readScanline(in, row, w, rgbe);
-    glm::vec3* out = &image.pixels[size_t(bottomUp ? h - 1 - row : row) * w];
+    glm::vec3* out = &image.pixels[size_t(header.bottomUp ? h - 1 - row : row) * w];
     for (uint32_t x = 0; x < w; ++x) out[x] = decodeRgbe(&rgbe[4 * size_t(x)]);
   }
   return image;

@@ -8,6 +8,7 @@
 // most readers do. Every value is finite (at most 255.5 * 2^119).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -26,5 +27,10 @@ RgbImage readHdr(const std::string& path);
 // The same for a file's bytes already in memory; `name` is the file named
 // in errors.
 RgbImage parseHdr(std::string_view bytes, const std::string& name);
+
+// The size a .hdr file's header declares, from its first bytes (to the
+// resolution line); none when they hold no valid header (parseHdr names the
+// problem). What the host memory plan counts before the image is read.
+std::optional<ImageSize> hdrImageSize(std::string_view headerBytes);
 
 }  // namespace hairvk

@@ -83,25 +83,21 @@ size_t fixedAttributeSize(std::string_view type) {
   return 0;
 }
 
-// OpenEXR 3.1 allocates an attribute's value at the size the header declares
-// before it reads the value (a 500-byte file could make it allocate 2 GiB for
-// one string, or a preview image of 2^32 x 2^32), and reads fixed-size types
-// and channel lists by their layout, so a wrong size leaves it reading the
-// next attribute from the middle of a value. Rejects such headers here,
-// walking them as the format lays them out: the magic number, the version
-// and flags, then per header attributes "name\0type\0", a 32-bit size and
-// the value, up to an empty name; a multi-part file's headers end with an
-// empty header. A truncated header is left to OpenEXR, which names it.
-void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
+// Walks an EXR file's headers as the format lays them out: the magic
+// number, the version and flags, then per header attributes "name\0type\0",
+// a 32-bit size and the value, up to an empty name; a multi-part file's
+// headers end with an empty header. Calls visit(header, attribute, type,
+// declaredSize, value) for each attribute, `value` what of it the bytes
+// hold, and stops after one whose size does not fit or where the bytes end.
+template <typename Visit>
+void walkExrAttributes(std::string_view bytes, Visit visit) {
   constexpr size_t kFirstHeader = 8;
   constexpr uint32_t kMultipartFlag = 1u << 12;
   if (bytes.size() < kFirstHeader) return;
   uint32_t version;
   std::memcpy(&version, bytes.data() + 4, 4);
-  auto fail = [&](const std::string& attribute, const std::string& problem) {
-    throw InputError(name + ": cannot read the EXR file: attribute \"" + attribute + "\" " + problem);
-  };
   size_t at = kFirstHeader;
+  int header = 0;
   bool headerHasAttributes = false;
   while (true) {
     const size_t nameEnd = bytes.find('\0', at);
@@ -109,24 +105,44 @@ void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
     if (nameEnd == at) {
       ++at;
       if (!(version & kMultipartFlag) || !headerHasAttributes) return;
+      ++header;
       headerHasAttributes = false;
       continue;
     }
-    const std::string attribute(bytes.substr(at, nameEnd - at));
+    const std::string_view attribute = bytes.substr(at, nameEnd - at);
     const size_t typeEnd = bytes.find('\0', nameEnd + 1);
     if (typeEnd == std::string_view::npos || bytes.size() - typeEnd - 1 < 4) return;
     const std::string_view type = bytes.substr(nameEnd + 1, typeEnd - nameEnd - 1);
     int32_t size;
     std::memcpy(&size, bytes.data() + typeEnd + 1, 4);
     at = typeEnd + 5;
-    if (size < 0 || uint64_t(size) > bytes.size() - at)
-      fail(attribute, "declares " + std::to_string(size) + " bytes, the file has " + std::to_string(bytes.size() - at) +
-                          " left");
-    const std::string_view value = bytes.substr(at, size_t(size));
+    const bool fits = size >= 0 && uint64_t(size) <= bytes.size() - at;
+    const std::string_view value = bytes.substr(at, fits ? size_t(size) : bytes.size() - at);
+    visit(header, attribute, type, size, value);
+    if (!fits) return;
+    at += value.size();
+    headerHasAttributes = true;
+  }
+}
+
+// OpenEXR 3.1 allocates an attribute's value at the size the header declares
+// before it reads the value (a 500-byte file could make it allocate 2 GiB for
+// one string, or a preview image of 2^32 x 2^32), and reads fixed-size types
+// and channel lists by their layout, so a wrong size leaves it reading the
+// next attribute from the middle of a value. Rejects such headers here. A
+// truncated header is left to OpenEXR, which names it.
+void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
+  walkExrAttributes(bytes, [&](int, std::string_view attribute, std::string_view type, int32_t size,
+                               std::string_view value) {
+    auto fail = [&](const std::string& problem) {
+      throw InputError(name + ": cannot read the EXR file: attribute \"" + std::string(attribute) + "\" " + problem);
+    };
+    if (size < 0 || size_t(size) != value.size())
+      fail("declares " + std::to_string(size) + " bytes, the file has " + std::to_string(value.size()) + " left");
     const size_t fixedSize = fixedAttributeSize(type);
     if (fixedSize && value.size() != fixedSize)
-      fail(attribute, "of type " + std::string(type) + " declares " + std::to_string(size) + " bytes, not " +
-                          std::to_string(fixedSize));
+      fail("of type " + std::string(type) + " declares " + std::to_string(size) + " bytes, not " +
+           std::to_string(fixedSize));
     if (type == "chlist") {
       // Channels "name\0" and 16 bytes each, then an empty name.
       size_t channel = 0;
@@ -135,18 +151,16 @@ void checkExrAttributeSizes(std::string_view bytes, const std::string& name) {
         if (channelNameEnd == std::string_view::npos) break;
         channel = channelNameEnd + 1 + 16;
       }
-      if (channel + 1 != value.size()) fail(attribute, "(a channel list) does not end where its size says");
+      if (channel + 1 != value.size()) fail("(a channel list) does not end where its size says");
     }
     if (type == "preview" && value.size() >= 8) {
       uint32_t previewSize[2];
       std::memcpy(previewSize, value.data(), 8);
       if (8 + 4 * uint64_t(previewSize[0]) * previewSize[1] != value.size())
-        fail(attribute, "holds a " + std::to_string(previewSize[0]) + "x" + std::to_string(previewSize[1]) +
-                            " preview image in " + std::to_string(size) + " bytes");
+        fail("holds a " + std::to_string(previewSize[0]) + "x" + std::to_string(previewSize[1]) +
+             " preview image in " + std::to_string(size) + " bytes");
     }
-    at += value.size();
-    headerHasAttributes = true;
-  }
+  });
 }
 
 constexpr const char* kSceneHashAttribute = "hairvk:sceneHash";
@@ -474,6 +488,18 @@ void writePng(const std::string& path, const RgbImage& image, PngBitDepth depth,
   if (!encodePngRows(image.width, image.height, 8 * bytesPerSample, rows.data(), state))
     throw InputError(path + ": cannot write the PNG file: " + state.error);
   writeFileAtomically(path, state.bytes);
+}
+
+std::optional<ImageSize> exrImageSize(std::string_view headerBytes) {
+  std::optional<ImageSize> size;
+  walkExrAttributes(headerBytes, [&](int header, std::string_view attribute, std::string_view type, int32_t,
+                                     std::string_view value) {
+    if (header != 0 || attribute != "dataWindow" || type != "box2i" || value.size() != 16) return;
+    int32_t box[4];  // xMin, yMin, xMax, yMax
+    std::memcpy(box, value.data(), sizeof box);
+    size = ImageSize{int64_t(box[2]) - box[0] + 1, int64_t(box[3]) - box[1] + 1};
+  });
+  return size;
 }
 
 ExrFile readExr(const std::string& path, ExrChannels channels) {

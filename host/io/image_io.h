@@ -127,6 +127,17 @@ ExrFile readExr(const std::string& path, ExrChannels channels = ExrChannels::Col
 // named in messages.
 ExrFile parseExr(std::string_view bytes, const std::string& name, ExrChannels channels = ExrChannels::Colour);
 
+// The size an EXR file's header declares (its first part's data window),
+// from the header's bytes alone (the file's start; a header cut short shows
+// none): what the host memory plan counts before the image is read. None
+// when the bytes show no data window; any size when the window is
+// malformed (readExr refuses it).
+struct ImageSize {
+  int64_t width = 0;
+  int64_t height = 0;
+};
+std::optional<ImageSize> exrImageSize(std::string_view headerBytes);
+
 // What `hairvk info` shows of any single-part EXR (every channel, whatever
 // its type): its size, each channel's mean over its finite values and count
 // of non-finite ones, and every header attribute as text.

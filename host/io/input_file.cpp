@@ -4,8 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
 #include "errors.h"
 
@@ -48,6 +50,11 @@ std::string regularFileProblem(const std::string& path) {
 }
 
 std::string readInputFile(const std::string& path, const std::string& description, uint64_t maxBytes) {
+  return readInputFileStart(path, description, maxBytes, std::numeric_limits<uint64_t>::max());
+}
+
+std::string readInputFileStart(const std::string& path, const std::string& description, uint64_t maxBytes,
+                               uint64_t count) {
   auto fail = [&](const std::string& reason) -> void {
     throw InputError(path + ": cannot open " + description + ": " + reason);
   };
@@ -62,10 +69,11 @@ std::string readInputFile(const std::string& path, const std::string& descriptio
   const uint64_t size = uint64_t(status.st_size);
   if (size > maxBytes)
     fail(std::to_string(size) + " bytes, more than the " + std::to_string(maxBytes) + " such a file may hold");
-  std::string bytes(size, '\0');
+  const uint64_t wanted = std::min(size, count);
+  std::string bytes(wanted, '\0');
   size_t done = 0;
-  while (done < size) {
-    const ssize_t got = ::read(file.fd, bytes.data() + done, size - done);
+  while (done < wanted) {
+    const ssize_t got = ::read(file.fd, bytes.data() + done, wanted - done);
     if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     if (got < 0) fail(std::string("read error: ") + std::strerror(errno));
     if (got == 0) fail("the file shrank while it was read");

@@ -31,6 +31,11 @@ std::string regularFileProblem(const std::string& path);
 // more than maxBytes.
 std::string readInputFile(const std::string& path, const std::string& description, uint64_t maxBytes);
 
+// As readInputFile, every check included, but only the first `count` bytes
+// (all of a shorter file): a header, read before deciding to read the rest.
+std::string readInputFileStart(const std::string& path, const std::string& description, uint64_t maxBytes,
+                               uint64_t count);
+
 // The identity of an existing file (device and inode), for refusing an
 // output that is the same file as an input under another spelling.
 struct FileIdentity {

@@ -51,6 +51,10 @@ void checkOutput(const std::string& path, const std::vector<std::string>& inputs
   if (::access(dir.c_str(), W_OK | X_OK) != 0) throw InputError(path + ": the output directory is not writable");
   if (::stat(path.c_str(), &status) == 0 && S_ISDIR(status.st_mode))
     throw InputError(path + ": is a directory, expected an output file name");
+  // The rename would replace a FIFO or a device (as root, /dev/null) with
+  // the image.
+  if (::stat(path.c_str(), &status) == 0 && !S_ISREG(status.st_mode))
+    throw InputError(path + ": " + regularFileProblem(path) + ", expected an output file name (a new or regular file)");
   FileIdentity output;
   if (!fileIdentity(path, output)) return;
   for (const std::string& input : inputs) {

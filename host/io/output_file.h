@@ -18,7 +18,8 @@ std::string temporaryPathFor(const std::string& path);
 
 // What every command checks for each output before any work: the name fits
 // the file system's limit, its directory exists and is writable, it is not
-// a directory, and it is not the same file as any of `inputs` (by device
+// a directory, a FIFO or a device (an existing output must be a regular file,
+// which the rename replaces), and it is not the same file as any of `inputs` (by device
 // and inode, so another spelling, a hard link or a symlink of an input is
 // caught). Throws InputError naming the output and the problem.
 void checkOutput(const std::string& path, const std::vector<std::string>& inputs);

@@ -9,6 +9,9 @@
 #include <limits>
 
 #include "errors.h"
+#include "io/hdr_file.h"
+#include "io/image_io.h"
+#include "io/input_file.h"
 #include "render/film.h"
 
 namespace hairvk {
@@ -49,6 +52,20 @@ HostMemoryItem groomItem(const ObjectDesc& object) {
           bytesOf(double(hairBytes(strands, points, points - strands, object.curveMode)) + guidePoints * 12), points};
 }
 
+// Its points as the GPU's curves hold them (16 bytes each, 4 of them a
+// cubic segment).
+uint64_t hairUploadBytes(double points, CurveMode mode) {
+  return bytesOf(points * (mode == CurveMode::Linear ? 16.0 : 64.0));
+}
+
+HostMemoryItem withHairUpload(HostMemoryItem item, CurveMode mode) {
+  item.upload = UploadArray::HairPoints;
+  item.uploadBytes = hairUploadBytes(item.points, mode);
+  return item;
+}
+
+HostMemoryItem hairFileItem(const ObjectDesc& object);
+
 HostMemoryItem hairItem(const ObjectDesc& object) {
   if (object.file.empty() && object.generator == HairGenerator::Groom) return groomItem(object);
   if (object.file.empty()) {
@@ -58,6 +75,10 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
             std::to_string(p.strandCount) + " strands of " + std::to_string(p.pointsPerStrand) + " points",
             hairBytes(strands, points, points - strands, object.curveMode), points};
   }
+  return hairFileItem(object);
+}
+
+HostMemoryItem hairFileItem(const ObjectDesc& object) {
   const uint64_t size = fileBytes(object.file);
   // A .hair point takes 12 bytes of positions at least, and the loader
   // reads thickness, transparency and colour (20 bytes a point) beside it; a
@@ -74,27 +95,77 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
 // bytes; the text is held twice while parsed.
 HostMemoryItem meshItem(const std::string& field, const std::string& file) {
   const uint64_t size = fileBytes(file);
-  return {field, file + " (" + formatBytes(double(size)) + ")",
-          bytesOf(double(size) * (2 + 24.0 / 8 + 60.0 / 2))};
+  HostMemoryItem item{field, file + " (" + formatBytes(double(size)) + ")",
+                      bytesOf(double(size) * (2 + 24.0 / 8 + 60.0 / 2))};
+  item.upload = UploadArray::Triangles;
+  item.uploadBytes = bytesOf(double(size) / 2 * 48);
+  return item;
 }
+
+// The size an environment map's header declares; the largest map read when
+// its header is longer than kMapHeaderBytes. None when the file cannot be
+// read or shows no size (or one outside [1, kMaxExrSide]): the loader names
+// the problem before it allocates.
+std::optional<ImageSize> mapSize(const std::string& path) {
+  std::string start;
+  try {
+    start = readInputFileStart(path, "the map", kMaxExrFileBytes, kMapHeaderBytes);
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  const bool hdr = std::filesystem::path(path).extension() == ".hdr";
+  std::optional<ImageSize> size = hdr ? hdrImageSize(start) : exrImageSize(start);
+  if (!size && start.size() == kMapHeaderBytes) return ImageSize{kMaxExrSide, kMaxExrSide};
+  if (size && (size->width < 1 || size->height < 1 || size->width > kMaxExrSide || size->height > kMaxExrSide))
+    return std::nullopt;
+  return size;
+}
+
+HostMemoryItem environmentMapItem(const LightDesc& light) {
+  const std::optional<ImageSize> size = mapSize(light.mapFile);
+  const double width = size ? double(size->width) : 0, height = size ? double(size->height) : 0;
+  const double texels = width * height, columnCdf = (width + 1) * height;
+  const double read = double(fileBytes(light.mapFile)) + texels * kHostBytesPerMapTexelRead;
+  const double built = texels * kHostBytesPerMapTexelBuilt + (columnCdf - texels) * 12 + height * kHostBytesPerMapRow;
+  const std::string what = size ? std::to_string(size->width) + "x" + std::to_string(size->height) + " texels"
+                                : light.mapFile + " (" + formatBytes(double(fileBytes(light.mapFile))) + ")";
+  HostMemoryItem item{light.where + ".map", what, bytesOf(std::max(read, built))};
+  item.upload = UploadArray::Own;
+  item.uploadBytes = bytesOf(texels * 16);
+  return item;
+}
+
+uint64_t saturatingSum(uint64_t a, uint64_t b) { return b > ~0ull - a ? ~0ull : a + b; }
 
 }  // namespace
 
+uint64_t HostMemoryPlan::uploadStagingBytes() const {
+  uint64_t hair = 0, triangles = 0, largest = 0;
+  for (const HostMemoryItem& item : items) {
+    if (item.upload == UploadArray::HairPoints) hair = saturatingSum(hair, item.uploadBytes);
+    if (item.upload == UploadArray::Triangles) triangles = saturatingSum(triangles, item.uploadBytes);
+    if (item.upload == UploadArray::Own) largest = std::max(largest, item.uploadBytes);
+  }
+  return std::max({hair, triangles, largest});
+}
+
 uint64_t HostMemoryPlan::total() const {
-  uint64_t sum = 0;
-  for (const HostMemoryItem& item : items) sum = item.bytes > ~0ull - sum ? ~0ull : sum + item.bytes;
+  uint64_t sum = uploadStagingBytes();
+  for (const HostMemoryItem& item : items) sum = saturatingSum(sum, item.bytes);
   return sum;
 }
 
 HostMemoryPlan planHostMemory(const Scene& scene) {
   HostMemoryPlan plan;
   for (const ObjectDesc& object : scene.objects) {
-    if (object.type == ObjectType::Hair) plan.items.push_back(hairItem(object));
+    if (object.type == ObjectType::Hair) plan.items.push_back(withHairUpload(hairItem(object), object.curveMode));
     else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object.where + ".file", object.file));
     // A groom's scalp is read like a mesh object, and held while it grows.
     if (!object.scalpMeshFile.empty())
       plan.items.push_back(meshItem(object.where + ".generator.scalp.mesh", object.scalpMeshFile));
   }
+  for (const LightDesc& light : scene.lights)
+    if (light.type == LightType::Environment && !light.mapFile.empty()) plan.items.push_back(environmentMapItem(light));
   const CameraDesc& camera = scene.camera;
   const AovSet aovs = scene.film.aovs;
   plan.items.push_back({scene.path + ": camera.resolution",
@@ -138,7 +209,10 @@ HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& mode
   // copy of the object's points (16 bytes each) while it is made.
   const double bytes = added * double(kHostBytesPerHairPoint + kHostBytesPerHairSegment) +
                        (double(model.points.size()) + added) * 16;
-  return {object.where + ".split_segments", what, std::isfinite(bytes) ? bytesOf(bytes) : ~0ull, added};
+  HostMemoryItem item{object.where + ".split_segments", what, std::isfinite(bytes) ? bytesOf(bytes) : ~0ull, added};
+  item.upload = UploadArray::HairPoints;
+  item.uploadBytes = std::isfinite(added) ? hairUploadBytes(added, object.curveMode) : ~0ull;
+  return item;
 }
 
 }  // namespace hairvk

@@ -24,22 +24,51 @@ constexpr uint64_t kHostBytesPerHairSegment = 4 + 16 + 160;
 constexpr uint64_t kHostBytesPerCubicSegment = kHostBytesPerHairSegment + 64;  // 4 control points
 constexpr uint64_t kHostBytesPerStrand = 36;
 
+// An environment map's texel is read into an RgbImage (12 bytes), then
+// built into the sampling tables beside it (render/render_scene.cpp's
+// buildEnvironmentMap): the texels as vec4 (16), a column CDF entry in
+// double while summed and in float after (8 + 4, one more a row) and the
+// row weights and CDF (8 + 4 a row). Reading holds the file's bytes and the
+// RgbImage.
+constexpr uint64_t kHostBytesPerMapTexelRead = 12;
+constexpr uint64_t kHostBytesPerMapTexelBuilt = 12 + 16 + 8 + 4;
+constexpr uint64_t kHostBytesPerMapRow = 8 + 4 + 8 + 4;
+// The most of a map file read for its header: a larger header (attributes
+// before its data window over 1 MiB) is planned at the largest map read.
+constexpr uint64_t kMapHeaderBytes = uint64_t(1) << 20;
+
+// What an item uploads to the GPU: a device whose memory the host cannot
+// map copies each upload through a host staging buffer of its size, one at
+// a time. The hair of every object is one array (its points, 16 bytes each,
+// 64 a segment for cubic curves), the meshes' triangles another (48 bytes
+// each); a map's texels (16 bytes each) its own.
+enum class UploadArray { None, HairPoints, Triangles, Own };
+
 struct HostMemoryItem {
   std::string field;  // "FILE: objects[0].generator", what the message names
   std::string what;   // "10000000 strands of 400 points"
   uint64_t bytes = 0;
   double points = 0;  // hair points it adds (the curves index them in 32 bits)
+  UploadArray upload = UploadArray::None;
+  uint64_t uploadBytes = 0;  // its part of that array
 };
 
 struct HostMemoryPlan {
   std::vector<HostMemoryItem> items;
+  // The largest upload's staging buffer: the hair's points, the triangles or
+  // a map's texels, whichever is largest.
+  uint64_t uploadStagingBytes() const;
+  // The items and the staging.
   uint64_t total() const;
 };
 
 // The plan of every object's geometry: generators from their strand and
 // point counts, .hair, pbrt and OBJ files (meshes and grooms' scalps) from
-// their sizes (the most a file of that size can hold); and of the film at
-// the camera's resolution with the film's AOVs (filmHostBytes).
+// their sizes (the most a file of that size can hold); every environment
+// map from the size its header declares (read first, kMapHeaderBytes at
+// most); the film at the camera's resolution with the film's AOVs
+// (filmHostBytes); and the GPU's upload staging (counted for every render,
+// an upper bound for the CPU renderer and devices with mappable memory).
 HostMemoryPlan planHostMemory(const Scene& scene);
 
 // Throws InputError naming the largest item's field when the plan's total

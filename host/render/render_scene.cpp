@@ -227,6 +227,9 @@ EnvironmentMap buildEnvironmentMap(const RgbImage& image) {
   if (!(total > 0)) return map;
   map.width = w;
   map.height = h;
+  // Reserved: growing by doubling would hold 1.5 times the texels at once,
+  // past what the host memory plan counts (kHostBytesPerMapTexelBuilt).
+  map.texels.reserve(image.pixels.size());
   for (const glm::vec3& texel : image.pixels) map.texels.emplace_back(glm::max(texel, glm::vec3(0)), 0.0f);
   // Each texel spans (pi / h) (2 pi / w) in (theta, phi); the weights carry sin theta.
   map.integratedLuminance = total * 2 * M_PI * M_PI / (double(w) * h);
@@ -366,9 +369,13 @@ RenderShading buildRenderShading(const Scene& scene, const RenderGeometry& geome
       r.radiance = glm::vec3(light.radiance);
       r.mapRotation = environmentMapRotationRecord(light.mapRotation);
       if (!light.mapFile.empty()) {
-        out.environment = previous && previous->environmentFile == light.mapFile
-                              ? previous->environment
-                              : buildEnvironmentMap(loadEnvironmentImage(light));
+        // Not a conditional expression: its result, a copy of whichever
+        // branch, held the new map's texels twice (found by the host memory
+        // plan's measured-peak test).
+        if (previous && previous->environmentFile == light.mapFile)
+          out.environment = previous->environment;
+        else
+          out.environment = buildEnvironmentMap(loadEnvironmentImage(light));
         out.environmentFile = light.mapFile;
       }
     } else {
