@@ -703,6 +703,64 @@ const HostileInput kHostileInputs[] = {
        return renderArgs(d, {"-o", (d / "taken.exr").string()});
      },
      "taken.exr: is a directory, expected an output file name"},
+    // A pbrt file's Include was read with an ifstream, past every check:
+    // a FIFO there hung, /dev/zero never ended.
+    {"pbrt_include_fifo",
+     [](const fs::path& d) {
+       fifo(d / "pipe.pbrt");
+       test::writeFile(d / "model.pbrt", "Include \"pipe.pbrt\"\n");
+       return renderWithHairFile(d, "model.pbrt");
+     },
+     "pipe.pbrt: cannot open the pbrt file: not a regular file (a FIFO)"},
+    {"pbrt_import_dev_zero",
+     [](const fs::path& d) {
+       test::writeFile(d / "model.pbrt", "Import \"/dev/zero\"\n");
+       return renderWithHairFile(d, "model.pbrt");
+     },
+     "model.pbrt:1: Import: /dev/zero: cannot open the pbrt file: not a regular file (a character device)"},
+    // std::filesystem::is_directory threw on a name too long (exit 4).
+    {"bench_render_scenes_name_too_long",
+     [](const fs::path& d) { return std::vector<std::string>{"bench", "render", "--scenes", tooLongName(d, "")}; },
+     "' does not exist (File name too long); run from the repository root or pass --scenes DIR or --scene PATH"},
+    {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
+     [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
+     "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},
+    {"merge_output_is_a_fifo",
+     [](const fs::path& d) {
+       std::vector<std::string> args = mergeArgs(d, {render(d, "a.exr", 1), render(d, "b.exr", 2)});
+       args.back() = fifo(d / "pipe.exr");
+       return args;
+     },
+     "pipe.exr: not a regular file (a FIFO), expected an output file name"},
+    // preview --save wrote OUT.exr and OUT.png over the scene's own files
+    // (checked before the window opens, so no display is needed).
+    {"preview_save_onto_the_scene",
+     [](const fs::path& d) {
+       writeScene(d / "scene.exr", goodScene());
+       return std::vector<std::string>{"preview", (d / "scene.exr").string(), "--frames", "1", "--save",
+                                       (d / "scene.exr").string()};
+     },
+     "scene.exr: the output is the same file as the input "},
+    {"preview_save_variance_onto_the_environment_map",
+     [](const fs::path& d) {
+       writeImage((d / "sky.variance.exr").string(), skyWithTexel(glm::vec3(1)), {});
+       const std::vector<std::string> args = renderWithMap(d, "sky.variance.exr");
+       return std::vector<std::string>{"preview", args[1], "--frames", "1", "--save", (d / "sky.exr").string(),
+                                       "--save-variance"};
+     },
+     "sky.variance.exr: the output is the same file as the input "},
+    {"preview_save_directory_missing",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"preview", scene(d / "scene.json"), "--frames", "1", "--save",
+                                       (d / "missing" / "p.exr").string()};
+     },
+     "missing/p.exr: the output directory does not exist"},
+    {"preview_save_name_too_long",  // std::filesystem::is_directory threw on it (exit 4)
+     [](const fs::path& d) {
+       return std::vector<std::string>{"preview", scene(d / "scene.json"), "--frames", "1", "--save",
+                                       (d / std::string(300, 'n')).string() + "/p.exr"};
+     },
+     "the output directory does not exist"},
 };
 
 // A listing of every file under `dir` with its contents (a FIFO's are not

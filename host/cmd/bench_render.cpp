@@ -15,6 +15,7 @@
 
 #include "cmd/commands.h"
 #include "errors.h"
+#include "io/input_file.h"
 #include "render/cpu_renderer.h"
 #include "render/cycles_peer.h"
 #include "render/gpu_renderer.h"
@@ -47,12 +48,15 @@ struct BenchRow {
 std::vector<fs::path> benchScenes(const BenchRenderArgs& args) {
   if (args.scene) return {*args.scene};
   const fs::path dir = args.scenes;
-  if (!fs::is_directory(dir))
-    throw InputError("bench render: scenes directory '" + dir.string() +
-                     "' does not exist; run from the repository root or pass --scenes DIR or --scene PATH");
+  std::error_code error;
+  if (!fs::is_directory(dir, error))
+    throw InputError("bench render: scenes directory '" + dir.string() + "' does not exist" +
+                     (error ? " (" + error.message() + ")" : std::string()) +
+                     "; run from the repository root or pass --scenes DIR or --scene PATH");
   std::vector<fs::path> scenes;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir))
-    if (entry.is_regular_file() && entry.path().extension() == ".json") scenes.push_back(entry.path());
+  for (fs::directory_iterator it(dir, error), end; !error && it != end; it.increment(error))
+    if (it->is_regular_file(error) && it->path().extension() == ".json") scenes.push_back(it->path());
+  if (error) throw InputError("bench render: scenes directory '" + dir.string() + "': " + error.message());
   if (scenes.empty()) throw InputError("bench render: no .json scene in '" + dir.string() + "'");
   std::sort(scenes.begin(), scenes.end());
   return scenes;
@@ -164,7 +168,7 @@ RgbImage timeToErrorReference(const Scene& scene, const std::string& name, uint3
   const std::string cached = cacheDir.empty() ? "" : cacheDir + "/" + name + "_" + std::to_string(scene.camera.width) +
                                                         "x" + std::to_string(scene.camera.height) + "_" +
                                                         std::to_string(referenceSpp) + "spp.exr";
-  if (!cached.empty() && fs::exists(cached)) {
+  if (!cached.empty() && regularFileProblem(cached) != "no such file") {
     ExrFile file = readExr(cached);
     const std::string filter = pixelFilterDescription(scene.camera.sampling);
     if (file.metadata.pixelFilter != filter)
@@ -237,8 +241,9 @@ std::optional<std::string> cyclesBlender(const BenchRenderArgs& args) {
     if (!blender) std::fprintf(stderr, "bench render: blender is not on PATH: no Cycles rows (apt-get install blender)\n");
     return blender;
   }
-  if (!fs::is_regular_file(choice))
-    throw InputError("bench render: --cycles = '" + choice + "' is neither auto, off nor a Blender executable");
+  if (!regularFileProblem(choice).empty())
+    throw InputError("bench render: --cycles = '" + choice + "' is neither auto, off nor a Blender executable (" +
+                     regularFileProblem(choice) + ")");
   return choice;
 }
 
@@ -251,7 +256,7 @@ int runTimeToError(const BenchRenderArgs& args, const std::vector<fs::path>& sce
   if (!cacheDir.empty()) {
     std::error_code error;
     fs::create_directories(cacheDir, error);
-    if (!fs::is_directory(cacheDir))
+    if (!fs::is_directory(cacheDir, error))
       throw InputError("bench render: --reference-dir: " + cacheDir + " is not a directory that can be made" +
                        (error ? " (" + error.message() + ")" : ""));
   }

@@ -17,6 +17,7 @@ namespace hairvk {
 constexpr uint64_t kMaxSceneFileBytes = uint64_t(64) << 20;
 constexpr uint64_t kMaxCsvFileBytes = uint64_t(1) << 30;
 constexpr uint64_t kMaxObjFileBytes = uint64_t(2) << 30;
+constexpr uint64_t kMaxPbrtFileBytes = uint64_t(2) << 30;
 constexpr uint64_t kMaxHairFileBytes = uint64_t(4) << 30;
 constexpr uint64_t kMaxExrFileBytes = uint64_t(4) << 30;
 

@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -12,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "errors.h"
+#include "io/input_file.h"
 
 namespace hairvk {
 
@@ -390,13 +390,10 @@ class FileParser {
   int depth_;
 };
 
+// The file and every file it includes or imports (which no scene check has
+// seen: a FIFO or /dev/zero there blocked or never ended).
 std::string readWholeFile(const std::string& path) {
-  if (fs::is_directory(path)) throw InputError(path + ": is a directory, expected a pbrt file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the pbrt file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return readInputFile(path, "the pbrt file", kMaxPbrtFileBytes);
 }
 
 }  // namespace

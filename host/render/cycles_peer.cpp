@@ -129,8 +129,8 @@ std::optional<CyclesLogTimes> cyclesLogTimes(const std::string& log) {
 
 CyclesRenders renderInCycles(const Scene& scene, uint32_t spp, const std::vector<uint32_t>& seeds,
                              const std::string& blender, const std::string& script) {
-  if (!fs::is_regular_file(script))
-    throw InputError("bench render: Cycles: " + script + " not found; run from the repository root");
+  if (const std::string problem = regularFileProblem(script); !problem.empty())
+    throw InputError("bench render: Cycles: " + script + ": " + problem + "; run from the repository root");
   const WorkDirectory work;
   const std::string& workDir = work.path;
   const std::string scenePath = sceneForCycles(scene, workDir);
