@@ -722,6 +722,10 @@ const HostileInput kHostileInputs[] = {
     {"bench_render_scenes_name_too_long",
      [](const fs::path& d) { return std::vector<std::string>{"bench", "render", "--scenes", tooLongName(d, "")}; },
      "' does not exist (File name too long); run from the repository root or pass --scenes DIR or --scene PATH"},
+    // 10^8 queries, --count's largest, allocated until out of memory (std::bad_alloc, exit 4).
+    {"bench_bsdf_count_over_the_memory_limit",
+     [](const fs::path&) { return std::vector<std::string>{"bench", "bsdf", "--count", "100000000"}; },
+     "bench bsdf: --count 100000000 plans "},
     {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
      [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
      "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},

@@ -6,6 +6,8 @@
 
 #include "shading/bsdf_probe.h"
 #include "cmd/commands.h"
+#include "errors.h"
+#include "io/scene.h"
 #include "vk/context.h"
 
 namespace hairvk {
@@ -26,6 +28,13 @@ void printRow(const char* where, const char* precision, const char* mode, size_t
 int runCommand(const BenchBsdfArgs& args) {
   const size_t count = args.count;
   const uint32_t seed = args.seed;
+  // The largest --count, 10^8, holds 23.8 GiB of queries and results.
+  const uint64_t planned = count * kBsdfProbeHostBytesPerQuery;
+  if (planned > kDefaultHostMemoryLimit)
+    throw InputError("bench bsdf: --count " + std::to_string(count) + " plans " + vk::formatBytes(planned) +
+                     " of host memory (queries and results), more than the limit of " +
+                     vk::formatBytes(kDefaultHostMemoryLimit) + "; at most " +
+                     std::to_string(kDefaultHostMemoryLimit / kBsdfProbeHostBytesPerQuery) + " queries");
   std::vector<BsdfQuery> queries = randomBsdfQueries(count, seed);
 
   std::printf("hair BSDF throughput, %zu random queries over the valid range (seed %u)\n\n", count, seed);

@@ -45,6 +45,10 @@ enum class ProbeMode { Evaluate, Sample };
 
 std::vector<BsdfResult> probeBsdfCpu(std::span<const BsdfQuery> queries, ProbeMode mode, Precision precision);
 
+// Host bytes a probe holds per query: the query and its result (the GPU's
+// records go in batches of at most one storage buffer).
+constexpr uint64_t kBsdfProbeHostBytesPerQuery = sizeof(BsdfQuery) + sizeof(BsdfResult);
+
 struct GpuProbeTiming {
   double kernelMs = 0;  // from timestamp queries
 };
