@@ -726,6 +726,22 @@ const HostileInput kHostileInputs[] = {
     {"bench_bsdf_count_over_the_memory_limit",
      [](const fs::path&) { return std::vector<std::string>{"bench", "bsdf", "--count", "100000000"}; },
      "bench bsdf: --count 100000000 plans "},
+    // A CSV of millions of short rows: each held as read, as written and as
+    // a query and result, planned from the file's lines before any is parsed.
+    {"bsdf_in_rows_over_the_memory_limit",
+     [](const fs::path& d) {
+       std::string csv = kQueryHeader;
+       for (int i = 0; i < 6000000; ++i) csv += "0\n";
+       test::writeFile(d / "q.csv", csv);
+       return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string()};
+     },
+     "q.csv: 6000000 lines of rows plan "},
+    // bench trace generated 10^7 strands of 10^4 segments unplanned (std::bad_alloc or the machine's memory).
+    {"bench_trace_generator_over_the_memory_limit",
+     [](const fs::path&) {
+       return std::vector<std::string>{"bench", "trace", "furball", "--strands", "10000000", "--segments", "300"};
+     },
+     "bench trace: furball.generator: 10000000 strands of 301 points plan "},
     {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
      [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
      "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},

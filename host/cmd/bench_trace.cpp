@@ -18,6 +18,7 @@
 
 #include "cmd/commands.h"
 #include "errors.h"
+#include "render/host_memory_plan.h"
 #include "geometry/cubic_curves.h"
 #include "geometry/generators.h"
 #include "geometry/gpu_lbvh.h"
@@ -408,6 +409,20 @@ int runCommand(const BenchTraceArgs& args) {
 
   std::vector<BenchModel> models;
   const std::string modelName = args.model.value_or("");
+  // Before the model is generated or read, as a scene's hair is (cubic
+  // curves, the larger, when --curve may build them).
+  if (args.model) {
+    ObjectDesc object;
+    object.where = "bench trace: " + modelName;
+    object.curveMode = curve == "linear" ? CurveMode::Linear : CurveMode::BSpline;
+    if (kGenerators.count(modelName)) {
+      object.generatorParams.strandCount = args.strands;
+      object.generatorParams.pointsPerStrand = args.segments + 1;
+    } else {
+      object.file = modelName;
+    }
+    checkHostMemoryPlan({{hairObjectItem(object)}}, kDefaultHostMemoryLimit, "fewer --strands or --segments");
+  }
   if (!args.model) {
     models.push_back(generatedModel("furball", 20000, 7));
     models.push_back(generatedModel("furball", 62500, 16));  // 1,000,000 segments

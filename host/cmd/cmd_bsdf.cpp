@@ -6,6 +6,7 @@
 #include "shading/bsdf_probe.h"
 #include "cmd/commands.h"
 #include "io/csv.h"
+#include "io/scene.h"
 #include "errors.h"
 #include "io/output_file.h"
 #include "shading/hair_params.h"
@@ -97,7 +98,19 @@ int runCommand(const BsdfArgs& args) {
   const std::string& inPath = args.input;
   const std::string& outPath = args.output;
   checkOutput(outPath, {inPath});
-  CsvTable table = readCsv(inPath);
+  // Each row is held as read and as written (its numbers and their text),
+  // with its query and result, before any is parsed: a 1 GiB file of the
+  // shortest rows would hold tens of GB.
+  CsvTable table = readCsv(inPath, [&](uint64_t rows, size_t columns) {
+    const uint64_t outColumns = columns + 4;
+    const uint64_t perRow = kBsdfProbeHostBytesPerQuery + 3 * sizeof(std::vector<double>) + 8 * (columns + outColumns) +
+                            2 * 16 + 2 * kCsvNumberBytes * outColumns;
+    if (rows > kDefaultHostMemoryLimit / perRow)
+      throw InputError(inPath + ": " + std::to_string(rows) + " lines of rows plan " + vk::formatBytes(rows * perRow) +
+                       " of host memory (" + std::to_string(perRow) + " bytes a row), more than the limit of " +
+                       vk::formatBytes(kDefaultHostMemoryLimit) + "; at most " +
+                       std::to_string(kDefaultHostMemoryLimit / perRow) + " rows");
+  });
   std::vector<BsdfQuery> queries = queriesFromTable(table, inPath);
 
   std::vector<BsdfResult> results;

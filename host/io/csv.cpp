@@ -1,5 +1,6 @@
 #include "io/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -37,8 +38,11 @@ std::vector<std::string> splitFields(const std::string& line) {
 
 }  // namespace
 
-CsvTable readCsv(const std::string& path) {
-  std::istringstream in(readInputFile(path, "the CSV file", kMaxCsvFileBytes));
+CsvTable readCsv(const std::string& path, const CsvRowPlan& planRows) {
+  std::string bytes = readInputFile(path, "the CSV file", kMaxCsvFileBytes);
+  const uint64_t lines =
+      uint64_t(std::count(bytes.begin(), bytes.end(), '\n')) + (bytes.empty() || bytes.back() == '\n' ? 0 : 1);
+  std::istringstream in(std::move(bytes));
   CsvTable table;
   std::string line;
   size_t lineNumber = 0;
@@ -53,6 +57,7 @@ CsvTable readCsv(const std::string& path) {
           throw InputError(path + ":" + std::to_string(lineNumber) + ": column '" + name + "' appears twice");
         table.columns.push_back(name);
       }
+      if (planRows) planRows(lines - lineNumber, table.columns.size());
       continue;
     }
     if (fields.size() != table.columns.size())

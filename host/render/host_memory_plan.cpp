@@ -155,10 +155,12 @@ uint64_t HostMemoryPlan::total() const {
   return sum;
 }
 
+HostMemoryItem hairObjectItem(const ObjectDesc& object) { return withHairUpload(hairItem(object), object.curveMode); }
+
 HostMemoryPlan planHostMemory(const Scene& scene) {
   HostMemoryPlan plan;
   for (const ObjectDesc& object : scene.objects) {
-    if (object.type == ObjectType::Hair) plan.items.push_back(withHairUpload(hairItem(object), object.curveMode));
+    if (object.type == ObjectType::Hair) plan.items.push_back(hairObjectItem(object));
     else if (object.type == ObjectType::Mesh) plan.items.push_back(meshItem(object.where + ".file", object.file));
     // A groom's scalp is read like a mesh object, and held while it grows.
     if (!object.scalpMeshFile.empty())
@@ -175,7 +177,7 @@ HostMemoryPlan planHostMemory(const Scene& scene) {
   return plan;
 }
 
-void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit) {
+void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit, const std::string& remedy) {
   const uint64_t total = plan.total();
   if (total > limit && !plan.items.empty()) {
     const HostMemoryItem& largest = *std::max_element(plan.items.begin(), plan.items.end(),
@@ -184,8 +186,7 @@ void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit) {
                      (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
                      " of host memory; the scene would need " +
                      (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
-                     ", more than the limit of " + formatBytes(double(limit)) +
-                     " (hairvk render --max-host-memory GIB raises it)");
+                     ", more than the limit of " + formatBytes(double(limit)) + " (" + remedy + ")");
   }
   double points = 0;
   for (const HostMemoryItem& item : plan.items) {

@@ -71,10 +71,17 @@ struct HostMemoryPlan {
 // an upper bound for the CPU renderer and devices with mappable memory).
 HostMemoryPlan planHostMemory(const Scene& scene);
 
+// The item of one hair object (a generator or a file), its upload included:
+// what planHostMemory counts for it, for a caller that loads hair without a
+// scene (bench trace).
+HostMemoryItem hairObjectItem(const ObjectDesc& object);
+
 // Throws InputError naming the largest item's field when the plan's total
 // exceeds `limit` bytes, or the one that takes the hair past 2^32 - 1
-// points, which the curves cannot index whatever the limit.
-void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit);
+// points, which the curves cannot index whatever the limit. `remedy` ends
+// the message.
+void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit,
+                         const std::string& remedy = "hairvk render --max-host-memory GIB raises it");
 
 // The item for splitting `model` (an object's hair, as loaded) at
 // maxLengthInRadii: the pieces it adds, counted before any is made.
