@@ -742,6 +742,19 @@ const HostileInput kHostileInputs[] = {
        return std::vector<std::string>{"bench", "trace", "furball", "--strands", "10000000", "--segments", "300"};
      },
      "bench trace: furball.generator: 10000000 strands of 301 points plan "},
+    // A render whose header's data window says 16384 x 16384 (the file 4x4):
+    // merge held a film and a part of that size (some 20 GB) before the read failed.
+    {"merge_input_header_of_16384_squared",
+     [](const fs::path& d) {
+       std::string bytes = test::readFile(render(d, "b.exr", 2));
+       const std::string attribute("dataWindow\0box2i\0\x10\0\0\0", 21);
+       const int32_t window[4] = {0, 0, 16383, 16383};
+       bytes.replace(bytes.find(attribute) + attribute.size(), sizeof window, reinterpret_cast<const char*>(window),
+                     sizeof window);
+       test::writeFile(d / "b.exr", bytes);
+       return mergeArgs(d, {render(d, "a.exr", 1), (d / "b.exr").string()});
+     },
+     "b.exr: merging an image of the size its header declares plans "},
     {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
      [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
      "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},

@@ -1,7 +1,10 @@
 // hairvk merge: renders of one scene with different seeds averaged by spp
 // (render/render_merge.h checks each), read one at a time. The output may
 // be none of the inputs, and no input may be given twice.
+#include <sys/stat.h>
+
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,9 +13,35 @@
 #include "io/input_file.h"
 #include "io/output_file.h"
 #include "io/image_io.h"
+#include "render/film.h"
 #include "render/render_merge.h"
+#include "vk/context.h"
 
 namespace hairvk {
+
+namespace {
+
+// Host memory a merge of `path`'s size holds, planned from its header
+// before it is read (a 16384 x 16384 render is some 20 GB): the running
+// film and a part, the result and its encoding, each with every AOV when
+// the file has channels besides R, G and B (an upper bound), and the
+// file's bytes. 0 when the header shows no size (the reader then names the
+// problem).
+uint64_t mergePlannedBytes(const std::string& path) {
+  const std::string start = readInputFileStart(path, "the EXR file", kMaxExrFileBytes, uint64_t(1) << 20);
+  const std::optional<ImageSize> size = exrImageSize(start);
+  if (!size || size->width < 1 || size->height < 1 || size->width > kMaxExrSide || size->height > kMaxExrSide) return 0;
+  AovSet every;
+  if (size->channels > 3)
+    for (Aov aov : kAllAovs) every.add(aov);
+  const uint64_t pixels = uint64_t(size->width) * uint64_t(size->height);
+  const uint64_t image = pixels * (sizeof(glm::vec3) + aovChannelNames(every).size() * sizeof(float));
+  struct stat status {};
+  const uint64_t fileBytes = ::stat(path.c_str(), &status) == 0 ? uint64_t(status.st_size) : 0;
+  return filmHostBytes(pixels, every) + 3 * image + fileBytes;
+}
+
+}  // namespace
 
 int runCommand(const MergeArgs& args) {
   const std::vector<std::string>& inputs = args.inputs;
@@ -31,7 +60,12 @@ int runCommand(const MergeArgs& args) {
   }
 
   RenderMerge merge;
-  for (const std::string& path : inputs) merge.add(readExr(path, ExrChannels::ColourAndAovs), path);
+  for (const std::string& path : inputs) {
+    if (const uint64_t planned = mergePlannedBytes(path); planned > kDefaultHostMemoryLimit)
+      throw InputError(path + ": merging an image of the size its header declares plans " + vk::formatBytes(planned) +
+                       " of host memory, more than the limit of " + vk::formatBytes(kDefaultHostMemoryLimit));
+    merge.add(readExr(path, ExrChannels::ColourAndAovs), path);
+  }
   ExrFile merged = merge.result();
   // The first input's camera (the scene hash makes it every input's) and
   // merge's own command line.

@@ -129,7 +129,7 @@ std::optional<ImageSize> hdrImageSize(std::string_view headerBytes) {
   HdrReader in(headerBytes, name);
   try {
     const HdrHeader header = readHdrHeader(in);
-    return ImageSize{header.width, header.height};
+    return ImageSize{header.width, header.height, 3};
   } catch (const InputError&) {
     return std::nullopt;
   }

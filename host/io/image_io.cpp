@@ -492,13 +492,24 @@ void writePng(const std::string& path, const RgbImage& image, PngBitDepth depth,
 
 std::optional<ImageSize> exrImageSize(std::string_view headerBytes) {
   std::optional<ImageSize> size;
+  uint32_t channels = 0;
   walkExrAttributes(headerBytes, [&](int header, std::string_view attribute, std::string_view type, int32_t,
                                      std::string_view value) {
-    if (header != 0 || attribute != "dataWindow" || type != "box2i" || value.size() != 16) return;
+    if (header != 0) return;
+    if (attribute == "channels" && type == "chlist") {
+      // Channels "name\0" and 16 bytes each, then an empty name.
+      for (size_t at = 0; at < value.size() && value[at] != '\0'; ++channels) {
+        const size_t nameEnd = value.find('\0', at);
+        if (nameEnd == std::string_view::npos) break;
+        at = nameEnd + 1 + 16;
+      }
+    }
+    if (attribute != "dataWindow" || type != "box2i" || value.size() != 16) return;
     int32_t box[4];  // xMin, yMin, xMax, yMax
     std::memcpy(box, value.data(), sizeof box);
     size = ImageSize{int64_t(box[2]) - box[0] + 1, int64_t(box[3]) - box[1] + 1};
   });
+  if (size) size->channels = channels;
   return size;
 }
 

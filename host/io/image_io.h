@@ -135,6 +135,7 @@ ExrFile parseExr(std::string_view bytes, const std::string& name, ExrChannels ch
 struct ImageSize {
   int64_t width = 0;
   int64_t height = 0;
+  uint32_t channels = 0;  // in the header's channel list (EXR; 3 for .hdr)
 };
 std::optional<ImageSize> exrImageSize(std::string_view headerBytes);
 
