@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -398,15 +399,20 @@ void expectSameHit(const f32::CurveHit& got, const f32::CurveHit& expected, int&
   }
 }
 
-// The SAH tree of bench trace --tree sah over a model's curves passes
-// checkBvh, and the traversal through it hits what it hits through the
-// LBVH: `rayCount` rays of testRays, and from each hit one continuing ray
-// in a random direction, leaving the hit segment (a bounce).
-void expectSahTreeHitsAsLbvh(const HairModel& model, CurveMode mode, int rayCount, unsigned seed) {
+// Another tree (bench trace --tree sah or split) over a model's curves
+// passes checkBvh, and the traversal through it hits what it hits through
+// the LBVH: `rayCount` rays of testRays, and from each hit one continuing
+// ray in a random direction, leaving the hit segment (a bounce); and any
+// hit (a shadow ray) over [0, a uniform fraction of the closest hit's t or
+// of the model's size] agrees.
+template <class BuildTree>
+void expectTreeHitsAsLbvh(const HairModel& model, CurveMode mode, int rayCount, unsigned seed, BuildTree build) {
   const auto lbvh = makeScene(model, mode);
-  const Scene sah{lbvh->curves, buildSahBvh(lbvh->curvesOnly())};
+  const Scene sah{lbvh->curves, build(lbvh->curvesOnly())};
   ASSERT_EQ(checkBvh(sah.bvh, sah.curvesOnly()).error, "");
   const BvhView lbvhView = lbvh->view(), sahView = sah.view();
+  const Bounds bounds = modelBounds(*lbvh);
+  std::uniform_real_distribution<float> fraction(0.0f, 1.5f);
   std::mt19937 rng(seed);
   int hits = 0, ties = 0;
   for (const f32::CurveRay& ray : testRays(*lbvh, rayCount, seed)) {
@@ -414,6 +420,10 @@ void expectSahTreeHitsAsLbvh(const HairModel& model, CurveMode mode, int rayCoun
     ASSERT_NO_FATAL_FAILURE(expectSameHit(f32::bvhClosestHit(sahView, ray, 0.0f, 3e38f, f32::CURVE_NO_SEGMENT),
                                           expected, ties))
         << "ray from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
+    const float shadowEnd = fraction(rng) * (expected.hit ? expected.t : glm::length(bounds.hi - bounds.lo));
+    ASSERT_EQ(f32::bvhAnyHit(sahView, ray, 0.0f, shadowEnd, f32::CURVE_NO_SEGMENT),
+              f32::bvhAnyHit(lbvhView, ray, 0.0f, shadowEnd, f32::CURVE_NO_SEGMENT))
+        << "shadow ray to " << shadowEnd << " from " << ray.origin.x << "," << ray.origin.y << "," << ray.origin.z;
     if (!expected.hit) continue;
     ++hits;
     f32::CurveRay onward;
@@ -441,7 +451,7 @@ TEST(SahBvh, ValidAndHitsWhatTheLbvhHits) {
     for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
       if (&model == &models[3] && mode != CurveMode::Linear) continue;
       SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << curveModeName(mode));
-      expectSahTreeHitsAsLbvh(model, mode, 4000, seed++);
+      expectTreeHitsAsLbvh(model, mode, 4000, seed++, [](const BvhView& curves) { return buildSahBvh(curves); });
     }
   }
 }
@@ -477,6 +487,97 @@ TEST(SahBvh, CostOfTwoLeaves) {
   const double leaves = 2 * halfArea({1.2f, 0.2f, 0.2f}) / halfArea({3.2f, 2.2f, 1.2f});
   EXPECT_EQ(cost.nodes, 1.0);
   EXPECT_NEAR(cost.leaves, leaves, 0.1 * leaves);
+}
+
+// ------------------------------------------------- split references
+
+// Leaf slots over segments: the references per segment of a tree.
+double referencesPerSegment(const Bvh& bvh, uint32_t segments) {
+  uint64_t leaves = 0;
+  for (const BvhNodeRecord& node : bvh.nodes)
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH; ++slot)
+      leaves += node.child[slot] != f32::BVH_NO_CHILD && (node.child[slot] & f32::BVH_LEAF_BIT);
+  return double(leaves) / segments;
+}
+
+// Long thin strands in random directions (segments of length 0.25 to 0.5,
+// radius 0.002): what splitting is for. 300 strands of 3 segments, seed 71.
+HairModel longThinStrands() {
+  std::mt19937 rng(71);
+  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
+  HairModel model;
+  for (uint32_t strand = 0; strand < 300; ++strand) {
+    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+    glm::vec3 p(unit01(rng), unit01(rng), unit01(rng));
+    for (uint32_t point = 0; point < 4; ++point) {
+      model.points.push_back(p);
+      model.radii.push_back(0.002f);
+      p += (0.25f + 0.25f * unit01(rng)) * randomDirection(rng);
+    }
+  }
+  return model;
+}
+
+// The LBVH over split references (bench trace --tree split, up to 4 leaves a
+// segment) passes checkBvh and hits what the unsplit LBVH hits: closest
+// hits, bounces leaving the hit segment (all its leaves skipped or, for
+// cubic curves, its exit walked) and shadow rays, so a segment met again
+// from its other leaves changes nothing. On long thin strands most segments
+// split (over 1.5 references a segment); on the fur ball (segments of 7-15
+// radii) none do, and its tree is the unsplit one. 4,000 rays each, seeds
+// 81-84.
+TEST(SplitBvh, ValidAndHitsWhatTheLbvhHits) {
+  const auto split = [](const BvhView& curves) { return buildLbvh(curves, 4); };
+  unsigned seed = 81;
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << curveModeName(mode));
+    const HairCurves curves = makeHairCurves(longThinStrands(), mode);
+    EXPECT_GT(referencesPerSegment(split(curveView(curves)), uint32_t(curves.segmentCount())), 1.5);
+    expectTreeHitsAsLbvh(longThinStrands(), mode, 4000, seed++, split);
+  }
+  const HairModel straight = generateStraightHair(test::testModelParams(100, 17));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << ", straight, " << curveModeName(mode));
+    expectTreeHitsAsLbvh(straight, mode, 4000, seed++, split);
+  }
+  const HairModel furBall = generateFurBall(test::testModelParams(200, 9));
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    const HairCurves curves = makeHairCurves(furBall, mode);
+    const Bvh unsplit = buildLbvh(curveView(curves));
+    const Bvh splitTree = split(curveView(curves));
+    ASSERT_EQ(splitTree.nodes.size(), unsplit.nodes.size()) << curveModeName(mode);
+    EXPECT_EQ(std::memcmp(splitTree.nodes.data(), unsplit.nodes.data(), unsplit.nodes.size() * sizeof(BvhNodeRecord)), 0)
+        << curveModeName(mode);
+  }
+}
+
+// checkBvh fails a split tree that lost one of a segment's leaves (renamed
+// to another segment), and one where a leaf's box no longer holds its piece
+// (flattened in x, where every piece has extent).
+TEST(SplitBvh, CheckFailsMissingPieces) {
+  const HairCurves curves = makeHairCurves(longThinStrands(), CurveMode::Linear);
+  const BvhView curvesOnly = curveView(curves);
+  const Bvh good = buildLbvh(curvesOnly, 4);
+  ASSERT_EQ(checkBvh(good, curvesOnly).error, "");
+  Bvh renamed = good, shrunk = good;
+  bool changed = false;
+  for (BvhNodeRecord& node : renamed.nodes) {
+    if (!changed && (node.child[0] & f32::BVH_LEAF_BIT) && node.child[0] != f32::BVH_NO_CHILD) {
+      node.child[0] = f32::BVH_LEAF_BIT | ((node.child[0] & ~f32::BVH_LEAF_BIT) + 1) % curvesOnly.segmentCount;
+      changed = true;
+    }
+  }
+  ASSERT_TRUE(changed);
+  EXPECT_NE(checkBvh(renamed, curvesOnly).error, "");
+  changed = false;
+  for (BvhNodeRecord& node : shrunk.nodes) {
+    if (!changed && (node.child[0] & f32::BVH_LEAF_BIT) && node.child[0] != f32::BVH_NO_CHILD) {
+      node.quantHi.x = (node.quantHi.x & ~0xFFu) | (node.quantLo.x & 0xFFu);  // slot 0 flat in x
+      changed = true;
+    }
+  }
+  ASSERT_TRUE(changed);
+  EXPECT_NE(checkBvh(shrunk, curvesOnly).error, "");
 }
 
 }  // namespace

@@ -67,9 +67,13 @@ double sumMs(const vk::StageTimings& stages) {
   return total;
 }
 
-// The tree the rays are traced through: the LBVH the renderer builds, or
-// the binned-SAH tree that bounds what tree quality can buy (sah_bvh.h).
-enum class TreeKind { Lbvh, Sah };
+// The tree the rays are traced through: the LBVH the renderer builds, the
+// binned-SAH tree that bounds what tree quality can buy (sah_bvh.h), or the
+// LBVH over split references (lbvh.h buildLbvh, up to kSplitLeafPieces
+// leaves a segment: 4 traced faster than 2 on straight.hair,
+// docs/performance.md).
+enum class TreeKind { Lbvh, Sah, Split };
+constexpr uint32_t kSplitLeafPieces = 4;
 
 struct TimedTree {
   Bvh bvh;
@@ -78,7 +82,9 @@ struct TimedTree {
 
 TimedTree buildTree(TreeKind tree, const BvhView& curves) {
   const auto start = std::chrono::steady_clock::now();
-  Bvh bvh = tree == TreeKind::Sah ? buildSahBvh(curves) : buildLbvh(curves);
+  Bvh bvh = tree == TreeKind::Sah     ? buildSahBvh(curves)
+            : tree == TreeKind::Split ? buildLbvh(curves, kSplitLeafPieces)
+                                      : buildLbvh(curves);
   return {std::move(bvh), secondsSince(start) * 1e3};
 }
 
@@ -213,7 +219,7 @@ struct ModelResult {
   ThroughputRow camera, secondary;
   double embreeBuildMs = 0;  // HAIRVK_WITH_EMBREE only
   BoundingSphere framed;     // what the camera frames
-  SahCost lbvhCost, sahTreeCost;  // --stats only
+  SahCost lbvhCost, sahTreeCost, splitCost;  // --stats only (splitCost: --tree split)
   double sahBuildMs = 0;          // --stats only
   DivergenceRow cameraDivergence, bounceDivergence;  // --stats only
   vk::ModelArrays modelArrays;  // how the device's kernels read nodes and points
@@ -243,9 +249,11 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
     result.sahTreeCost = sahCost(sah.bvh, curvesOnly);
     result.sahBuildMs = sah.buildMs;
   }
-  const TimedTree& traced = tree == TreeKind::Sah ? sah : lbvh;
+  const TimedTree split = tree == TreeKind::Split ? buildTree(TreeKind::Split, curvesOnly) : TimedTree{};
+  if (stats && tree == TreeKind::Split) result.splitCost = sahCost(split.bvh, curvesOnly);
+  const TimedTree& traced = tree == TreeKind::Sah ? sah : tree == TreeKind::Split ? split : lbvh;
   const GpuBvh gpuBvh =
-      tree == TreeKind::Sah ? withNodes(ctx, std::move(lbvhOnDevice), traced.bvh) : std::move(lbvhOnDevice);
+      tree != TreeKind::Lbvh ? withNodes(ctx, std::move(lbvhOnDevice), traced.bvh) : std::move(lbvhOnDevice);
   result.cpuBuildMs = traced.buildMs;
   result.bvhBytes = gpuBvh.nodeBytes();
   result.geometryBytes = gpuBvh.geometryBytes();
@@ -330,8 +338,12 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
   if (tree == TreeKind::Sah) {
     std::printf("tree: sah (--tree): rays/s, CPU build and BVH size are the binned-SAH tree's (built on the CPU, "
                 "collapsed as the LBVH, uploaded); device build and same tree are the LBVH's.\n");
+  } else if (tree == TreeKind::Split) {
+    std::printf("tree: split (--tree): rays/s, CPU build and BVH size are the LBVH's over split references (up to %u "
+                "leaves a segment, built on the CPU, uploaded); device build and same tree are the unsplit LBVH's.\n",
+                kSplitLeafPieces);
   } else {
-    std::printf("tree: lbvh (--tree lbvh|sah), the renderer's.\n");
+    std::printf("tree: lbvh (--tree lbvh|sah|split), the renderer's.\n");
   }
   for (const ModelResult& r : results) {
     const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);
@@ -361,9 +373,11 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
   std::printf("\nSAH cost of the wide trees: expected nodes visited / leaves tested by a ray through the root box "
               "(sahCost):\n");
   for (const ModelResult& r : results) {
-    std::printf("  %s, %s: LBVH %.1f / %.1f, SAH tree %.1f / %.1f (CPU build %.0f ms)\n", r.name.c_str(),
+    std::printf("  %s, %s: LBVH %.1f / %.1f, SAH tree %.1f / %.1f (CPU build %.0f ms)", r.name.c_str(),
                 curveModeName(r.mode), r.lbvhCost.nodes, r.lbvhCost.leaves, r.sahTreeCost.nodes,
                 r.sahTreeCost.leaves, r.sahBuildMs);
+    if (tree == TreeKind::Split) std::printf(", split LBVH %.1f / %.1f", r.splitCost.nodes, r.splitCost.leaves);
+    std::printf("\n");
   }
   std::printf("\ntraversal profile (counted on the CPU over the traced tree): nodes visited and primitives read per "
               "ray; lane use, the share of a SIMD group's lock-step iterations in which a lane has a node to visit; "
@@ -393,7 +407,7 @@ int runCommand(const BenchTraceArgs& args) {
     if (chosen) modes.push_back(mode);
   }
 
-  const TreeKind tree = args.tree == "sah" ? TreeKind::Sah : TreeKind::Lbvh;
+  const TreeKind tree = args.tree == "sah" ? TreeKind::Sah : args.tree == "split" ? TreeKind::Split : TreeKind::Lbvh;
   // auto: as the renderer, by address only for a model too large to bind;
   // the others measure the two kernel builds (shaders/kernels/model_arrays.glsl).
   const std::optional<vk::ModelArrays> arrays =

@@ -356,7 +356,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
                 "cubic curves' most subdivision levels");
       c.positive("--cubic-tolerance", benchTrace.cubicTolerance, "X",
                  "cubic curves' flattening tolerance, in radii");
-      c.choice("--tree", benchTrace.tree, {"lbvh", "sah"}, "the BVH builder (default lbvh)");
+      c.choice("--tree", benchTrace.tree, {"lbvh", "sah", "split"},
+               "the BVH builder (default lbvh; sah and split, the LBVH over split references, are experiments)");
       c.choice("--model-arrays", benchTrace.modelArrays, {"auto", "bound", "address"},
                "how kernels reach the model: auto (as the renderer), bound, address");
       c.choice("--model-reads", benchTrace.modelReads, {"auto", "texel", "storage"},

@@ -1,6 +1,7 @@
 #include "geometry/lbvh.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "math/shader_math.h"
 
@@ -31,11 +32,31 @@ bool boxHoldsPrimitive(const Aabb& box, const BvhView& curves, uint32_t i) {
   return holdsBall(s.p0, s.r0) && holdsBall(s.p1, s.r1);
 }
 
-// Pass 1: primitive boxes.
-std::vector<Aabb> primitiveBoundsPass(const BvhView& curves) {
-  std::vector<Aabb> boxes(curves.segmentCount);
-  for (uint32_t i = 0; i < curves.segmentCount; ++i) boxes[i] = f32::bvhPrimitiveBounds(curves, i);
-  return boxes;
+void radixScanPass(std::vector<uint32_t>& counts);
+
+// The leaves' references: a box and the primitive it names.
+struct References {
+  std::vector<Aabb> boxes;
+  std::vector<uint32_t> segment;
+};
+
+// Pass 1: each primitive's pieces (bvhSegmentPieces), numbered by an
+// exclusive scan of their counts, and each piece's box.
+References referencesPass(const BvhView& curves, uint32_t maxLeafPieces) {
+  std::vector<uint32_t> first(curves.segmentCount + 1);
+  for (uint32_t i = 0; i < curves.segmentCount; ++i) first[i] = f32::bvhSegmentPieces(curves, i, maxLeafPieces);
+  radixScanPass(first);
+  References references;
+  references.boxes.resize(first.back());
+  references.segment.resize(first.back());
+  for (uint32_t i = 0; i < curves.segmentCount; ++i) {
+    const uint32_t pieces = first[i + 1] - first[i];
+    for (uint32_t piece = 0; piece < pieces; ++piece) {
+      references.boxes[first[i] + piece] = f32::bvhPieceBounds(curves, i, piece, pieces);
+      references.segment[first[i] + piece] = i;
+    }
+  }
+  return references;
 }
 
 // Pass 1b (a reduction on the GPU): the box of the boxes' centres.
@@ -114,13 +135,16 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values) 
 
 Bvh buildLbvh(const SegmentBuffers& segments) { return buildLbvh(curveView(segments)); }
 
-Bvh buildLbvh(const BvhView& curves) { return collapseBvh(buildBinaryLbvh(curves)); }
+Bvh buildLbvh(const BvhView& curves, uint32_t maxLeafPieces) {
+  return collapseBvh(buildBinaryLbvh(curves, maxLeafPieces));
+}
 
-BinaryBvh buildBinaryLbvh(const BvhView& curves) {
-  const std::size_t count = curves.segmentCount;
+BinaryBvh buildBinaryLbvh(const BvhView& curves, uint32_t maxLeafPieces) {
   BinaryBvh bvh;
-  if (count == 0) return bvh;
-  const std::vector<Aabb> boxes = primitiveBoundsPass(curves);
+  if (curves.segmentCount == 0) return bvh;
+  const References references = referencesPass(curves, maxLeafPieces);
+  const std::vector<Aabb>& boxes = references.boxes;
+  const std::size_t count = boxes.size();
   bvh.segmentParent.assign(count, 0);
   if (count == 1) {
     bvh.nodes.resize(1);
@@ -141,7 +165,7 @@ BinaryBvh buildBinaryLbvh(const BvhView& curves) {
   // Pass 3: sort.
   radixSortPairs(keys, order);
 
-  // Pass 4: hierarchy; leaves name segments, not sorted positions.
+  // Pass 4: hierarchy; leaves name references, not sorted positions.
   bvh.nodes.assign(count - 1, BvhBinaryNodeRecord{});
   bvh.nodes[0].parent = kNoNode;
   const SortedKeysView keysView{uint32_t(count), keys.data()};
@@ -159,15 +183,19 @@ BinaryBvh buildBinaryLbvh(const BvhView& curves) {
     }
   }
 
-  // Pass 5: boxes bottom-up. Each segment climbs; the first arrival at a
-  // node stops, the second (its sibling is then complete) writes the node.
+  // Pass 5: boxes bottom-up. Each reference climbs; the first arrival at a
+  // node stops, the second (its sibling is then complete) writes the node,
+  // its leaves now naming the segments they reference.
   std::vector<uint32_t> arrivals(bvh.nodes.size(), 0);
-  for (std::size_t segment = 0; segment < count; ++segment) {
-    for (uint32_t node = bvh.segmentParent[segment]; node != kNoNode; node = bvh.nodes[node].parent) {
+  const auto named = [&](uint32_t child) {
+    return child & f32::BVH_LEAF_BIT ? f32::BVH_LEAF_BIT | references.segment[child & ~f32::BVH_LEAF_BIT] : child;
+  };
+  for (std::size_t reference = 0; reference < count; ++reference) {
+    for (uint32_t node = bvh.segmentParent[reference]; node != kNoNode; node = bvh.nodes[node].parent) {
       if (arrivals[node]++ == 0) break;
       BvhBinaryNodeRecord& record = bvh.nodes[node];
-      setChild(record, 0, record.child0, childBox(bvh.nodes, boxes, record.child0));
-      setChild(record, 1, record.child1, childBox(bvh.nodes, boxes, record.child1));
+      setChild(record, 0, named(record.child0), childBox(bvh.nodes, boxes, record.child0));
+      setChild(record, 1, named(record.child1), childBox(bvh.nodes, boxes, record.child1));
     }
   }
   return bvh;
@@ -282,8 +310,8 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
         const uint32_t segment = child & ~f32::BVH_LEAF_BIT;
         if (segment >= count) {
           fail(visit.node, "leaf names segment " + std::to_string(segment) + " of " + std::to_string(count));
-        } else if (++leafSeen[segment] > 1) {
-          fail(visit.node, "segment " + std::to_string(segment) + " in two leaves");
+        } else {
+          ++leafSeen[segment];
         }
       } else if (child >= bvh.nodes.size() || reached[child]) {
         fail(visit.node, "child " + std::to_string(child) + " out of range or reached twice");
@@ -298,9 +326,11 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
   if (check.error.empty() && preorder.size() != bvh.nodes.size()) {
     check.error = std::to_string(bvh.nodes.size() - preorder.size()) + " nodes unreachable from the root";
   }
-  if (check.error.empty()) {
-    const auto missing = std::find(leafSeen.begin(), leafSeen.end(), 0u);
-    if (missing != leafSeen.end()) check.error = "segment " + std::to_string(missing - leafSeen.begin()) + " in no leaf";
+  for (uint32_t segment = 0; segment < count && check.error.empty(); ++segment) {
+    const uint32_t leaves = leafSeen[segment];
+    if (leaves == 0) check.error = "segment " + std::to_string(segment) + " in no leaf";
+    if (leaves & (leaves - 1)) check.error = "segment " + std::to_string(segment) + " in " + std::to_string(leaves) +
+                                             " leaves, not a power of two";
   }
   // Boxes, children before parents. The float traversal's decoded boxes
   // must hold the padded primitive boxes below them (as the build rounds
@@ -311,6 +341,24 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
     f64::Aabb solid = f64::aabbEmpty();
   };
   std::vector<Below> subtree(bvh.nodes.size());
+  // A split segment's pieces its leaves hold so far, a bit each.
+  std::vector<uint32_t> piecesHeld(count, 0);
+  const auto holdsPiece = [&](uint32_t node, uint32_t slot, const Aabb& boxFloat, const f64::Aabb& boxDouble,
+                              uint32_t segment) -> std::optional<Below> {
+    const uint32_t pieces = leafSeen[segment];
+    for (uint32_t piece = 0; piece < pieces && piece < 32; ++piece) {
+      const Aabb padded = f32::bvhPieceBounds(curves, segment, piece, pieces);
+      const f64::Aabb solid = f64::bvhPieceBounds(curves, segment, piece, pieces);
+      if (!(piecesHeld[segment] >> piece & 1u) && f32::aabbContains(boxFloat, padded) &&
+          f64::aabbContains(boxDouble, solid)) {
+        piecesHeld[segment] |= 1u << piece;
+        return Below{padded, solid};
+      }
+    }
+    fail(node, "box of slot " + std::to_string(slot) + " holds none of the pieces of segment " +
+                   std::to_string(segment) + " its other leaves do not");
+    return std::nullopt;
+  };
   for (auto node = preorder.rbegin(); node != preorder.rend() && check.error.empty(); ++node) {
     const f32::BvhWideNode nodeFloat = f32::bvhNodeAt(view, *node);
     const f64::BvhWideNode nodeDouble = f64::bvhNodeAt(view, *node);
@@ -319,12 +367,20 @@ BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves) {
       if (child == f32::BVH_NO_CHILD) continue;
       const bool leaf = child & f32::BVH_LEAF_BIT;
       const uint32_t segment = child & ~f32::BVH_LEAF_BIT;
-      const Below below = leaf ? Below{f32::bvhPrimitiveBounds(curves, segment), primitiveSolidBox(curves, segment)}
-                               : subtree[child];
       const f32::Aabb boxFloat = f32::bvhWideChildBox(nodeFloat, slot);
-      if (!f32::aabbContains(boxFloat, below.padded) ||
-          !f64::aabbContains(f64::bvhWideChildBox(nodeDouble, slot), below.solid) ||
-          (leaf && !boxHoldsPrimitive(boxFloat, curves, segment))) {
+      const f64::Aabb boxDouble = f64::bvhWideChildBox(nodeDouble, slot);
+      const bool piece = leaf && leafSeen[segment] > 1;
+      Below below;
+      if (piece) {
+        const std::optional<Below> held = holdsPiece(*node, slot, boxFloat, boxDouble, segment);
+        if (!held) break;
+        below = *held;
+      } else {
+        below = leaf ? Below{f32::bvhPrimitiveBounds(curves, segment), primitiveSolidBox(curves, segment)}
+                     : subtree[child];
+      }
+      if (!f32::aabbContains(boxFloat, below.padded) || !f64::aabbContains(boxDouble, below.solid) ||
+          (leaf && !piece && !boxHoldsPrimitive(boxFloat, curves, segment))) {
         fail(*node, "box of slot " + std::to_string(slot) + " does not contain what lies below it");
       }
       subtree[*node].padded = f32::aabbUnion(subtree[*node].padded, below.padded);

@@ -20,7 +20,7 @@ namespace hairvk {
 // The binary Karras tree the build makes first (passes 1-5).
 struct BinaryBvh {
   std::vector<BvhBinaryNodeRecord> nodes;  // root = nodes[0]; empty without segments
-  std::vector<uint32_t> segmentParent;     // node whose child is segment i
+  std::vector<uint32_t> segmentParent;     // node whose child is reference i (segment i without splitting)
 };
 
 // The tree the traversal reads: wide nodes, root = nodes[0]; empty
@@ -52,9 +52,15 @@ BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
 
 // Over the curves of `curves` (a view without nodes: curveView), boxed by
 // bvhPrimitiveBounds of its curve mode: the binary tree, then collapsed.
-Bvh buildLbvh(const BvhView& curves);
+// maxLeafPieces > 1 (a power of two) splits references
+// (shaders/geometry/bvh_traverse.glsl bvhPieceBounds): a long thin
+// primitive is named by up to that many leaves, each boxed by its piece
+// (bvhSegmentPieces decides how many); the tree's leaves then name the
+// primitive in each. An experiment of `hairvk bench trace --leaf-pieces`
+// so far: the device build and the renderer build unsplit trees (1).
+Bvh buildLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);
 Bvh buildLbvh(const SegmentBuffers& segments);  // linear segments
-BinaryBvh buildBinaryLbvh(const BvhView& curves);
+BinaryBvh buildBinaryLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);
 Bvh collapseBvh(const BinaryBvh& binary);
 
 // Stable LSD radix sort of (key, value) pairs by keys of MORTON_KEY_BITS
@@ -82,13 +88,16 @@ struct SahCost {
 };
 SahCost sahCost(const Bvh& bvh, const BvhView& curves);
 
-// Checks the structure: every segment in exactly one leaf slot, every node
+// Checks the structure: every segment in one leaf slot, or with split
+// references in a power of two p of them, every node
 // but the root in exactly one slot, used slots before unused ones, every
 // slot's decoded box (in the precision of either traversal) holding the
 // boxes of the primitives below it (bvhPrimitiveBounds) and, for a leaf,
 // its segment's solid (linear: both end balls; cubic: every control
 // point's ball of the largest control radius, which hold the curve by the
-// convex hull property), and a stack need the traversal's stack holds.
+// convex hull property); a segment in p > 1 leaves: each of its leaves'
+// boxes holding a different one of its p pieces' boxes (bvhPieceBounds, in
+// either precision); and a stack need the traversal's stack holds.
 BvhCheck checkBvh(const Bvh& bvh, const BvhView& curves);
 
 }  // namespace hairvk

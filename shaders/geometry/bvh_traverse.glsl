@@ -87,6 +87,81 @@ SHARED_FN Aabb bvhPrimitiveBounds(BvhView view, uint segmentIndex) {
   return curveSegmentBounds(bvhSegmentAt(view, segmentIndex));
 }
 
+// Reference splitting (Ernst & Greiner 2007, "early split clipping"): a
+// long thin primitive's box is mostly empty, so the build may reference a
+// primitive from up to BVH_MAX_PIECES leaves, each boxed by one of `pieces`
+// equal parameter spans [k / pieces, (k + 1) / pieces] only. Every leaf
+// names the whole primitive and the traversal tests all of it, so a hit is
+// found from whichever of its leaves the ray enters first, and a second
+// test of the same primitive finds nothing nearer (closest hit) or is not
+// made (any hit).
+//
+// A linear piece is the round segment between its ends (a sub-span of a
+// round linear segment is the hull of its end balls, so the pieces' solids
+// make up the segment's). A cubic piece is boxed by its sub-curve's control
+// points, widened by their largest radius (that holds the ideal curve and
+// every flattening piece at depth >= log2(pieces)), and by the chords of the
+// coarser flattenings over the same span (depths below it join points
+// farther apart: their pieces lie in the hull of a longer sub-curve), so
+// the boxes hold every flattening, as bvhPrimitiveBounds does.
+SHARED_FN Aabb bvhPieceBounds(BvhView view, uint segmentIndex, uint piece, uint pieces) {
+  Real u0 = Real(piece) / Real(pieces);
+  Real u1 = Real(piece + 1u) / Real(pieces);
+  if (view.curveMode == BVH_CURVE_CUBIC) {
+    CubicCurve curve = bvhCubicCurveAt(view, segmentIndex);
+    Aabb box = cubicCurveBounds(cubicSubCurve(curve, u0, u1));
+    for (uint coarser = pieces / 2u; coarser >= 1u; coarser /= 2u) {
+      uint span = piece / (pieces / coarser);
+      CurveSegment chord = cubicPieceSegment(
+          cubicSubCurve(curve, Real(span) / Real(coarser), Real(span + 1u) / Real(coarser)));
+      Real s0 = u0 * Real(coarser) - Real(span);
+      Real s1 = u1 * Real(coarser) - Real(span);
+      CurveSegment part;
+      part.p0 = chord.p0 * (Real(1) - s0) + chord.p1 * s0;
+      part.r0 = chord.r0 * (Real(1) - s0) + chord.r1 * s0;
+      part.p1 = chord.p0 * (Real(1) - s1) + chord.p1 * s1;
+      part.r1 = chord.r0 * (Real(1) - s1) + chord.r1 * s1;
+      box = aabbUnion(box, curveSegmentBounds(part));
+    }
+    return box;
+  }
+  CurveSegment seg = bvhSegmentAt(view, segmentIndex);
+  CurveSegment part;
+  part.p0 = seg.p0 * (Real(1) - u0) + seg.p1 * u0;
+  part.r0 = seg.r0 * (Real(1) - u0) + seg.r1 * u0;
+  part.p1 = seg.p0 * (Real(1) - u1) + seg.p1 * u1;
+  part.r1 = seg.r0 * (Real(1) - u1) + seg.r1 * u1;
+  return curveSegmentBounds(part);
+}
+
+// How many pieces the build boxes primitive i by: doubled from one while
+// that cuts the pieces' summed box area (the leaf term of the surface area
+// heuristic) to under BVH_PIECE_AREA_GAIN of the coarser pieces', up to
+// maxPieces (a power of two). Halving a segment of length L and radius r
+// whose box is a cube of side a + 2r gives 2 (a / 2 + 2r)^2 / (a + 2r)^2:
+// 0.6 takes segments longer than about 20 radii along each axis. Measured
+// (docs/performance.md, 2026-12-18): at 0.6 straight.hair's long diagonal
+// segments split and the fur ball's (7 to 15 radii) do not; at 0.75 the
+// fur ball split too and traced no faster for a 1.8x larger tree.
+const Real BVH_PIECE_AREA_GAIN = Real(0.6);
+
+SHARED_FN uint bvhSegmentPieces(BvhView view, uint segmentIndex, uint maxPieces) {
+  uint pieces = 1u;
+  Real area = aabbHalfArea(bvhPrimitiveBounds(view, segmentIndex));
+  while (pieces < maxPieces) {
+    Real finer = Real(0);
+    for (uint piece = 0u; piece < 2u * pieces; ++piece) {
+      finer += aabbHalfArea(bvhPieceBounds(view, segmentIndex, piece, 2u * pieces));
+    }
+    if (!(finer < BVH_PIECE_AREA_GAIN * area)) {
+      break;
+    }
+    pieces *= 2u;
+    area = finer;
+  }
+  return pieces;
+}
+
 // 1/dir with components clamped to +-BVH_INVERSE_DIR_MAX (zero ones to
 // +BVH_INVERSE_DIR_MAX), so that the slab products of the wide nodes'
 // quantised boxes (bvhWideNodeEntries) stay finite: never 0 * inf.
