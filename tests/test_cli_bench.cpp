@@ -54,6 +54,16 @@ TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
   EXPECT_NE(bad.err.find("--tree"), std::string::npos) << bad.err;
 }
 
+// --tree split traces through the LBVH over split references (uploaded as
+// --tree sah's tree is; validation stays quiet) and says so; --stats adds
+// its SAH cost.
+TEST(BenchTraceCommand, SplitTreeRunsAndIsNamed) {
+  const RunResult r = benchTrace({"--tree", "split", "--stats"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("tree: split (--tree)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", split LBVH "), std::string::npos) << r.out;
+}
+
 // --model-arrays picks the kernel build that reads nodes and points
 // (shaders/kernels/model_arrays.glsl) and the table's footer names it; auto, for a
 // model this small, binds them; validation stays quiet either way.

@@ -56,8 +56,8 @@ BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
 // (shaders/geometry/bvh_traverse.glsl bvhPieceBounds): a long thin
 // primitive is named by up to that many leaves, each boxed by its piece
 // (bvhSegmentPieces decides how many); the tree's leaves then name the
-// primitive in each. An experiment of `hairvk bench trace --leaf-pieces`
-// so far: the device build and the renderer build unsplit trees (1).
+// primitive in each. An experiment of `hairvk bench trace --tree split`
+// so far (4): the device build and the renderer build unsplit trees (1).
 Bvh buildLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);
 Bvh buildLbvh(const SegmentBuffers& segments);  // linear segments
 BinaryBvh buildBinaryLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);

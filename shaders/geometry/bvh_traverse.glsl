@@ -104,6 +104,18 @@ SHARED_FN Aabb bvhPrimitiveBounds(BvhView view, uint segmentIndex) {
 // coarser flattenings over the same span (depths below it join points
 // farther apart: their pieces lie in the hull of a longer sub-curve), so
 // the boxes hold every flattening, as bvhPrimitiveBounds does.
+// The part of a round linear segment between parameters s0 and s1: its
+// ends exact at 0 and 1, and the same point for the same parameter, so
+// neighbouring parts share their end balls.
+SHARED_FN CurveSegment bvhSegmentPart(CurveSegment seg, Real s0, Real s1) {
+  CurveSegment part;
+  part.p0 = seg.p0 * (Real(1) - s0) + seg.p1 * s0;
+  part.r0 = seg.r0 * (Real(1) - s0) + seg.r1 * s0;
+  part.p1 = seg.p0 * (Real(1) - s1) + seg.p1 * s1;
+  part.r1 = seg.r0 * (Real(1) - s1) + seg.r1 * s1;
+  return part;
+}
+
 SHARED_FN Aabb bvhPieceBounds(BvhView view, uint segmentIndex, uint piece, uint pieces) {
   Real u0 = Real(piece) / Real(pieces);
   Real u1 = Real(piece + 1u) / Real(pieces);
@@ -114,31 +126,19 @@ SHARED_FN Aabb bvhPieceBounds(BvhView view, uint segmentIndex, uint piece, uint 
       uint span = piece / (pieces / coarser);
       CurveSegment chord = cubicPieceSegment(
           cubicSubCurve(curve, Real(span) / Real(coarser), Real(span + 1u) / Real(coarser)));
-      Real s0 = u0 * Real(coarser) - Real(span);
-      Real s1 = u1 * Real(coarser) - Real(span);
-      CurveSegment part;
-      part.p0 = chord.p0 * (Real(1) - s0) + chord.p1 * s0;
-      part.r0 = chord.r0 * (Real(1) - s0) + chord.r1 * s0;
-      part.p1 = chord.p0 * (Real(1) - s1) + chord.p1 * s1;
-      part.r1 = chord.r0 * (Real(1) - s1) + chord.r1 * s1;
+      CurveSegment part = bvhSegmentPart(chord, u0 * Real(coarser) - Real(span), u1 * Real(coarser) - Real(span));
       box = aabbUnion(box, curveSegmentBounds(part));
     }
     return box;
   }
-  CurveSegment seg = bvhSegmentAt(view, segmentIndex);
-  CurveSegment part;
-  part.p0 = seg.p0 * (Real(1) - u0) + seg.p1 * u0;
-  part.r0 = seg.r0 * (Real(1) - u0) + seg.r1 * u0;
-  part.p1 = seg.p0 * (Real(1) - u1) + seg.p1 * u1;
-  part.r1 = seg.r0 * (Real(1) - u1) + seg.r1 * u1;
-  return curveSegmentBounds(part);
+  return curveSegmentBounds(bvhSegmentPart(bvhSegmentAt(view, segmentIndex), u0, u1));
 }
 
 // How many pieces the build boxes primitive i by: doubled from one while
 // that cuts the pieces' summed box area (the leaf term of the surface area
 // heuristic) to under BVH_PIECE_AREA_GAIN of the coarser pieces', up to
-// maxPieces (a power of two). Halving a segment of length L and radius r
-// whose box is a cube of side a + 2r gives 2 (a / 2 + 2r)^2 / (a + 2r)^2:
+// maxPieces (a power of two). Halving a segment of radius r whose box is
+// a cube of side a + 2r gives pieces of 2 (a / 2 + 2r)^2 / (a + 2r)^2 its area:
 // 0.6 takes segments longer than about 20 radii along each axis. Measured
 // (docs/performance.md, 2026-12-18): at 0.6 straight.hair's long diagonal
 // segments split and the fur ball's (7 to 15 radii) do not; at 0.75 the
