@@ -351,7 +351,7 @@ TEST(CliParser, ResolutionsAreWxHWithinTheLargestSide) {
 TEST(CliParser, ChoicesNameTheirValues) {
   EXPECT_EQ(refusal({"render", "s.json", "--precision", "half"}),
             "render: --precision = 'half' is not one of: double, float");
-  EXPECT_EQ(refusal({"bench", "trace", "--tree", "kd"}), "bench trace: --tree = 'kd' is not one of: lbvh, sah");
+  EXPECT_EQ(refusal({"bench", "trace", "--tree", "kd"}), "bench trace: --tree = 'kd' is not one of: lbvh, sah, split");
   EXPECT_EQ(refusal({"bench", "trace", "--curve", "bezier"}),
             "bench trace: --curve = 'bezier' is not one of: linear, catmull-rom, bspline, all");
   EXPECT_EQ(valuesOf<BenchTraceArgs>({"bench", "trace", "--model-reads", "texel"}).modelReads, "texel");
