@@ -89,10 +89,15 @@ inline PixelEstimate pixelEstimate(const Film& film, size_t pixel, int channel) 
 
 // White furnace: sigma_a = 0 hair under a uniform environment of radiance 1
 // (furnace.json at 24x24; with `environmentMap` the environment as a white
-// 8x4 EXR map written into `mapDirectory`).
+// 8x4 EXR map written into `mapDirectory`). The constant environment is
+// light-sampled too (sampleConstantEnvironment), so the furnace tests
+// next-event estimation, MIS and the BSDF's pdf against its sampling; left
+// to BSDF sampling alone, as by default, white hair's weights are 1 and the
+// furnace has no noise to test with (RenderEngine.WhiteFurnace...Exact...).
 inline Scene whiteFurnaceScene(const std::string& furnaceJson, bool environmentMap, const fs::path& mapDirectory) {
   Scene scene = loadScene(furnaceJson);
   scene.camera.width = scene.camera.height = 24;
+  scene.integrator.sampleConstantEnvironment = true;
   if (environmentMap) {
     const fs::path map = mapDirectory / "white.exr";
     writeImage(map.string(), RgbImage{8, 4, std::vector<glm::vec3>(32, glm::vec3(1))}, {});

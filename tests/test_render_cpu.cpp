@@ -50,6 +50,28 @@ INSTANTIATE_TEST_SUITE_P(
                                           {SamplerKind::Independent, PixelFilterKind::BlackmanHarris, 1.5}}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// Russian roulette from the first scattering event against none at all, on
+// the blond hair (absorbing, so paths do end early): the two images agree
+// within their noise (test::compareImages, family-wise false-alarm rate
+// 1e-4 per pixel family and for the summed difference), 96 spp each,
+// different seeds.
+TEST(RussianRoulette, FromTheFirstBounceLeavesTheImageUnbiased) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/straight_blond.json");
+  scene.camera.width = scene.camera.height = 16;
+  CpuRenderOptions options;
+  options.spp = 96;
+  options.precision = Precision::Float;
+  scene.integrator.rouletteStartDepth = 0;
+  options.seed = 21;
+  const Film early = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  scene.integrator.rouletteStartDepth = 1024;
+  options.seed = 22;
+  const Film never = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  const test::ImageComparison c = test::compareImages(early, never);
+  EXPECT_TRUE(c.agrees()) << c;
+  EXPECT_GT(c.noisyChannels, 16u * 16u);
+}
+
 // The fibre frame against the geometry of a cylinder: a ray down -z passing
 // a fibre along x at y = +r/2 meets the surface where the normal is
 // (0, 1/2, sqrt(3)/2); the centre of the R lobe (alpha = 0, smooth) must be

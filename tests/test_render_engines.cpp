@@ -89,6 +89,29 @@ TEST_P(RenderEngine, WhiteFurnaceConvergesToTheConstantEnvironment) {
   test::expectFurnaceConverges(film);
 }
 
+// The furnace with its constant environment left to BSDF sampling (the
+// default, which furnace.json overrides): white hair's sampling weight f |cos| / pdf is 1 at every
+// bounce and every path ends on the environment, so every sample is 1 and
+// so is every pixel, to rounding (float: 1e-4 over up to 64 bounces). A
+// light sample of the environment, or an MIS weight below 1 on it, would
+// add noise or lose energy.
+TEST_P(RenderEngine, WhiteFurnaceLeftToBsdfSamplingIsExactInEveryPixel) {
+  Scene scene = loadScene(HAIRVK_SCENES_DIR "/furnace.json");
+  scene.camera.width = scene.camera.height = 24;
+  scene.integrator.sampleConstantEnvironment = false;
+  const std::vector<bool> hair = pixelsSeeingHairFirst(buildRenderScene(scene), scene.camera);
+  ASSERT_GT(size_t(std::count(hair.begin(), hair.end(), true)), hair.size() / 4) << "the fur ball should cover much of the image";
+  const Film film = render(scene, 8, 12345);
+  const double tolerance = GetParam().precision == Precision::Double && !GetParam().gpu ? 1e-9 : 1e-4;
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const test::PixelEstimate e = test::pixelEstimate(film, i, c);
+      EXPECT_NEAR(e.mean, 1, tolerance) << "pixel " << i << " channel " << c;
+      EXPECT_LE(std::sqrt(e.variance), tolerance) << "pixel " << i << " channel " << c;
+    }
+  }
+}
+
 // The same white environment as a constant 8x4 EXR map, importance-sampled.
 TEST_P(RenderEngine, WhiteFurnaceConvergesToTheEnvironmentMap) {
   const Scene scene = test::whiteFurnaceScene(HAIRVK_SCENES_DIR "/furnace.json", true, test::freshTestDirectory());

@@ -57,8 +57,9 @@ INSTANTIATE_TEST_SUITE_P(Scenes, GpuMatchesCpu,
 
 // The integrator's knobs reach the kernels (as specialization constants)
 // as they reach the CPU: GPU and CPU images agree for each light strategy,
-// for pMax at both ends, for each sampler and pixel filter, and for lights
-// chosen by power (the others choose uniformly). straight_blond has a sun (delta: BSDF sampling
+// for pMax at both ends, for each sampler and pixel filter, for lights
+// chosen by power (the others choose uniformly) and for the sky sampled by
+// next-event estimation (the others leave it to BSDF sampling). straight_blond has a sun (delta: BSDF sampling
 // alone loses it on both sides alike) and a sky.
 struct IntegratorKnobs {
   const char* name;
@@ -66,6 +67,7 @@ struct IntegratorKnobs {
   uint32_t hairLobes;
   PixelSampling sampling = {};
   LightSelection lightSelection = LightSelection::Uniform;
+  bool sampleConstantEnvironment = false;
 };
 
 class GpuMatchesCpuPerKnob : public test::VulkanTest, public ::testing::WithParamInterface<IntegratorKnobs> {};
@@ -77,6 +79,7 @@ TEST_P(GpuMatchesCpuPerKnob, ImageAgreesWithinTheNoise) {
   scene.integrator.hairExplicitLobes = GetParam().hairLobes;
   scene.camera.sampling = GetParam().sampling;
   scene.integrator.lightSelection = GetParam().lightSelection;
+  scene.integrator.sampleConstantEnvironment = GetParam().sampleConstantEnvironment;
   expectGpuMatchesCpu(ctx(), scene, 128, 17, 18);
 }
 
@@ -92,7 +95,9 @@ INSTANTIATE_TEST_SUITE_P(Knobs, GpuMatchesCpuPerKnob,
                                            IntegratorKnobs{"GaussianFilter", LightStrategy::Mis, 3,
                                                            {SamplerKind::Sobol, PixelFilterKind::Gaussian, 2.5}},
                                            IntegratorKnobs{"PowerLightSelection", LightStrategy::Mis, 3, {},
-                                                           LightSelection::Power}),
+                                                           LightSelection::Power},
+                                           IntegratorKnobs{"SampledConstantEnvironment", LightStrategy::Mis, 3, {},
+                                                           LightSelection::Uniform, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Kernels specialised to each scene (GpuRendererSettings::specialize: no

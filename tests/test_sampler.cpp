@@ -192,9 +192,12 @@ class LitPlane : public ::testing::TestWithParam<PlaneCase> {};
 // are independent) of 0, and the correlation of each pixel's error with its
 // right and lower neighbour's is within 3.89 / sqrt(pairs) of 0 (a constant
 // image: the filter adds no correlation). The sky's BSDF and light samples
-// and the choice between the lights make the noise.
+// and the choice between the lights make the noise: the sky is
+// light-sampled here (sampleConstantEnvironment), since left to BSDF
+// sampling, as by default, the plane has none (the next test).
 TEST_P(LitPlane, OneSampleMeanIsExactAndNeighboursUncorrelated) {
   Scene scene = litPlaneScene();
+  scene.integrator.sampleConstantEnvironment = true;
   scene.camera.sampling = {GetParam().sampler, GetParam().filter, GetParam().width};
   CpuRenderOptions options;
   options.spp = 1;
@@ -239,10 +242,32 @@ INSTANTIATE_TEST_SUITE_P(
                       PlaneCase{"IndependentBox", SamplerKind::Independent, PixelFilterKind::Box, 1.0}),
     [](const auto& info) { return std::string(info.param.name); });
 
-// The lit plane's sun and sky and a sphere light.
+// By default the constant sky is left to BSDF sampling: cosine sampling
+// makes its term exactly rho L, and the sun, the only light sampled, its
+// exact rho E cos / pi, so every sample of every pixel is the exact value,
+// to float rounding (1e-6). Light-sampling the sky instead, or a sky MIS
+// weight below 1, would scatter the samples (the previous test's noise).
+TEST(LitPlane, ConstantSkyLeftToBsdfSamplingMakesEverySampleExact) {
+  const Scene scene = litPlaneScene();
+  CpuRenderOptions options;
+  options.spp = 4;
+  options.seed = 31;
+  const Film film = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+  const double cosine = 0.8 / std::sqrt(0.36 * 0.36 + 0.8 * 0.8 + 0.48 * 0.48);
+  const double exact = 0.5 * (2 * cosine / M_PI + 0.25);
+  for (size_t i = 0; i < film.sum.size(); ++i) {
+    const test::PixelEstimate e = test::pixelEstimate(film, i, 1);
+    EXPECT_NEAR(e.mean, exact, 1e-6) << "pixel " << i;
+    EXPECT_LE(std::sqrt(e.variance), 1e-6) << "pixel " << i;
+  }
+}
+
+// The lit plane's sun and sky and a sphere light, the sky (a constant
+// environment) sampled by next-event estimation like the others.
 Scene threeLightScene(LightSelection selection) {
   Scene scene = litPlaneScene();
   scene.integrator.lightSelection = selection;
+  scene.integrator.sampleConstantEnvironment = true;
   LightDesc sphere;
   sphere.type = LightType::Sphere;
   sphere.center = glm::dvec3(0, 5, 0);
@@ -266,6 +291,26 @@ TEST(LightSelection, UniformGivesEveryLightTheSameProbability) {
   EXPECT_EQ(f64::selectLight(view, 0.0), 0u);
   EXPECT_EQ(f64::selectLight(view, 0.5), 1u);
   EXPECT_EQ(f64::selectLight(view, 1 - 1e-12), 2u);
+}
+
+// By default a constant environment is left to BSDF sampling: never
+// chosen, by either selection, while the other lights share [0, 1); light
+// sampling alone (which has no other way to reach it) still samples it.
+TEST(LightSelection, ConstantEnvironmentIsLeftToBsdfSamplingByDefault) {
+  EXPECT_FALSE(Scene().integrator.sampleConstantEnvironment);
+  for (LightSelection selection : {LightSelection::Uniform, LightSelection::Power}) {
+    Scene scene = threeLightScene(selection);
+    scene.integrator.sampleConstantEnvironment = false;
+    const RenderScene render = buildRenderScene(scene);
+    ASSERT_EQ(render.shading.lights.size(), 3u);
+    EXPECT_EQ(render.shading.lights[1].selectionProbability, 0.0f) << lightSelectionName(selection);
+    EXPECT_NEAR(render.shading.lights[0].selectionProbability + render.shading.lights[2].selectionProbability, 1, 1e-6);
+    const RenderSceneView view = render.view();
+    for (double u : {0.0, 0.25, 0.5, 0.75, 1 - 1e-12}) EXPECT_NE(f64::selectLight(view, u), 1u) << u;
+
+    scene.integrator.lightStrategy = LightStrategy::LightOnly;
+    EXPECT_GT(buildRenderScene(scene).shading.lights[1].selectionProbability, 0.0f) << lightSelectionName(selection);
+  }
 }
 
 // "power": in proportion to the power the scene receives: a sun of

@@ -65,6 +65,9 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp, Engine engine
   for (LightSelection selection : {LightSelection::Uniform, LightSelection::Power})
     s.push_back({"light_selection", lightSelectionName(selection), engine, spp,
                  [selection](Scene& sc) { sc.integrator.lightSelection = selection; }});
+  for (bool sampled : {false, true})
+    s.push_back({"sample_constant_environment", sampled ? "on" : "off", engine, spp,
+                 [sampled](Scene& sc) { sc.integrator.sampleConstantEnvironment = sampled; }});
   if (std::any_of(scene.objects.begin(), scene.objects.end(),
                   [](const ObjectDesc& o) { return o.type == ObjectType::Hair; })) {
     for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom, CurveMode::BSpline})

@@ -349,6 +349,7 @@ IntegratorDesc readIntegrator(const Field& f) {
   r.optional("light_selection", [&](const Field& v) {
     d.lightSelection = choice(v, {"uniform", "power"}) == "uniform" ? LightSelection::Uniform : LightSelection::Power;
   });
+  r.optional("sample_constant_environment", [&](const Field& v) { d.sampleConstantEnvironment = v.boolean(); });
   r.finish();
   return d;
 }

@@ -100,6 +100,12 @@ struct IntegratorDesc {
   uint32_t hairExplicitLobes = 3;  // pMax of the hair BSDF, [1, 4]
   LightStrategy lightStrategy = LightStrategy::Mis;
   LightSelection lightSelection = LightSelection::Uniform;
+  // Whether next-event estimation samples a constant (map-less)
+  // environment. Off, BSDF sampling alone reaches it (with MIS weight 1):
+  // for a uniform radiance that is the better of the two strategies, and it
+  // leaves every light sample to the lights that need one (docs/renderer.md).
+  // Light sampling alone (lightStrategy LightOnly) samples it regardless.
+  bool sampleConstantEnvironment = false;
 };
 
 enum class LightType { Directional, Sphere, Environment };

@@ -300,23 +300,39 @@ double lightPowerEstimate(const LightDesc& light, const RenderShading& shading, 
   return f64::luminance(light.radiance) * integrated * crossSection;
 }
 
+// Whether next-event estimation leaves `light` to BSDF sampling
+// (IntegratorDesc::sampleConstantEnvironment): a constant environment under
+// MIS, unless the scene asks for it to be sampled.
+bool leftToBsdfSampling(const LightDesc& light, const IntegratorDesc& integrator) {
+  return light.type == LightType::Environment && light.mapFile.empty() && !integrator.sampleConstantEnvironment &&
+         integrator.lightStrategy == LightStrategy::Mis;
+}
+
 // Next-event estimation's light choice (shaders/render/path_shade.glsl):
 // every light with power equally likely, or in proportion to
-// lightPowerEstimate (scene.integrator.lightSelection); a light without
-// power is never chosen, unless no light has power, when all share evenly.
+// lightPowerEstimate (scene.integrator.lightSelection). A light without
+// power is never chosen, unless no light has power, when all share evenly;
+// a light left to BSDF sampling never is (probability 0 also makes the
+// BSDF's MIS weight for it 1).
 void assignLightSelection(RenderShading& out, const RenderGeometry& geometry, const Scene& scene) {
   const double radius = sceneBoundingRadius(geometry, out);
   std::vector<double> weight;
+  std::vector<bool> sampled;
   double total = 0;
   for (const LightDesc& light : scene.lights) {
     double power = std::max(0.0, lightPowerEstimate(light, out, M_PI * radius * radius));
     if (!std::isfinite(power)) power = 0;
-    weight.push_back(scene.integrator.lightSelection == LightSelection::Power ? power : power > 0 ? 1.0 : 0.0);
+    sampled.push_back(!leftToBsdfSampling(light, scene.integrator));
+    weight.push_back(!sampled.back()                                         ? 0.0
+                     : scene.integrator.lightSelection == LightSelection::Power ? power
+                     : power > 0                                              ? 1.0
+                                                                              : 0.0);
     total += weight.back();
   }
+  const size_t sampledCount = size_t(std::count(sampled.begin(), sampled.end(), true));
   double below = 0;
   for (size_t i = 0; i < out.lights.size(); ++i) {
-    const double probability = total > 0 ? weight[i] / total : 1.0 / double(out.lights.size());
+    const double probability = total > 0 ? weight[i] / total : sampled[i] ? 1.0 / double(sampledCount) : 0.0;
     out.lights[i].selectionProbability = float(probability);
     out.lights[i].selectionCdf = float(below);
     below += probability;

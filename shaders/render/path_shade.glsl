@@ -289,14 +289,18 @@ SHARED_FN ShadeResult shadePath(RenderSceneView view, RenderSettings settings, P
         result.state = pathTerminated(s);
         return result;
     }
-    // Russian roulette: survive with probability min(1, strongest channel),
-    // the survivors carry the weight of the paths ended.
-    if (s.depth >= settings.rouletteStartDepth && strongest < Real(1)) {
-        if (rouletteU >= strongest) {
+    // Russian roulette: survive with probability min(1, sqrt(strongest
+    // channel)), the survivors carry the weight of the paths ended. The
+    // square root (Cycles' choice) ends dim paths later than the throughput
+    // itself would, so a survivor's weight grows by 1/sqrt(throughput)
+    // rather than 1/throughput: fewer bright outliers for a few more rays.
+    Real survival = sqrt(strongest);
+    if (s.depth >= settings.rouletteStartDepth && survival < Real(1)) {
+        if (rouletteU >= survival) {
             result.state = pathTerminated(s);
             return result;
         }
-        s.throughput /= strongest;
+        s.throughput /= survival;
     }
     result.state = s;
     return result;
