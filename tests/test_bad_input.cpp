@@ -682,7 +682,7 @@ const HostileInput kHostileInputs[] = {
        test::writeFile(d / "q.csv", kQueryHeader + std::string("0.3,0.3,0.3,2,1.55,0.5,0.5,0.5,0.3,0.5,0.8,-0.2,0.1,0.1\0" "9\n", 57));
        return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string()};
      },
-     "column 'wi_z': '0.1"},
+     "column 'wi_z': '0.1<NUL>9' is not a number"},
 
     // Outputs checked before any work.
     {"tradeoff_output_directory_missing",
@@ -703,6 +703,97 @@ const HostileInput kHostileInputs[] = {
        return renderArgs(d, {"-o", (d / "taken.exr").string()});
      },
      "taken.exr: is a directory, expected an output file name"},
+    // A pbrt file's Include was read with an ifstream, past every check:
+    // a FIFO there hung, /dev/zero never ended.
+    {"pbrt_include_fifo",
+     [](const fs::path& d) {
+       fifo(d / "pipe.pbrt");
+       test::writeFile(d / "model.pbrt", "Include \"pipe.pbrt\"\n");
+       return renderWithHairFile(d, "model.pbrt");
+     },
+     "pipe.pbrt: cannot open the pbrt file: not a regular file (a FIFO)"},
+    {"pbrt_import_dev_zero",
+     [](const fs::path& d) {
+       test::writeFile(d / "model.pbrt", "Import \"/dev/zero\"\n");
+       return renderWithHairFile(d, "model.pbrt");
+     },
+     "model.pbrt:1: Import: /dev/zero: cannot open the pbrt file: not a regular file (a character device)"},
+    // std::filesystem::is_directory threw on a name too long (exit 4).
+    {"bench_render_scenes_name_too_long",
+     [](const fs::path& d) { return std::vector<std::string>{"bench", "render", "--scenes", tooLongName(d, "")}; },
+     "' does not exist (File name too long); run from the repository root or pass --scenes DIR or --scene PATH"},
+    // 10^8 queries, --count's largest, allocated until out of memory (std::bad_alloc, exit 4).
+    {"bench_bsdf_count_over_the_memory_limit",
+     [](const fs::path&) { return std::vector<std::string>{"bench", "bsdf", "--count", "100000000"}; },
+     "bench bsdf: --count 100000000 plans "},
+    // A CSV of millions of short rows: each held as read, as written and as
+    // a query and result, planned from the file's lines before any is parsed.
+    {"bsdf_in_rows_over_the_memory_limit",
+     [](const fs::path& d) {
+       std::string csv = kQueryHeader;
+       for (int i = 0; i < 6000000; ++i) csv += "0\n";
+       test::writeFile(d / "q.csv", csv);
+       return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string()};
+     },
+     "q.csv: 6000000 lines of rows plan "},
+    // bench trace generated 10^7 strands of 10^4 segments unplanned (std::bad_alloc or the machine's memory).
+    {"bench_trace_generator_over_the_memory_limit",
+     [](const fs::path&) {
+       return std::vector<std::string>{"bench", "trace", "furball", "--strands", "10000000", "--segments", "300"};
+     },
+     "bench trace: furball.generator: 10000000 strands of 301 points plan "},
+    // A render whose header's data window says 16384 x 16384 (the file 4x4):
+    // merge held a film and a part of that size (some 20 GB) before the read failed.
+    {"merge_input_header_of_16384_squared",
+     [](const fs::path& d) {
+       std::string bytes = test::readFile(render(d, "b.exr", 2));
+       const std::string attribute("dataWindow\0box2i\0\x10\0\0\0", 21);
+       const int32_t window[4] = {0, 0, 16383, 16383};
+       bytes.replace(bytes.find(attribute) + attribute.size(), sizeof window, reinterpret_cast<const char*>(window),
+                     sizeof window);
+       test::writeFile(d / "b.exr", bytes);
+       return mergeArgs(d, {render(d, "a.exr", 1), (d / "b.exr").string()});
+     },
+     "b.exr: merging an image of the size its header declares plans "},
+    {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
+     [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
+     "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},
+    {"merge_output_is_a_fifo",
+     [](const fs::path& d) {
+       std::vector<std::string> args = mergeArgs(d, {render(d, "a.exr", 1), render(d, "b.exr", 2)});
+       args.back() = fifo(d / "pipe.exr");
+       return args;
+     },
+     "pipe.exr: not a regular file (a FIFO), expected an output file name"},
+    // preview --save wrote OUT.exr and OUT.png over the scene's own files
+    // (checked before the window opens, so no display is needed).
+    {"preview_save_onto_the_scene",
+     [](const fs::path& d) {
+       writeScene(d / "scene.exr", goodScene());
+       return std::vector<std::string>{"preview", (d / "scene.exr").string(), "--frames", "1", "--save",
+                                       (d / "scene.exr").string()};
+     },
+     "scene.exr: the output is the same file as the input "},
+    {"preview_save_variance_onto_the_environment_map",
+     [](const fs::path& d) {
+       writeImage((d / "sky.variance.exr").string(), skyWithTexel(glm::vec3(1)), {});
+       const std::vector<std::string> args = renderWithMap(d, "sky.variance.exr");
+       return std::vector<std::string>{"preview", args[1], "--frames", "1", "--save", (d / "sky.exr").string(),
+                                       "--save-variance"};
+     },
+     "sky.variance.exr: the output is the same file as the input "},
+    {"preview_save_directory_missing",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"preview", scene(d / "scene.json"), "--frames", "1", "--save",
+                                       (d / "missing" / "p.exr").string()};
+     },
+     "missing/p.exr: the output directory does not exist"},
+    {"preview_save_name_too_long",  // std::filesystem::is_directory threw on it (exit 4)
+     [](const fs::path& d) {
+       return std::vector<std::string>{"preview", scene(d / "scene.json"), "--frames", "1", "--save",
+                                       (d / std::string(300, 'n')).string() + "/p.exr"};
+     },
+     "the output directory does not exist"},
 };
 
 // A listing of every file under `dir` with its contents (a FIFO's are not

@@ -356,7 +356,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
                 "cubic curves' most subdivision levels");
       c.positive("--cubic-tolerance", benchTrace.cubicTolerance, "X",
                  "cubic curves' flattening tolerance, in radii");
-      c.choice("--tree", benchTrace.tree, {"lbvh", "sah"}, "the BVH builder (default lbvh)");
+      c.choice("--tree", benchTrace.tree, {"lbvh", "sah", "split"},
+               "the BVH builder (default lbvh; sah and split, the LBVH over split references, are experiments)");
       c.choice("--model-arrays", benchTrace.modelArrays, {"auto", "bound", "address"},
                "how kernels reach the model: auto (as the renderer), bound, address");
       c.choice("--model-reads", benchTrace.modelReads, {"auto", "texel", "storage"},
@@ -469,12 +470,12 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
               "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp, then once\n"
               "per setting of each knob at --spp (the spp knob sweeps it) with the other knobs at the scene's\n"
               "values. Knobs: spp, max_depth, rr_start, hair_lobes (pMax), light_sampling, light_selection\n"
-              "(uniform, power), sampler (sobol, independent), pixel_filter (box 1, gaussian 1.5,\n"
-              "blackman-harris 1 and 1.5; measured against the reference in the scene's filter, so their error\n"
-              "includes the difference between the filters), and where the scene has hair curve_mode,\n"
-              "split_segments, cubic_tolerance and cubic_max_depth; precision (CPU float against double). The\n"
-              "knobs render on --device: the automatic Vulkan device by default, cpu for the CPU reference in\n"
-              "float. One CSV row per render: seconds of sampling and of setup (records, BVH, pipelines), samples\n"
+              "(uniform, power), sample_constant_environment (off, on), sampler (sobol, independent),\n"
+              "pixel_filter (box 1, gaussian 1.5, blackman-harris 1 and 1.5; measured against the reference in\n"
+              "the scene's filter, so their error includes the difference between the filters), and where the\n"
+              "scene has hair curve_mode, split_segments, cubic_tolerance and cubic_max_depth; precision (CPU\n"
+              "float against double). The knobs render on --device: the automatic Vulkan device by default, cpu\n"
+              "for the CPU reference in float. One CSV row per render: seconds of sampling and of setup (records, BVH, pipelines), samples\n"
               "per second, relative MSE against the reference, and the reference's own noise in the same measure.\n"
               "Every render uses the same seed, so knobs differ by what they change, not by luck. --images DIR\n"
               "also writes each render and the reference as EXR (DIR/reference.exr, the row's file in the CSV's\n"

@@ -17,6 +17,7 @@ namespace hairvk {
 constexpr uint64_t kMaxSceneFileBytes = uint64_t(64) << 20;
 constexpr uint64_t kMaxCsvFileBytes = uint64_t(1) << 30;
 constexpr uint64_t kMaxObjFileBytes = uint64_t(2) << 30;
+constexpr uint64_t kMaxPbrtFileBytes = uint64_t(2) << 30;
 constexpr uint64_t kMaxHairFileBytes = uint64_t(4) << 30;
 constexpr uint64_t kMaxExrFileBytes = uint64_t(4) << 30;
 
@@ -30,6 +31,11 @@ std::string regularFileProblem(const std::string& path);
 // file") when it is not a regular file, cannot be opened or read, or holds
 // more than maxBytes.
 std::string readInputFile(const std::string& path, const std::string& description, uint64_t maxBytes);
+
+// As readInputFile, every check included, but only the first `count` bytes
+// (all of a shorter file): a header, read before deciding to read the rest.
+std::string readInputFileStart(const std::string& path, const std::string& description, uint64_t maxBytes,
+                               uint64_t count);
 
 // The identity of an existing file (device and inode), for refusing an
 // output that is the same file as an input under another spelling.
