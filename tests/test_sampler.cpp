@@ -178,6 +178,19 @@ Scene litPlaneScene() {
   return scene;
 }
 
+// rho (E cos / pi + L) for the lit plane's sun, sky and floor.
+double litPlaneExactValue() {
+  const double cosine = 0.8 / std::sqrt(0.36 * 0.36 + 0.8 * 0.8 + 0.48 * 0.48);
+  return 0.5 * (2 * cosine / M_PI + 0.25);
+}
+
+Film renderLitPlane(const Scene& scene, uint32_t spp) {
+  CpuRenderOptions options;
+  options.spp = spp;
+  options.seed = 31;
+  return renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
+}
+
 struct PlaneCase {
   const char* name;
   SamplerKind sampler;
@@ -199,12 +212,8 @@ TEST_P(LitPlane, OneSampleMeanIsExactAndNeighboursUncorrelated) {
   Scene scene = litPlaneScene();
   scene.integrator.sampleConstantEnvironment = true;
   scene.camera.sampling = {GetParam().sampler, GetParam().filter, GetParam().width};
-  CpuRenderOptions options;
-  options.spp = 1;
-  options.seed = 31;
-  const Film film = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
-  const double cosine = 0.8 / std::sqrt(0.36 * 0.36 + 0.8 * 0.8 + 0.48 * 0.48);
-  const double exact = 0.5 * (2 * cosine / M_PI + 0.25);
+  const Film film = renderLitPlane(scene, 1);
+  const double exact = litPlaneExactValue();
   const uint32_t w = film.width, h = film.height;
   std::vector<double> error(film.sum.size());
   double sum = 0, sumSquares = 0;
@@ -248,13 +257,8 @@ INSTANTIATE_TEST_SUITE_P(
 // to float rounding (1e-6). Light-sampling the sky instead, or a sky MIS
 // weight below 1, would scatter the samples (the previous test's noise).
 TEST(LitPlane, ConstantSkyLeftToBsdfSamplingMakesEverySampleExact) {
-  const Scene scene = litPlaneScene();
-  CpuRenderOptions options;
-  options.spp = 4;
-  options.seed = 31;
-  const Film film = renderCpu(buildRenderScene(scene), scene.camera, scene.integrator, options).film;
-  const double cosine = 0.8 / std::sqrt(0.36 * 0.36 + 0.8 * 0.8 + 0.48 * 0.48);
-  const double exact = 0.5 * (2 * cosine / M_PI + 0.25);
+  const Film film = renderLitPlane(litPlaneScene(), 4);
+  const double exact = litPlaneExactValue();
   for (size_t i = 0; i < film.sum.size(); ++i) {
     const test::PixelEstimate e = test::pixelEstimate(film, i, 1);
     EXPECT_NEAR(e.mean, exact, 1e-6) << "pixel " << i;
