@@ -35,7 +35,7 @@ json fullScene() {
                "resolution": [32, 16]},
     "film": {"output": "out.png", "spp": 4, "seed": 9, "sampler": "independent", "filter": {"type": "gaussian", "width": 2}},
     "integrator": {"max_depth": 12, "rr_start": 3, "clamp": 10, "hair_lobes": 2, "light_sampling": "light",
-                   "light_selection": "power"},
+                   "light_selection": "power", "sample_constant_environment": true},
     "lights": [
       {"type": "environment", "radiance": [0.1, 0.2, 0.3]},
       {"type": "directional", "direction": [0, 2, 0], "irradiance": [3, 3, 3], "angular_diameter_deg": 0.53},
@@ -108,6 +108,7 @@ TEST_F(SceneFileTest, EveryFieldLoadsWithItsValue) {
   EXPECT_EQ(scene.integrator.hairExplicitLobes, 2u);
   EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::LightOnly);
   EXPECT_EQ(scene.integrator.lightSelection, LightSelection::Power);
+  EXPECT_TRUE(scene.integrator.sampleConstantEnvironment);
   ASSERT_EQ(scene.lights.size(), 3u);
   EXPECT_EQ(scene.lights[1].direction, glm::dvec3(0, 1, 0));  // normalised
   EXPECT_DOUBLE_EQ(scene.lights[1].angularDiameterDeg, 0.53);
@@ -160,6 +161,7 @@ TEST_F(SceneFileTest, MinimalSceneHasTheDocumentedDefaults) {
   EXPECT_EQ(scene.integrator.hairExplicitLobes, 3u);
   EXPECT_EQ(scene.integrator.lightStrategy, LightStrategy::Mis);
   EXPECT_EQ(scene.integrator.lightSelection, LightSelection::Uniform);
+  EXPECT_FALSE(scene.integrator.sampleConstantEnvironment);
   EXPECT_TRUE(scene.lights.empty());
   EXPECT_TRUE(scene.objects.empty());
 }
@@ -230,6 +232,8 @@ const BadField kBadFields[] = {
     {"light_selection_name", "/integrator/light_selection", "\"area\"",
      "integrator.light_selection: expected one of \"uniform\", \"power\", got \"area\""},
     {"clamp_negative", "/integrator/clamp", "-1", "integrator.clamp: expected a number in [0, inf), got -1"},
+    {"sample_constant_environment_number", "/integrator/sample_constant_environment", "1",
+     "integrator.sample_constant_environment: expected true or false, got 1"},
     {"light_type", "/lights/1/type", "\"spot\"", "lights[1].type: expected one of \"directional\", \"sphere\", \"environment\", got \"spot\""},
     {"irradiance_string", "/lights/1/irradiance", "\"bright\"", "lights[1].irradiance: expected an array of 3 numbers >= 0 (RGB), got \"bright\""},
     {"radiance_negative", "/lights/0/radiance", "[1, -1, 1]", "lights[0].radiance[1]: expected a number in [0, inf), got -1"},
