@@ -467,23 +467,28 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
   }
   {
     Command c(root, "tradeoff", "error against time for each speed/accuracy knob, as CSV",
-              "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp, then once\n"
-              "per setting of each knob at --spp (the spp knob sweeps it) with the other knobs at the scene's\n"
-              "values. Knobs: spp, max_depth, rr_start, hair_lobes (pMax), light_sampling, light_selection\n"
+              "Renders SCENE.json's accuracy reference on the CPU in double precision at --reference-spp, then\n"
+              "--seeds times per setting of each knob at --spp (the spp knob sweeps it) with the other knobs at\n"
+              "the scene's values. Knobs: spp, max_depth, rr_start, hair_lobes (pMax), light_sampling, light_selection\n"
               "(uniform, power), sample_constant_environment (off, on), sampler (sobol, independent),\n"
               "pixel_filter (box 1, gaussian 1.5, blackman-harris 1 and 1.5; measured against the reference in\n"
               "the scene's filter, so their error includes the difference between the filters), and where the\n"
               "scene has hair curve_mode, split_segments, cubic_tolerance and cubic_max_depth; precision (CPU\n"
               "float against double). The knobs render on --device: the automatic Vulkan device by default, cpu\n"
-              "for the CPU reference in float. One CSV row per render: seconds of sampling and of setup (records, BVH, pipelines), samples\n"
-              "per second, relative MSE against the reference, and the reference's own noise in the same measure.\n"
-              "Every render uses the same seed, so knobs differ by what they change, not by luck. --images DIR\n"
-              "also writes each render and the reference as EXR (DIR/reference.exr, the row's file in the CSV's\n"
-              "image column) for perceptual metrics (tools/flip_tradeoff.py).");
+              "for the CPU reference in float. One CSV row per setting: over its seeds, the mean seconds of\n"
+              "sampling and their standard deviation, of setup (records, BVH, pipelines), samples per second,\n"
+              "the mean relative MSE against the reference and its standard error (blank for one seed), and the\n"
+              "reference's own noise in the same measure. Every setting takes the same seeds (1, 2, ...), so knobs\n"
+              "differ by what they change, not by luck; a knob at the scene's own value reuses the render of the\n"
+              "scene as it is. --images DIR also writes each render and the reference as EXR (DIR/reference.exr;\n"
+              "the row's files, one per seed, ';' between, in the CSV's image column) for perceptual metrics\n"
+              "(tools/flip_tradeoff.py).");
     c.text("SCENE.json", tradeoff.scene, "", "the scene")->required();
     c.resolution("--res", tradeoff.resolution, "image size (default: the scene's)");
     c.integer("--spp", tradeoff.spp, 1, 1u << 20, "N", "samples per pixel of each knob's render (default 16)");
     c.integer("--reference-spp", tradeoff.referenceSpp, 2, 1u << 24, "N", "the reference's spp (default 1024)");
+    c.integer("--seeds", tradeoff.seeds, 1, kMaxTradeoffSeeds, "N",
+              "renders per setting, each with its own seed, for the mean and its standard error (default 1)");
     c.text("--knobs", tradeoff.knobs, "A,B,...", "only these knobs");
     c.device(tradeoff.device, "cpu|gpu|NAME", std::string(kDeviceHelp) + " (default gpu)");
     c.text("--images", tradeoff.images, "DIR", "also write every render as EXR into DIR");

@@ -103,11 +103,16 @@ struct MergeArgs {
   std::string commandLine;  // the image's hairvk:commandLine
 };
 
+// The most seeds hairvk tradeoff renders a setting with (they stay apart
+// from the reference's seed).
+inline constexpr uint32_t kMaxTradeoffSeeds = 1024;
+
 struct TradeoffArgs {
   std::string scene;
   std::optional<Resolution> resolution;
   uint32_t spp = 16;
   uint32_t referenceSpp = 1024;
+  uint32_t seeds = 1;  // renders per setting
   std::optional<std::string> knobs;  // comma-separated; checked against the scene's knobs
   DeviceChoice device;
   std::string images;  // "": no images
