@@ -114,6 +114,8 @@ TEST(CliParser, EveryCommandsValues) {
   EXPECT_EQ(tradeoff.images, "img");
   EXPECT_EQ(tradeoff.output, "t.csv");
   EXPECT_EQ(valuesOf<TradeoffArgs>({"tradeoff", "s.json"}).output, "tradeoff.csv");
+  EXPECT_EQ(valuesOf<TradeoffArgs>({"tradeoff", "s.json"}).seeds, 1u);
+  EXPECT_EQ(valuesOf<TradeoffArgs>({"tradeoff", "s.json", "--seeds", "4"}).seeds, 4u);
 
   const PreviewArgs preview = valuesOf<PreviewArgs>(
       {"preview", "--frames", "8", "s.json", "--save", "p.png", "--save-variance", "--res", "64x32", "--pool", "9"});
@@ -228,6 +230,7 @@ TEST(CliParser, IntegersAreRangeChecked) {
       {{"render", "s.json", "--device", "gpu"}, "--pool", 1, 1u << 26},
       {{"tradeoff", "s.json"}, "--spp", 1, 1u << 20},
       {{"tradeoff", "s.json"}, "--reference-spp", 2, 1u << 24},
+      {{"tradeoff", "s.json"}, "--seeds", 1, 1024},
       {{"preview", "s.json"}, "--seed", 0, u32},
       {{"preview", "s.json"}, "--pool", 1, 1u << 26},
       {{"preview", "s.json"}, "--spp", 1, 1u << 24},

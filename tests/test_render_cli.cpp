@@ -21,6 +21,7 @@
 
 #include "io/image_io.h"
 #include "io/scene_hash.h"
+#include "render/render_measure.h"
 #include "render_test_support.h"
 
 extern char** environ;
@@ -224,7 +225,8 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line,
-            "scene,knob,value,engine,spp,seconds,setup_seconds,samples_per_second,rel_mse,reference_rel_mse,image");
+            "scene,knob,value,engine,spp,seeds,seconds,seconds_std,setup_seconds,samples_per_second,rel_mse,"
+            "rel_mse_se,reference_rel_mse,image");
   // The reference is a render of the scene as its file says; a knob's image
   // is not, so its scene hash differs (merge would refuse to mix them).
   const ExrFile reference = readExr((dir / "img" / "reference.exr").string());
@@ -233,7 +235,7 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   scene.camera.width = scene.camera.height = 16;
   EXPECT_EQ(reference.metadata.sceneHash, sceneHash(scene));
   EXPECT_EQ(reference.metadata.commandLine.rfind("hairvk tradeoff " + kFurnace + " --res 16x16", 0), 0u);
-  const ExrFile lobes = readExr((dir / "img" / "hair_lobes_1.exr").string());
+  const ExrFile lobes = readExr((dir / "img" / "hair_lobes_1_seed1.exr").string());
   EXPECT_NE(lobes.metadata.sceneHash, "");
   EXPECT_NE(lobes.metadata.sceneHash, reference.metadata.sceneHash);
   EXPECT_EQ(lobes.metadata.commandLine, reference.metadata.commandLine);
@@ -243,14 +245,18 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
     std::vector<std::string> cells;
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 11u) << line;
+    ASSERT_EQ(cells.size(), 14u) << line;
     EXPECT_EQ(cells[0], "furnace");
-    EXPECT_TRUE(fs::is_regular_file(dir / "img" / cells[10])) << line;
-    for (size_t i = 5; i < 10; ++i) {
+    EXPECT_EQ(cells[5], "1") << line;  // seeds
+    EXPECT_TRUE(fs::is_regular_file(dir / "img" / cells[13])) << line;
+    for (size_t i : {6, 8, 9, 10, 12}) {
       const double value = std::stod(cells[i]);
       EXPECT_TRUE(std::isfinite(value) && value > 0) << line;
     }
-    if (cells[1] == "spp") errorBySpp[cells[2]] = std::stod(cells[8]);
+    // One seed has no spread to tell.
+    EXPECT_EQ(cells[7], "") << line;
+    EXPECT_EQ(cells[11], "") << line;
+    if (cells[1] == "spp") errorBySpp[cells[2]] = std::stod(cells[10]);
   }
   EXPECT_EQ(rows, 4u + 4u + 2u);  // spp 1, 2, 4, 8; pMax 1-4; float and double
   ASSERT_EQ(errorBySpp.size(), 4u);
@@ -270,6 +276,79 @@ TEST(TradeoffCommand, WritesOneRowPerSettingAndErrorFallsWithSpp) {
   EXPECT_NE(badImages.err.find("tradeoff: --images: a_file is not a directory that can be made"), std::string::npos)
       << badImages.err;
   EXPECT_FALSE(fs::exists(dir / "u.csv"));
+}
+
+// Relative MSE as hairvk tradeoff defines it (render_measure.h), of images
+// read back from its EXRs.
+double relativeMseOf(const RgbImage& image, const RgbImage& reference) {
+  double sum = 0;
+  for (size_t i = 0; i < reference.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double r = reference.pixels[i][c], x = image.pixels[i][c];
+      sum += (x - r) * (x - r) / (r * r + kRelMseEpsilon);
+    }
+  return sum / double(3 * reference.pixels.size());
+}
+
+// --seeds 3: each row's three images are renders of seeds 1, 2, 3 (not the
+// reference's), different images, and the row's rel_mse and rel_mse_se are
+// the mean of their errors against the reference image and its standard
+// error (n - 1 in the variance), as this test computes them from the EXRs.
+// A knob at the scene's own value (sampler sobol) reuses the spp 2 renders.
+TEST(TradeoffCommand, SeedsGiveTheMeanErrorAndItsStandardError) {
+  const fs::path dir = test::freshTestDirectory();
+  const CommandRun run = runHairvk({"tradeoff", kFurnace, "--res", "8x8", "--spp", "2", "--reference-spp", "16",
+                                    "--knobs", "spp,sampler", "--seeds", "3", "--device", "cpu", "--images", "img",
+                                    "-o", "t.csv"},
+                                   dir);
+  ASSERT_EQ(run.status, 0) << run.err;
+  const ExrFile reference = readExr((dir / "img" / "reference.exr").string());
+  std::istringstream csv(test::readText(dir / "t.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  std::stringstream names(line);
+  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  std::map<std::string, std::map<std::string, std::string>> rows;  // by knob and value
+  for (; std::getline(csv, line);) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), header.size()) << line;
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows[row["knob"] + " " + row["value"]] = row;
+  }
+  ASSERT_EQ(rows.size(), 4u + 2u);  // spp 1, 2, 4, 8; sampler sobol, independent
+  for (auto& [name, row] : rows) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(row["seeds"], "3");
+    std::vector<std::string> images;
+    std::stringstream files(row["image"]);
+    for (std::string file; std::getline(files, file, ';');) images.push_back(file);
+    ASSERT_EQ(images.size(), 3u) << row["image"];
+    std::vector<double> errors;
+    std::vector<RgbImage> renders;
+    for (size_t i = 0; i < images.size(); ++i) {
+      const ExrFile render = readExr((dir / "img" / images[i]).string());
+      EXPECT_EQ(render.metadata.seed, i + 1) << images[i];
+      EXPECT_NE(render.metadata.seed, reference.metadata.seed);
+      errors.push_back(relativeMseOf(render.image, reference.image));
+      renders.push_back(render.image);
+    }
+    EXPECT_NE(renders[0].pixels, renders[1].pixels);
+    EXPECT_NE(renders[1].pixels, renders[2].pixels);
+    const double mean = (errors[0] + errors[1] + errors[2]) / 3;
+    double squares = 0;
+    for (double e : errors) squares += (e - mean) * (e - mean);
+    const double standardError = std::sqrt(squares / 2) / std::sqrt(3.0);
+    // The CSV prints 6 digits; the EXRs hold the images in float.
+    EXPECT_NEAR(std::stod(row["rel_mse"]), mean, 1e-5 * mean);
+    EXPECT_NEAR(std::stod(row["rel_mse_se"]), standardError, 1e-4 * standardError);
+    EXPECT_GE(std::stod(row["seconds_std"]), 0);
+  }
+  EXPECT_EQ(rows["sampler sobol"]["image"], rows["spp 2"]["image"]);
+  EXPECT_NE(rows["sampler independent"]["image"], rows["spp 2"]["image"]);
 }
 
 }  // namespace
