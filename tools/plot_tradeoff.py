@@ -1,8 +1,11 @@
 #!/usr/bin/python3
-"""Plots `hairvk tradeoff` CSV: relative MSE against sampling seconds, log-log,
-one series per knob, each point labelled with its setting, the Pareto front
-(no other render is both faster and more accurate) as a line, and the
-reference's own noise as a dashed floor.
+"""Plots `hairvk tradeoff` CSV: error against sampling seconds, log-log, one
+series per knob, each point labelled with its setting, the Pareto front (no
+other setting is both faster and more accurate, by their means) as a line,
+and for relative MSE the reference's own noise as a dashed floor. Rows of
+`--seeds N` (N > 1) get error bars: vertically the standard error of the
+mean error (METRIC_se), horizontally the standard deviation of the seconds
+(seconds_std, which the machine's load spreads).
 
 usage: tools/plot_tradeoff.py TRADEOFF.csv OUT.png [METRIC]
 
@@ -28,6 +31,13 @@ def pareto_front(points):
     return front
 
 
+def spread(row, column):
+    """The row's spread in `column`, 0 where it has none (one seed, or a CSV
+    from before --seeds)."""
+    value = row.get(column, "")
+    return float(value) if value else 0.0
+
+
 def main():
     if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
@@ -44,7 +54,9 @@ def main():
         series = [r for r in rows if r["knob"] == knob]
         xs = [float(r["seconds"]) for r in series]
         ys = [float(r[metric]) for r in series]
-        axes.plot(xs, ys, "o-" if knob == "spp" else "o", label=knob, markersize=4)
+        axes.errorbar(xs, ys, yerr=[spread(r, metric + "_se") for r in series],
+                      xerr=[spread(r, "seconds_std") for r in series], fmt="o-" if knob == "spp" else "o",
+                      label=knob, markersize=4, capsize=2, elinewidth=0.8)
         for r, x, y in zip(series, xs, ys):
             axes.annotate(r["value"], (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
     front = pareto_front([(float(r["seconds"]), float(r[metric])) for r in rows])
@@ -52,11 +64,14 @@ def main():
     if metric == "rel_mse":
         axes.axhline(float(rows[0]["reference_rel_mse"]), color="gray", linestyle="--", linewidth=0.8,
                      label="reference noise")
+    seeds = rows[0].get("seeds", "1")
     axes.set_xscale("log")
     axes.set_yscale("log")
-    axes.set_xlabel("sampling seconds")
-    axes.set_ylabel({"rel_mse": "relative MSE", "flip": "mean HDR-FLIP"}.get(metric, metric) + " against the reference")
-    axes.set_title(f"{rows[0]['scene']}: error against time per knob")
+    bars = seeds != "1"
+    axes.set_xlabel("sampling seconds" + (" (mean, bars: standard deviation)" if bars else ""))
+    axes.set_ylabel({"rel_mse": "relative MSE", "flip": "mean HDR-FLIP"}.get(metric, metric) +
+                    " against the reference" + (" (mean, bars: standard error)" if bars else ""))
+    axes.set_title(f"{rows[0]['scene']}: error against time per knob, {seeds} seed{'s' if bars else ''} a setting")
     axes.legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(sys.argv[2], dpi=110)
