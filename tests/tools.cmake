@@ -9,6 +9,8 @@ add_test(NAME tools.usd_round_trip COMMAND ${HAIRVK_USD_PYTHON} ${CMAKE_CURRENT_
 # The numerical model of Cycles' hair closure behind docs/materials.md's tilt finding.
 add_test(NAME tools.cycles_hair_sampling_check
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cycles_hair_sampling_check_test.py)
+# tools/flip_tradeoff.py's statistics and tools/plot_tradeoff.py's error bars.
+add_test(NAME tools.tradeoff COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/tradeoff_tools_test.py)
 set_tests_properties(tools.cycles_render tools.usd_round_trip PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(tools.cycles_render PROPERTIES TIMEOUT 600)
 
