@@ -7,7 +7,8 @@ CYCLES.exr is what tools/cycles_render.py writes: its alpha is the camera's
 coverage of geometry, and the hair pixels are those covered at least
 `--min-coverage` (default 0.99), so neither image's background enters the
 means. Prints, per RGB channel, the mean over the hair pixels in each image
-and hairvk's relative difference (hairvk / Cycles - 1), then the same for
+and hairvk's relative difference (hairvk / Cycles - 1) with its standard
+error (from the per-pixel differences, for two independent renders), then the same for
 each cell of a `--grid` x `--grid` split of the image (cells with fewer
 than `--min-region-pixels` hair pixels are left out), and the largest cell
 difference. `--json` writes the numbers too. Runs in Blender's Python (it
@@ -73,15 +74,38 @@ def main():
                     sums[3 + c] += theirs[i + c]
         return [s / max(count, 1) for s in sums[:3]], [s / max(count, 1) for s in sums[3:]], count
 
+    def difference_standard_error(mean_difference, count):
+        """Standard error of the hair means' difference per channel, for two independent renders:
+        the per-pixel differences summed over 2x2 blocks (the pixel filter correlates neighbours),
+        the blocks taken as independent (a cluster-sampling estimate around the mean difference)."""
+        squares = [0.0] * 3
+        for by in range(0, height, 2):
+            for bx in range(0, width, 2):
+                sums, n = [0.0] * 3, 0
+                for y in range(by, min(by + 2, height)):
+                    for x in range(bx, min(bx + 2, width)):
+                        i = 4 * (y * width + x)
+                        if theirs[i + 3] < args.min_coverage:
+                            continue
+                        n += 1
+                        for c in range(3):
+                            sums[c] += ours[i + c] - theirs[i + c]
+                for c in range(3):
+                    squares[c] += (sums[c] - n * mean_difference[c]) ** 2
+        return [sq ** 0.5 / count for sq in squares]
+
     hairvk_mean, cycles_mean, count = means(range(height), range(width))
     if count == 0:
         fail(args.cycles + ": no pixel is covered by geometry (alpha >= %g)" % args.min_coverage)
+    standard_error = difference_standard_error([a - b for a, b in zip(hairvk_mean, cycles_mean)], count)
     result = {"hair_pixels": count, "hairvk_mean": hairvk_mean, "cycles_mean": cycles_mean,
-              "difference": relative(hairvk_mean, cycles_mean)}
+              "difference": relative(hairvk_mean, cycles_mean),
+              "difference_standard_error": [e / t if t > 0 else float("nan") for e, t in zip(standard_error, cycles_mean)]}
     print("hair pixels: %d" % count)
-    print("mean  hairvk %s  cycles %s  difference %s" % (
+    print("mean  hairvk %s  cycles %s  difference %s (standard error %s)" % (
         " ".join("%.4f" % x for x in hairvk_mean), " ".join("%.4f" % x for x in cycles_mean),
-        " ".join("%+.1f%%" % (100 * x) for x in result["difference"])))
+        " ".join("%+.1f%%" % (100 * x) for x in result["difference"]),
+        " ".join("%.1f%%" % (100 * x) for x in result["difference_standard_error"])))
     regions, worst = [], 0.0
     for row in range(args.grid):
         for column in range(args.grid):

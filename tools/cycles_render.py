@@ -2,6 +2,7 @@
 
     blender -b --factory-startup -P tools/cycles_render.py -- SCENE.json -o OUT.exr
             [--spp N] [--seed S] [--res WxH] [--threads N] [--max-depth N] [--save-blend F.blend]
+            [--world-sampling auto|none]
 
 Builds in Cycles what the scene file (docs/scene-format.md) describes: the
 pinhole camera, the hair of `.hair` files as Blender hair curves (the same
@@ -71,6 +72,9 @@ def arguments():
     parser.add_argument("--threads", type=int, default=0, help="0: all cores")
     parser.add_argument("--max-depth", type=int)
     parser.add_argument("--save-blend", help="also save the built scene as a .blend file")
+    parser.add_argument("--world-sampling", choices=("auto", "none"), default="auto",
+                        help="none: the world (environment) is not light-sampled, so only BSDF-sampled rays reach it "
+                             "(Cycles' world Sampling 'None'; for checking Cycles' estimators against each other)")
     return parser.parse_args(argv)
 
 
@@ -459,6 +463,8 @@ def main():
     add_camera(camera, width, height)
     add_lights(desc.get("lights", []), scene_dir)
     configure_cycles(desc, args, width, height)
+    if args.world_sampling == "none":
+        bpy.context.scene.world.cycles.sampling_method = "NONE"
     if args.save_blend:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.save_blend))
     bpy.context.scene.render.filepath = os.path.abspath(args.output)

@@ -3,8 +3,12 @@
 
 Renders a small hair scene (written here: 20 strands of a .hair file, a
 sun and a sky, principled_hair) in Cycles, checks the image has hair
-pixels, that a render compared with itself differs by 0 and with a
-darker material by less than 0, that generated hair is refused with a
+pixels, that a render compared with itself differs by 0 with a standard
+error of 0 and with a darker material by less than 0, that a second seed
+(rendered with the world left to BSDF sampling, `--world-sampling none`,
+which for a constant sky changes nothing in expectation) differs by less
+than 4 of its standard errors (two-sided, about 6e-5 for a normal
+difference; seeded, so reproducible), that generated hair is refused with a
 message, and that cycles_table.py refuses --max-depth 0 and an unknown set. Exits 77
 (skipped) when blender is not on PATH."""
 
@@ -71,6 +75,20 @@ with tempfile.TemporaryDirectory() as tmp:
         result = json.load(f)
     check(result["hair_pixels"] > 50, "only %d hair pixels" % result["hair_pixels"])
     check(result["difference"] == [0.0, 0.0, 0.0], "an image differs from itself: %s" % result["difference"])
+    check(result["difference_standard_error"] == [0.0, 0.0, 0.0],
+          "an image's difference from itself has a spread: %s" % result["difference_standard_error"])
+
+    r = blender_run("cycles_render.py", light, "-o", os.path.join(tmp, "light2.exr"), "--spp", "4", "--seed", "2",
+                    "--world-sampling", "none")
+    check(r.returncode == 0, "cycles_render.py --seed 2 --world-sampling none: %s%s" % (r.stdout[-2000:], r.stderr[-2000:]))
+    seeds = os.path.join(tmp, "seeds.json")
+    r = blender_run("compare_renders.py", os.path.join(tmp, "light2.exr"), os.path.join(tmp, "light.exr"), "--json", seeds)
+    check(r.returncode == 0, "compare_renders.py: " + r.stderr)
+    with open(seeds) as f:
+        result = json.load(f)
+    check(all(e > 0 for e in result["difference_standard_error"]), "two seeds' difference has no spread: %s" % result)
+    check(all(abs(d) < 4 * e for d, e in zip(result["difference"], result["difference_standard_error"])),
+          "two seeds of one scene differ by 4 standard errors or more: %s" % result)
 
     darker = os.path.join(tmp, "darker.json")
     r = blender_run("compare_renders.py", os.path.join(tmp, "dark.exr"), os.path.join(tmp, "light.exr"), "--json", darker)
