@@ -2,7 +2,7 @@
 """Do each renderer's estimators agree with each other? hairvk's and Cycles' on the straight model.
 
     tools/cycles_estimator_check.py [--hairvk build/hairvk] [--blender blender] [--out DIR]
-                                    [--spp 64] [--bsdf-spp 512] [--res 128x128] [--depths 1,2,4]
+                                    [--spp 64] [--bsdf-spp 512] [--res 128x128] [--depths 1,2,4] [--reuse]
 
 The scene is scenes/bench/straight_peer.json (Cem Yuksel's straight model,
 ../shared/data/straight.hair, as Catmull-Rom curves) with light hair
@@ -21,8 +21,11 @@ ways in both renderers, so one image per estimator:
 Unbiased estimators of one renderer must agree within the noise. The
 table gives each image's mean over the hair pixels (Cycles' alpha >= 0.99,
 tools/compare_renders.py) per channel, and each one's difference from
-hairvk's MIS image. BSDF-sampled images take --bsdf-spp (a 20-degree source
-found by BSDF sampling alone is noisy). Needs Blender 3.4 (`apt-get install
+Cycles' world-sampled image with the standard error of that difference
+(compare_renders.py's, from the per-pixel differences), so two estimators
+of one renderer are compared through their rows. BSDF-sampled images take
+--bsdf-spp (a 20-degree source found by BSDF sampling alone is noisy).
+`--reuse` keeps the renders already in --out. Needs Blender 3.4 (`apt-get install
 blender`); not part of the build or CI. Results: docs/materials.md.
 """
 
@@ -68,7 +71,9 @@ def disc_map(path, direction, width=1024, height=512):
         f.write(bytes(texels))
 
 
-def run(command, log):
+def run(command, log, reuse_image=None):
+    if reuse_image and os.path.isfile(reuse_image):
+        return
     with open(log, "w") as out:
         code = subprocess.call(command, stdout=out, stderr=subprocess.STDOUT)
     if code != 0:
@@ -76,12 +81,14 @@ def run(command, log):
 
 
 def hair_means(args, image, cycles_image):
-    """Per-channel means of `image` over the hair pixels of `cycles_image` (its alpha)."""
+    """Per-channel means of `image` over the hair pixels of `cycles_image` (its alpha), and the relative
+    difference from `cycles_image` with its standard error."""
     result = image[:-4] + "_means.json"
     run([args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "compare_renders.py"), "--",
          image, cycles_image, "--json", result], image[:-4] + "_means.log")
     with open(result) as f:
-        return json.load(f)["hairvk_mean"]
+        result = json.load(f)
+    return result["hairvk_mean"], result["difference"], result["difference_standard_error"]
 
 
 def main():
@@ -93,6 +100,7 @@ def main():
     parser.add_argument("--bsdf-spp", type=int, default=512)
     parser.add_argument("--res", default="128x128")
     parser.add_argument("--depths", default="1,2,4")
+    parser.add_argument("--reuse", action="store_true", help="keep renders already in --out")
     args = parser.parse_args()
     try:
         depths = [int(d) for d in args.depths.split(",")]
@@ -112,7 +120,7 @@ def main():
     hairvk_kinds = (("hairvk MIS", "mis", args.spp), ("hairvk light only", "light", args.spp),
                     ("hairvk BSDF only", "bsdf", args.bsdf_spp))
     cycles_kinds = (("Cycles world sampled (MIS)", "auto", args.spp), ("Cycles world not sampled (BSDF only)", "none", args.bsdf_spp))
-    print("| max depth | estimator | spp | hair mean R, G, B | vs hairvk MIS |")
+    print("| max depth | estimator | spp | hair mean R, G, B | vs Cycles world sampled, R / G / B (standard error) |")
     print("|---|---|---|---|---|")
     for depth in depths:
         images = []
@@ -128,20 +136,19 @@ def main():
             with open(stem + ".json", "w") as f:
                 json.dump(scene, f, indent=1)
             run([args.hairvk, "render", stem + ".json", "-o", stem + ".exr", "--res", args.res, "--device", "cpu"],
-                stem + ".log")
+                stem + ".log", args.reuse and stem + ".exr")
             images.append((name, spp, stem + ".exr"))
         for name, sampling, spp in cycles_kinds:
             stem = os.path.join(args.out, "d%d_cycles_%s" % (depth, sampling))
             run([args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "cycles_render.py"), "--",
                  os.path.join(args.out, "d%d_hairvk_mis.json" % depth), "-o", stem + ".exr", "--spp", str(spp),
-                 "--res", args.res, "--world-sampling", sampling], stem + ".log")
+                 "--res", args.res, "--world-sampling", sampling], stem + ".log", args.reuse and stem + ".exr")
             images.append((name, spp, stem + ".exr"))
         mask = images[len(hairvk_kinds)][2]  # the world-sampled Cycles image's alpha
-        means = [(name, spp, hair_means(args, image, mask)) for name, spp, image in images]
-        reference = means[0][2]
-        for name, spp, m in means:
-            print("| %d | %s | %d | %s | %s |" % (depth, name, spp, ", ".join("%.4f" % x for x in m),
-                                                 " / ".join("%+.1f%%" % (100 * (x / r - 1)) for x, r in zip(m, reference))),
+        for name, spp, image in images:
+            mean, difference, error = hair_means(args, image, mask)
+            print("| %d | %s | %d | %s | %s |" % (depth, name, spp, ", ".join("%.4f" % x for x in mean),
+                                                 " / ".join("%+.1f%% (%.1f%%)" % (100 * d, 100 * e) for d, e in zip(difference, error))),
                   flush=True)
 
 
