@@ -755,6 +755,39 @@ const HostileInput kHostileInputs[] = {
        return mergeArgs(d, {render(d, "a.exr", 1), (d / "b.exr").string()});
      },
      "b.exr: merging an image of the size its header declares plans "},
+    // --max-host-memory in every command that plans host memory from its
+    // input (only render had it): lowered under a small input's plan (the
+    // scene's commands: test_scene_limits.cpp).
+    {"merge_over_a_lowered_limit",
+     [](const fs::path& d) {
+       std::vector<std::string> args = mergeArgs(d, {render(d, "a.exr", 1), render(d, "b.exr", 2)});
+       args.insert(args.end(), {"--max-host-memory", "0.000001"});
+       return args;
+     },
+     "of host memory, more than the limit of 1.0 KiB (--max-host-memory GIB raises it)"},
+    {"convert_over_a_lowered_limit",
+     [](const fs::path& d) {
+       return std::vector<std::string>{"convert", render(d, "a.exr", 1), (d / "a.png").string(), "--max-host-memory",
+                                       "0.0000001"};
+     },
+     "a.exr: converting an image of the size its header declares plans "},
+    {"bsdf_in_over_a_lowered_limit",
+     [](const fs::path& d) {
+       test::writeFile(d / "q.csv", kQueryHeader + "0.3,0.3,0.3,2,1.55,0.5,0.5,0.5,0.3,0.5,0.8,-0.2,0.1,0.9\n");
+       return std::vector<std::string>{"bsdf", "--in", (d / "q.csv").string(), "--out", (d / "r.csv").string(),
+                                       "--max-host-memory", "0.000001"};
+     },
+     "q.csv: 1 lines of rows plan "},
+    {"bench_bsdf_over_a_lowered_limit",
+     [](const fs::path&) {
+       return std::vector<std::string>{"bench", "bsdf", "--count", "1000", "--max-host-memory", "0.000001"};
+     },
+     "bench bsdf: --count 1000 plans "},
+    {"bench_trace_over_a_lowered_limit",
+     [](const fs::path&) {
+       return std::vector<std::string>{"bench", "trace", "furball", "--strands", "100", "--max-host-memory", "0.000001"};
+     },
+     "bench trace: furball.generator: 100 strands of 8 points plan "},
     {"output_is_a_fifo",  // the rename replaced the FIFO (as root, -o /dev/null would replace /dev/null)
      [](const fs::path& d) { return renderArgs(d, {"-o", fifo(d / "pipe.exr")}); },
      "pipe.exr: not a regular file (a FIFO), expected an output file name (a new or regular file)"},

@@ -299,6 +299,32 @@ TEST(CliParser, MaxHostMemoryIsGibibytes) {
   EXPECT_EQ(bytes("1e300"), uint64_t(1) << 60);
 }
 
+// Every command whose host memory is planned from its input takes
+// --max-host-memory, parsed and refused as render's.
+TEST(CliParser, EveryPlanningCommandTakesMaxHostMemory) {
+  const std::vector<std::pair<Line, std::string>> lines = {
+      {{"render", "s.json"}, "render"},
+      {{"merge", "a.exr", "b.exr", "-o", "m.exr"}, "merge"},
+      {{"bsdf", "--in", "q.csv", "--out", "r.csv"}, "bsdf"},
+      {{"bench", "bsdf"}, "bench bsdf"},
+      {{"bench", "trace", "furball"}, "bench trace"},
+      {{"bench", "render"}, "bench render"},
+      {{"tradeoff", "s.json"}, "tradeoff"},
+      {{"preview", "s.json"}, "preview"},
+      {{"convert", "a.exr", "b.png"}, "convert"},
+  };
+  for (const auto& [line, command] : lines) {
+    EXPECT_EQ(refusal(joined(line, {"--max-host-memory", "0.5"})), "(accepted)") << command;
+    for (const std::string value : {"0", "-1", "nan", "inf", "1e999", "8G", ""})
+      EXPECT_EQ(refusal(joined(line, {"--max-host-memory", value})),
+                command + ": --max-host-memory = '" + value + "' is not a number greater than 0");
+  }
+  EXPECT_EQ(valuesOf<MergeArgs>({"merge", "a.exr", "b.exr", "-o", "m.exr", "--max-host-memory", "0.5"}).maxHostMemoryBytes,
+            uint64_t(1) << 29);
+  EXPECT_EQ(valuesOf<ConvertArgs>({"convert", "a.exr", "b.png", "--max-host-memory", "2"}).maxHostMemoryBytes,
+            uint64_t(2) << 30);
+}
+
 // --exposure: any finite number of stops in [-100, 100], negative ones too.
 TEST(CliParser, ExposureIsFiniteStops) {
   const Line line = {"convert", "a.exr", "b.png"};

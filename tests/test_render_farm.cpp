@@ -256,6 +256,9 @@ TEST_P(RenderFarmBadFlags, ExitTwoAndLeaveTheOutputAlone) {
   ASSERT_EQ(runHairvk({"render", kFurnace, "-o", "part.exr", "--spp", "4", "--res", "8x8", "--seed", "7"}, dir).status, 0);
   ASSERT_EQ(runHairvk({"render", kFurball, "-o", "other.exr", "--spp", "4", "--res", "8x8", "--seed", "7"}, dir).status, 0);
   writeImage((dir / "plain.exr").string(), RgbImage{8, 8, std::vector<glm::vec3>(64, glm::vec3(1))}, {});
+  ExrFile minusOne = readExr((dir / "part.exr").string());
+  minusOne.metadata.spp = 0xFFFFFFFFu;  // written as the int -1
+  writeImage((dir / "spp_minus_1.exr").string(), minusOne.image, minusOne.metadata);
   const std::string kOld = "the previous render";
   test::writeText(dir / "out.exr", kOld);
   std::vector<std::string> args = {"render", kFurnace, "-o", "out.exr"};
@@ -269,9 +272,13 @@ TEST_P(RenderFarmBadFlags, ExitTwoAndLeaveTheOutputAlone) {
 const BadFarmFlags kBadFarmFlags[] = {
     {"checkpoint_zero", {"--checkpoint", "0"}, "render: --checkpoint = '0' is not a number greater than 0"},
     {"time_limit_text", {"--time-limit", "soon"}, "render: --time-limit = 'soon' is not a number greater than 0"},
-    {"resume_png", {"--resume", "part.png"}, "render: --resume reads a checkpoint .exr"},
+    {"resume_png", {"--resume", "part.png"}, "render: --resume part.png: expected a checkpoint .exr that hairvk render wrote"},
+    {"resume_dev_zero", {"--resume", "/dev/zero"}, "render: --resume /dev/zero: expected a checkpoint .exr that hairvk render wrote"},
     {"resume_missing", {"--resume", "missing.exr", "--spp", "8"}, "missing.exr"},
-    {"resume_no_spp", {"--resume", "plain.exr", "--spp", "8"}, "plain.exr: no spp attribute"},
+    {"resume_no_spp", {"--resume", "plain.exr", "--spp", "8"},  // written with spp 0
+     "plain.exr: attribute \"spp\" is 0, not a sample count >= 1; cannot resume it"},
+    {"resume_spp_minus_1", {"--resume", "spp_minus_1.exr", "--spp", "8"},
+     "spp_minus_1.exr: attribute \"spp\" is -1, not a sample count >= 1; cannot resume it"},
     {"resume_other_size", {"--resume", "part.exr", "--spp", "8", "--res", "8x9"},
      "render: --res 8x9 differs from part.exr's 8x8"},
     {"resume_other_seed", {"--resume", "part.exr", "--spp", "8", "--seed", "8"},

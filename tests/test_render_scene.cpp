@@ -500,7 +500,7 @@ TEST_F(SceneFileTest, HostMemoryPlanRefusesGeneratorsAndSplitsNamingTheField) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(file + ": objects[0].generator: 10000000 strands of 400 points plan ", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"),
+    EXPECT_NE(std::string(e.what()).find("more than the limit of 8.0 GiB (--max-host-memory GIB raises it)"),
               std::string::npos)
         << e.what();
   }

@@ -143,13 +143,29 @@ Setup exrMapDeclaring(int32_t width, int32_t height) {
   };
 }
 
+// The good scene's hair from model.pbrt, which includes a.pbrt, which
+// includes big.pbrt: one curve, then `bytes` of spaces (a comment would do
+// as well), counted before big.pbrt is read.
+Setup pbrtIncluding(uint64_t bytes, std::vector<std::string> extra) {
+  return [=](const fs::path& dir) {
+    test::writeFile(dir / "model.pbrt", "Include \"a.pbrt\"\n");
+    test::writeFile(dir / "a.pbrt", "Include \"big.pbrt\"\n");
+    test::writeFile(dir / "big.pbrt",
+                    "Shape \"curve\" \"point3 P\" [0 0 0 0 0.1 0 0 0.2 0 0 0.3 0] \"float width\" [0.01]\n" +
+                        std::string(bytes, ' '));
+    json scene = goodScene();
+    scene["objects"][0] = {{"type", "hair"}, {"file", "model.pbrt"}, {"material", "hair"}};
+    return renderOf(dir, scene, extra);
+  };
+}
+
 const LimitCase kLimitCases[] = {
     // Class 3: allocations that each field allows but together are unbounded.
     {"generator_of_1e7_strands_of_400_points",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})"),
      "scene.json: objects[0].generator: 10000000 strands of 400 points plan 848.0 GiB of host memory; the scene "
-     "would need 907.6 GiB, more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+     "would need 907.6 GiB, more than the limit of 8.0 GiB (--max-host-memory GIB raises it)"},
     {"generator_over_a_raised_limit",
      patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 10000000,
                  "points_per_strand": 400}, "material": "hair"}]})",
@@ -171,10 +187,13 @@ const LimitCase kLimitCases[] = {
     // An environment map is planned from its header, before its texels are read.
     {"environment_exr_header_of_16384_squared", exrMapDeclaring(16384, 16384),
      "scene.json: lights[0].map: 16384x16384 texels plan 10.0 GiB of host memory; the scene would need 14.0 GiB, "
-     "more than the limit of 8.0 GiB (hairvk render --max-host-memory GIB raises it)"},
+     "more than the limit of 8.0 GiB (--max-host-memory GIB raises it)"},
     {"environment_hdr_over_a_lowered_limit", hdrMap(1024, 1024, {"--max-host-memory", "0.02"}),
      "scene.json: lights[0].map: 1024x1024 texels plan 40.0 MiB of host memory; the scene would need 56.0 MiB, more "
      "than the limit of 20.5 MiB"},
+    // The files a pbrt file includes, each planned before it is read.
+    {"pbrt_include_over_a_lowered_limit", pbrtIncluding(1 << 20, {"--max-host-memory", "0.01"}),
+     "scene.json: objects[0].file: DIR/a.pbrt:1: Include: DIR/big.pbrt: 1.0 MiB of pbrt text plan "},
     // Class 8: emission whose products overflow float.
     {"directional_irradiance_1e300", withField("/lights/1/irradiance", "[1e300, 1e300, 1e300]"),
      "scene.json: lights[1].irradiance[0]: expected at most 1e+20 (the float renderer's limit for light), got 1e+300"},
@@ -191,6 +210,20 @@ const LimitCase kLimitCases[] = {
     {"environment_texels_times_scale", map(1e19f, "[1, 100, 1]"),
      "sky.exr: environment map texel (1, 1) of 1e+19 times the scale 100 is 1e+21, more than 1e+20, the float "
      "renderer's limit for light"},
+    // The commands that plan a scene as render does take the same option.
+    {"bench_render_over_a_lowered_limit",
+     [](const fs::path& dir) {
+       renderOf(dir, goodScene());
+       return std::vector<std::string>{"bench", "render", "--scene", (dir / "scene.json").string(), "--res", "4x4",
+                                       "--spp", "1", "--max-host-memory", "0.000001"};
+     },
+     "scene.json: objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene would need "},
+    // A point past float's range: an eye at 1e300 was "up parallel to target - eye".
+    {"camera_eye_1e300", withField("/camera/look_at/eye", "[0, 0, 1e300]"),
+     "scene.json: camera.look_at.eye[2]: expected a number in [-1e+18, 1e+18] (the float renderer's limit for "
+     "positions), got 1e+300"},
+    {"sphere_centre_minus_1e19", withField("/lights/2/center", "[3, -1e19, 3]"),
+     "scene.json: lights[2].center[1]: expected a number in [-1e+18, 1e+18]"},
 };
 
 // A listing of every file under `dir` with its contents.
@@ -218,7 +251,10 @@ TEST_P(SceneLimit, IsRefusedBeforeAnyWorkNamingTheFieldAndTheLimit) {
   RecordProperty("message", run.err);
   EXPECT_EQ(run.status, 2) << "(124: it hung; 4: it ran out of memory) " << run.err;
   EXPECT_EQ(run.err.rfind("hairvk: error: ", 0), 0u) << run.err;
-  EXPECT_NE(run.err.find(GetParam().problem), std::string::npos) << run.err;
+  // DIR in a row's message: the scene's directory.
+  std::string problem = GetParam().problem;
+  for (size_t at; (at = problem.find("DIR")) != std::string::npos;) problem.replace(at, 3, dir.string());
+  EXPECT_NE(run.err.find(problem), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << "rendered before refusing: " << run.err;
   EXPECT_EQ(contentsOf(directory.path()), before) << "the failed command changed a file";
 }
@@ -298,6 +334,109 @@ TEST(SceneLimitControls, ThePlanBoundsTheMeasuredPeak) {
   std::printf("1024x1024 map: measured %.1f MiB, planned %.1f MiB\n", measured / 1048576, planned / 1048576);
   EXPECT_GT(measured, 0.3 * planned) << "map: the plan is far from what the build takes";
   EXPECT_LE(measured, planned) << "map: the build took more than planned";
+}
+
+// hairvk `args` run as python3's child: its exit status, stderr and peak
+// resident memory in KiB (Python's own is not among its children's).
+struct PeakRun {
+  int status = -1;
+  std::string err;
+  double peakKib = 0;
+};
+PeakRun runMeasuringPeak(const test::TemporaryDirectory& directory, const std::vector<std::string>& args) {
+  std::vector<std::string> command = {
+      "-c",
+      "import resource, subprocess, sys; run = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, "
+      "stderr=subprocess.PIPE, text=True, errors='replace'); sys.stderr.write(run.stderr); "
+      "print(run.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)",
+      "timeout", "-k", "5", "60", HAIRVK_BINARY};
+  command.insert(command.end(), args.begin(), args.end());
+  const test::RunResult run = test::runCommand("python3", command, {}, directory);
+  PeakRun result;
+  result.err = run.err;
+  if (std::sscanf(run.out.c_str(), "%d %lf", &result.status, &result.peakKib) != 2) result.status = -1;
+  return result;
+}
+
+// The GPU renderer's downloads are planned (Scene::gpuPathPool): hairvk
+// render --device gpu's peak resident memory at 1024x1024 above that at
+// 128x128, a scene without geometry and a pool of 16384 paths at both
+// sizes (so the same device buffers: lavapipe's device memory is host
+// memory), is within the plan's difference (the film, a pass of chunk sums)
+// and above 0.3 of it.
+TEST(SceneLimitControls, ThePlanBoundsTheGpuRenderersMeasuredPeak) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine are not the renderer's";
+#endif
+  test::TemporaryDirectory directory;
+  json scene = goodScene();
+  scene.erase("objects");
+  test::writeFile(directory.path() / "scene.json", scene.dump());
+  Scene loaded = loadScene((directory.path() / "scene.json").string());
+  loaded.gpuPathPool = 16384;
+  auto measuredAndPlanned = [&](uint32_t side) {
+    const std::string resolution = std::to_string(side) + "x" + std::to_string(side);
+    const PeakRun run = runMeasuringPeak(
+        directory, {"render", (directory.path() / "scene.json").string(), "-o", (directory.path() / "out.exr").string(),
+                    "--device", "gpu", "--pool", "16384", "--res", resolution});
+    EXPECT_EQ(run.status, 0) << run.err;
+    loaded.camera.width = loaded.camera.height = side;
+    return std::pair<double, double>(run.peakKib * 1024, double(planHostMemory(loaded).total()));
+  };
+  const auto [smallMeasured, smallPlanned] = measuredAndPlanned(128);
+  const auto [largeMeasured, largePlanned] = measuredAndPlanned(1024);
+  const double measured = largeMeasured - smallMeasured, planned = largePlanned - smallPlanned;
+  RecordProperty("measured", std::to_string(measured));
+  std::printf("GPU 1024x1024 over 128x128: measured %.1f MiB, planned %.1f MiB\n", measured / 1048576,
+              planned / 1048576);
+  EXPECT_GT(measured, 0.3 * planned) << "the plan is far from what the render takes";
+  EXPECT_LE(measured, planned) << "the render took more than planned";
+}
+
+// A file a pbrt file includes, 1.5 GiB (sparse, so no disk), within the
+// 2 GiB the reader takes but planned at 114 GiB, is refused naming it before
+// a byte of it is read: the run's peak resident memory stays far below its
+// size (read, it took 1.5 GiB, then failed on its first NUL byte).
+TEST(SceneLimitControls, AHugeIncludedPbrtFileIsRefusedBeforeItIsRead) {
+  test::TemporaryDirectory directory;
+  const fs::path dir = directory.path();
+  test::writeFile(dir / "model.pbrt", "Include \"big.pbrt\"\n");
+  test::writeFile(dir / "big.pbrt", "");
+  fs::resize_file(dir / "big.pbrt", uint64_t(3) << 29);
+  json scene = goodScene();
+  scene["objects"][0] = {{"type", "hair"}, {"file", "model.pbrt"}, {"material", "hair"}};
+  const PeakRun run = runMeasuringPeak(directory, renderOf(dir, scene));
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find("scene.json: objects[0].file: " + (dir / "model.pbrt").string() + ":1: Include: " +
+                         (dir / "big.pbrt").string() + ": 1.5 GiB of pbrt text plan "),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("more than the limit of 8.0 GiB (--max-host-memory GIB raises it)"), std::string::npos)
+      << run.err;
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_LT(run.peakKib, 256 * 1024) << "read before it was refused";
+#endif
+  EXPECT_EQ(fs::file_size(dir / "big.pbrt"), uint64_t(3) << 29);
+}
+
+// tradeoff takes the limit too. It announces its reference before building
+// it, so the refusal is its second line, before any render (no pass, no CSV).
+TEST(SceneLimitControls, TradeoffRefusesAPlanOverALoweredLimit) {
+  test::TemporaryDirectory directory;
+  const fs::path dir = directory.path();
+  renderOf(dir, goodScene());
+  const std::map<fs::path, std::string> before = contentsOf(dir);
+  const test::RunResult run =
+      runHairvk(directory, {"tradeoff", (dir / "scene.json").string(), "--knobs", "spp", "--device", "cpu", "-o",
+                            (dir / "t.csv").string(), "--max-host-memory", "0.000001"});
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_NE(run.err.find("hairvk: error: " + (dir / "scene.json").string() +
+                         ": objects[0].generator: 16 strands of 4 points plan 12.0 KiB of host memory; the scene "
+                         "would need 13.9 KiB, more than the limit of 1.0 KiB (--max-host-memory GIB raises it)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.err.find("render: pass"), std::string::npos) << run.err;
+  EXPECT_EQ(contentsOf(dir), before) << "the failed command changed a file";
 }
 
 // A map within the limit renders: the 1024x1024 map refused above under a

@@ -30,11 +30,12 @@ int runCommand(const BenchBsdfArgs& args) {
   const uint32_t seed = args.seed;
   // The largest --count, 10^8, holds 23.8 GiB of queries and results.
   const uint64_t planned = count * kBsdfProbeHostBytesPerQuery;
-  if (planned > kDefaultHostMemoryLimit)
+  const uint64_t limit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
+  if (planned > limit)
     throw InputError("bench bsdf: --count " + std::to_string(count) + " plans " + vk::formatBytes(planned) +
-                     " of host memory (queries and results), more than the limit of " +
-                     vk::formatBytes(kDefaultHostMemoryLimit) + "; at most " +
-                     std::to_string(kDefaultHostMemoryLimit / kBsdfProbeHostBytesPerQuery) + " queries");
+                     " of host memory (queries and results), more than the limit of " + vk::formatBytes(limit) +
+                     "; at most " + std::to_string(limit / kBsdfProbeHostBytesPerQuery) + " queries (" +
+                     kHostMemoryLimitRemedy + ")");
   std::vector<BsdfQuery> queries = randomBsdfQueries(count, seed);
 
   std::printf("hair BSDF throughput, %zu random queries over the valid range (seed %u)\n\n", count, seed);

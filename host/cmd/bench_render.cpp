@@ -268,6 +268,8 @@ int runTimeToError(const BenchRenderArgs& args, const std::vector<fs::path>& sce
   std::vector<std::string> written;
   for (const fs::path& path : scenePaths) {
     Scene scene = loadScene(path.string());
+    scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
+    scene.gpuPathPool = GpuRendererSettings{}.poolSize;
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
     const std::string name = path.stem().string();
@@ -323,6 +325,8 @@ int runCommand(const BenchRenderArgs& args) {
   std::vector<SpecializationRow> specializationRows;
   for (const fs::path& path : scenePaths) {
     Scene scene = loadScene(path.string());
+    scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
+    scene.gpuPathPool = GpuRendererSettings{}.poolSize;
     scene.camera.width = resolution.width;
     scene.camera.height = resolution.height;
     const RenderScene renderScene = buildRenderScene(scene);

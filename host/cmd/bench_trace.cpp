@@ -435,7 +435,8 @@ int runCommand(const BenchTraceArgs& args) {
     } else {
       object.file = modelName;
     }
-    checkHostMemoryPlan({{hairObjectItem(object)}}, kDefaultHostMemoryLimit, "fewer --strands or --segments");
+    checkHostMemoryPlan({{hairObjectItem(object)}}, args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit),
+                        std::string("fewer --strands or --segments; ") + kHostMemoryLimitRemedy);
   }
   if (!args.model) {
     models.push_back(generatedModel("furball", 20000, 7));

@@ -165,6 +165,11 @@ class Command {
       target = gibibytesOf(where, value);
     });
   }
+  // The same option in every command whose host memory is planned from its
+  // input (docs/robustness.md): `what` is what the plan counts.
+  CLI::Option* maxHostMemory(std::optional<uint64_t>& target, const std::string& what) {
+    return gibibytes("--max-host-memory", target, "the host memory " + what + " may plan, in GiB (default 8)");
+  }
   template <class Target>
   CLI::Option* resolution(const std::string& names, Target& target, const std::string& help) {
     return withText(names, "WxH", help, [&target](const std::string& where, const std::string& value) {
@@ -328,6 +333,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.text("--out,-o,--outfile", bsdf.output, "R.csv", "the results")->required();
     c.device(bsdf.device, "cpu|gpu|NAME", std::string(kDeviceHelp) + " (default cpu)");
     c.precision(bsdf.precision);
+    c.maxHostMemory(bsdf.maxHostMemoryBytes, "the queries and results");
     c.check([&](const std::string& path) { refuseDoubleOffTheCpu(path, bsdf.device, bsdf.precision); });
     commands.emplace_back(&c.app(), [&] { return bsdf; });
   }
@@ -339,6 +345,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       c.integer("--count", benchBsdf.count, 1, 100000000, "N", "random queries (default 1000000)");
       c.device(benchBsdf.device, "gpu|NAME", kBenchDeviceHelp);
       c.integer("--seed", benchBsdf.seed, 0, 0xFFFFFFFFu, "S", "seed of the random queries (default 1)");
+      c.maxHostMemory(benchBsdf.maxHostMemoryBytes, "the queries and results");
       c.check([&](const std::string& path) { refuseCpu(path, benchBsdf.device); });
       commands.emplace_back(&c.app(), [&] { return benchBsdf; });
     }
@@ -363,6 +370,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       c.choice("--model-reads", benchTrace.modelReads, {"auto", "texel", "storage"},
                "how kernels read BVH nodes: auto (as the renderer), texel, storage");
       c.flag("--stats", benchTrace.stats, "traversal counts and SIMD lane use");
+      c.maxHostMemory(benchTrace.maxHostMemoryBytes, "the model");
       c.check([&](const std::string& path) {
         refuseCpu(path, benchTrace.device);
         if (benchTrace.modelReads == "texel" && benchTrace.modelArrays == "address")
@@ -385,6 +393,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
       c.text("--scene", benchRender.scene, "PATH", "one scene");
       c.text("--scenes", benchRender.scenes, "DIR", "every .json scene in DIR (default scenes)");
       c.flag("--time-to-error", benchRender.timeToError, "measure noise x sqrt(time) beside Blender's Cycles");
+      c.maxHostMemory(benchRender.maxHostMemoryBytes, "each scene");
       std::vector<CLI::Option*> timeToErrorOnly = {
           c.integer("--seeds", benchRender.seeds, 2, 64, "N", "renders with different seeds per renderer (default 4)"),
           c.text("--cycles", benchRender.cycles, "auto|off|BLENDER",
@@ -436,8 +445,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.positive("--checkpoint", render.checkpointSeconds, "SECONDS", "write the image so far every SECONDS");
     c.positive("--time-limit", render.timeLimitSeconds, "SECONDS", "stop after the pass that crosses SECONDS");
     c.text("--resume", render.resume, "CHECKPOINT.exr", "continue a checkpoint to --spp samples in all");
-    c.gibibytes("--max-host-memory", render.maxHostMemoryBytes,
-                "the host memory the scene's geometry may plan, in GiB (default 8)");
+    c.maxHostMemory(render.maxHostMemoryBytes, "the scene");
     c.text("--aovs", render.aovs, "LIST",
            "passes for the EXR, comma-separated: alpha, depth, normal, tangent, variance, samples; or none "
            "(default: the scene's film.aovs)");
@@ -460,6 +468,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         ->type_name("")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     c.text("-o,--outfile", merge.output, "OUT.exr", "the merged render")->required();
+    c.maxHostMemory(merge.maxHostMemoryBytes, "each input");
     c.check([&](const std::string& path) {
       if (merge.inputs.size() < 2) throw InputError(path + ": expected at least two input files");
     });
@@ -488,6 +497,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.device(tradeoff.device, "cpu|gpu|NAME", std::string(kDeviceHelp) + " (default gpu)");
     c.text("--images", tradeoff.images, "DIR", "also write every render as EXR into DIR");
     c.text("-o,--outfile", tradeoff.output, "OUT.csv", "the table (default tradeoff.csv)");
+    c.maxHostMemory(tradeoff.maxHostMemoryBytes, "the scene");
     commands.emplace_back(&c.app(), [&] { return tradeoff; });
   }
   {
@@ -510,6 +520,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.integer("--frames", preview.frameLimit, 1, uint64_t(1) << 40, "N", "quit after N frames");
     c.text("--save", preview.save, "OUT.exr|OUT.png", "where S (and --spp / --frames on quitting) saves");
     c.flag("--save-variance", preview.saveVariance, "also write OUT.variance.exr, each pixel's sample variance");
+    c.maxHostMemory(preview.maxHostMemoryBytes, "the scene");
     c.check([&](const std::string& path) {
       if (preview.device.cpu)
         throw InputError(path + ": runs the GPU renderer only; hairvk render --device cpu runs the CPU reference");
@@ -527,6 +538,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     c.number("--exposure", convert.exposureStops, -kMaxExposureStops, kMaxExposureStops, "stops", "E",
              "scale by 2^E (in stops, default 0)");
     c.flag("--16bit", convert.sixteenBit, "16 bits a channel (default 8)");
+    c.maxHostMemory(convert.maxHostMemoryBytes, "the image");
     commands.emplace_back(&c.app(), [&] { return convert; });
   }
   {

@@ -38,12 +38,14 @@ struct BsdfArgs {
   std::string output;
   DeviceChoice device = DeviceChoice::referenceCpu();
   Precision precision = Precision::Float;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
 };
 
 struct BenchBsdfArgs {
   uint64_t count = 1000000;
   uint32_t seed = 1;
   DeviceChoice device;  // never cpu: the benchmark runs the CPU reference and this device
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
 };
 
 struct BenchTraceArgs {
@@ -59,6 +61,7 @@ struct BenchTraceArgs {
   std::string modelArrays = "auto";
   std::string modelReads = "auto";
   bool stats = false;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
 };
 
 struct BenchRenderArgs {
@@ -73,6 +76,7 @@ struct BenchRenderArgs {
   std::string cyclesScript = "tools/cycles_render.py";
   std::optional<uint32_t> referenceSpp;  // none: no CPU double reference
   std::string referenceDir;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
   std::string commandLine;  // the cached references' hairvk:commandLine
 };
 
@@ -89,7 +93,7 @@ struct RenderArgs {
   double checkpointSeconds = 0;  // 0: none
   double timeLimitSeconds = 0;   // 0: none
   std::optional<std::string> resume;
-  std::optional<uint64_t> maxHostMemoryBytes;  // the scene's host memory plan's limit; none: kDefaultHostMemoryLimit
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
   // --aovs LIST as given; the render parses it (parseAovList, with "did you
   // mean"). None: the scene's film.aovs.
   std::optional<std::string> aovs;
@@ -100,6 +104,7 @@ struct RenderArgs {
 struct MergeArgs {
   std::vector<std::string> inputs;
   std::string output;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
   std::string commandLine;  // the image's hairvk:commandLine
 };
 
@@ -112,6 +117,7 @@ struct TradeoffArgs {
   DeviceChoice device;
   std::string images;  // "": no images
   std::string output = "tradeoff.csv";
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
   std::string commandLine;  // the images' hairvk:commandLine
 };
 
@@ -125,6 +131,7 @@ struct PreviewArgs {
   uint64_t frameLimit = 0;       // 0: none
   std::optional<std::string> save;
   bool saveVariance = false;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
   std::string commandLine;  // the saved images' hairvk:commandLine
 };
 
@@ -133,6 +140,7 @@ struct ConvertArgs {
   std::string output;        // a .png
   double exposureStops = 0;  // pixels are scaled by 2^exposureStops
   bool sixteenBit = false;
+  std::optional<uint64_t> maxHostMemoryBytes;  // --max-host-memory; none: kDefaultHostMemoryLimit
 };
 
 struct InfoArgs {

@@ -101,15 +101,16 @@ int runCommand(const BsdfArgs& args) {
   // Each row is held as read and as written (its numbers and their text),
   // with its query and result, before any is parsed: a 1 GiB file of the
   // shortest rows would hold tens of GB.
+  const uint64_t limit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
   CsvTable table = readCsv(inPath, [&](uint64_t rows, size_t columns) {
     const uint64_t outColumns = columns + 4;
     const uint64_t perRow = kBsdfProbeHostBytesPerQuery + 3 * sizeof(std::vector<double>) + 8 * (columns + outColumns) +
                             2 * 16 + 2 * kCsvNumberBytes * outColumns;
-    if (rows > kDefaultHostMemoryLimit / perRow)
+    if (rows > limit / perRow)
       throw InputError(inPath + ": " + std::to_string(rows) + " lines of rows plan " + vk::formatBytes(rows * perRow) +
                        " of host memory (" + std::to_string(perRow) + " bytes a row), more than the limit of " +
-                       vk::formatBytes(kDefaultHostMemoryLimit) + "; at most " +
-                       std::to_string(kDefaultHostMemoryLimit / perRow) + " rows");
+                       vk::formatBytes(limit) + "; at most " + std::to_string(limit / perRow) + " rows (" +
+                       kHostMemoryLimitRemedy + ")");
   });
   std::vector<BsdfQuery> queries = queriesFromTable(table, inPath);
 

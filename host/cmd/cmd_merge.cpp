@@ -1,8 +1,6 @@
 // hairvk merge: renders of one scene with different seeds averaged by spp
 // (render/render_merge.h checks each), read one at a time. The output may
 // be none of the inputs, and no input may be given twice.
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -14,6 +12,7 @@
 #include "io/output_file.h"
 #include "io/image_io.h"
 #include "render/film.h"
+#include "render/host_memory_plan.h"
 #include "render/render_merge.h"
 #include "vk/context.h"
 
@@ -28,17 +27,13 @@ namespace {
 // file's bytes. 0 when the header shows no size (the reader then names the
 // problem).
 uint64_t mergePlannedBytes(const std::string& path) {
-  const std::string start = readInputFileStart(path, "the EXR file", kMaxExrFileBytes, uint64_t(1) << 20);
-  const std::optional<ImageSize> size = exrImageSize(start);
-  if (!size || size->width < 1 || size->height < 1 || size->width > kMaxExrSide || size->height > kMaxExrSide) return 0;
+  const std::optional<DeclaredExr> exr = declaredExr(path);
+  if (!exr) return 0;
   AovSet every;
-  if (size->channels > 3)
+  if (exr->channels > 3)
     for (Aov aov : kAllAovs) every.add(aov);
-  const uint64_t pixels = uint64_t(size->width) * uint64_t(size->height);
-  const uint64_t image = pixels * (sizeof(glm::vec3) + aovChannelNames(every).size() * sizeof(float));
-  struct stat status {};
-  const uint64_t fileBytes = ::stat(path.c_str(), &status) == 0 ? uint64_t(status.st_size) : 0;
-  return filmHostBytes(pixels, every) + 3 * image + fileBytes;
+  const uint64_t image = exr->pixels * (sizeof(glm::vec3) + aovChannelNames(every).size() * sizeof(float));
+  return filmHostBytes(exr->pixels, every) + 3 * image + exr->fileBytes;
 }
 
 }  // namespace
@@ -59,11 +54,13 @@ int runCommand(const MergeArgs& args) {
     identities.push_back(identity);
   }
 
+  const uint64_t limit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
   RenderMerge merge;
   for (const std::string& path : inputs) {
-    if (const uint64_t planned = mergePlannedBytes(path); planned > kDefaultHostMemoryLimit)
+    if (const uint64_t planned = mergePlannedBytes(path); planned > limit)
       throw InputError(path + ": merging an image of the size its header declares plans " + vk::formatBytes(planned) +
-                       " of host memory, more than the limit of " + vk::formatBytes(kDefaultHostMemoryLimit));
+                       " of host memory, more than the limit of " + vk::formatBytes(limit) + " (" +
+                       kHostMemoryLimitRemedy + ")");
     merge.add(readExr(path, ExrChannels::ColourAndAovs), path);
   }
   ExrFile merged = merge.result();

@@ -157,6 +157,9 @@ int runCommand(const PreviewArgs& args) {
   const bool saveVariance = args.saveVariance;
 
   Scene scene = loadScene(scenePath);
+  scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
+  // Its pool needs the device, made after the scene: the largest it takes.
+  scene.gpuPathPool = std::max(args.pool.value_or(0), GpuRendererSettings{}.poolSize);
   scene.film.seed = args.seed.value_or(scene.film.seed);
   const std::string savePath = args.save.value_or(scene.film.output);
   imageFormatOf(savePath);

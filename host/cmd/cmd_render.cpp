@@ -122,6 +122,9 @@ std::string nonFinitePixel(const ResumedSamples& resumed, const Film& film) {
 // spp on, up to `targetSpp` in all.
 ResumedSamples resumeFrom(const std::string& path, const RenderArgs& args, Scene& scene) {
   ExrFile checkpoint = readExr(path, ExrChannels::ColourAndAovs);
+  // An spp of -1 read as none ("not written by hairvk render?").
+  if (!checkpoint.metadataProblem.empty())
+    throw InputError(path + ": " + checkpoint.metadataProblem + "; cannot resume it");
   const ImageMetadata& m = checkpoint.metadata;
   if (m.spp == 0) throw InputError(path + ": no spp attribute (not written by hairvk render?); cannot resume it");
   const Resolution size{checkpoint.image.width, checkpoint.image.height};
@@ -160,11 +163,14 @@ int runCommand(const RenderArgs& args) {
   std::optional<AovSet> aovsAsked;
   if (args.aovs) aovsAsked = parseAovList(*args.aovs, "render: --aovs");
   if (args.output) imageFormatOf(*args.output);
-  if (args.resume && imageFormatOf(*args.resume) != ImageFormat::Exr)
-    throw InputError("render: --resume reads a checkpoint .exr (PNG holds no spp and clamps)");
+  // Not imageFormatOf, whose message is about outputs.
+  if (args.resume && std::filesystem::path(*args.resume).extension() != ".exr")
+    throw InputError("render: --resume " + *args.resume +
+                     ": expected a checkpoint .exr that hairvk render wrote (a PNG holds no spp and clamps)");
 
   Scene scene = loadScene(scenePath);
   scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
+  if (!args.device.cpu) scene.gpuPathPool = poolSize;
   scene.film.spp = args.spp.value_or(scene.film.spp);
   if (aovsAsked) scene.film.aovs = *aovsAsked;
   ResumedSamples resumed;

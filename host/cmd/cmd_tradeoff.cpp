@@ -116,6 +116,7 @@ std::vector<Setting> settingsFor(const Scene& scene, uint32_t spp, Engine engine
 
 int runCommand(const TradeoffArgs& args) {
   Scene scene = loadScene(args.scene);
+  scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
   const Resolution resolution = args.resolution.value_or(Resolution{scene.camera.width, scene.camera.height});
   scene.camera.width = resolution.width;
   scene.camera.height = resolution.height;

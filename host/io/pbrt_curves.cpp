@@ -1,5 +1,7 @@
 #include "io/pbrt_curves.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -405,8 +407,14 @@ PbrtCurves parsePbrtCurves(std::string_view text, const std::string& name, const
   return std::move(reader.out);
 }
 
-PbrtCurves loadPbrtCurves(const std::string& path) {
-  return parsePbrtCurves(readWholeFile(path), path, readWholeFile);
+PbrtCurves loadPbrtCurves(const std::string& path, const PbrtIncludeCheck& beforeInclude) {
+  return parsePbrtCurves(readWholeFile(path), path, [&](const std::string& included) {
+    if (beforeInclude) {
+      struct stat status {};
+      beforeInclude(included, ::stat(included.c_str(), &status) == 0 && S_ISREG(status.st_mode) ? uint64_t(status.st_size) : 0);
+    }
+    return readWholeFile(included);
+  });
 }
 
 }  // namespace hairvk

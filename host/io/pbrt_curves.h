@@ -2,6 +2,7 @@
 // (pbrt-v3 and v4 syntax), as the public hair scenes distribute grooms.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -32,7 +33,13 @@ struct PbrtCurves {
 // InputError "<file>:<line>: ..." for malformed text, a curve with a wrong
 // number of points, bad parameter values, unbalanced Begin/End, an Include
 // nested too deep or a file with no curves.
-PbrtCurves loadPbrtCurves(const std::string& path);
+// `beforeInclude`, when set, is called with each file Include or Import
+// names (as resolved) and its size, before it is read (0 when it has none
+// to give: the read then names the problem); what it throws ends the read,
+// as "<file>:<line>: Include: <its message>". The host memory plan counts
+// the files there (render/render_scene.cpp).
+using PbrtIncludeCheck = std::function<void(const std::string& path, uint64_t bytes)>;
+PbrtCurves loadPbrtCurves(const std::string& path, const PbrtIncludeCheck& beforeInclude = {});
 
 // Reads the files that Include names (path as resolved); throws InputError
 // when it cannot.

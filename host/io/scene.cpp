@@ -173,6 +173,19 @@ struct Field {
     return c;
   }
 
+  // A point the float renderer can place, measure from and square the
+  // distances of (kMaxCoordinate, scene.h): an eye at 1e300 was refused
+  // as "up parallel to target - eye", its distance overflowing.
+  glm::dvec3 position() const {
+    const glm::dvec3 p = vec3();
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(p[i]) <= kMaxCoordinate))
+        element(size_t(i)).fail("expected a number in [-" + formatNumber(kMaxCoordinate) + ", " +
+                                formatNumber(kMaxCoordinate) + "] (the float renderer's limit for positions), " +
+                                element(size_t(i)).got());
+    return p;
+  }
+
   glm::dvec3 direction() const {
     glm::dvec3 d = vec3();
     double len = glm::length(d);
@@ -259,8 +272,8 @@ CameraDesc readCamera(const Field& f) {
   ObjectReader r(f);
   r.required("look_at", [&](const Field& v) {
     ObjectReader look(v);
-    look.required("eye", [&](const Field& e) { c.eye = e.vec3(); });
-    look.required("target", [&](const Field& t) { c.target = t.vec3(); });
+    look.required("eye", [&](const Field& e) { c.eye = e.position(); });
+    look.required("target", [&](const Field& t) { c.target = t.position(); });
     look.required("up", [&](const Field& up) {
       c.up = up.direction();
       if (look.clean() && glm::length(c.target - c.eye) > 0 &&
@@ -431,7 +444,7 @@ LightDesc readLight(const Field& f, const fs::path& sceneDir) {
     if (r.clean()) checkSunCone(r, l);
   } else if (type == "sphere") {
     l.type = LightType::Sphere;
-    r.required("center", [&](const Field& v) { l.center = v.vec3(); });
+    r.required("center", [&](const Field& v) { l.center = v.position(); });
     r.required("radius", [&](const Field& v) { l.radius = v.positive(); });
     r.required("radiance", [&](const Field& v) { l.radiance = v.emission(); });
   } else {
@@ -772,7 +785,7 @@ ObjectDesc readObject(const Field& f, const std::vector<MaterialDesc>& materials
   if (!r.required("type", [&](const Field& v) { type = choice(v, {"hair", "sphere", "mesh"}); })) return o;
   if (type == "sphere") {
     o.type = ObjectType::Sphere;
-    r.required("center", [&](const Field& v) { o.center = v.vec3(); });
+    r.required("center", [&](const Field& v) { o.center = v.position(); });
     r.required("radius", [&](const Field& v) { o.radius = v.positive(); });
     r.required("material", [&](const Field& v) { o.material = materialIndex(v, materials, MaterialType::Diffuse); });
     r.finish();

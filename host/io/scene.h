@@ -116,6 +116,10 @@ enum class LightType { Directional, Sphere, Environment };
 // (light selection and sampling pdfs, BSDF weights, up to 1e11 together)
 // and by the 2^24 samples a pixel's sum may add, with room to spare.
 constexpr double kMaxEmission = 1e20;
+// The largest |coordinate| of a point the scene places (the camera's eye
+// and target, a sphere's centre): float's 3.4e38 holds the squared
+// distance between two such points (4e36) 85 times over.
+constexpr double kMaxCoordinate = 1e18;
 
 struct LightDesc {
   std::string where;  // "FILE: lights[i]", for messages about the light's data
@@ -173,6 +177,9 @@ struct ObjectDesc {
 // The host memory a scene's geometry may plan (host/render/host_memory_plan.h)
 // unless the command raises it (hairvk render --max-host-memory).
 constexpr uint64_t kDefaultHostMemoryLimit = uint64_t(8) << 30;
+// How a refusal over the limit ends: every command that plans host memory
+// has the option.
+constexpr const char* kHostMemoryLimitRemedy = "--max-host-memory GIB raises it";
 
 struct Scene {
   std::string path;
@@ -181,6 +188,10 @@ struct Scene {
   std::vector<std::string> warnings;
   // Building the render scene refuses a plan over this many bytes.
   uint64_t hostMemoryLimit = kDefaultHostMemoryLimit;
+  // The GPU renderer's path pool when the scene renders on the GPU, whose
+  // downloads the plan then counts (GpuRendererSettings::poolSize); 0 for
+  // the CPU renderer, which makes none.
+  uint32_t gpuPathPool = 0;
   CameraDesc camera;
   FilmDesc film;
   IntegratorDesc integrator;

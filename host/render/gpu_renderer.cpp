@@ -586,6 +586,7 @@ void GpuRenderer::advance(uint64_t pathBudget) {
 }
 
 const Film& GpuRenderer::film() const { return state_->film; }
+Film GpuRenderer::takeFilm() { return std::move(state_->film); }
 uint32_t GpuRenderer::passPixelsDone() const { return state_->passPixelsDone; }
 uint32_t GpuRenderer::pixelSamples(size_t pixel) const {
   return state_->film.samplesPerPixel + state_->pixelInPass[pixel];
@@ -598,6 +599,13 @@ uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk()
 uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
 vk::ModelArrays GpuRenderer::modelArrays() const { return state_->bvh.modelArrays; }
 vk::ModelReads GpuRenderer::modelReads() const { return state_->bvh.modelReads; }
+
+uint64_t gpuRendererDownloadHostBytes(uint64_t pixels, AovSet aovs, uint32_t poolSize) {
+  const uint64_t vectors = 2 + (aovs.needsPrimaryHit() ? RENDER_AOV_VECTORS : 0);
+  const uint64_t largestBuffer = aovs.needsPrimaryHit() ? RENDER_AOV_VECTORS : 1;
+  return pixels * (vectors * sizeof(glm::vec4) + sizeof(uint8_t)) +
+         std::min<uint64_t>(pixels, poolSize) * largestBuffer * sizeof(glm::vec4);
+}
 
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
                                                    const GpuRendererSettings& settings,
@@ -622,8 +630,9 @@ GpuRender renderGpu(vk::Context& ctx, const RenderScene& scene, const CameraDesc
                     const IntegratorDesc& integrator, const GpuRenderOptions& options) {
   ctx.resetPeakDeviceBytes();
   GpuRenderer renderer(ctx, scene, camera, integrator, options.settings);
+  // Its last use of the renderer: the film is moved out.
   const auto result = [&] {
-    return GpuRender{renderer.film(),           renderer.stats(),
+    return GpuRender{renderer.takeFilm(),       renderer.stats(),
                      renderer.kernelMilliseconds(), ctx.peakDeviceBytes(),
                      renderer.plannedPeakDeviceBytes(), renderer.longestDispatchMs(),
                      renderer.largestChunkPaths(),  renderer.modelArrays(),

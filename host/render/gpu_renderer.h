@@ -91,6 +91,11 @@ class GpuRenderer {
   // over the image (shaders/pass_order.glsl), also hold the sample of the
   // pass in progress: pixelSamples says which.
   const Film& film() const;
+  // The film moved out, for the renderer's last use (renderGpu's result):
+  // a copy held a second film beside the renderer's (found by the host
+  // memory plan's measured-peak test: 95.5 MiB at 1024 x 1024 against 91.5
+  // planned). The renderer is left with an empty film.
+  Film takeFilm();
   uint32_t passPixelsDone() const;
   uint32_t pixelSamples(size_t pixel) const;
   // Per pixel, the mean of the samples it holds (0 for none).
@@ -157,6 +162,14 @@ struct GpuRender {
 // the model arrays are read by address (lbvhModelArrays). Not in it: the staging
 // buffers of uploads and downloads, which only devices whose device-local
 // memory is not mappable use, one at a time.
+// The host memory the GPU renderer's downloads take at most, for the host
+// memory plan: addSamples holds a whole pass of chunk sums (the sums and
+// squared deviations, and with first-hit AOVs their sums, 16 bytes each a
+// pixel) before the film takes it, a device whose memory the host cannot
+// map downloads each chunk's buffer through a host staging buffer of its
+// size, one at a time; and a byte a pixel marks the pass in progress.
+uint64_t gpuRendererDownloadHostBytes(uint64_t pixels, AovSet aovs, uint32_t poolSize);
+
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
                                                    const GpuRendererSettings& settings,
                                                    const vk::MemoryLimits& limits);

@@ -13,6 +13,7 @@
 #include "io/image_io.h"
 #include "io/input_file.h"
 #include "render/film.h"
+#include "render/gpu_renderer.h"
 
 namespace hairvk {
 
@@ -78,16 +79,19 @@ HostMemoryItem hairItem(const ObjectDesc& object) {
   return hairFileItem(object);
 }
 
-HostMemoryItem hairFileItem(const ObjectDesc& object) {
-  const uint64_t size = fileBytes(object.file);
-  // A .hair point takes 12 bytes of positions at least, and the loader
-  // reads thickness, transparency and colour (20 bytes a point) beside it; a
-  // pbrt point is three numbers of two characters at least, read as tokens.
-  const bool pbrt = std::filesystem::path(object.file).extension() == ".pbrt";
+// A .hair point takes 12 bytes of positions at least, and the loader
+// reads thickness, transparency and colour (20 bytes a point) beside it; a
+// pbrt point is three numbers of two characters at least, read as tokens.
+HostMemoryItem hairTextItem(std::string field, std::string what, uint64_t size, bool pbrt, CurveMode mode) {
   const double points = pbrt ? double(size) / 6 : double(size) / 12;
   const double loader = pbrt ? double(size) * 32 : double(size) + points * 20;
-  return {object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")",
-          bytesOf(double(hairBytes(points, points, points, object.curveMode)) + loader), points};
+  return {std::move(field), std::move(what), bytesOf(double(hairBytes(points, points, points, mode)) + loader), points};
+}
+
+HostMemoryItem hairFileItem(const ObjectDesc& object) {
+  const uint64_t size = fileBytes(object.file);
+  return hairTextItem(object.where + ".file", object.file + " (" + formatBytes(double(size)) + ")", size,
+                      std::filesystem::path(object.file).extension() == ".pbrt", object.curveMode);
 }
 
 // An OBJ line "v 0 0 0" (8 bytes) is a vertex of 24 bytes; each corner past
@@ -155,6 +159,15 @@ uint64_t HostMemoryPlan::total() const {
   return sum;
 }
 
+std::optional<DeclaredExr> declaredExr(const std::string& path) {
+  const std::optional<ImageSize> size =
+      exrImageSize(readInputFileStart(path, "the EXR file", kMaxExrFileBytes, kMapHeaderBytes));
+  if (!size || size->width < 1 || size->height < 1 || size->width > kMaxExrSide || size->height > kMaxExrSide)
+    return std::nullopt;
+  return DeclaredExr{uint64_t(size->width) * uint64_t(size->height), size->channels, uint64_t(size->height),
+                     fileBytes(path)};
+}
+
 HostMemoryItem hairObjectItem(const ObjectDesc& object) { return withHairUpload(hairItem(object), object.curveMode); }
 
 HostMemoryPlan planHostMemory(const Scene& scene) {
@@ -174,20 +187,34 @@ HostMemoryPlan planHostMemory(const Scene& scene) {
                         "a " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " film" +
                             (aovs.empty() ? std::string() : " with the AOVs " + aovListText(aovs)),
                         filmHostBytes(uint64_t(camera.width) * camera.height, aovs)});
+  if (scene.gpuPathPool > 0)
+    plan.items.push_back({scene.path + ": camera.resolution",
+                          "the GPU renderer's downloads of a " + std::to_string(camera.width) + "x" +
+                              std::to_string(camera.height) + " pass",
+                          gpuRendererDownloadHostBytes(uint64_t(camera.width) * camera.height, aovs,
+                                                       scene.gpuPathPool)});
   return plan;
 }
 
+namespace {
+
+[[noreturn]] void refuseOverTheLimit(const HostMemoryItem& named, uint64_t total, uint64_t limit,
+                                    const std::string& remedy) {
+  throw InputError(named.field + ": " + named.what + " plan " +
+                   (named.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(named.bytes))) +
+                   " of host memory; the scene would need " +
+                   (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
+                   ", more than the limit of " + formatBytes(double(limit)) + " (" + remedy + ")");
+}
+
+}  // namespace
+
 void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit, const std::string& remedy) {
   const uint64_t total = plan.total();
-  if (total > limit && !plan.items.empty()) {
-    const HostMemoryItem& largest = *std::max_element(plan.items.begin(), plan.items.end(),
-        [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; });
-    throw InputError(largest.field + ": " + largest.what + " plan " +
-                     (largest.bytes == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(largest.bytes))) +
-                     " of host memory; the scene would need " +
-                     (total == ~0ull ? std::string("more than 2^64 bytes") : formatBytes(double(total))) +
-                     ", more than the limit of " + formatBytes(double(limit)) + " (" + remedy + ")");
-  }
+  if (total > limit && !plan.items.empty())
+    refuseOverTheLimit(*std::max_element(plan.items.begin(), plan.items.end(),
+                                         [](const HostMemoryItem& a, const HostMemoryItem& b) { return a.bytes < b.bytes; }),
+                       total, limit, remedy);
   double points = 0;
   for (const HostMemoryItem& item : plan.items) {
     points += item.points;
@@ -195,6 +222,18 @@ void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit, const std::
       throw InputError(item.field + ": " + item.what + " take the scene's hair past 2^32 - 1 points, the most its "
                        "curves can index");
   }
+}
+
+HostMemoryItem pbrtIncludeItem(const ObjectDesc& object, const std::string& path, uint64_t bytes) {
+  return withHairUpload(hairTextItem(path, formatBytes(double(bytes)) + " of pbrt text", bytes, true, object.curveMode),
+                        object.curveMode);
+}
+
+void addToHostMemoryPlan(HostMemoryPlan& plan, HostMemoryItem item, uint64_t limit) {
+  plan.items.push_back(std::move(item));
+  if (const uint64_t total = plan.total(); total > limit) refuseOverTheLimit(plan.items.back(), total, limit,
+                                                                             kHostMemoryLimitRemedy);
+  checkHostMemoryPlan(plan, limit);
 }
 
 HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& model) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,13 +63,27 @@ struct HostMemoryPlan {
   uint64_t total() const;
 };
 
+// What a command reading one EXR plans from before it reads it (merge,
+// convert): the size its header declares (its first MiB read; none when it
+// shows none in [1, kMaxExrSide]: the reader then names the problem) and
+// the file's bytes.
+struct DeclaredExr {
+  uint64_t pixels = 0;
+  uint32_t channels = 0;
+  uint64_t height = 0;
+  uint64_t fileBytes = 0;
+};
+std::optional<DeclaredExr> declaredExr(const std::string& path);
+
 // The plan of every object's geometry: generators from their strand and
 // point counts, .hair, pbrt and OBJ files (meshes and grooms' scalps) from
 // their sizes (the most a file of that size can hold); every environment
 // map from the size its header declares (read first, kMapHeaderBytes at
 // most); the film at the camera's resolution with the film's AOVs
-// (filmHostBytes); and the GPU's upload staging (counted for every render,
-// an upper bound for the CPU renderer and devices with mappable memory).
+// (filmHostBytes); the GPU renderer's downloads when the scene renders on
+// the GPU (Scene::gpuPathPool, gpuRendererDownloadHostBytes); and the GPU's
+// upload staging (counted for every render, an upper bound for the CPU
+// renderer and devices with mappable memory).
 HostMemoryPlan planHostMemory(const Scene& scene);
 
 // The item of one hair object (a generator or a file), its upload included:
@@ -81,7 +96,15 @@ HostMemoryItem hairObjectItem(const ObjectDesc& object);
 // points, which the curves cannot index whatever the limit. `remedy` ends
 // the message.
 void checkHostMemoryPlan(const HostMemoryPlan& plan, uint64_t limit,
-                         const std::string& remedy = "hairvk render --max-host-memory GIB raises it");
+                         const std::string& remedy = kHostMemoryLimitRemedy);
+
+// The item of a file a pbrt file includes or imports (`bytes` its size),
+// counted as the object's own pbrt file is, before it is read.
+HostMemoryItem pbrtIncludeItem(const ObjectDesc& object, const std::string& path, uint64_t bytes);
+
+// Adds `item` (found while loading: an include, a split) and refuses the
+// plan over `limit` naming that item, which took it there.
+void addToHostMemoryPlan(HostMemoryPlan& plan, HostMemoryItem item, uint64_t limit);
 
 // The item for splitting `model` (an object's hair, as loaded) at
 // maxLengthInRadii: the pieces it adds, counted before any is made.

@@ -29,10 +29,13 @@ const char* engineName(Engine engine) {
 
 Measured measureRender(const Scene& scene, Engine engine, uint32_t spp, uint32_t seed, vk::Context* context) {
   const auto start = std::chrono::steady_clock::now();
-  const RenderScene renderScene = buildRenderScene(scene);
+  GpuRendererSettings settings;
+  settings.seed = seed;
+  // The host memory plan counts the GPU renderer's downloads.
+  Scene planned = scene;
+  if (engine == Engine::Gpu) planned.gpuPathPool = settings.poolSize;
+  const RenderScene renderScene = buildRenderScene(planned);
   if (engine == Engine::Gpu) {
-    GpuRendererSettings settings;
-    settings.seed = seed;
     GpuRenderer renderer(*context, renderScene, scene.camera, scene.integrator, settings);
     const double setup = secondsSince(start);
     const double sampling = timeSampling(renderer, spp);

@@ -41,9 +41,10 @@ auto loadNamedFile(const std::string& field, Load load) {
 
 }  // namespace
 
-HairModel loadHairObject(const ObjectDesc& object) {
+HairModel loadHairObject(const ObjectDesc& object, const PbrtIncludeCheck& beforeInclude) {
   if (!object.file.empty() && std::filesystem::path(object.file).extension() == ".pbrt") {
-    PbrtCurves curves = loadNamedFile(object.where + ".file", [&] { return loadPbrtCurves(object.file); });
+    PbrtCurves curves =
+        loadNamedFile(object.where + ".file", [&] { return loadPbrtCurves(object.file, beforeInclude); });
     if (!curves.skipped.empty()) {
       std::string list;
       for (const std::string& s : curves.skipped) list += (list.empty() ? "" : ", ") + s;
@@ -114,7 +115,9 @@ std::atomic<uint64_t> gGeometryBuilds{0}, gHostBvhBuilds{0}, gEnvironmentMapRead
 
 void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const ObjectDesc& object,
              HostMemoryPlan& plan, uint64_t hostMemoryLimit) {
-  HairModel model = loadHairObject(object);
+  HairModel model = loadHairObject(object, [&](const std::string& path, uint64_t bytes) {
+    addToHostMemoryPlan(plan, pbrtIncludeItem(object, path, bytes), hostMemoryLimit);
+  });
   // To world space first: the split compares lengths with the final radii.
   const double radiusScale = object.radiusScale * radiusScaleOf(object.transform);
   for (size_t i = 0; i < model.points.size(); ++i) {
@@ -122,8 +125,7 @@ void addHair(HairModel& merged, RenderGeometry& out, uint32_t objectIndex, const
     model.radii[i] = float(object.radiusOverride > 0 ? object.radiusOverride : model.radii[i] * radiusScale);
   }
   if (object.maxSegmentLengthRadii > 0) {
-    plan.items.push_back(splitSegmentsItem(object, model));
-    checkHostMemoryPlan(plan, hostMemoryLimit);
+    addToHostMemoryPlan(plan, splitSegmentsItem(object, model), hostMemoryLimit);
     model = splitLongSegments(model, object.maxSegmentLengthRadii);
   }
   const uint32_t pointBase = uint32_t(merged.points.size());

@@ -19,6 +19,7 @@
 #include "geometry/cubic_curves.h"
 #include "geometry/lbvh.h"
 #include "io/image_io.h"
+#include "io/pbrt_curves.h"
 #include "io/scene.h"
 #include "math/scene_records.h"
 
@@ -107,7 +108,9 @@ RenderGeometry buildRenderGeometry(const Scene& scene);
 
 // A hair object's strands as its file or generator gives them, in the
 // object's own space (before its transform and radius scale).
-HairModel loadHairObject(const ObjectDesc& object);
+// `beforeInclude` sees each file a pbrt file includes before it is read
+// (loadPbrtCurves).
+HairModel loadHairObject(const ObjectDesc& object, const PbrtIncludeCheck& beforeInclude = {});
 
 // The shading of `scene` on `geometry` (built from a scene with the same
 // objects; std::invalid_argument otherwise). The environment map's tables
