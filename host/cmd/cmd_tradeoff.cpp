@@ -184,6 +184,7 @@ std::string imageName(const Setting& setting, uint32_t seed) {
 
 int runCommand(const TradeoffArgs& args) {
   Scene scene = loadScene(args.scene);
+  scene.hostMemoryLimit = args.maxHostMemoryBytes.value_or(kDefaultHostMemoryLimit);
   const Resolution resolution = args.resolution.value_or(Resolution{scene.camera.width, scene.camera.height});
   scene.camera.width = resolution.width;
   scene.camera.height = resolution.height;
