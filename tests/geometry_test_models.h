@@ -3,7 +3,10 @@
 // and tight packings often.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <random>
 
 #include "geometry/generators.h"
 #include "geometry/hair_model.h"
@@ -46,6 +49,33 @@ inline HairModel lineModel(uint32_t points) {
     model.radii.push_back(0.1f);
   }
   model.strandFirstPoint = {0u, points};
+  return model;
+}
+
+// A uniformly random unit vector.
+inline glm::vec3 randomDirection(std::mt19937& rng) {
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  const float z = unit(rng), phi = 3.14159265f * unit(rng);
+  const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  return glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
+}
+
+// Long thin strands in random directions (segments of length 0.25 to 0.5,
+// radius 0.002): what split references are for. 300 strands of 3 segments,
+// seed 71.
+inline HairModel longThinStrands() {
+  std::mt19937 rng(71);
+  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
+  HairModel model;
+  for (uint32_t strand = 0; strand < 300; ++strand) {
+    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
+    glm::vec3 p(unit01(rng), unit01(rng), unit01(rng));
+    for (uint32_t point = 0; point < 4; ++point) {
+      model.points.push_back(p);
+      model.radii.push_back(0.002f);
+      p += (0.25f + 0.25f * unit01(rng)) * randomDirection(rng);
+    }
+  }
   return model;
 }
 

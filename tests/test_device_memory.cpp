@@ -58,14 +58,26 @@ TEST_F(DeviceMemoryPlan, PlannedPeakIsTheMeasuredPeakForEveryScene) {
       const GpuRender render = renderGpu(ctx(), renderScene, scene.camera, scene.integrator, options);
       EXPECT_EQ(render.plannedPeakDeviceBytes, render.peakDeviceBytes)
           << entry.path() << ", pool " << pool << (arrays == vk::ModelArrays::ByAddress ? ", by address" : "");
-      // Before the build the plan counts one wide node per binary node.
+      // Before the build the plan counts kSplitLeafPieces references a
+      // segment and one wide node per binary node: its BVH buffers are those
+      // of that many, the rest as built (the tree is the host renderer's).
       const std::vector<vk::MemoryPhase> phases =
           gpuRendererMemoryPlan(renderScene, scene.integrator, options.settings, vk::memoryLimitsOf(ctx()));
       ASSERT_EQ(phases.size(), 2u);
-      const uint64_t segments = renderScene.geometry.hairCurves.segmentCount();
-      const uint64_t builtNodes = buildLbvh(curveView(renderScene.geometry.hairCurves)).nodes.size();
-      const uint64_t mostNodes = segments < 2 ? segments : segments - 1;
-      EXPECT_EQ(vk::peakBytes(phases), render.plannedPeakDeviceBytes + (mostNodes - builtNodes) * sizeof(BvhNodeRecord))
+      const uint64_t segments = renderScene.geometry.hairCurves.segmentCount(),
+                     points = renderScene.geometry.hairCurves.pointRadius.size();
+      const Bvh& built = renderScene.geometry.hostBvh();
+      const auto bytes = [](const std::vector<vk::PlannedBuffer>& buffers) {
+        uint64_t total = 0;
+        for (const vk::PlannedBuffer& buffer : buffers) total += buffer.bytes;
+        return total;
+      };
+      const LbvhBuildBuffers most =
+          lbvhBuildBuffers(segments, points, lbvhMostReferences(segments, kSplitLeafPieces), kMostWideNodes, arrays);
+      const LbvhBuildBuffers exact = lbvhBuildBuffers(segments, points, bvhLeafCount(built), built.nodes.size(), arrays);
+      const uint64_t exactPeak = std::max(phases[0].bytes() - bytes(most.building()) + bytes(exact.building()),
+                                          phases[1].bytes() - bytes(most.bvh()) + bytes(exact.bvh()));
+      EXPECT_EQ(exactPeak, render.plannedPeakDeviceBytes)
           << entry.path() << ", pool " << pool;
       (phases[0].bytes() > phases[1].bytes() ? buildPhasePeaked : renderPhasePeaked) = true;
     }
@@ -125,9 +137,9 @@ TEST_F(DeviceMemoryPlan, BvhNodesBeyondStorageBufferRangeAreReadByAddress) {
   roomyHeap.bufferDeviceAddress = true;
   const auto buildPhase = [&](uint64_t nodeBytes) {
     const uint64_t segments = nodeBytes / 64 + 1, points = nodeBytes / 64 + 2;
-    const vk::ModelArrays arrays = lbvhModelArrays(limits, segments, points);
+    const vk::ModelArrays arrays = lbvhModelArrays(limits, segments, points, segments);
     EXPECT_EQ(arrays, vk::ModelArrays::ByAddress);
-    const LbvhBuildBuffers build = lbvhBuildBuffers(segments, points, kMostWideNodes, arrays);
+    const LbvhBuildBuffers build = lbvhBuildBuffers(segments, points, segments, kMostWideNodes, arrays);
     EXPECT_EQ(build.nodes.bytes, nodeBytes);
     EXPECT_TRUE(build.nodes.byAddress);
     EXPECT_FALSE(build.segmentFirstPoint.byAddress);
@@ -187,11 +199,14 @@ TEST_F(DeviceMemoryPlan, BvhNodesBeyondStorageBufferRangeAreReadByAddress) {
 TEST_F(DeviceMemoryPlan, ModelArraysOfAModelThatFitsAreBound) {
   const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx());
   // Binary nodes of 64 bytes a segment are the first to reach the range.
+  // With split references the references count, not the segments.
   const uint64_t fitting = limits.maxStorageBufferRange / 64;
-  EXPECT_EQ(lbvhModelArrays(limits, fitting, fitting + 1), vk::ModelArrays::Bound);
-  EXPECT_EQ(lbvhModelArrays(limits, fitting + 2, fitting + 3), vk::ModelArrays::ByAddress);
+  EXPECT_EQ(lbvhModelArrays(limits, fitting, fitting + 1, fitting), vk::ModelArrays::Bound);
+  EXPECT_EQ(lbvhModelArrays(limits, fitting + 2, fitting + 3, fitting + 2), vk::ModelArrays::ByAddress);
+  EXPECT_EQ(lbvhModelArrays(limits, fitting / 4, fitting / 4 + 1, fitting), vk::ModelArrays::Bound);
+  EXPECT_EQ(lbvhModelArrays(limits, fitting / 4, fitting / 4 + 1, fitting + 2), vk::ModelArrays::ByAddress);
   const LbvhBuildBuffers build =
-      lbvhBuildBuffers(fitting, fitting + 1, kMostWideNodes, lbvhModelArrays(limits, fitting, fitting + 1));
+      lbvhBuildBuffers(fitting, fitting + 1, fitting, kMostWideNodes, lbvhModelArrays(limits, fitting, fitting + 1, fitting));
   for (const vk::PlannedBuffer& buffer : build.building()) EXPECT_FALSE(buffer.byAddress) << buffer.name;
 }
 

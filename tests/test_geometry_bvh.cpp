@@ -55,12 +55,7 @@ Bounds modelBounds(const Scene& scene) {
   return b;
 }
 
-glm::vec3 randomDirection(std::mt19937& rng) {
-  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
-  const float z = unit(rng), phi = 3.14159265f * unit(rng);
-  const float ring = std::sqrt(std::max(0.0f, 1.0f - z * z));
-  return glm::vec3(ring * std::cos(phi), ring * std::sin(phi), z);
-}
+using test::randomDirection;
 
 // Half camera-like rays (from a sphere twice the model's size, aimed at a
 // random point of its box), half from random points of the box in random
@@ -492,31 +487,9 @@ TEST(SahBvh, CostOfTwoLeaves) {
 // ------------------------------------------------- split references
 
 // Leaf slots over segments: the references per segment of a tree.
-double referencesPerSegment(const Bvh& bvh, uint32_t segments) {
-  uint64_t leaves = 0;
-  for (const BvhNodeRecord& node : bvh.nodes)
-    for (uint32_t slot = 0; slot < f32::BVH_WIDTH; ++slot)
-      leaves += node.child[slot] != f32::BVH_NO_CHILD && (node.child[slot] & f32::BVH_LEAF_BIT);
-  return double(leaves) / segments;
-}
+double referencesPerSegment(const Bvh& bvh, uint32_t segments) { return double(bvhLeafCount(bvh)) / segments; }
 
-// Long thin strands in random directions (segments of length 0.25 to 0.5,
-// radius 0.002): what splitting is for. 300 strands of 3 segments, seed 71.
-HairModel longThinStrands() {
-  std::mt19937 rng(71);
-  std::uniform_real_distribution<float> unit01(0.0f, 1.0f);
-  HairModel model;
-  for (uint32_t strand = 0; strand < 300; ++strand) {
-    model.strandFirstPoint.push_back(uint32_t(model.points.size()));
-    glm::vec3 p(unit01(rng), unit01(rng), unit01(rng));
-    for (uint32_t point = 0; point < 4; ++point) {
-      model.points.push_back(p);
-      model.radii.push_back(0.002f);
-      p += (0.25f + 0.25f * unit01(rng)) * randomDirection(rng);
-    }
-  }
-  return model;
-}
+using test::longThinStrands;
 
 // The LBVH over split references (bench trace --tree split, up to 4 leaves a
 // segment) passes checkBvh and hits what the unsplit LBVH hits: closest

@@ -33,12 +33,15 @@ class GpuGeometryTest : public test::VulkanTest {
   // the same float operations, none of which rounds differently (no FMA
   // contraction: the CPU build is ISO C++, lavapipe does not fuse).
   // `arrays` overrides how the build's kernels reach the model arrays;
-  // `keep` gets the device tree for a caller that traces it.
+  // `keep` gets the device tree for a caller that traces it; both build
+  // with up to `maxLeafPieces` references a segment, and the device counts
+  // the CPU tree's leaves.
   void expectSameAsCpuBuild(const HairCurves& curves, std::optional<vk::ModelArrays> arrays = std::nullopt,
-                            std::optional<GpuBvh>* keep = nullptr) {
-    const Bvh cpu = buildLbvh(curveView(curves));
-    GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, arrays);
+                            std::optional<GpuBvh>* keep = nullptr, uint32_t maxLeafPieces = 1) {
+    const Bvh cpu = buildLbvh(curveView(curves), maxLeafPieces);
+    GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, arrays, std::nullopt, maxLeafPieces);
     if (arrays) EXPECT_EQ(gpuBvh.modelArrays, *arrays);
+    EXPECT_EQ(gpuBvh.referenceCount, bvhLeafCount(cpu));
     const Bvh gpu = gpuBvh.download();
     if (keep) keep->emplace(std::move(gpuBvh));
     EXPECT_EQ(checkBvh(gpu, curveView(curves)).error, "");
@@ -102,12 +105,43 @@ TEST_F(GpuGeometryTest, BuildMatchesCpuForEqualKeysAndTinyTrees) {
   }
 }
 
-// 150,000 segments, linear and Catmull-Rom.
+// Split references (up to kSplitLeafPieces leaves a segment, the
+// renderers' tree) over long thin strands, where most segments split (over
+// 1.5 references a segment), linear and Catmull-Rom, bound and by address;
+// and tiny models whose one or two long diagonal segments split, the one
+// built on the CPU, the two on the device.
+TEST_F(GpuGeometryTest, BuildMatchesCpuWithSplitReferences) {
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    const HairCurves curves = makeHairCurves(test::longThinStrands(), mode);
+    std::optional<GpuBvh> gpuBvh;
+    expectSameAsCpuBuild(curves, std::nullopt, &gpuBvh, kSplitLeafPieces);
+    EXPECT_GT(gpuBvh->referenceCount, 1.5 * double(curves.segmentCount())) << curveModeName(mode);
+    if (ctx().hasBufferDeviceAddress())
+      expectSameAsCpuBuild(curves, vk::ModelArrays::ByAddress, nullptr, kSplitLeafPieces);
+    for (uint32_t points : {2u, 3u}) {
+      HairModel diagonal;
+      for (uint32_t k = 0; k < points; ++k) {
+        diagonal.points.push_back(glm::vec3(float(k)));
+        diagonal.radii.push_back(0.002f);
+      }
+      diagonal.strandFirstPoint = {0u, points};
+      std::optional<GpuBvh> tiny;
+      expectSameAsCpuBuild(makeHairCurves(diagonal, mode), std::nullopt, &tiny, kSplitLeafPieces);
+      EXPECT_EQ(tiny->referenceCount, kSplitLeafPieces * (points - 1)) << curveModeName(mode) << ", " << points;
+    }
+  }
+  EXPECT_THROW(buildLbvhOnGpu(ctx(), makeHairCurves(test::longThinStrands(), CurveMode::Linear), nullptr,
+                              std::nullopt, std::nullopt, 3),
+               std::invalid_argument);
+}
+
+// 150,000 segments, linear and Catmull-Rom, over split references (the
+// renderers' tree; 1.7x and 1.3x the references on this model).
 TEST_F(GpuGeometryTest, BuildMatchesCpuForRealModel) {
   if (!std::filesystem::exists(kRealModel)) GTEST_SKIP() << kRealModel << " not present";
   const HairModel model = loadHairFile(kRealModel);
-  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::Linear));
-  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::CatmullRom));
+  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::Linear), std::nullopt, nullptr, kSplitLeafPieces);
+  expectSameAsCpuBuild(makeHairCurves(model, CurveMode::CatmullRom), std::nullopt, nullptr, kSplitLeafPieces);
 }
 
 // `cameraSide` x `cameraSide` camera rays, then random rays from points of
@@ -196,14 +230,16 @@ void expectAnyHitsAgree(const HairCurves& curves, const std::vector<TraceRay>& r
   }
 }
 
-// Per generated model (1,600 to 3,200 segments or curves): 100,000 rays
+// Per generated model (900 to 3,200 segments or curves): 100,000 rays
 // (50,176 camera, the rest random from inside the volume) on the device ==
 // on the CPU == brute force; any hit agrees; the random bounces of the
-// camera hits (continuing rays, ignoreSegment set) device == CPU.
-void traceAndCompare(vk::Context& ctx, const HairModel& model, CurveMode mode, unsigned seed) {
+// camera hits (continuing rays, ignoreSegment set) device == CPU. Both
+// trees up to `maxLeafPieces` leaves a segment.
+void traceAndCompare(vk::Context& ctx, const HairModel& model, CurveMode mode, unsigned seed,
+                     uint32_t maxLeafPieces = 1) {
   const HairCurves curves = makeHairCurves(model, mode);
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves);
-  const Bvh cpuBvh = buildLbvh(curveView(curves));
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, nullptr, std::nullopt, std::nullopt, maxLeafPieces);
+  const Bvh cpuBvh = buildLbvh(curveView(curves), maxLeafPieces);
   const BvhView view = makeBvhView(cpuBvh, curveView(curves));
 
   const std::vector<TraceRay> rays = testRays(curves, 224, 100000, seed);
@@ -247,14 +283,21 @@ TEST_F(GpuGeometryTest, TraceBSplineCurlyHairMatchesCpuAndBruteForce) {
   traceAndCompare(ctx(), generateCurlyHair(test::testModelParams(100, 17)), CurveMode::BSpline, 48);
 }
 
-// The real model (150,000 segments or curves): 100,000 rays device == CPU,
-// every 50th (2,000, camera and interior rays alike) against brute force
-// (slow over all primitives); any hit agrees and the random bounces
-// device == CPU.
+// Split references: a segment met again from its other leaves changes no
+// hit, on the device as on the CPU.
+TEST_F(GpuGeometryTest, TraceSplitLongThinStrandsMatchesCpuAndBruteForce) {
+  traceAndCompare(ctx(), test::longThinStrands(), CurveMode::Linear, 50, kSplitLeafPieces);
+  traceAndCompare(ctx(), test::longThinStrands(), CurveMode::CatmullRom, 51, kSplitLeafPieces);
+}
+
+// The real model (150,000 segments or curves) through the renderers' tree
+// (split references): 100,000 rays device == CPU, every 50th (2,000, camera
+// and interior rays alike) against brute force (slow over all primitives);
+// any hit agrees and the random bounces device == CPU.
 void traceRealModel(vk::Context& ctx, CurveMode mode, unsigned seed) {
   const HairCurves curves = makeHairCurves(loadHairFile(kRealModel), mode);
-  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves);
-  const Bvh cpuBvh = buildLbvh(curveView(curves));
+  const GpuBvh gpuBvh = buildLbvhOnGpu(ctx, curves, nullptr, std::nullopt, std::nullopt, kSplitLeafPieces);
+  const Bvh cpuBvh = buildLbvh(curveView(curves), kSplitLeafPieces);
   const BvhView view = makeBvhView(cpuBvh, curveView(curves));
   const std::vector<TraceRay> rays = testRays(curves, 224, 100000, seed);
   const std::vector<TraceHit> gpuHits = traceOnGpu(ctx, gpuBvh, rays, TraceMode::ClosestHit);

@@ -5,6 +5,7 @@
 // test_render_engines.cpp.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <tuple>
 
 #include "render/cpu_renderer.h"
@@ -147,6 +148,20 @@ TEST_F(GpuRendererTest, RendersWithoutBuildingAHostBvh) {
   EXPECT_EQ(film.samplesPerPixel, 1u);
   EXPECT_EQ(renderSceneBuildCounts().geometry, before.geometry + 1);
   EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh);
+}
+
+// Both renderers traverse one tree, over split references: on straight hair
+// (segments of 22-45 radii) the GPU renderer's, built on the device, has
+// more leaves than segments and is the CPU renderer's byte for byte.
+TEST_F(GpuRendererTest, TraversesTheCpuRenderersSplitTree) {
+  const Scene scene = smallScene("straight_blond", 8);
+  const RenderScene renderScene = buildRenderScene(scene);
+  const GpuRenderer renderer(ctx(), renderScene, scene.camera, scene.integrator);
+  const Bvh gpu = renderer.downloadBvh();
+  const Bvh& cpu = renderScene.geometry.hostBvh();
+  EXPECT_GT(bvhLeafCount(cpu), renderScene.geometry.hairCurves.segmentCount());
+  ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
+  EXPECT_EQ(std::memcmp(gpu.nodes.data(), cpu.nodes.data(), cpu.nodes.size() * sizeof(BvhNodeRecord)), 0);
 }
 
 // principled_hair reaches the kernels as it reaches the CPU: lobe R's own

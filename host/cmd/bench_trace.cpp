@@ -68,13 +68,11 @@ double sumMs(const vk::StageTimings& stages) {
   return total;
 }
 
-// The tree the rays are traced through: the LBVH the renderer builds, the
-// binned-SAH tree that bounds what tree quality can buy (sah_bvh.h), or the
-// LBVH over split references (lbvh.h buildLbvh, up to kSplitLeafPieces
-// leaves a segment: 4 traced faster than 2 on straight.hair,
-// docs/performance.md).
+// The tree the rays are traced through: the LBVH over split references
+// that the renderer builds (lbvh.h buildLbvh, up to kSplitLeafPieces leaves
+// a segment), the LBVH without them (one leaf a segment), or the binned-SAH
+// tree that bounds what tree quality can buy (sah_bvh.h, built on the CPU).
 enum class TreeKind { Lbvh, Sah, Split };
-constexpr uint32_t kSplitLeafPieces = 4;
 
 struct TimedTree {
   Bvh bvh;
@@ -95,9 +93,11 @@ GpuBvh withNodes(vk::Context& ctx, GpuBvh lbvh, const Bvh& tree) {
   vk::Buffer nodes(ctx, "bvh nodes", tree.nodes.size() * sizeof(BvhNodeRecord), vk::MemoryKind::DeviceLocal,
                    lbvhNodeUsage(lbvh.modelArrays, lbvh.modelReads));
   nodes.upload(tree.nodes);
-  return GpuBvh{lbvh.segmentCount, uint32_t(tree.nodes.size()), lbvh.curveMode, lbvh.modelArrays,
-                lbvh.modelReads,   lbvh.flattening,   std::move(nodes),            std::move(lbvh.pointRadius),
-                std::move(lbvh.segmentFirstPoint)};
+  GpuBvh bvh{lbvh.segmentCount, uint32_t(tree.nodes.size()), lbvh.curveMode, lbvh.modelArrays,
+             lbvh.modelReads,   lbvh.flattening,   std::move(nodes),            std::move(lbvh.pointRadius),
+             std::move(lbvh.segmentFirstPoint)};
+  bvh.referenceCount = bvhLeafCount(tree);
+  return bvh;
 }
 
 bool sameTree(const Bvh& a, const Bvh& b) {
@@ -237,24 +237,27 @@ ModelResult benchModel(vk::Context& ctx, const BenchModel& model, CurveMode mode
   const BvhView curvesOnly = curveView(curves, flattening);
   result.segments = curves.segmentCount();
 
+  // The unsplit LBVH always (the SAH costs compare with it), the split one
+  // for --tree split; the device builds the traced LBVH (the unsplit one for
+  // --tree sah, whose tree replaces its nodes).
   const TimedTree lbvh = buildTree(TreeKind::Lbvh, curvesOnly);
-  GpuBvh lbvhOnDevice = buildLbvhOnGpu(ctx, curves, &result.stages, arrays, reads);
-  result.modelArrays = lbvhOnDevice.modelArrays;
-  result.modelReads = lbvhOnDevice.modelReads;
-  lbvhOnDevice.flattening = flattening;
+  const TimedTree split = tree == TreeKind::Split ? buildTree(TreeKind::Split, curvesOnly) : TimedTree{};
+  const uint32_t deviceLeafPieces = tree == TreeKind::Split ? kSplitLeafPieces : 1;
+  GpuBvh onDevice = buildLbvhOnGpu(ctx, curves, &result.stages, arrays, reads, deviceLeafPieces);
+  result.modelArrays = onDevice.modelArrays;
+  result.modelReads = onDevice.modelReads;
+  onDevice.flattening = flattening;
   result.deviceBuildMs = sumMs(result.stages);
-  result.identical = sameTree(lbvhOnDevice.download(), lbvh.bvh);
+  result.identical = sameTree(onDevice.download(), tree == TreeKind::Split ? split.bvh : lbvh.bvh);
   const TimedTree sah = tree == TreeKind::Sah || stats ? buildTree(TreeKind::Sah, curvesOnly) : TimedTree{};
   if (stats) {
     result.lbvhCost = sahCost(lbvh.bvh, curvesOnly);
     result.sahTreeCost = sahCost(sah.bvh, curvesOnly);
     result.sahBuildMs = sah.buildMs;
   }
-  const TimedTree split = tree == TreeKind::Split ? buildTree(TreeKind::Split, curvesOnly) : TimedTree{};
   if (stats && tree == TreeKind::Split) result.splitCost = sahCost(split.bvh, curvesOnly);
   const TimedTree& traced = tree == TreeKind::Sah ? sah : tree == TreeKind::Split ? split : lbvh;
-  const GpuBvh gpuBvh =
-      tree != TreeKind::Lbvh ? withNodes(ctx, std::move(lbvhOnDevice), traced.bvh) : std::move(lbvhOnDevice);
+  const GpuBvh gpuBvh = tree == TreeKind::Sah ? withNodes(ctx, std::move(onDevice), traced.bvh) : std::move(onDevice);
   result.cpuBuildMs = traced.buildMs;
   result.bvhBytes = gpuBvh.nodeBytes();
   result.geometryBytes = gpuBvh.geometryBytes();
@@ -338,13 +341,13 @@ void printTable(const std::vector<ModelResult>& results, const std::string& devi
               std::max(1u, std::thread::hardware_concurrency()));
   if (tree == TreeKind::Sah) {
     std::printf("tree: sah (--tree): rays/s, CPU build and BVH size are the binned-SAH tree's (built on the CPU, "
-                "collapsed as the LBVH, uploaded); device build and same tree are the LBVH's.\n");
+                "collapsed as the LBVH, uploaded); device build and same tree are the unsplit LBVH's.\n");
   } else if (tree == TreeKind::Split) {
-    std::printf("tree: split (--tree): rays/s, CPU build and BVH size are the LBVH's over split references (up to %u "
-                "leaves a segment, built on the CPU, uploaded); device build and same tree are the unsplit LBVH's.\n",
+    std::printf("tree: split (--tree split|lbvh|sah), the renderer's: the LBVH over split references, up to %u leaves "
+                "a segment.\n",
                 kSplitLeafPieces);
   } else {
-    std::printf("tree: lbvh (--tree lbvh|sah|split), the renderer's.\n");
+    std::printf("tree: lbvh (--tree): the LBVH without split references, one leaf a segment.\n");
   }
   for (const ModelResult& r : results) {
     const glm::vec3 eye = framingEye(r.framed.centre, r.framed.radius, kFovDegrees);

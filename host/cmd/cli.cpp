@@ -356,8 +356,9 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
                 "cubic curves' most subdivision levels");
       c.positive("--cubic-tolerance", benchTrace.cubicTolerance, "X",
                  "cubic curves' flattening tolerance, in radii");
-      c.choice("--tree", benchTrace.tree, {"lbvh", "sah", "split"},
-               "the BVH builder (default lbvh; sah and split, the LBVH over split references, are experiments)");
+      c.choice("--tree", benchTrace.tree, {"split", "lbvh", "sah"},
+               "the BVH: split (default, the renderer's: the LBVH over split references), lbvh (without them), sah "
+               "(an experiment)");
       c.choice("--model-arrays", benchTrace.modelArrays, {"auto", "bound", "address"},
                "how kernels reach the model: auto (as the renderer), bound, address");
       c.choice("--model-reads", benchTrace.modelReads, {"auto", "texel", "storage"},

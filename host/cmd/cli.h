@@ -55,7 +55,7 @@ struct BenchTraceArgs {
   std::optional<std::string> curve;   // linear, catmull-rom, bspline, all; none: linear and catmull-rom
   std::optional<uint32_t> cubicDepth;
   std::optional<double> cubicTolerance;
-  std::string tree = "lbvh";
+  std::string tree = "split";
   std::string modelArrays = "auto";
   std::string modelReads = "auto";
   bool stats = false;

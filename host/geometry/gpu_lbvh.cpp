@@ -80,20 +80,24 @@ RadixScratch radixScratch(uint64_t count) {
           {"radix sort digit offsets", blocks * f32::RADIX_BUCKETS * 4}};
 }
 
-// The build's own scratch, besides the sort's.
+// The build's own scratch, besides the sort's: over segments, each one's
+// first reference (and the count after the last); over references (the
+// leaves, `references` >= 2), the rest.
 struct BuildScratch {
-  vk::PlannedBuffer binaryNodes, segmentBoxes, centroidBounds, mortonKeys, sortedSegments, levels, levelNodes,
-      wideIndex;
+  vk::PlannedBuffer firstReferences, binaryNodes, referenceBoxes, referenceSegments, centroidBounds, mortonKeys,
+      sortedReferences, levels, levelNodes, wideIndex;
 };
 
-BuildScratch buildScratch(uint64_t segments, vk::ModelArrays arrays) {
-  const uint64_t binaryNodes = segments - 1;
+BuildScratch buildScratch(uint64_t segments, uint64_t references, vk::ModelArrays arrays) {
+  const uint64_t binaryNodes = references - 1;
   const bool byAddress = arrays == vk::ModelArrays::ByAddress;
-  return {{"bvh binary nodes (build scratch)", binaryNodes * sizeof(BvhBinaryNodeRecord), byAddress},
-          {"segment boxes", segments * sizeof(SegmentBoxRecord), byAddress},
+  return {{"segment first references", (segments + 1) * 4},
+          {"bvh binary nodes (build scratch)", binaryNodes * sizeof(BvhBinaryNodeRecord), byAddress},
+          {"reference boxes", references * sizeof(ReferenceBoxRecord), byAddress},
+          {"reference segments", references * 4},
           {"centroid bounds", 6 * sizeof(uint32_t)},
-          {"morton keys", segments * 4},
-          {"sorted segments", segments * 4},
+          {"morton keys", references * 4},
+          {"sorted references", references * 4},
           {"bvh levels", f32::BVH_MAX_INTERNAL_LEVELS * sizeof(BvhLevelRecord)},
           {"bvh nodes by level", binaryNodes * 4},
           {"bvh wide-node index", (binaryNodes + 1) * 4}};
@@ -167,14 +171,16 @@ std::vector<BvhLevelRecord> rootLevelRecords() {
   return levels;
 }
 
-// The nodes of trees of fewer than two segments, which have no internal
-// node for the Karras pass to compute: buildLbvh's, uploaded as they are.
-vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, vk::ModelArrays arrays, vk::ModelReads reads,
-                          uint32_t* nodeCount) {
-  const Bvh bvh = buildLbvh(curveView(curves));
+// The nodes of trees of fewer than two segments, whose pieces are too few
+// for the device passes to pay: buildLbvh's, uploaded as they are.
+vk::Buffer uploadTinyTree(vk::Context& ctx, const HairCurves& curves, uint32_t maxLeafPieces, vk::ModelArrays arrays,
+                          vk::ModelReads reads, uint32_t* nodeCount, uint32_t* referenceCount) {
+  const Bvh bvh = buildLbvh(curveView(curves), maxLeafPieces);
   *nodeCount = uint32_t(bvh.nodes.size());
-  vk::Buffer nodes =
-      deviceBuffer(ctx, lbvhBuildBuffers(curves.segmentCount(), 0, bvh.nodes.size(), arrays).nodes, lbvhNodeUsage(arrays, reads));
+  *referenceCount = bvhLeafCount(bvh);
+  vk::Buffer nodes = deviceBuffer(
+      ctx, lbvhBuildBuffers(curves.segmentCount(), 0, curves.segmentCount(), bvh.nodes.size(), arrays).nodes,
+      lbvhNodeUsage(arrays, reads));
   nodes.upload(bvh.nodes);
   return nodes;
 }
@@ -188,26 +194,33 @@ std::vector<vk::PlannedBuffer> LbvhBuildBuffers::building() const {
   return all;
 }
 
-LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount,
-                                  vk::ModelArrays arrays) {
-  if (wideNodeCount == kMostWideNodes) wideNodeCount = segmentCount < 2 ? segmentCount : segmentCount - 1;
+uint64_t lbvhMostReferences(uint64_t segmentCount, uint32_t maxLeafPieces) {
+  return segmentCount * maxLeafPieces;
+}
+
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t referenceCount,
+                                  uint64_t wideNodeCount, vk::ModelArrays arrays) {
+  if (wideNodeCount == kMostWideNodes) wideNodeCount = referenceCount < 2 ? referenceCount : referenceCount - 1;
   const bool byAddress = arrays == vk::ModelArrays::ByAddress;
   LbvhBuildBuffers buffers{{"bvh nodes", wideNodeCount * sizeof(BvhNodeRecord), byAddress},
                            {"segment points", pointCount * sizeof(glm::vec4), byAddress},
                            {"segment first points", segmentCount * 4},
                            {}};
   if (segmentCount < 2) return buffers;
-  const RadixScratch sort = radixScratch(segmentCount);
-  const BuildScratch build = buildScratch(segmentCount, arrays);
-  buffers.scratch = {sort.keys,          sort.values,          sort.digitOffsets, build.binaryNodes,
-                     build.segmentBoxes, build.centroidBounds, build.mortonKeys,  build.sortedSegments,
-                     build.levels,       build.levelNodes,     build.wideIndex};
+  const RadixScratch sort = radixScratch(referenceCount);
+  const BuildScratch build = buildScratch(segmentCount, referenceCount, arrays);
+  buffers.scratch = {sort.keys,           sort.values,          sort.digitOffsets,     build.firstReferences,
+                     build.binaryNodes,   build.referenceBoxes, build.referenceSegments, build.centroidBounds,
+                     build.mortonKeys,    build.sortedReferences, build.levels,        build.levelNodes,
+                     build.wideIndex};
   return buffers;
 }
 
-vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount) {
+vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount,
+                                uint64_t referenceCount) {
   for (const vk::PlannedBuffer& buffer :
-       lbvhBuildBuffers(segmentCount, pointCount, kMostWideNodes, vk::ModelArrays::ByAddress).building()) {
+       lbvhBuildBuffers(segmentCount, pointCount, referenceCount, kMostWideNodes, vk::ModelArrays::ByAddress)
+           .building()) {
     if (buffer.byAddress && buffer.bytes > limits.maxStorageBufferRange) return vk::ModelArrays::ByAddress;
   }
   return vk::ModelArrays::Bound;
@@ -235,37 +248,95 @@ Bvh GpuBvh::download() const {
 }
 
 GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages,
-                      std::optional<vk::ModelArrays> requestedArrays, std::optional<vk::ModelReads> requestedReads) {
+                      std::optional<vk::ModelArrays> requestedArrays, std::optional<vk::ModelReads> requestedReads,
+                      uint32_t maxLeafPieces) {
+  if (maxLeafPieces == 0 || (maxLeafPieces & (maxLeafPieces - 1)) != 0) {
+    throw std::invalid_argument("GPU BVH build: " + std::to_string(maxLeafPieces) +
+                                " leaves a segment is no power of two");
+  }
   if (curves.segmentCount() > std::numeric_limits<uint32_t>::max() / 2) {
     throw vk::VulkanError("GPU BVH build: " + std::to_string(curves.segmentCount()) +
                           " segments do not fit 31-bit leaf indices");
   }
+  if (requestedArrays == vk::ModelArrays::ByAddress && requestedReads == vk::ModelReads::Texel) {
+    throw std::invalid_argument("GPU BVH build: texel reads of the nodes need bound model arrays, not by address");
+  }
   const uint32_t count = uint32_t(curves.segmentCount());
+  const uint64_t pointCount = curves.pointRadius.size();
   const uint32_t curveMode = curves.bvhCurveMode();
   const vk::MemoryLimits limits = vk::memoryLimitsOf(ctx);
-  const vk::ModelArrays arrays =
-      requestedArrays.value_or(lbvhModelArrays(limits, count, curves.pointRadius.size()));
+  // Until the references are counted, the arrays and the memory check take
+  // the fewest the build can make, one a segment.
+  const auto arraysFor = [&](uint64_t references) {
+    return requestedArrays.value_or(lbvhModelArrays(limits, count, pointCount, references));
+  };
+  vk::ModelArrays arrays = arraysFor(count);
+  LbvhBuildBuffers planned = lbvhBuildBuffers(count, pointCount, count, kMostWideNodes, arrays);
+  vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, limits);
+  std::optional<vk::Buffer> points(deviceBuffer(ctx, planned.pointRadius));
+  vk::Buffer firstPoints = deviceBuffer(ctx, planned.segmentFirstPoint);
+  points->upload(curves.pointRadius);
+  firstPoints.upload(curves.segmentFirstPoint);
+  if (stages) stages->clear();
+  if (count < 2) {
+    const vk::ModelReads reads = requestedReads.value_or(lbvhModelReads(ctx.deviceInfo(), arrays));
+    uint32_t nodeCount = 0, referenceCount = 0;
+    vk::Buffer nodes = uploadTinyTree(ctx, curves, maxLeafPieces, arrays, reads, &nodeCount, &referenceCount);
+    GpuBvh bvh{count, nodeCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(*points),
+               std::move(firstPoints)};
+    bvh.referenceCount = referenceCount;
+    return bvh;
+  }
+  requireSubgroupArithmetic(ctx);
+
+  // Submission 1: each segment's pieces and, scanned, its first reference;
+  // the last entry is the reference count.
+  const vk::Kernel pieces = elementKernel(ctx, "lbvh_segment_pieces", arrays, PIECES_BINDING_COUNT,
+                                          {{LBVH_CURVE_MODE_ID, curveMode}, {LBVH_MAX_LEAF_PIECES_ID, maxLeafPieces}});
+  // The exclusive scans (first references, wide-node marks); the sort's
+  // one-workgroup scan serves, as its chunks stay short enough (a few
+  // thousand entries per invocation for 4M segments or references).
+  const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), SCAN_BINDING_COUNT,
+                        sizeof(uint32_t));
+  vk::Buffer firstReferences = deviceBuffer(ctx, buildScratch(count, count, arrays).firstReferences);
+  vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
+    cmd.dispatch(pieces,
+                 vk::buffersAtBindings(PIECES_BINDING_COUNT, {{PIECES_POINTS_BINDING, &*points},
+                                                              {PIECES_FIRST_POINTS_BINDING, &firstPoints},
+                                                              {PIECES_FIRST_REFERENCES_BINDING, &firstReferences}}),
+                 vk::pushConstants(count), groupsFor(ctx, uint64_t(count) + 1, kElementLocalSize, "segment pieces"));
+    cmd.barrier();
+    cmd.dispatch(scan, vk::buffersAtBindings(SCAN_BINDING_COUNT, {{SCAN_VALUES_BINDING, &firstReferences}}),
+                 vk::pushConstants(count + 1), 1);
+    cmd.barrier();
+    cmd.timestamp("segment pieces");
+  });
+  uint32_t referenceCount = 0;
+  firstReferences.download(&referenceCount, sizeof(referenceCount), uint64_t(count) * 4);
+  if (referenceCount > std::numeric_limits<uint32_t>::max() / 2) {
+    throw vk::VulkanError("GPU BVH build: " + std::to_string(referenceCount) +
+                          " references do not fit 31-bit leaf indices");
+  }
+  // Now exact: a model whose references take a model array past the
+  // storage-buffer range has its points uploaded again, to be read by
+  // address.
+  const vk::ModelArrays counted = arraysFor(referenceCount);
+  if (counted != arrays) {
+    arrays = counted;
+    points.reset();
+    points.emplace(deviceBuffer(ctx, lbvhBuildBuffers(count, pointCount, referenceCount, kMostWideNodes, arrays).pointRadius));
+    points->upload(curves.pointRadius);
+  }
   const vk::ModelReads reads = requestedReads.value_or(lbvhModelReads(ctx.deviceInfo(), arrays));
   if (arrays == vk::ModelArrays::ByAddress && reads == vk::ModelReads::Texel) {
     throw std::invalid_argument("GPU BVH build: texel reads of the nodes need bound model arrays, not by address");
   }
-  const LbvhBuildBuffers planned = lbvhBuildBuffers(count, curves.pointRadius.size(), kMostWideNodes, arrays);
+  planned = lbvhBuildBuffers(count, pointCount, referenceCount, kMostWideNodes, arrays);
   vk::checkMemoryPlan({{"device memory while building the BVH", planned.building()}}, limits);
-  vk::Buffer points = deviceBuffer(ctx, planned.pointRadius);
-  vk::Buffer firstPoints = deviceBuffer(ctx, planned.segmentFirstPoint);
-  points.upload(curves.pointRadius);
-  firstPoints.upload(curves.segmentFirstPoint);
-  if (stages) stages->clear();
-  if (count < 2) {
-    uint32_t nodeCount = 0;
-    vk::Buffer nodes = uploadTinyTree(ctx, curves, arrays, reads, &nodeCount);
-    return GpuBvh{count, nodeCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(points),
-                  std::move(firstPoints)};
-  }
-  requireSubgroupArithmetic(ctx);
 
-  const uint32_t binaryNodeCount = count - 1;
+  const uint32_t binaryNodeCount = referenceCount - 1;
   const uint32_t segmentGroups = groupsFor(ctx, count, kElementLocalSize, "segment passes");
+  const uint32_t referenceGroups = groupsFor(ctx, referenceCount, kElementLocalSize, "reference passes");
   const vk::Kernel bounds =
       elementKernel(ctx, "lbvh_segment_bounds", arrays, BOUNDS_BINDING_COUNT, {{LBVH_CURVE_MODE_ID, curveMode}});
   const vk::Kernel morton = elementKernel(ctx, "lbvh_morton_codes", arrays, MORTON_BINDING_COUNT);
@@ -274,19 +345,15 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const vk::Kernel nodeBoxes = elementKernel(ctx, "lbvh_node_boxes", arrays, BOXES_BINDING_COUNT);
   const vk::Kernel wideMarks = elementKernel(ctx, "lbvh_wide_marks", arrays, MARKS_BINDING_COUNT);
   const vk::Kernel wideNodes = elementKernel(ctx, "lbvh_wide_nodes", arrays, WIDE_BINDING_COUNT);
-  // The marks' exclusive scan; the sort's one-workgroup scan serves, as
-  // its chunks stay short enough (a few thousand entries per invocation
-  // for 4M segments).
-  const vk::Kernel scan(ctx, "lbvh_radix_scan", embeddedShader("lbvh_radix_scan"), SCAN_BINDING_COUNT,
-                        sizeof(uint32_t));
-  const RadixSorter sorter(ctx, count);
+  const RadixSorter sorter(ctx, referenceCount);
 
-  const BuildScratch scratch = buildScratch(count, arrays);
+  const BuildScratch scratch = buildScratch(count, referenceCount, arrays);
   vk::Buffer binaryNodes = deviceBuffer(ctx, scratch.binaryNodes);
-  vk::Buffer segmentBoxes = deviceBuffer(ctx, scratch.segmentBoxes);
+  vk::Buffer referenceBoxes = deviceBuffer(ctx, scratch.referenceBoxes);
+  vk::Buffer referenceSegments = deviceBuffer(ctx, scratch.referenceSegments);
   vk::Buffer centroidBounds = deviceBuffer(ctx, scratch.centroidBounds);
   vk::Buffer keys = deviceBuffer(ctx, scratch.mortonKeys);
-  vk::Buffer sortedSegments = deviceBuffer(ctx, scratch.sortedSegments);
+  vk::Buffer sortedReferences = deviceBuffer(ctx, scratch.sortedReferences);
   vk::Buffer levels = deviceBuffer(ctx, scratch.levels, vk::BufferUsage::StorageAndIndirectArgs);
   vk::Buffer levelNodes = deviceBuffer(ctx, scratch.levelNodes);
   vk::Buffer wideIndex = deviceBuffer(ctx, scratch.wideIndex);
@@ -300,42 +367,47 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   const auto levelsBindings = vk::buffersAtBindings(LEVELS_BINDING_COUNT, {{LEVELS_BINARY_NODES_BINDING, &binaryNodes},
                                                                            {LEVELS_LEVELS_BINDING, &levels},
                                                                            {LEVELS_LEVEL_NODES_BINDING, &levelNodes}});
-  const auto boxesBindings = vk::buffersAtBindings(BOXES_BINDING_COUNT, {{BOXES_SEGMENT_BOXES_BINDING, &segmentBoxes},
-                                                                         {BOXES_BINARY_NODES_BINDING, &binaryNodes},
-                                                                         {BOXES_LEVELS_BINDING, &levels},
-                                                                         {BOXES_LEVEL_NODES_BINDING, &levelNodes}});
+  const auto boxesBindings =
+      vk::buffersAtBindings(BOXES_BINDING_COUNT, {{BOXES_REFERENCE_BOXES_BINDING, &referenceBoxes},
+                                                  {BOXES_BINARY_NODES_BINDING, &binaryNodes},
+                                                  {BOXES_LEVELS_BINDING, &levels},
+                                                  {BOXES_LEVEL_NODES_BINDING, &levelNodes},
+                                                  {BOXES_REFERENCE_SEGMENTS_BINDING, &referenceSegments}});
   const auto marksBindings = vk::buffersAtBindings(MARKS_BINDING_COUNT, {{MARKS_BINARY_NODES_BINDING, &binaryNodes},
                                                                          {MARKS_LEVELS_BINDING, &levels},
                                                                          {MARKS_LEVEL_NODES_BINDING, &levelNodes},
                                                                          {MARKS_WIDE_INDEX_BINDING, &wideIndex}});
-  vk::StageTimings timings = ctx.run([&](vk::CommandList& cmd) {
+  const vk::StageTimings treeTimings = ctx.run([&](vk::CommandList& cmd) {
     cmd.fill(binaryNodes, 0);  // reserved words stay 0, as in buildLbvh
     cmd.fill(wideIndex, 0);
     cmd.barrier();
-    const auto push = vk::pushConstants(count);
     cmd.dispatch(bounds,
-                 vk::buffersAtBindings(BOUNDS_BINDING_COUNT, {{BOUNDS_POINTS_BINDING, &points},
-                                                              {BOUNDS_FIRST_POINTS_BINDING, &firstPoints},
-                                                              {BOUNDS_SEGMENT_BOXES_BINDING, &segmentBoxes},
-                                                              {BOUNDS_CENTROID_BOUNDS_BINDING, &centroidBounds}}),
-                 push, segmentGroups);
+                 vk::buffersAtBindings(BOUNDS_BINDING_COUNT,
+                                       {{BOUNDS_POINTS_BINDING, &*points},
+                                        {BOUNDS_FIRST_POINTS_BINDING, &firstPoints},
+                                        {BOUNDS_FIRST_REFERENCES_BINDING, &firstReferences},
+                                        {BOUNDS_REFERENCE_BOXES_BINDING, &referenceBoxes},
+                                        {BOUNDS_REFERENCE_SEGMENTS_BINDING, &referenceSegments},
+                                        {BOUNDS_CENTROID_BOUNDS_BINDING, &centroidBounds}}),
+                 vk::pushConstants(count), segmentGroups);
     cmd.barrier();
-    cmd.timestamp("segment bounds");
+    cmd.timestamp("reference bounds");
+    const auto push = vk::pushConstants(referenceCount);
     cmd.dispatch(morton,
-                 vk::buffersAtBindings(MORTON_BINDING_COUNT, {{MORTON_SEGMENT_BOXES_BINDING, &segmentBoxes},
+                 vk::buffersAtBindings(MORTON_BINDING_COUNT, {{MORTON_REFERENCE_BOXES_BINDING, &referenceBoxes},
                                                               {MORTON_CENTROID_BOUNDS_BINDING, &centroidBounds},
                                                               {MORTON_KEYS_BINDING, &keys},
-                                                              {MORTON_SEGMENTS_BINDING, &sortedSegments}}),
-                 push, segmentGroups);
+                                                              {MORTON_REFERENCES_BINDING, &sortedReferences}}),
+                 push, referenceGroups);
     cmd.barrier();
     cmd.timestamp("morton codes");
-    sorter.record(cmd, keys, sortedSegments);
+    sorter.record(cmd, keys, sortedReferences);
     cmd.timestamp("radix sort");
     cmd.dispatch(hierarchy,
                  vk::buffersAtBindings(HIERARCHY_BINDING_COUNT, {{HIERARCHY_KEYS_BINDING, &keys},
-                                                                 {HIERARCHY_SEGMENTS_BINDING, &sortedSegments},
+                                                                 {HIERARCHY_REFERENCES_BINDING, &sortedReferences},
                                                                  {HIERARCHY_BINARY_NODES_BINDING, &binaryNodes}}),
-                 push, segmentGroups);
+                 push, referenceGroups);
     cmd.barrier();
     cmd.timestamp("karras hierarchy");
     // A dispatch per possible level, those below the tree's depth empty: the
@@ -363,9 +435,10 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
     cmd.barrier();
     cmd.timestamp("wide-node marks");
   });
+  timings.insert(timings.end(), treeTimings.begin(), treeTimings.end());
   uint32_t wideCount = 0;
   wideIndex.download(&wideCount, sizeof(wideCount), uint64_t(binaryNodeCount) * 4);
-  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, curves.pointRadius.size(), wideCount, arrays).nodes,
+  vk::Buffer nodes = deviceBuffer(ctx, lbvhBuildBuffers(count, pointCount, referenceCount, wideCount, arrays).nodes,
                                   lbvhNodeUsage(arrays, reads));
   const vk::StageTimings encodeTimings = ctx.run([&](vk::CommandList& cmd) {
     cmd.dispatch(wideNodes,
@@ -379,8 +452,10 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   });
   timings.insert(timings.end(), encodeTimings.begin(), encodeTimings.end());
   if (stages) *stages = timings;
-  return GpuBvh{count, wideCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(points),
-                std::move(firstPoints)};
+  GpuBvh bvh{count, wideCount, curveMode, arrays, reads, CurveFlattening{}, std::move(nodes), std::move(*points),
+             std::move(firstPoints)};
+  bvh.referenceCount = referenceCount;
+  return bvh;
 }
 
 void radixSortPairsOnGpu(vk::Context& ctx, std::vector<uint32_t>& keys, std::vector<uint32_t>& values) {

@@ -34,6 +34,8 @@ struct GpuBvh {
   vk::Buffer nodes;
   vk::Buffer pointRadius;
   vk::Buffer segmentFirstPoint;
+  // The tree's leaves: segmentCount, or more with split references.
+  uint32_t referenceCount = 0;
 
   // Bytes of nodes the traversal reads, and of the geometry it indexes.
   uint64_t nodeBytes() const { return nodes.size(); }
@@ -44,17 +46,22 @@ struct GpuBvh {
 };
 
 // The device buffers buildLbvhOnGpu makes for `segmentCount` segments over
-// `pointCount` points, with the sizes it makes them with, so that a caller
-// can check the memory before the build (vk::checkMemoryPlan): the GpuBvh's,
-// alive as long as it is, and the build's scratch, alive until it returns
-// (none for fewer than two segments). The wide nodes are all alive at the
-// build's end. How many wide nodes the collapse makes is known only after
-// it: by default the plan takes the most it can make, one per binary node
-// (about twice the usual count), so a plan made before the build is an upper
-// bound by at most that; GpuBvh::nodeCount makes it exact. With
-// ModelArrays::ByAddress the model arrays (wide nodes, points, binary nodes,
-// segment boxes; shaders/kernels/model_arrays.glsl) are planned byAddress.
+// `pointCount` points and `referenceCount` references (the tree's leaves:
+// one a segment, more with split references), with the sizes it makes them
+// with, so that a caller can check the memory before the build
+// (vk::checkMemoryPlan): the GpuBvh's, alive as long as it is, and the
+// build's scratch, alive until it returns (none for fewer than two
+// segments). The wide nodes are all alive at the build's end. How many
+// references and wide nodes the build makes is known only during it: a
+// plan made before it takes the most references it can make
+// (lbvhMostReferences: maxLeafPieces a segment) and by default the most wide
+// nodes, one per binary node (about twice the usual count), so it is an
+// upper bound by those; GpuBvh::referenceCount and nodeCount make it exact.
+// With ModelArrays::ByAddress the model arrays (wide nodes, points, binary
+// nodes, reference boxes; shaders/kernels/model_arrays.glsl) are planned
+// byAddress.
 inline constexpr uint64_t kMostWideNodes = ~uint64_t(0);
+uint64_t lbvhMostReferences(uint64_t segmentCount, uint32_t maxLeafPieces);
 struct LbvhBuildBuffers {
   vk::PlannedBuffer nodes, pointRadius, segmentFirstPoint;
   std::vector<vk::PlannedBuffer> scratch;
@@ -64,13 +71,16 @@ struct LbvhBuildBuffers {
   // wide nodes' upper bound of the same size.
   std::vector<vk::PlannedBuffer> building() const;
 };
-LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t wideNodeCount = kMostWideNodes,
+LbvhBuildBuffers lbvhBuildBuffers(uint64_t segmentCount, uint64_t pointCount, uint64_t referenceCount,
+                                  uint64_t wideNodeCount = kMostWideNodes,
                                   vk::ModelArrays arrays = vk::ModelArrays::Bound);
 
-// How a model of `segmentCount` segments over `pointCount` points is built
-// and traversed: ByAddress when one of its model arrays would exceed
-// maxStorageBufferRange, else Bound (descriptors are faster on lavapipe).
-vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount);
+// How a model of `segmentCount` segments over `pointCount` points with
+// `referenceCount` references is built and traversed: ByAddress when one of
+// its model arrays would exceed maxStorageBufferRange, else Bound
+// (descriptors are faster on lavapipe).
+vk::ModelArrays lbvhModelArrays(const vk::MemoryLimits& limits, uint64_t segmentCount, uint64_t pointCount,
+                                uint64_t referenceCount);
 
 // How the traversal kernels on `device` read the nodes of a BVH whose model
 // arrays are `arrays`: Texel on a CPU device (lavapipe: 2x-3x the rays/s of
@@ -86,20 +96,25 @@ std::vector<uint32_t> traversalTexelBindings(vk::ModelReads reads, uint32_t node
 vk::BufferUsage lbvhNodeUsage(vk::ModelArrays arrays, vk::ModelReads reads);
 
 // Checks lbvhBuildBuffers against the device's limits (vk::checkMemoryPlan)
-// before it allocates anything, then runs the six passes of
-// shaders/geometry/bvh_build.glsl in two submissions (the
-// wide-node count is read back between them to size the node buffer); the
-// result is node-for-node what buildLbvh(curveView(curves)) builds.
+// before it allocates anything (with one reference a segment, the fewest),
+// then runs the six passes of shaders/geometry/bvh_build.glsl in three
+// submissions: the reference count (up to maxLeafPieces a segment, a power
+// of two: split references, lbvh.h) is read back after the first to check
+// the plan again, exactly, and size the reference buffers, the wide-node
+// count after the second to size the node buffer. The model arrays are
+// chosen for the counted references. The result is node-for-node what
+// buildLbvh(curveView(curves), maxLeafPieces) builds.
 // `stages` gets each pass's device time (timestamps; empty without them).
 // `arrays` overrides lbvhModelArrays and `reads` lbvhModelReads (tests
-// compare the ways; std::invalid_argument for ByAddress with Texel). Throws
+// compare the ways; std::invalid_argument for ByAddress with Texel, and for a
+// maxLeafPieces that is no power of two). Throws
 // vk::VulkanError naming the buffer when one would exceed a device limit
 // (maxMemoryAllocationSize; maxStorageBufferRange for the arrays still
 // bound, and for all on a device without bufferDeviceAddress), and when the
 // device lacks the subgroup operations the sort uses.
 GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimings* stages = nullptr,
                       std::optional<vk::ModelArrays> arrays = std::nullopt,
-                      std::optional<vk::ModelReads> reads = std::nullopt);
+                      std::optional<vk::ModelReads> reads = std::nullopt, uint32_t maxLeafPieces = 1);
 
 // The build's sort pass on its own: a stable LSD radix sort of (key, value)
 // pairs, the same passes as radixSortPairs on the CPU.

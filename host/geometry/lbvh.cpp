@@ -244,6 +244,14 @@ Bvh collapseBvh(const BinaryBvh& binary) {
   return bvh;
 }
 
+uint32_t bvhLeafCount(const Bvh& bvh) {
+  uint32_t leaves = 0;
+  for (const BvhNodeRecord& node : bvh.nodes)
+    for (uint32_t slot = 0; slot < f32::BVH_WIDTH; ++slot)
+      leaves += node.child[slot] != f32::BVH_NO_CHILD && (node.child[slot] & f32::BVH_LEAF_BIT) != 0;
+  return leaves;
+}
+
 namespace {
 
 // The box of primitive i's solid in double (the balls boxHoldsPrimitive

@@ -56,12 +56,21 @@ BvhView makeBvhView(const Bvh& bvh, const SegmentBuffers& segments);
 // (shaders/geometry/bvh_traverse.glsl bvhPieceBounds): a long thin
 // primitive is named by up to that many leaves, each boxed by its piece
 // (bvhSegmentPieces decides how many); the tree's leaves then name the
-// primitive in each. An experiment of `hairvk bench trace --tree split`
-// so far (4): the device build and the renderer build unsplit trees (1).
+// primitive in each. The device build (buildLbvhOnGpu) takes the same
+// argument and builds the same bytes.
 Bvh buildLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);
+
+// The renderers' maxLeafPieces for hair (CPU reference and GPU): up to 4
+// leaves a segment traced 1.1x-1.3x faster than one on straight.hair, and 4
+// faster than 2; segments too short to gain (the fur ball's) stay whole,
+// so such trees are the unsplit LBVH's (docs/performance.md).
+inline constexpr uint32_t kSplitLeafPieces = 4;
 Bvh buildLbvh(const SegmentBuffers& segments);  // linear segments
 BinaryBvh buildBinaryLbvh(const BvhView& curves, uint32_t maxLeafPieces = 1);
 Bvh collapseBvh(const BinaryBvh& binary);
+
+// The tree's leaf slots: its references (one a segment without splitting).
+uint32_t bvhLeafCount(const Bvh& bvh);
 
 // Stable LSD radix sort of (key, value) pairs by keys of MORTON_KEY_BITS
 // bits, as per-block histogram, prefix-sum and scatter passes.

@@ -14,6 +14,7 @@ set(HAIRVK_GEOMETRY_SOURCES
 # Kernels that read model arrays (shaders/kernels/model_arrays.glsl), each also
 # built to read them by address.
 set(HAIRVK_MODEL_ARRAY_GEOMETRY_KERNELS
+  shaders/kernels/lbvh_segment_pieces.comp
   shaders/kernels/lbvh_segment_bounds.comp
   shaders/kernels/lbvh_morton_codes.comp
   shaders/kernels/lbvh_hierarchy.comp

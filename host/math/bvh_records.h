@@ -21,14 +21,14 @@ using namespace ::hairvk::glsl;
 using records::BvhBinaryNodeRecord;
 using records::BvhLevelRecord;
 using records::BvhNodeRecord;
-using records::SegmentBoxRecord;
+using records::ReferenceBoxRecord;
 
 // The C++ layout is the std430 one the kernels read.
 static_assert(sizeof(BvhBinaryNodeRecord) == 64 && offsetof(BvhBinaryNodeRecord, hi0) == 16 &&
               offsetof(BvhBinaryNodeRecord, lo1) == 32 && offsetof(BvhBinaryNodeRecord, hi1) == 48);
 static_assert(sizeof(BvhNodeRecord) == 64 && offsetof(BvhNodeRecord, quantLo) == 16 &&
               offsetof(BvhNodeRecord, quantHi) == 32 && offsetof(BvhNodeRecord, child) == 48);
-static_assert(sizeof(SegmentBoxRecord) == 32);
+static_assert(sizeof(ReferenceBoxRecord) == 32);
 static_assert(sizeof(BvhLevelRecord) == 20, "std430 array stride of a struct of 5 uints");
 
 // The GLSL views' C++ twins (kernel side: shaders/kernels/bvh_kernel_view.glsl).

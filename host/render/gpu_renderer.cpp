@@ -105,7 +105,7 @@ void forEachShadingArray(const RenderShading& shading, F&& f) {
 
 // Every device buffer a GpuRenderer makes, with the size it makes it with.
 struct RendererBuffers {
-  vk::ModelArrays modelArrays;  // as the BVH is built with
+  vk::ModelArrays modelArrays;  // as the BVH is built with (before the build: as planned)
   LbvhBuildBuffers bvh;
   BindingPlans bindings;  // from kFirstRendererBinding; the BVH's are bvh.bvh()
 
@@ -122,8 +122,10 @@ RendererBuffers rendererBuffers(const RenderScene& scene, const IntegratorDesc& 
   const uint64_t pool = settings.poolSize;
   const uint64_t segments = scene.geometry.hairCurves.segmentCount(),
                  points = scene.geometry.hairCurves.pointRadius.size();
-  const vk::ModelArrays arrays = settings.modelArrays.value_or(lbvhModelArrays(limits, segments, points));
-  RendererBuffers buffers{arrays, lbvhBuildBuffers(segments, points, kMostWideNodes, arrays), {}};
+  const uint64_t references = lbvhMostReferences(segments, kSplitLeafPieces);
+  const vk::ModelArrays arrays =
+      settings.modelArrays.value_or(lbvhModelArrays(limits, segments, points, references));
+  RendererBuffers buffers{arrays, lbvhBuildBuffers(segments, points, references, kMostWideNodes, arrays), {}};
   BindingPlans& plans = buffers.bindings;
   plans[RENDER_CONSTANTS_BINDING] = {"render constants", sizeof(RenderConstantsRecord)};
   plans[RENDER_TRIANGLES_BINDING] = recordsBuffer("triangles", scene.geometry.triangles);
@@ -234,9 +236,12 @@ SceneFeatures sceneFeaturesOf(uint32_t geometryFeatures, const RenderShading& sh
   return f;
 }
 
-GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, vk::ModelArrays arrays,
+// The host renderer's tree (RenderGeometry::hostBvh), built on the device:
+// split references, the model arrays as `arrays` requests or, without a
+// request, as the build chooses for the references it counts.
+GpuBvh sceneBvhOnGpu(vk::Context& ctx, const RenderScene& scene, std::optional<vk::ModelArrays> arrays,
                      std::optional<vk::ModelReads> reads) {
-  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.geometry.hairCurves, nullptr, arrays, reads);
+  GpuBvh bvh = buildLbvhOnGpu(ctx, scene.geometry.hairCurves, nullptr, arrays, reads, kSplitLeafPieces);
   bvh.flattening = scene.geometry.curveFlattening;
   return bvh;
 }
@@ -272,7 +277,7 @@ struct GpuRenderer::State {
         integrator(integratorDesc),
         rounds(roundsFor(integratorDesc)),
         start(std::chrono::steady_clock::now()),
-        bvh(sceneBvhOnGpu(context, scene, buffers.modelArrays, settings.modelReads)),
+        bvh(sceneBvhOnGpu(context, scene, settings.modelArrays, settings.modelReads)),
         geometryFeatures(geometryFeaturesOf(scene.geometry)),
         features(settings.specialize ? sceneFeaturesOf(geometryFeatures, scene.shading) : SceneFeatures{}),
         generate(kernel("render_generate")),
@@ -288,10 +293,11 @@ struct GpuRenderer::State {
     forEachShadingArray(scene.shading, [&](uint32_t binding, const char*, const auto& records) {
       buffer(binding).upload(records);
     });
-    // Planned with the most wide nodes the build could make; now exact.
-    buffers.bvh =
-        lbvhBuildBuffers(bvh.segmentCount, scene.geometry.hairCurves.pointRadius.size(), bvh.nodeCount,
-                         bvh.modelArrays);
+    // Planned with the most references and wide nodes the build could make;
+    // now exact.
+    buffers.modelArrays = bvh.modelArrays;
+    buffers.bvh = lbvhBuildBuffers(bvh.segmentCount, scene.geometry.hairCurves.pointRadius.size(),
+                                   bvh.referenceCount, bvh.nodeCount, bvh.modelArrays);
     setCameraConstants(constantsRecord, camera);
     setGeometryConstants(constantsRecord, scene.geometry, bvh);
     setShadingConstants(constantsRecord, scene.shading, integrator, settings);
@@ -598,6 +604,7 @@ uint32_t GpuRenderer::samplesPerChunk() const { return state_->samplesPerChunk()
 uint64_t GpuRenderer::plannedPeakDeviceBytes() const { return vk::peakBytes(state_->buffers.phases()); }
 vk::ModelArrays GpuRenderer::modelArrays() const { return state_->bvh.modelArrays; }
 vk::ModelReads GpuRenderer::modelReads() const { return state_->bvh.modelReads; }
+Bvh GpuRenderer::downloadBvh() const { return state_->bvh.download(); }
 
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,
                                                    const GpuRendererSettings& settings,

@@ -115,6 +115,9 @@ class GpuRenderer {
   // How its kernels read the model arrays and the BVH's nodes.
   vk::ModelArrays modelArrays() const;
   vk::ModelReads modelReads() const;
+  // The tree its kernels traverse, downloaded: RenderGeometry::hostBvh,
+  // the CPU renderer's, byte for byte.
+  Bvh downloadBvh() const;
 
  private:
   struct State;
@@ -152,9 +155,11 @@ struct GpuRender {
 // scratch, lbvhBuildBuffers), then rendering (the BVH, the scene's records,
 // the path pool). The sizes are those the renderer allocates with, and it
 // checks them against the device (vk::checkMemoryPlan) before allocating
-// any. Made before the BVH is built, it counts the most wide nodes the build
-// could make (lbvhBuildBuffers), an upper bound; `limits` decide whether
-// the model arrays are read by address (lbvhModelArrays). Not in it: the staging
+// any. Made before the BVH is built, it counts the most references (split
+// references: kSplitLeafPieces a segment) and wide nodes the build could make
+// (lbvhBuildBuffers), an upper bound; `limits` decide whether the model
+// arrays are planned by address (lbvhModelArrays; the build itself chooses
+// them for the references it counts). Not in it: the staging
 // buffers of uploads and downloads, which only devices whose device-local
 // memory is not mappable use, one at a time.
 std::vector<vk::MemoryPhase> gpuRendererMemoryPlan(const RenderScene& scene, const IntegratorDesc& integrator,

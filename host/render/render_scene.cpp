@@ -438,7 +438,7 @@ const Bvh& LazyBvh::get(const HairCurves& curves) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (!bvh_) {
     ++gHostBvhBuilds;
-    bvh_ = buildLbvh(curveView(curves));
+    bvh_ = buildLbvh(curveView(curves), kSplitLeafPieces);
   }
   return *bvh_;
 }

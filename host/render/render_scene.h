@@ -49,8 +49,9 @@ struct HairObjectStrands {
   std::vector<glm::vec3> strandColor;       // the file's colour of each strand, or empty
 };
 
-// The host LBVH of some curves, built on first use (thread-safe); a copy
-// takes the built tree along, if any.
+// The host LBVH of some curves over split references (kSplitLeafPieces, the
+// GPU renderer's tree byte for byte), built on first use (thread-safe); a
+// copy takes the built tree along, if any.
 class LazyBvh {
  public:
   LazyBvh() = default;
@@ -71,8 +72,8 @@ struct RenderGeometry {
   std::vector<HairObjectStrands> hairObjects;
   std::vector<TriangleRecord> triangles;
 
-  // The LBVH of hairCurves, built at the first call; hairCurves must not
-  // change after it.
+  // The LBVH of hairCurves (LazyBvh), built at the first call; hairCurves
+  // must not change after it.
   const Bvh& hostBvh() const { return hostBvh_.get(hairCurves); }
 
  private:

@@ -1,9 +1,14 @@
 // Per-element steps of the LBVH build (shared GLSL/C++ math, see
 // docs/conventions.md). The passes that call them, in order:
-//   1. bounds: bvhPrimitiveBounds per segment (bvh_traverse.glsl: the
-//      linear segment's or cubic curve's box); reduce the box of the
-//      centroids.
-//   2. keys: mortonCodeOfBox per segment; value = segment index.
+//   1. references: bvhSegmentPieces per segment (bvh_traverse.glsl: 1, or
+//      with split references up to a maximum, a power of two), an exclusive
+//      scan of them numbering each segment's references (the leaves), then
+//      bvhPieceBounds per reference (the linear segment's or cubic curve's
+//      box, or its piece's) and its segment; reduce the box of the
+//      references' centroids.
+//   2. keys: mortonCodeOfBox per reference; value = reference index.
+//   Passes 3-5 run over references; pass 5 names each leaf by its
+//   reference's segment as it writes the boxes.
 //   3. sort: LSD radix sort of (key, index), RADIX_PASSES passes of
 //      RADIX_DIGIT_BITS bits; each pass is a per-block histogram, a prefix
 //      sum over (digit, block), and a stable scatter, so no pass waits for

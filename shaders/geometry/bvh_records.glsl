@@ -29,8 +29,9 @@ struct BvhNodeRecord {
   uvec4 child;  // BVH_LEAF_BIT | segment, a node, or BVH_NO_CHILD
 };
 
-// A segment's box between the build's passes; w unused.
-struct SegmentBoxRecord {
+// A reference's box between the build's passes (its segment's, or with
+// split references one piece's, bvhPieceBounds); w unused.
+struct ReferenceBoxRecord {
   vec4 lo;
   vec4 hi;
 };

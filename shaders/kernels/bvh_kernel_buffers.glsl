@@ -118,6 +118,18 @@ CubicCurve bvhCubicCurveAt(BvhView view, uint segmentIndex) {
 uint bvhSegmentFirstPointAt(BvhView view, uint segmentIndex) {
   return segmentFirstPoint[segmentIndex];
 }
+
+// The build's view of the curves: no nodes, no flattening (a curve's and a
+// piece's box hold every flattening).
+BvhView lbvhCurvesView(uint segmentCount, uint curveMode) {
+  BvhView view;
+  view.nodeCount = 0u;
+  view.segmentCount = segmentCount;
+  view.curveMode = curveMode;
+  view.cubicMaxDepth = 0u;
+  view.cubicTolerance = 0.0;
+  return view;
+}
 #endif
 
 #endif

@@ -3,7 +3,8 @@
 #include "kernels/lbvh_kernel_records.glsl"
 // LBVH pass 4 (shaders/geometry/bvh_build.glsl): the children of each internal node
 // (karrasInternalNode over the sorted keys), with leaves renamed from sorted
-// positions to segment indices, and every internal child's parent link.
+// positions to reference indices (lbvh_node_boxes.comp names their
+// segments), and every internal child's parent link.
 layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 
 #include "common/glsl_prelude.glsl"
@@ -12,9 +13,9 @@ layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 #include "kernels/bvh_kernel_buffers.glsl"
 
 layout(std430, binding = HIERARCHY_KEYS_BINDING) readonly buffer SortedKeys { uint sortedKeys[]; };
-layout(std430, binding = HIERARCHY_SEGMENTS_BINDING) readonly buffer SortedSegments { uint sortedSegments[]; };
+layout(std430, binding = HIERARCHY_REFERENCES_BINDING) readonly buffer SortedReferences { uint sortedReferences[]; };
 MODEL_ARRAY(HIERARCHY_BINARY_NODES_BINDING, , BvhBinaryNodeRecord, nodes)
-layout(push_constant) uniform Push { uint segmentCount; };
+layout(push_constant) uniform Push { uint referenceCount; };
 
 uint sortedKeyAt(SortedKeysView keys, uint index) {
   return sortedKeys[index];
@@ -27,16 +28,16 @@ uint linkChild(uint child, uint node) {
     nodes.at[child].parent = node;
     return child;
   }
-  return BVH_LEAF_BIT | sortedSegments[child & ~BVH_LEAF_BIT];
+  return BVH_LEAF_BIT | sortedReferences[child & ~BVH_LEAF_BIT];
 }
 
 void main() {
   uint node = gl_GlobalInvocationID.x;
-  if (node + 1u >= segmentCount) {
+  if (node + 1u >= referenceCount) {
     return;
   }
   SortedKeysView keys;
-  keys.count = segmentCount;
+  keys.count = referenceCount;
   KarrasNode karras = karrasInternalNode(keys, node);
   nodes.at[node].child0 = linkChild(karras.child[0], node);
   nodes.at[node].child1 = linkChild(karras.child[1], node);

@@ -2,11 +2,14 @@
 #extension GL_GOOGLE_include_directive : require
 #include "kernels/lbvh_kernel_records.glsl"
 #extension GL_KHR_shader_subgroup_arithmetic : require
-// LBVH pass 1 (shaders/geometry/bvh_build.glsl): each segment's box (linear segment
-// or cubic curve, by CURVE_MODE: bvhPrimitiveBounds), and the box of
-// the boxes' centres reduced per subgroup, then per workgroup in shared
-// memory, then across workgroups with atomics on order-preserving uints
-// (min and max are exact, so the result does not depend on the order).
+// LBVH pass 1b (shaders/geometry/bvh_build.glsl): each reference's box
+// (bvhPieceBounds of its segment's piece; the whole linear segment or cubic
+// curve, by CURVE_MODE, when it has one) and segment, written from its
+// segment's first reference (lbvh_segment_pieces.comp, then the scan), and
+// the box of the references' centres reduced per invocation, per subgroup,
+// then per workgroup in shared memory, then across workgroups with atomics
+// on order-preserving uints (min and max are exact, so the result does not
+// depend on the order).
 layout(local_size_x_id = LBVH_LOCAL_SIZE_ID) in;
 layout(constant_id = LBVH_CURVE_MODE_ID) const uint CURVE_MODE = 0u;  // BVH_CURVE_LINEAR / BVH_CURVE_CUBIC
 
@@ -17,7 +20,11 @@ layout(constant_id = LBVH_CURVE_MODE_ID) const uint CURVE_MODE = 0u;  // BVH_CUR
 #define SEGMENT_FIRST_POINT_BINDING BOUNDS_FIRST_POINTS_BINDING
 #include "kernels/bvh_kernel_buffers.glsl"
 
-MODEL_ARRAY(BOUNDS_SEGMENT_BOXES_BINDING, writeonly, SegmentBoxRecord, segmentBoxes)
+layout(std430, binding = BOUNDS_FIRST_REFERENCES_BINDING) readonly buffer FirstReferences { uint firstReferences[]; };
+MODEL_ARRAY(BOUNDS_REFERENCE_BOXES_BINDING, writeonly, ReferenceBoxRecord, referenceBoxes)
+layout(std430, binding = BOUNDS_REFERENCE_SEGMENTS_BINDING) writeonly buffer ReferenceSegments {
+  uint referenceSegments[];
+};
 // Ordered uints (bvh_kernel_buffers.glsl): lo.xyz then hi.xyz; the host
 // sets them to the identities of min and max.
 layout(std430, binding = BOUNDS_CENTROID_BOUNDS_BINDING) buffer CentroidBounds { uint centroidBounds[6]; };
@@ -34,17 +41,18 @@ void main() {
   vec3 centreLo = vec3(REAL_MAX);
   vec3 centreHi = vec3(-REAL_MAX);
   if (segment < segmentCount) {
-    BvhView view;
-    view.nodeCount = 0u;
-    view.segmentCount = segmentCount;
-    view.curveMode = CURVE_MODE;
-    view.cubicMaxDepth = 0u;  // no flattening: a curve's box holds every flattening
-    view.cubicTolerance = 0.0;
-    Aabb box = bvhPrimitiveBounds(view, segment);
-    segmentBoxes.at[segment].lo = vec4(box.lo, 0.0);
-    segmentBoxes.at[segment].hi = vec4(box.hi, 0.0);
-    centreLo = Real(0.5) * (box.lo + box.hi);
-    centreHi = centreLo;
+    BvhView view = lbvhCurvesView(segmentCount, CURVE_MODE);
+    uint first = firstReferences[segment];
+    uint pieces = firstReferences[segment + 1u] - first;
+    for (uint piece = 0u; piece < pieces; ++piece) {
+      Aabb box = bvhPieceBounds(view, segment, piece, pieces);
+      referenceBoxes.at[first + piece].lo = vec4(box.lo, 0.0);
+      referenceBoxes.at[first + piece].hi = vec4(box.hi, 0.0);
+      referenceSegments[first + piece] = segment;
+      vec3 centre = Real(0.5) * (box.lo + box.hi);
+      centreLo = min(centreLo, centre);
+      centreHi = max(centreHi, centre);
+    }
   }
   centreLo = subgroupMin(centreLo);
   centreHi = subgroupMax(centreHi);
