@@ -54,14 +54,21 @@ TEST(BenchTraceCommand, SahTreeRunsAndIsNamed) {
   EXPECT_NE(bad.err.find("--tree"), std::string::npos) << bad.err;
 }
 
-// --tree split traces through the LBVH over split references (uploaded as
-// --tree sah's tree is; validation stays quiet) and says so; --stats adds
-// its SAH cost.
+// --tree split, the default, traces through the renderers' LBVH over split
+// references, built on the device as on the CPU (the same tree; validation
+// stays quiet), and says so; --stats adds its SAH cost. --tree lbvh traces
+// the LBVH without them and says so.
 TEST(BenchTraceCommand, SplitTreeRunsAndIsNamed) {
-  const RunResult r = benchTrace({"--tree", "split", "--stats"});
+  const RunResult r = benchTrace({"--stats"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("tree: split (--tree)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tree: split (--tree split|lbvh|sah), the renderer's"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", split LBVH "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" yes |"), std::string::npos) << "device and CPU trees differ:\n" << r.out;
+  const RunResult unsplit = benchTrace({"--tree", "lbvh"});
+  ASSERT_EQ(unsplit.status, 0) << unsplit.err;
+  EXPECT_NE(unsplit.out.find("tree: lbvh (--tree): the LBVH without split references"), std::string::npos)
+      << unsplit.out;
+  EXPECT_NE(unsplit.out.find(" yes |"), std::string::npos) << "device and CPU trees differ:\n" << unsplit.out;
 }
 
 // --model-arrays picks the kernel build that reads nodes and points

@@ -75,11 +75,10 @@ TEST_F(DeviceMemoryPlan, PlannedPeakIsTheMeasuredPeakForEveryScene) {
       const LbvhBuildBuffers most =
           lbvhBuildBuffers(segments, points, lbvhMostReferences(segments, kSplitLeafPieces), kMostWideNodes, arrays);
       const LbvhBuildBuffers exact = lbvhBuildBuffers(segments, points, bvhLeafCount(built), built.nodes.size(), arrays);
-      const uint64_t exactPeak = std::max(phases[0].bytes() - bytes(most.building()) + bytes(exact.building()),
-                                          phases[1].bytes() - bytes(most.bvh()) + bytes(exact.bvh()));
-      EXPECT_EQ(exactPeak, render.plannedPeakDeviceBytes)
-          << entry.path() << ", pool " << pool;
-      (phases[0].bytes() > phases[1].bytes() ? buildPhasePeaked : renderPhasePeaked) = true;
+      const uint64_t buildPhase = phases[0].bytes() - bytes(most.building()) + bytes(exact.building()),
+                     renderPhase = phases[1].bytes() - bytes(most.bvh()) + bytes(exact.bvh());
+      EXPECT_EQ(std::max(buildPhase, renderPhase), render.plannedPeakDeviceBytes) << entry.path() << ", pool " << pool;
+      (buildPhase > renderPhase ? buildPhasePeaked : renderPhasePeaked) = true;
     }
   }
   EXPECT_TRUE(buildPhasePeaked) << "no scene's peak was the BVH build's";
@@ -205,8 +204,8 @@ TEST_F(DeviceMemoryPlan, ModelArraysOfAModelThatFitsAreBound) {
   EXPECT_EQ(lbvhModelArrays(limits, fitting + 2, fitting + 3, fitting + 2), vk::ModelArrays::ByAddress);
   EXPECT_EQ(lbvhModelArrays(limits, fitting / 4, fitting / 4 + 1, fitting), vk::ModelArrays::Bound);
   EXPECT_EQ(lbvhModelArrays(limits, fitting / 4, fitting / 4 + 1, fitting + 2), vk::ModelArrays::ByAddress);
-  const LbvhBuildBuffers build =
-      lbvhBuildBuffers(fitting, fitting + 1, fitting, kMostWideNodes, lbvhModelArrays(limits, fitting, fitting + 1, fitting));
+  const LbvhBuildBuffers build = lbvhBuildBuffers(fitting, fitting + 1, fitting, kMostWideNodes,
+                                                  lbvhModelArrays(limits, fitting, fitting + 1, fitting));
   for (const vk::PlannedBuffer& buffer : build.building()) EXPECT_FALSE(buffer.byAddress) << buffer.name;
 }
 

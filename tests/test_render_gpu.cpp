@@ -8,6 +8,8 @@
 #include <cstring>
 #include <tuple>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
 #include "math/render_math.h"
@@ -151,10 +153,14 @@ TEST_F(GpuRendererTest, RendersWithoutBuildingAHostBvh) {
 }
 
 // Both renderers traverse one tree, over split references: on straight hair
-// (segments of 22-45 radii) the GPU renderer's, built on the device, has
-// more leaves than segments and is the CPU renderer's byte for byte.
+// of long diagonal segments (straight_blond's strands as 2 segments of 0.5,
+// 125-250 radii, turned 45 degrees off the axes) the GPU renderer's, built
+// on the device, has more leaves than segments and is the CPU renderer's
+// byte for byte.
 TEST_F(GpuRendererTest, TraversesTheCpuRenderersSplitTree) {
-  const Scene scene = smallScene("straight_blond", 8);
+  Scene scene = smallScene("straight_blond", 8);
+  scene.objects[0].generatorParams.pointsPerStrand = 3;
+  scene.objects[0].transform = glm::rotate(glm::dmat4(1), glm::radians(45.0), glm::normalize(glm::dvec3(1, 0, 1)));
   const RenderScene renderScene = buildRenderScene(scene);
   const GpuRenderer renderer(ctx(), renderScene, scene.camera, scene.integrator);
   const Bvh gpu = renderer.downloadBvh();
