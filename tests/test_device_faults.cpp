@@ -26,7 +26,8 @@ constexpr const char* kSpp = "100";
 
 // A small fur ball whose paths end within 9 rounds, so each chunk is two
 // submissions (rounds, accumulate): 16x16 pixels in chunks of a 64-path
-// pool make a pass of 8 submissions after the BVH build's one.
+// pool make a pass of 8 submissions after the BVH build's (one more since the
+// build reads its reference count back, split references).
 const char* kScene = R"({
   "camera": {"look_at": {"eye": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0]}, "resolution": [16, 16]},
   "film": {"spp": 1},
@@ -36,7 +37,7 @@ const char* kScene = R"({
   "objects": [{"type": "hair", "generator": {"type": "furball", "strands": 16, "points_per_strand": 4,
                                              "root_radius": 0.01}, "material": "hair"}]
 })";
-constexpr uint32_t kSubmissionsBeforeFirstPass = 1;
+constexpr uint32_t kSubmissionsBeforeFirstPass = 2;
 constexpr uint32_t kSubmissionsPerPass = 8;
 
 struct FaultyRender {

@@ -74,7 +74,8 @@ TEST_F(DeviceMemoryPlan, PlannedPeakIsTheMeasuredPeakForEveryScene) {
       };
       const LbvhBuildBuffers most =
           lbvhBuildBuffers(segments, points, lbvhMostReferences(segments, kSplitLeafPieces), kMostWideNodes, arrays);
-      const LbvhBuildBuffers exact = lbvhBuildBuffers(segments, points, bvhLeafCount(built), built.nodes.size(), arrays);
+      const LbvhBuildBuffers exact =
+          lbvhBuildBuffers(segments, points, bvhLeafCount(built), built.nodes.size(), arrays);
       const uint64_t buildPhase = phases[0].bytes() - bytes(most.building()) + bytes(exact.building()),
                      renderPhase = phases[1].bytes() - bytes(most.bvh()) + bytes(exact.bvh());
       EXPECT_EQ(std::max(buildPhase, renderPhase), render.plannedPeakDeviceBytes) << entry.path() << ", pool " << pool;

@@ -200,9 +200,10 @@ TEST_F(GpuRendererTest, PrincipledHairWithCoatAndRandomRoughnessMatchesCpu) {
 // staging copies of one chunk's sums, which devices without mappable device
 // memory make; none on lavapipe), a 4x pool higher by at least the pool's
 // own growth. The pools are large enough that rendering, not the BVH
-// build, is the peak (checked on the plan).
+// build, is the peak (checked on the plan made before the build, which
+// counts 4 references a segment: 16,384 paths were too few for that).
 TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
-  constexpr uint32_t kPool = 16384, kBiggerPool = 4 * kPool;
+  constexpr uint32_t kPool = 65536, kBiggerPool = 4 * kPool;
   auto peak = [&](uint32_t size, uint32_t spp, uint32_t pool) {
     const Scene scene = smallScene("furball", size);
     GpuRenderOptions options;

@@ -356,7 +356,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
                 "cubic curves' most subdivision levels");
       c.positive("--cubic-tolerance", benchTrace.cubicTolerance, "X",
                  "cubic curves' flattening tolerance, in radii");
-      c.choice("--tree", benchTrace.tree, {"split", "lbvh", "sah"},
+      c.choice("--tree", benchTrace.tree, {"lbvh", "sah", "split"},
                "the BVH: split (default, the renderer's: the LBVH over split references), lbvh (without them), sah "
                "(an experiment)");
       c.choice("--model-arrays", benchTrace.modelArrays, {"auto", "bound", "address"},

@@ -324,7 +324,8 @@ GpuBvh buildLbvhOnGpu(vk::Context& ctx, const HairCurves& curves, vk::StageTimin
   if (counted != arrays) {
     arrays = counted;
     points.reset();
-    points.emplace(deviceBuffer(ctx, lbvhBuildBuffers(count, pointCount, referenceCount, kMostWideNodes, arrays).pointRadius));
+    points.emplace(
+        deviceBuffer(ctx, lbvhBuildBuffers(count, pointCount, referenceCount, kMostWideNodes, arrays).pointRadius));
     points->upload(curves.pointRadius);
   }
   const vk::ModelReads reads = requestedReads.value_or(lbvhModelReads(ctx.deviceInfo(), arrays));
