@@ -5,7 +5,10 @@
 // test_render_engines.cpp.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <tuple>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "render/cpu_renderer.h"
 #include "render/gpu_renderer.h"
@@ -149,6 +152,24 @@ TEST_F(GpuRendererTest, RendersWithoutBuildingAHostBvh) {
   EXPECT_EQ(renderSceneBuildCounts().hostBvh, before.hostBvh);
 }
 
+// Both renderers traverse one tree, over split references: on straight hair
+// of long diagonal segments (straight_blond's strands as 2 segments of 0.5,
+// 125-250 radii, turned 45 degrees off the axes) the GPU renderer's, built
+// on the device, has more leaves than segments and is the CPU renderer's
+// byte for byte.
+TEST_F(GpuRendererTest, TraversesTheCpuRenderersSplitTree) {
+  Scene scene = smallScene("straight_blond", 8);
+  scene.objects[0].generatorParams.pointsPerStrand = 3;
+  scene.objects[0].transform = glm::rotate(glm::dmat4(1), glm::radians(45.0), glm::normalize(glm::dvec3(1, 0, 1)));
+  const RenderScene renderScene = buildRenderScene(scene);
+  const GpuRenderer renderer(ctx(), renderScene, scene.camera, scene.integrator);
+  const Bvh gpu = renderer.downloadBvh();
+  const Bvh& cpu = renderScene.geometry.hostBvh();
+  EXPECT_GT(bvhLeafCount(cpu), renderScene.geometry.hairCurves.segmentCount());
+  ASSERT_EQ(gpu.nodes.size(), cpu.nodes.size());
+  EXPECT_EQ(std::memcmp(gpu.nodes.data(), cpu.nodes.data(), cpu.nodes.size() * sizeof(BvhNodeRecord)), 0);
+}
+
 // principled_hair reaches the kernels as it reaches the CPU: lobe R's own
 // roughness (coat) in the material records, and the records of their own
 // that random roughness gives strands.
@@ -179,9 +200,10 @@ TEST_F(GpuRendererTest, PrincipledHairWithCoatAndRandomRoughnessMatchesCpu) {
 // staging copies of one chunk's sums, which devices without mappable device
 // memory make; none on lavapipe), a 4x pool higher by at least the pool's
 // own growth. The pools are large enough that rendering, not the BVH
-// build, is the peak (checked on the plan).
+// build, is the peak (checked on the plan made before the build, which
+// counts 4 references a segment: 16,384 paths were too few for that).
 TEST_F(GpuRendererTest, PeakMemoryIsSetByThePoolNotByResolutionOrSpp) {
-  constexpr uint32_t kPool = 16384, kBiggerPool = 4 * kPool;
+  constexpr uint32_t kPool = 65536, kBiggerPool = 4 * kPool;
   auto peak = [&](uint32_t size, uint32_t spp, uint32_t pool) {
     const Scene scene = smallScene("furball", size);
     GpuRenderOptions options;
