@@ -524,6 +524,20 @@ TEST(SplitBvh, ValidAndHitsWhatTheLbvhHits) {
   }
 }
 
+// bvhReferenceCount, which the host memory plan counts before the tree is
+// built, is the built tree's leaf slots, split or not, on both curve kinds.
+TEST(SplitBvh, ReferenceCountIsTheBuiltTreesLeafCount) {
+  for (CurveMode mode : {CurveMode::Linear, CurveMode::CatmullRom}) {
+    for (const HairModel& model : {longThinStrands(), generateFurBall(test::testModelParams(200, 9))}) {
+      const HairCurves curves = makeHairCurves(model, mode);
+      for (uint32_t pieces : {1u, 2u, 4u}) {
+        EXPECT_EQ(bvhReferenceCount(curveView(curves), pieces), bvhLeafCount(buildLbvh(curveView(curves), pieces)))
+            << curveModeName(mode) << ", " << curves.segmentCount() << " segments, up to " << pieces << " pieces";
+      }
+    }
+  }
+}
+
 // checkBvh fails a split tree that lost one of a segment's leaves (renamed
 // to another segment), and one where a leaf's box no longer holds its piece
 // (flattened in x, where every piece has extent).

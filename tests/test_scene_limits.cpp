@@ -184,6 +184,12 @@ const LimitCase kLimitCases[] = {
     {"split_radius_scale_1e_minus_300", split(R"({"radius_scale": 1e-300})"),
      "objects[0].split_segments: split 48 segments into infinitely many pieces"},
     {"split_radius_1e_minus_9", split(R"({"radius": 1e-9})"), "objects[0].split_segments: split 48 segments into "},
+    // The host BVH's split references, counted from the loaded curves before the tree is built.
+    {"split_references_over_a_lowered_limit",
+     patched(R"({"objects": [{"type": "hair", "generator": {"type": "furball", "strands": 2000, "points_per_strand": 2,
+                 "root_radius": 0.001, "tip_radius": 0.001}, "material": "hair"}]})",
+             {"--max-host-memory", "0.001"}),
+     "scene.json: objects[0]: its BVH's "},
     // An environment map is planned from its header, before its texels are read.
     {"environment_exr_header_of_16384_squared", exrMapDeclaring(16384, 16384),
      "scene.json: lights[0].map: 16384x16384 texels plan 10.0 GiB of host memory; the scene would need 14.0 GiB, "

@@ -40,6 +40,16 @@ struct References {
   std::vector<uint32_t> segment;
 };
 
+}  // namespace
+
+uint64_t bvhReferenceCount(const BvhView& curves, uint32_t maxLeafPieces) {
+  uint64_t references = 0;
+  for (uint32_t i = 0; i < curves.segmentCount; ++i) references += f32::bvhSegmentPieces(curves, i, maxLeafPieces);
+  return references;
+}
+
+namespace {
+
 // Pass 1: each primitive's pieces (bvhSegmentPieces), numbered by an
 // exclusive scan of their counts, and each piece's box.
 References referencesPass(const BvhView& curves, uint32_t maxLeafPieces) {

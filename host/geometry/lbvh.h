@@ -72,6 +72,11 @@ Bvh collapseBvh(const BinaryBvh& binary);
 // The tree's leaf slots: its references (one a segment without splitting).
 uint32_t bvhLeafCount(const Bvh& bvh);
 
+// The references buildLbvh(curves, maxLeafPieces) will make (the sum of
+// bvhSegmentPieces), counted without building: what the host memory plan
+// adds for the split before the tree is built.
+uint64_t bvhReferenceCount(const BvhView& curves, uint32_t maxLeafPieces);
+
 // Stable LSD radix sort of (key, value) pairs by keys of MORTON_KEY_BITS
 // bits, as per-block histogram, prefix-sum and scatter passes.
 void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values);

@@ -255,4 +255,11 @@ HostMemoryItem splitSegmentsItem(const ObjectDesc& object, const HairModel& mode
   return item;
 }
 
+HostMemoryItem bvhReferencesItem(const std::string& where, uint64_t segments, uint64_t references) {
+  const uint64_t added = references > segments ? references - segments : 0;
+  return {where, "its BVH's " + std::to_string(references) + " leaf references for " + std::to_string(segments) +
+                     " segments (long thin ones split)",
+          bytesOf(double(added) * double(kHostBytesPerBvhReference)), 0};
+}
+
 }  // namespace hairvk

@@ -21,7 +21,10 @@ namespace hairvk {
 // point, its shading record and its share of the host BVH and its build;
 // a strand its first-point entries, segment count and colour.
 constexpr uint64_t kHostBytesPerHairPoint = 48;
-constexpr uint64_t kHostBytesPerHairSegment = 4 + 16 + 160;
+// A leaf reference's share of the host BVH and its build (one a segment
+// unless the build splits it: bvhReferencesItem counts the rest).
+constexpr uint64_t kHostBytesPerBvhReference = 160;
+constexpr uint64_t kHostBytesPerHairSegment = 4 + 16 + kHostBytesPerBvhReference;
 constexpr uint64_t kHostBytesPerCubicSegment = kHostBytesPerHairSegment + 64;  // 4 control points
 constexpr uint64_t kHostBytesPerStrand = 36;
 
@@ -105,6 +108,11 @@ HostMemoryItem pbrtIncludeItem(const ObjectDesc& object, const std::string& path
 // Adds `item` (found while loading: an include, a split) and refuses the
 // plan over `limit` naming that item, which took it there.
 void addToHostMemoryPlan(HostMemoryPlan& plan, HostMemoryItem item, uint64_t limit);
+
+// The item for the host BVH's split references (buildLbvh with
+// maxLeafPieces > 1): the `references` beyond one a segment, counted from
+// the loaded curves before the tree is built; `where` names the hair.
+HostMemoryItem bvhReferencesItem(const std::string& where, uint64_t segments, uint64_t references);
 
 // The item for splitting `model` (an object's hair, as loaded) at
 // maxLengthInRadii: the pieces it adds, counted before any is made.

@@ -362,6 +362,13 @@ RenderGeometry buildRenderGeometry(const Scene& scene) {
                                  [](const ObjectDesc& o) { return o.type == ObjectType::Hair; });
   out.hairCurves = makeHairCurves(merged, hair == scene.objects.end() ? CurveMode::Linear : hair->curveMode);
   out.curveFlattening = scene.integrator.curveFlattening;
+  if (hair != scene.objects.end()) {
+    // The split the host BVH will make (LazyBvh), planned exactly before it is built.
+    const BvhView curves = curveView(out.hairCurves);
+    addToHostMemoryPlan(plan,
+                        bvhReferencesItem(hair->where, curves.segmentCount, bvhReferenceCount(curves, kSplitLeafPieces)),
+                        scene.hostMemoryLimit);
+  }
   return out;
 }
 
