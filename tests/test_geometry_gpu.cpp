@@ -40,7 +40,9 @@ class GpuGeometryTest : public test::VulkanTest {
                             std::optional<GpuBvh>* keep = nullptr, uint32_t maxLeafPieces = 1) {
     const Bvh cpu = buildLbvh(curveView(curves), maxLeafPieces);
     GpuBvh gpuBvh = buildLbvhOnGpu(ctx(), curves, nullptr, arrays, std::nullopt, maxLeafPieces);
-    if (arrays) EXPECT_EQ(gpuBvh.modelArrays, *arrays);
+    if (arrays) {
+      EXPECT_EQ(gpuBvh.modelArrays, *arrays);
+    }
     EXPECT_EQ(gpuBvh.referenceCount, bvhLeafCount(cpu));
     const Bvh gpu = gpuBvh.download();
     if (keep) keep->emplace(std::move(gpuBvh));

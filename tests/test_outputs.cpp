@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -229,16 +230,16 @@ struct DecodedPng {
 
 DecodedPng decodePng(const fs::path& path) {
   DecodedPng out;
-  std::FILE* file = std::fopen(path.c_str(), "rb");
+  // Closed by the guard on every return, the one after png's longjmp too.
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) return out;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png_create_info_struct(png);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    std::fclose(file);
     return DecodedPng{};
   }
-  png_init_io(png, file);
+  png_init_io(png, file.get());
   png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
   out.width = png_get_image_width(png, info);
   out.height = png_get_image_height(png, info);
@@ -252,7 +253,6 @@ DecodedPng decodePng(const fs::path& path) {
     for (uint32_t i = 0; i < 3 * out.width; ++i)
       out.samples.push_back(bytes == 1 ? rows[y][i] : uint32_t(rows[y][2 * i]) << 8 | rows[y][2 * i + 1]);
   png_destroy_read_struct(&png, &info, nullptr);
-  std::fclose(file);
   return out;
 }
 
