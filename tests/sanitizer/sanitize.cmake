@@ -11,7 +11,11 @@ endif()
 # took 297 s instead of 16 s, cpu_renderer.cpp 110 s instead of 18 s, most
 # of the ASan build's time. Overflows of heap, stack and globals, use after
 # free and undefined behaviour are still checked everywhere.
-add_compile_options(-fsanitize=address,undefined -fno-sanitize-address-use-after-scope -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+# -O1 -g1 (after the build type's -O2 -g, so they win): the instrumented
+# shader math compiles about 40% faster (scene.cpp 39 s instead of 63 s), and
+# line tables are all a sanitizer report needs; CI's 30 minutes are mostly
+# this build and its suite.
+add_compile_options(-fsanitize=address,undefined -fno-sanitize-address-use-after-scope -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g1)
 add_link_options(-fsanitize=address,undefined)
 
 # Every target created from here on links sanitizer_runtime.cpp: the
