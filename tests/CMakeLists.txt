@@ -1,4 +1,23 @@
 find_package(GTest REQUIRED)
+
+# The Python tests need numpy and jsonschema (tools/install-deps.sh installs
+# Debian's python3-numpy and python3-jsonschema). A python3 first on PATH
+# without them (pyenv's, a virtualenv's) would fail those tests, so unless
+# Python3_EXECUTABLE is given, take the first of PATH's python3 and Debian's
+# /usr/bin/python3 that imports both.
+if(NOT Python3_EXECUTABLE)
+  find_program(HAIRVK_PATH_PYTHON NAMES python3)
+  foreach(candidate IN ITEMS "${HAIRVK_PATH_PYTHON}" /usr/bin/python3)
+    if(EXISTS "${candidate}")
+      execute_process(COMMAND "${candidate}" -c "import numpy, jsonschema" RESULT_VARIABLE missing_modules
+                      OUTPUT_QUIET ERROR_QUIET)
+      if(missing_modules EQUAL 0)
+        set(Python3_EXECUTABLE "${candidate}")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
 include(GoogleTest)
 
 # Every test runs with the Khronos validation layer on (HAIRVK_VALIDATION=1):
