@@ -33,12 +33,14 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 from environment_map_check import rgbe  # noqa: E402
+from cycles_table import run, straight_peer_scene  # noqa: E402
+
+PROGRAM = "cycles_estimator_check.py"
 
 DISC_DEG = 20.0
 IRRADIANCE = 3.0
@@ -71,13 +73,10 @@ def disc_map(path, direction, width=1024, height=512):
         f.write(bytes(texels))
 
 
-def run(command, log, reuse_image=None):
-    if reuse_image and os.path.isfile(reuse_image):
-        return
-    with open(log, "w") as out:
-        code = subprocess.call(command, stdout=out, stderr=subprocess.STDOUT)
-    if code != 0:
-        sys.exit("cycles_estimator_check.py: %s failed (exit %d); see %s" % (command[0], code, log))
+def run_unless_kept(command, log, reuse_image=None):
+    """Runs `command` unless --reuse keeps `reuse_image` from an earlier run."""
+    if not (reuse_image and os.path.isfile(reuse_image)):
+        run(command, log, PROGRAM)
 
 
 def hair_means(args, image, cycles_image):
@@ -85,7 +84,7 @@ def hair_means(args, image, cycles_image):
     difference from `cycles_image` with its standard error."""
     result = image[:-4] + "_means.json"
     run([args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "compare_renders.py"), "--",
-         image, cycles_image, "--json", result], image[:-4] + "_means.log")
+         image, cycles_image, "--json", result], image[:-4] + "_means.log", PROGRAM)
     with open(result) as f:
         result = json.load(f)
     return result["hairvk_mean"], result["difference"], result["difference_standard_error"]
@@ -105,15 +104,10 @@ def main():
     try:
         depths = [int(d) for d in args.depths.split(",")]
     except ValueError:
-        sys.exit("cycles_estimator_check.py: --depths: expected integers separated by commas, got " + args.depths)
+        sys.exit(PROGRAM + ": --depths: expected integers separated by commas, got " + args.depths)
     if min(depths) < 1 or args.spp < 1 or args.bsdf_spp < 1:
-        sys.exit("cycles_estimator_check.py: depths and sample counts must be at least 1")
-    base_path = os.path.join(ROOT, "scenes", "bench", "straight_peer.json")
-    with open(base_path) as f:
-        base = json.load(f)
-    model = os.path.normpath(os.path.join(os.path.dirname(base_path), base["objects"][0]["file"]))
-    if not os.path.isfile(model):
-        sys.exit("cycles_estimator_check.py: " + model + " is missing (the shared data beside the repository)")
+        sys.exit(PROGRAM + ": depths and sample counts must be at least 1")
+    base, model = straight_peer_scene(PROGRAM)
     os.makedirs(args.out, exist_ok=True)
     sun = next(light for light in base["lights"] if light["type"] == "directional")
     disc_map(os.path.join(args.out, "disc.hdr"), sun["direction"])
@@ -135,12 +129,12 @@ def main():
             scene["objects"] = [dict(base["objects"][0], file=model)]
             with open(stem + ".json", "w") as f:
                 json.dump(scene, f, indent=1)
-            run([args.hairvk, "render", stem + ".json", "-o", stem + ".exr", "--res", args.res, "--device", "cpu"],
+            run_unless_kept([args.hairvk, "render", stem + ".json", "-o", stem + ".exr", "--res", args.res, "--device", "cpu"],
                 stem + ".log", args.reuse and stem + ".exr")
             images.append((name, spp, stem + ".exr"))
         for name, sampling, spp in cycles_kinds:
             stem = os.path.join(args.out, "d%d_cycles_%s" % (depth, sampling))
-            run([args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "cycles_render.py"), "--",
+            run_unless_kept([args.blender, "-b", "--factory-startup", "-P", os.path.join(ROOT, "tools", "cycles_render.py"), "--",
                  os.path.join(args.out, "d%d_hairvk_mis.json" % depth), "-o", stem + ".exr", "--spp", str(spp),
                  "--res", args.res, "--world-sampling", sampling], stem + ".log", args.reuse and stem + ".exr")
             images.append((name, spp, stem + ".exr"))

@@ -48,13 +48,26 @@ SETS = [
 ]
 
 
-def run(command, log):
+def run(command, log, program="cycles_table.py"):
+    """Seconds `command` took, its output in `log`; exits naming `program` if it fails."""
     start = time.time()
     with open(log, "w") as out:
         code = subprocess.call(command, stdout=out, stderr=subprocess.STDOUT)
     if code != 0:
-        sys.exit("cycles_table.py: %s failed (exit %d); see %s" % (command[0], code, log))
+        sys.exit("%s: %s failed (exit %d); see %s" % (program, command[0], code, log))
     return time.time() - start
+
+
+def straight_peer_scene(program):
+    """scenes/bench/straight_peer.json as a dict and the path of its model (the shared straight.hair);
+    exits naming `program` if the model is missing."""
+    path = os.path.join(ROOT, "scenes", "bench", "straight_peer.json")
+    with open(path) as f:
+        scene = json.load(f)
+    model = os.path.normpath(os.path.join(os.path.dirname(path), scene["objects"][0]["file"]))
+    if not os.path.isfile(model):
+        sys.exit(program + ": " + model + " is missing (the shared data beside the repository)")
+    return scene, model
 
 
 def render(args, command, image):
@@ -86,12 +99,7 @@ def main():
     wanted = set(re.split(r",(?! )", args.sets)) if args.sets else None
     if wanted and wanted - {name for name, _ in SETS}:
         sys.exit("cycles_table.py: no set named %s" % ", ".join(sorted(wanted - {name for name, _ in SETS})))
-    base_path = os.path.join(ROOT, "scenes", "bench", "straight_peer.json")
-    with open(base_path) as f:
-        base = json.load(f)
-    model = os.path.normpath(os.path.join(os.path.dirname(base_path), base["objects"][0]["file"]))
-    if not os.path.isfile(model):
-        sys.exit("cycles_table.py: " + model + " is missing (the shared data beside the repository)")
+    base, model = straight_peer_scene("cycles_table.py")
     os.makedirs(args.out, exist_ok=True)
     rows = []
     for name, inputs in SETS:
