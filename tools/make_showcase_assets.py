@@ -8,7 +8,7 @@
   scenes/showcase/pebble.obj      a bumpy pebble 2.6 x 1.5 x 1.8 units,
                                   star-shaped about the origin (the fur-covered
                                   shape)
-  scenes/showcase/studio_sky.exr  a 128x64 equirectangular environment: a warm
+  scenes/showcase/studio_sky.exr  a 1024x512 equirectangular environment: a warm
                                   key softbox, a cool fill, a sky gradient and
                                   a dim floor
 
@@ -18,6 +18,7 @@ project's licence). Run from the repository root: tools/make_showcase_assets.py
 import math
 import struct
 import sys
+import zlib
 
 
 def head_radius(x, y, z):
@@ -98,16 +99,31 @@ def sky(dx, dy, dz):
             base[2] + key * 0.7 + fill * 1.0 + rim * 1.0]
 
 
-def write_exr(path, width=128, height=64):
-    """An uncompressed scanline EXR of float B, G, R channels."""
+def zip_scanline(raw):
+    """One scanline's bytes as OpenEXR's ZIPS compression stores them: bytes
+    split into the even-indexed then the odd-indexed ones, each byte replaced
+    by its difference from the one before plus 128 (mod 256), then zlib; or
+    the raw bytes when that is no smaller (the reader tells by the size)."""
+    split = raw[0::2] + raw[1::2]
+    predicted = bytearray(split)
+    for i in range(len(split) - 1, 0, -1):
+        predicted[i] = (split[i] - split[i - 1] + 128) & 0xFF
+    packed = zlib.compress(bytes(predicted), 9)
+    return packed if len(packed) < len(raw) else raw
+
+
+def write_exr(path, width=1024, height=512):
+    """A scanline EXR of half B, G, R channels, ZIPS-compressed. 1024 x 512
+    so that its texels (radiance is constant per texel) are a few pixels wide
+    behind a 512 x 512 showcase image at 40 degrees, not visible blocks."""
     def attribute(name, kind, data):
         return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
 
-    channels = b"".join(c.encode() + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for c in "BGR") + b"\0"
+    channels = b"".join(c.encode() + b"\0" + struct.pack("<iB3xii", 1, 0, 1, 1) for c in "BGR") + b"\0"
     box = struct.pack("<iiii", 0, 0, width - 1, height - 1)
     header = (struct.pack("<ii", 20000630, 2)
               + attribute("channels", "chlist", channels)
-              + attribute("compression", "compression", b"\0")
+              + attribute("compression", "compression", b"\2")
               + attribute("dataWindow", "box2i", box)
               + attribute("displayWindow", "box2i", box)
               + attribute("lineOrder", "lineOrder", b"\0")
@@ -122,7 +138,8 @@ def write_exr(path, width=128, height=64):
         for col in range(width):
             phi = 2 * math.pi * (col + 0.5) / width
             pixels.append(sky(math.sin(theta) * math.cos(phi), math.cos(theta), math.sin(theta) * math.sin(phi)))
-        data = b"".join(struct.pack("<%df" % width, *[p[c] for p in pixels]) for c in (2, 1, 0))
+        raw = b"".join(struct.pack("<%de" % width, *[p[c] for p in pixels]) for c in (2, 1, 0))
+        data = zip_scanline(raw)
         lines.append(struct.pack("<ii", row, len(data)) + data)
     offset = len(header) + 8 * height
     table = b""
