@@ -9,7 +9,7 @@ for one seed), as hairvk tradeoff gives rel_mse and rel_mse_se.
 usage: tools/flip_tradeoff.py TRADEOFF.csv IMAGES_DIR OUT.csv
 
 flip-evaluator comes from PyPI (tools only; the renderer never needs it):
-  python3 -m venv build/flip && build/flip/bin/pip install flip-evaluator
+  python3 -m venv build/flip && build/flip/bin/pip install flip-evaluator numpy   # it needs numpy and does not pull it in
   build/flip/bin/python tools/flip_tradeoff.py ...
 FLIP models a viewer at 67 pixels per degree, so tiny images are judged as
 seen small; compare rows of one CSV with each other, not across sizes.
