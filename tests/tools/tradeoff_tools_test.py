@@ -7,8 +7,11 @@ plot_tradeoff.py draws a CSV with error bars (rel_mse_se, flip_se,
 seconds_std), one of one seed whose spread cells are blank, and one from
 before --seeds, and refuses a metric the CSV lacks. plot_tradeoff.py runs
 by its #! line (Debian's python3 with python3-matplotlib, tools/install-deps.sh). FLIP itself
-(flip-evaluator) is not needed here."""
+(flip-evaluator) is not needed here. tradeoff_table.py's Markdown rows,
+its scene's-own marks and its refusals."""
 
+import csv
+import io
 import math
 import os
 import statistics
@@ -19,6 +22,7 @@ import tempfile
 TOOLS = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "tools")
 sys.path.insert(0, TOOLS)
 import flip_tradeoff  # noqa: E402
+import tradeoff_table  # noqa: E402
 
 
 def check(condition, what):
@@ -59,4 +63,24 @@ with tempfile.TemporaryDirectory() as tmp:
                           os.path.join(tmp, "x.png"), "flip"], capture_output=True, text=True)
     check(run.returncode != 0 and "no column flip" in run.stderr, f"refuses a missing metric: {run.stderr}")
     check(not os.path.exists(os.path.join(tmp, "x.png")), "no plot for a missing metric")
+# tradeoff_table.py: the scene's own setting is the render other knobs reuse
+# (its images in several rows); one seed's blank spreads print as '-'.
+REUSED = HEADER + "s,spp,4,cpu-float,4,4,1.5,0.1,0.2,1000,0.09,0.002,0.001,spp_4_seed1.exr;spp_4_seed2.exr,0.057,0.0001\n" + \
+    "s,spp,8,cpu-float,8,4,3.0,0.2,0.2,1000,0.045,0.001,0.001,spp_8_seed1.exr;spp_8_seed2.exr,0.047,0.0001\n" + \
+    "s,sampler,sobol,cpu-float,4,4,1.5,0.1,0.2,1000,0.09,0.002,0.001,spp_4_seed1.exr;spp_4_seed2.exr,0.057,0.0001\n"
+lines = tradeoff_table.table(list(csv.DictReader(io.StringIO(REUSED)))).splitlines()
+check(lines[2] == "| spp | 4 (scene's own) | 0.09 ± 0.002 | 0.057 ± 0.0001 | 1.50 ± 0.10 |", "reused row: " + lines[2])
+check(lines[3] == "| spp | 8 | 0.045 ± 0.001 | 0.047 ± 0.0001 | 3.00 ± 0.20 |", "own render: " + lines[3])
+check(lines[4].startswith("| sampler | sobol (scene's own) |"), "the reusing row: " + lines[4])
+lines = tradeoff_table.table(list(csv.DictReader(io.StringIO(ONE_SEED)))).splitlines()
+check(lines[2] == "| spp | 1 | 0.5 ± - | 0.2 ± - | 0.10 ± - |", "one seed: " + lines[2])
+with tempfile.TemporaryDirectory() as tmp:
+    bad = os.path.join(tmp, "bad.csv")
+    with open(bad, "w") as f:
+        f.write("knob,value\nspp,1\n")
+    for arguments, message in (([bad], "not hairvk tradeoff CSV (no column seconds, rel_mse, image)"),
+                               ([os.path.join(tmp, "missing.csv")], "No such file")):
+        run = subprocess.run([sys.executable, os.path.join(TOOLS, "tradeoff_table.py")] + arguments,
+                             capture_output=True, text=True)
+        check(run.returncode != 0 and message in run.stderr, f"tradeoff_table.py refuses {arguments}: {run.stderr}")
 print("ok")
