@@ -17,6 +17,11 @@ if(NOT Python3_EXECUTABLE)
       endif()
     endif()
   endforeach()
+  if(NOT Python3_EXECUTABLE)
+    message(WARNING "No python3 on PATH or at /usr/bin/python3 imports numpy and jsonschema: the Python tests "
+                    "will fail (tools/install-deps.sh installs python3-numpy and python3-jsonschema, or pass "
+                    "-DPython3_EXECUTABLE=...)")
+  endif()
 endif()
 include(GoogleTest)
 
