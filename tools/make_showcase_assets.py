@@ -16,6 +16,7 @@ Both are made here from formulas, so they are this project's own (the
 project's licence). Run from the repository root: tools/make_showcase_assets.py
 """
 import math
+import os
 import struct
 import sys
 import zlib
@@ -152,6 +153,8 @@ def write_exr(path, width=1024, height=512):
 
 if __name__ == "__main__":
     root = sys.argv[1] if len(sys.argv) > 1 else "."
+    if not os.path.isdir(root + "/scenes/showcase"):
+        sys.exit("make_showcase_assets.py: %s/scenes/showcase is not a directory (give the repository root)" % root)
     # Coarse: the renderer intersects triangles by brute force.
     write_radial_mesh(root + "/scenes/showcase/head.obj", head_radius, "head and neck", 18, 26)
     write_radial_mesh(root + "/scenes/showcase/pebble.obj", pebble_radius, "pebble", 12, 18)
